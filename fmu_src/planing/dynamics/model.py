@@ -1,0 +1,256 @@
+"""Packing of a hull, a sea and the run options into the compiled kernel's arrays, and the
+compiled rhs / record / validity functions the integrators drive.
+
+This is the one physics core every shell (native runner, FMU, verification master) uses.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numba import njit
+
+from ..geometry import Hull, require
+from ..hydro import strip as S
+from ..hydro.laws import CM_LAWS, DMDX_METHODS, added_mass_coefficient, pile_up_factor, transom_factor
+from ..sea import WaveComponents
+from . import integrators as I
+
+# recorded columns: (name, unit, description)
+COLUMNS = [
+    ("zG", "m", "CG vertical position, z down (earth)"),
+    ("theta", "rad", "pitch (trim), bow-up +"),
+    ("zG_dot", "m/s", "CG vertical velocity, z down"),
+    ("theta_dot", "rad/s", "pitch rate"),
+    ("zG_ddot", "m/s^2", "CG vertical acceleration, z down"),
+    ("theta_ddot", "rad/s^2", "pitch acceleration"),
+    ("a_cg", "g", "CG vertical acceleration, up +, in g"),
+    ("a_bow", "g", "bow accelerometer vertical acceleration, up +, in g"),
+    ("F_h", "N", "hydrodynamic (added-mass momentum) force, normal to keel, out of water +"),
+    ("M_h", "N m", "hydrodynamic moment about the CG, bow-up +"),
+    ("F_cfd", "N", "cross-flow drag force, normal to keel, out of water +"),
+    ("M_cfd", "N m", "cross-flow drag moment, bow-up +"),
+    ("F_b", "N", "buoyancy, vertical, up +"),
+    ("M_b", "N m", "buoyancy moment, bow-up +"),
+    ("D", "N", "friction drag along the keel"),
+    ("R", "N", "horizontal resistance (towing force)"),
+    ("L_k", "m", "wetted keel length"),
+    ("S_w", "m^2", "wetted surface"),
+    ("A_zz", "kg", "hydrodynamic added mass, heave-heave"),
+    ("A_zt", "kg m", "hydrodynamic added mass, heave-pitch"),
+    ("A_tt", "kg m^2", "hydrodynamic added inertia, pitch-pitch"),
+    ("eta_cg", "m", "wave elevation at the CG, up +"),
+]
+_OUT_SLOTS = np.array([S.O_ACG, S.O_ABOW, S.O_FH, S.O_MH, S.O_FCFD, S.O_MCFD, S.O_FB, S.O_MB, S.O_D,
+                       S.O_RES, S.O_LK, S.O_SW, S.O_A11, S.O_A12, S.O_A22, S.O_ETA], dtype=np.int64)
+N_COLS = 1 + len(COLUMNS)  # time first
+
+# validity codes of the planing model
+VALIDITY = {
+    1: "pitch left (-34, 34) deg: outside a planing hull's small-angle strip model",
+    2: "CG sank deeper than half a hull length: the hull is submerged, beyond a planing model",
+    3: "CG rose more than a hull length above the water: the hull was thrown clear",
+}
+
+
+@njit(cache=True)
+def rhs(t, y, ydot, m):
+    S.strip_rhs(t, y, ydot, m[0], m[1], m[2], m[3], m[4], m[5], m[6])
+
+
+@njit(cache=True)
+def record(t, y, m, row):
+    ydot = m[7]
+    S.strip_rhs(t, y, ydot, m[0], m[1], m[2], m[3], m[4], m[5], m[6])
+    o = m[4]
+    row[0] = t
+    for i in range(4):
+        row[1 + i] = y[i]
+    row[5] = ydot[2]
+    row[6] = ydot[3]
+    slots = m[8]
+    for j in range(slots.size):
+        row[7 + j] = o[slots[j]]
+
+
+@njit(cache=True)
+def valid(t, y, m):
+    if abs(y[1]) > 0.6:
+        return 1
+    L = m[0][S.S_X, m[0].shape[1] - 1] - m[0][S.S_X, 0]
+    if y[0] > 0.5 * L:
+        return 2
+    if y[0] < -L:
+        return 3
+    return 0
+
+
+@dataclass
+class ModelOptions:
+    """Run options of the strip model.  Defaults are the seed's present model (ch. 3):
+    Payne's Cm (3.16), Keuning's C_Dc = 1.33 (3.31), a_bf = 0.5 (3.33), Garme's transom
+    correction on (3.9), continuous d(m_a V)/dx'."""
+    cm_law: str = "payne"
+    k_ar: float = 0.0            # Vorus' added-mass correction factor (law "vorus" only)
+    cdc: float = 1.33
+    abf: float = 0.5
+    transom: bool = True
+    dmdx: str = "continuous"
+    ramp_time: float = 0.0       # s; the runner sets a few encounter periods when waves are on
+    drag_lever: float | None = None  # m below the CG; default the VCG (line of action on the keel)
+    force_ext: float = 0.0       # N, + down
+    moment_ext: float = 0.0      # N m, bow-up +
+
+    def validated(self) -> "ModelOptions":
+        require(self.cm_law in CM_LAWS, "cm_law", self.cm_law, f"one of {sorted(CM_LAWS)}")
+        require(self.dmdx in DMDX_METHODS, "dmdx", self.dmdx, f"one of {sorted(DMDX_METHODS)}")
+        require(math.isfinite(self.cdc) and 0 <= self.cdc <= 3, "cdc", self.cdc, "in [0, 3]")
+        require(math.isfinite(self.abf) and 0 <= self.abf <= 1, "abf", self.abf, "in [0, 1]")
+        require(math.isfinite(self.k_ar) and 0 <= self.k_ar <= 1, "k_ar", self.k_ar, "in [0, 1]")
+        require(math.isfinite(self.ramp_time) and self.ramp_time >= 0, "ramp_time", self.ramp_time, ">= 0 s")
+        return self
+
+
+@dataclass
+class Model:
+    """A hull + sea + options packed for the compiled core."""
+    hull: Hull
+    ns: int
+    speed: float
+    waves: WaveComponents
+    options: ModelOptions = field(default_factory=ModelOptions)
+
+    def __post_init__(self):
+        require(math.isfinite(self.speed) and self.speed > 0, "speed", self.speed, "> 0 m/s")
+        self.options = self.options.validated()
+        h = self.hull
+        stn = h.stations(self.ns)
+        ns = self.ns
+        st = np.zeros((S.N_ST, ns))
+        st[S.S_X] = stn["x_prime"]
+        st[S.S_BETA] = stn["beta"]
+        st[S.S_TANB] = np.tan(stn["beta"])
+        st[S.S_COSB] = np.cos(stn["beta"])
+        st[S.S_SINB] = np.sin(stn["beta"])
+        st[S.S_BC] = stn["half_beam"]
+        st[S.S_A] = stn["half_beam"] * np.tan(stn["beta"])
+        st[S.S_ZK] = stn["keel_depth"]
+        law = CM_LAWS[self.options.cm_law]
+        st[S.S_CM] = [added_mass_coefficient(b, law, self.options.k_ar) for b in stn["beta"]]
+        st[S.S_CPU] = [pile_up_factor(b) for b in stn["beta"]]
+        st[S.S_W] = stn["weight"]
+        self.st = st
+        self._set_transom_factor()
+        self.x = stn["x"]
+        self.p = np.zeros(S.N_P)
+        self.wv = np.zeros((S.N_WV, 1))
+        self.set_waves(self.waves)
+        self.refresh_parameters()
+        self.wk, self.o, self.Am, self.Bv = S.allocate_work(ns)
+        self.ydot = np.zeros(4)
+        self.m = (self.st, self.wv, self.p, self.wk, self.o, self.Am, self.Bv, self.ydot, _OUT_SLOTS)
+
+    def _set_transom_factor(self):
+        st = self.st
+        if self.options.transom:
+            xr = st[S.S_X] - st[S.S_X, 0]
+            for i in range(self.ns):
+                st[S.S_CTR, i], st[S.S_DCTR, i] = transom_factor(xr[i], self.hull.beam, self.speed,
+                                                                 self.hull.water.gravity)
+        else:
+            st[S.S_CTR] = 1.0
+            st[S.S_DCTR] = 0.0
+
+    def refresh_parameters(self):
+        h, o, p = self.hull, self.options, self.p
+        p[S.P_MASS] = h.mass
+        p[S.P_IYY] = h.iyy
+        p[S.P_RHO] = h.water.density
+        p[S.P_G] = h.water.gravity
+        p[S.P_NU] = h.water.kinematic_viscosity
+        p[S.P_U0] = self.speed
+        p[S.P_CDC] = o.cdc
+        p[S.P_ABF] = o.abf
+        p[S.P_TRANSOM] = 1.0 if o.transom else 0.0
+        p[S.P_BM] = h.beam
+        p[S.P_XD] = h.vcg if o.drag_lever is None else o.drag_lever
+        p[S.P_RAMP] = o.ramp_time
+        p[S.P_DMDX] = DMDX_METHODS[o.dmdx]
+        p[S.P_XACC] = h.bow_accelerometer - h.lcg
+        p[S.P_FZ_EXT] = o.force_ext
+        p[S.P_MY_EXT] = o.moment_ext
+        p[S.P_NWAVE] = self.waves.n
+
+    def set_waves(self, waves: WaveComponents, capacity: int | None = None):
+        """Replace the wave components (in place when they fit the current capacity)."""
+        n = waves.n
+        cap = max(n, capacity or 0, self.wv.shape[1] if hasattr(self, "m") else 0)
+        if self.wv.shape[1] < cap:
+            self.wv = np.zeros((S.N_WV, cap))
+            if hasattr(self, "m"):
+                self.m = (self.st, self.wv) + self.m[2:]
+        self.wv[:] = 0.0
+        self.wv[S.W_A, :n] = waves.a
+        self.wv[S.W_OMEGA, :n] = waves.omega
+        self.wv[S.W_K, :n] = waves.k
+        self.wv[S.W_PHASE, :n] = waves.phase
+        self.wv[S.W_COSMU, :n] = np.cos(waves.heading)
+        self.waves = waves
+        self.p[S.P_NWAVE] = n
+
+    def with_options(self, **kw) -> "Model":
+        return Model(self.hull, self.ns, self.speed, self.waves, replace(self.options, **kw))
+
+    # --- Python-side evaluation (not the hot path) ---------------------------------------------
+    def derivatives(self, t: float, y) -> np.ndarray:
+        y = np.ascontiguousarray(y, dtype=float)
+        yd = np.zeros(4)
+        rhs(t, y, yd, self.m)
+        return yd
+
+    def outputs(self, t: float, y) -> dict[str, float]:
+        row = np.zeros(N_COLS)
+        record(t, np.ascontiguousarray(y, dtype=float), self.m, row)
+        return {name: float(row[1 + i]) for i, (name, _, _) in enumerate(COLUMNS)}
+
+    def sectional_loads(self, t: float, y) -> np.ndarray:
+        """Sectional hydrodynamic force per unit length (N/m) at each station, seed Fig. 3.4."""
+        S.sectional_loads(t, np.ascontiguousarray(y, dtype=float), self.st, self.wv, self.p, self.wk,
+                          self.o, self.Am, self.Bv, self.ydot)
+        return self.wk[S.K_FH].copy()
+
+
+class SimulationInvalid(RuntimeError):
+    """The run left the model's validity; the message says when and why."""
+
+
+def integrate(model: Model, y0, t0: float, dt: float, n_steps: int, *, method: str = "rk4",
+              tol: float = 0.0, rec_every: int = 1, state=None):
+    """March the model; returns (records [n_rec, N_COLS], final y, counter [substeps, rejections]).
+
+    ``state`` (hist, nhist, counter) carries the multistep history between calls (FMU use).
+    Raises SimulationInvalid with the time and reason when the run leaves the model's validity.
+    """
+    require(method in I.METHODS, "integrator", method, f"one of {sorted(I.METHODS)}")
+    require(math.isfinite(dt) and dt > 0, "dt", dt, "> 0 s")
+    y = np.array(y0, dtype=float)
+    n_rec = (n_steps // rec_every + 1) if rec_every > 0 else 0
+    rec = np.zeros((max(n_rec, 1), N_COLS))
+    if state is None:
+        state = new_integrator_state()
+    hist, nhist, counter = state
+    status, done, code = I.march(rhs, record, valid, model.m, I.METHODS[method], float(t0), y, float(dt),
+                                 int(n_steps), float(tol), int(rec_every), rec, hist, nhist, counter)
+    if status != I.OK:
+        t_fail = t0 + done * dt
+        why = "a state variable became non-finite" if status == I.NOT_FINITE else VALIDITY.get(code, f"code {code}")
+        err = SimulationInvalid(f"run stopped at t = {t_fail:.4f} s: {why}")
+        err.records = rec[: (done // rec_every + 1) if rec_every > 0 else 0]
+        err.t = t_fail
+        raise err
+    return (rec[:n_rec] if rec_every > 0 else rec[:0]), y, counter
+
+
+def new_integrator_state():
+    return np.zeros((4, 4)), np.zeros(1, dtype=np.int64), np.zeros(2, dtype=np.int64)

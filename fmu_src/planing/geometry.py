@@ -1,0 +1,214 @@
+"""Hull definitions: TOML data in ``models/`` loaded, validated and sampled into station arrays.
+
+Two kinds of hull:
+
+``prismatic``  constant deadrise from the transom to the start of the bow, then a bow of length
+    ``bow_length`` whose chine half-beam closes as a quarter ellipse, ``b_c = B/2 sqrt(1 - xi^2)``,
+    while the keel rises as the complementary quarter ellipse,
+    ``z_keel = bow_keel_rise (1 - sqrt(1 - xi^2))``, xi = 0 at the bow start, 1 at the stem.
+    Deadrise stays constant.  This is how the Fridsma models are defined (see models/README.md).
+``stations``   a variable-deadrise hull given as a table of x (m forward of the transom),
+    deadrise, chine half-beam and keel height (m above the transom keel), interpolated linearly.
+
+Lengths in metres, angles in degrees in the file and radians inside.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+G_STANDARD = 9.80665
+
+
+class DefinitionError(ValueError):
+    """A hull, sea or scenario definition names a field outside its allowed range."""
+
+
+def require(ok: bool, field_name: str, value, allowed: str):
+    if not ok:
+        raise DefinitionError(f"{field_name} = {value!r}: must be {allowed}")
+
+
+def finite_number(table: dict, key: str, where: str, *, default=None, lo=None, hi=None,
+                  lo_open=True, hi_open=True):
+    """Read table[key] as a finite float in (lo, hi) (bounds open unless told), naming the field."""
+    name = f"{where}.{key}"
+    if key not in table:
+        if default is None:
+            raise DefinitionError(f"{name} is missing")
+        return float(default)
+    v = table[key]
+    require(isinstance(v, (int, float)) and not isinstance(v, bool), name, v, "a number")
+    v = float(v)
+    require(math.isfinite(v), name, v, "finite")
+    if lo is not None:
+        require(v > lo if lo_open else v >= lo, name, v, f"{'>' if lo_open else '>='} {lo}")
+    if hi is not None:
+        require(v < hi if hi_open else v <= hi, name, v, f"{'<' if hi_open else '<='} {hi}")
+    return v
+
+
+@dataclass(frozen=True)
+class Water:
+    density: float = 1000.0              # kg/m^3 (fresh 1000, sea 1025)
+    kinematic_viscosity: float = 1.14e-6  # m^2/s (fresh water, 15 C)
+    gravity: float = G_STANDARD
+
+
+@dataclass
+class Hull:
+    """A validated hull with its mass properties.  x measured forward from the transom."""
+    name: str
+    length: float                # keel length transom -> stem (m)
+    x_table: np.ndarray          # station table (m from transom), increasing
+    beta_table: np.ndarray       # deadrise (rad)
+    half_beam_table: np.ndarray  # chine half-beam (m)
+    keel_table: np.ndarray       # keel height above the transom keel (m)
+    mass: float                  # kg
+    lcg: float                   # m forward of the transom
+    vcg: float                   # m above the keel at the transom
+    pitch_gyradius: float        # m
+    water: Water = field(default_factory=Water)
+    bow_accelerometer: float = float("nan")   # m forward of the transom
+    design_speed: float | None = None          # m/s, optional default for runs
+    description: str = ""
+    source_file: str = ""
+
+    @property
+    def beam(self) -> float:
+        return 2.0 * float(self.half_beam_table.max())
+
+    @property
+    def iyy(self) -> float:
+        return self.mass * self.pitch_gyradius ** 2
+
+    def stations(self, ns: int) -> dict[str, np.ndarray]:
+        """Sample the hull at ns equally spaced stations from the transom (x = 0) to the stem.
+
+        Returns x (from transom), x_prime (body, from the CG), beta, half_beam (chine), keel_depth
+        (z'_k: keel depth below the CG along z', = VCG - keel height), weight (trapezoid, m).
+        """
+        require(isinstance(ns, (int, np.integer)) and ns >= 10, "Ns", ns, "an integer >= 10")
+        x = np.linspace(0.0, self.length, int(ns))
+        beta = np.interp(x, self.x_table, self.beta_table)
+        bc = np.interp(x, self.x_table, self.half_beam_table)
+        zk = self.vcg - np.interp(x, self.x_table, self.keel_table)
+        w = np.full(ns, x[1] - x[0])
+        w[0] *= 0.5
+        w[-1] *= 0.5
+        return {"x": x, "x_prime": x - self.lcg, "beta": beta, "half_beam": bc,
+                "keel_depth": zk, "weight": w}
+
+    def scaled(self, s: float) -> "Hull":
+        """Geometrically similar hull at scale s (Froude similitude: mass x s^3)."""
+        return Hull(self.name + f"_x{s:g}", self.length * s, self.x_table * s, self.beta_table.copy(),
+                    self.half_beam_table * s, self.keel_table * s, self.mass * s ** 3, self.lcg * s,
+                    self.vcg * s, self.pitch_gyradius * s, self.water, self.bow_accelerometer * s,
+                    None if self.design_speed is None else self.design_speed * math.sqrt(s),
+                    self.description, self.source_file)
+
+
+def _prismatic_table(g: dict, where: str):
+    L = finite_number(g, "length", where, lo=0.0)
+    B = finite_number(g, "beam", where, lo=0.0)
+    beta = finite_number(g, "deadrise_deg", where, lo=0.0, hi=60.0)
+    lb = finite_number(g, "bow_length", where, default=0.0, lo=0.0, lo_open=False)
+    require(lb < L, f"{where}.bow_length", lb, f"< length ({L})")
+    rise = finite_number(g, "bow_keel_rise", where, default=0.0, lo=0.0, lo_open=False)
+    n_bow = 41 if lb > 0 else 0
+    xi = np.linspace(0.0, 1.0, n_bow)[1:] if n_bow else np.zeros(0)
+    x = np.concatenate([[0.0, L - lb], L - lb + lb * xi]) if lb > 0 else np.array([0.0, L])
+    root = np.concatenate([[1.0, 1.0], np.sqrt(np.clip(1.0 - xi ** 2, 0.0, 1.0))]) if lb > 0 else np.ones(2)
+    half_beam = 0.5 * B * root
+    keel = rise * (1.0 - root)
+    return L, x, np.full(x.size, math.radians(beta)), half_beam, keel
+
+
+def _stations_table(g: dict, where: str):
+    t = g.get("stations")
+    require(isinstance(t, dict), f"{where}.stations", t, "a table with x, deadrise_deg, chine_half_beam, keel_height")
+    cols = {}
+    for key in ("x", "deadrise_deg", "chine_half_beam", "keel_height"):
+        v = t.get(key)
+        require(isinstance(v, list) and len(v) >= 2, f"{where}.stations.{key}", v, "a list of >= 2 numbers")
+        a = np.asarray(v, dtype=float)
+        require(bool(np.all(np.isfinite(a))), f"{where}.stations.{key}", v, "finite numbers")
+        cols[key] = a
+    n = {len(c) for c in cols.values()}
+    require(len(n) == 1, f"{where}.stations", {k: len(c) for k, c in cols.items()}, "lists of equal length")
+    x = cols["x"]
+    require(bool(np.all(np.diff(x) > 0)), f"{where}.stations.x", x.tolist(), "strictly increasing")
+    require(abs(x[0]) < 1e-12, f"{where}.stations.x[0]", float(x[0]), "0 (the transom)")
+    b = cols["deadrise_deg"]
+    require(bool(np.all((b > 0) & (b < 60))), f"{where}.stations.deadrise_deg", b.tolist(), "in (0, 60) deg")
+    hb = cols["chine_half_beam"]
+    require(bool(np.all(hb >= 0)) and hb.max() > 0, f"{where}.stations.chine_half_beam", hb.tolist(),
+            ">= 0 with a positive maximum")
+    return float(x[-1]), x, np.radians(b), hb, cols["keel_height"]
+
+
+def hull_from_dict(d: dict, source: str = "") -> Hull:
+    """Validate a hull definition (the parsed TOML) and build a :class:`Hull`."""
+    require(isinstance(d.get("name"), str) and d["name"], "name", d.get("name"), "a non-empty string")
+    g = d.get("geometry")
+    require(isinstance(g, dict), "geometry", g, "a table")
+    kind = g.get("kind", "prismatic")
+    builders = {"prismatic": _prismatic_table, "stations": _stations_table}
+    require(kind in builders, "geometry.kind", kind, f"one of {sorted(builders)}")
+    L, x, beta, hb, keel = builders[kind](g, "geometry")
+
+    wt = d.get("water", {})
+    water = Water(
+        density=finite_number(wt, "density", "water", default=1000.0, lo=0.0),
+        kinematic_viscosity=finite_number(wt, "kinematic_viscosity", "water", default=1.14e-6, lo=0.0),
+        gravity=finite_number(wt, "gravity", "water", default=G_STANDARD, lo=0.0),
+    )
+    m = d.get("mass")
+    require(isinstance(m, dict), "mass", m, "a table")
+    if "mass" in m:
+        mass = finite_number(m, "mass", "mass", lo=0.0)
+    else:
+        # load coefficient C_Delta = Delta/(rho g B^3), seed Table 2.1
+        cd = finite_number(m, "load_coefficient", "mass", lo=0.0)
+        mass = cd * water.density * (2.0 * hb.max()) ** 3
+    lcg = finite_number(m, "lcg", "mass", lo=0.0, hi=L)
+    vcg = finite_number(m, "vcg", "mass", lo=0.0)
+    ryy = finite_number(m, "pitch_gyradius", "mass", lo=0.0)
+    ins = d.get("instruments", {})
+    acc = finite_number(ins, "bow_accelerometer", "instruments", default=0.9 * L, lo=0.0, hi=L,
+                        lo_open=False, hi_open=False)
+    cond = d.get("condition", {})
+    speed = finite_number(cond, "speed", "condition", lo=0.0) if "speed" in cond else None
+    return Hull(d["name"], L, x, beta, hb, keel, mass, lcg, vcg, ryy, water, acc, speed,
+                d.get("description", ""), source)
+
+
+def load_hull(path: str | Path) -> Hull:
+    """Load a hull TOML file (a name in models/ or a path)."""
+    p = resolve_model(path)
+    with open(p, "rb") as f:
+        try:
+            d = tomllib.load(f)
+        except tomllib.TOMLDecodeError as e:
+            raise DefinitionError(f"{p}: not valid TOML: {e}") from None
+    return hull_from_dict(d, str(p))
+
+
+def models_dir() -> Path:
+    return Path(__file__).resolve().parents[2] / "models"
+
+
+def resolve_model(name: str | Path) -> Path:
+    p = Path(name)
+    if p.suffix != ".toml":
+        p = models_dir() / f"{name}.toml"
+    elif not p.exists() and (models_dir() / p.name).exists():
+        p = models_dir() / p.name
+    if not p.exists():
+        known = sorted(q.stem for q in models_dir().glob("*.toml"))
+        raise DefinitionError(f"hull {str(name)!r} not found; known models: {known}")
+    return p

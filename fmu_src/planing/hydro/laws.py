@@ -1,0 +1,78 @@
+"""Section laws of a wedge entering the water: pile-up, added-mass coefficient, friction line,
+near-transom correction.  Scalar, compiled, selected by name through registries.
+
+All angles in radians.  References are to the seed thesis (Kanyoo) unless stated.
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+# --- registries (selection by table, not by if-chains at call sites) -----------------------
+CM_LAWS = {"zarnick": 0, "payne": 1, "vorus": 2, "faltinsen": 3}
+DMDX_METHODS = {"continuous": 0, "by_parts": 1}
+
+
+@njit(cache=True)
+def pile_up_factor(beta):
+    """Payne's (1994) pile-up factor, seed eq. 3.17: ``Cpu = pi/2 - beta (1 - 2/pi)``.
+
+    The wetted half-beam of a wedge of submergence h is ``b = Cpu h / tan(beta)``.  At beta -> 0
+    this is Wagner's flat-plate value pi/2; at beta = pi/2 it gives 1 (no pile-up on a wall).
+    """
+    return 0.5 * math.pi - beta * (1.0 - 2.0 / math.pi)
+
+
+@njit(cache=True)
+def added_mass_coefficient(beta, law, k_ar):
+    """Sectional added-mass coefficient Cm in ``m_a = Cm (pi/2) rho b^2`` (seed 3.14, B.3.1).
+
+    law 0 ``zarnick``: Cm = 1 (Zarnick 1978, Wagner's flat plate).
+    law 1 ``payne``: Cm = (1 - beta/(2 pi))^2 (Payne 1994, seed 3.16).
+    law 2 ``vorus``: Cm = 1 - 0.4 (beta/90deg) (1 - K_AR) (Vorus 1996 as the seed quotes it).  The
+        seed prints a prefactor pi^2/4, which is Wagner's value in Vorus' own normalisation;
+        dividing by it makes K_AR = 1 give Wagner (Cm = 1), as the seed says it must.
+    law 3 ``faltinsen``: the self-similar wedge solution (Faltinsen 2000, seed B.10),
+        ``m_a = rho d^2 K``, ``K = (1/tan b)(pi/sin b Gamma(1.5 - b/pi)/(Gamma(1 - b/pi)^2 Gamma(0.5 + b/pi)) - 1)``,
+        expressed on the geometric half-beam d/tan(beta): ``Cm = 2 K tan(beta)^2 / pi``.  -> 1 as beta -> 0.
+    """
+    if law == 0:
+        return 1.0
+    if law == 1:
+        r = 1.0 - beta / (2.0 * math.pi)
+        return r * r
+    if law == 2:
+        return 1.0 - 0.4 * (beta / (0.5 * math.pi)) * (1.0 - k_ar)
+    # faltinsen
+    bp = beta / math.pi
+    g = math.gamma(1.5 - bp) / (math.gamma(1.0 - bp) ** 2 * math.gamma(0.5 + bp))
+    K = (math.pi / math.sin(beta) * g - 1.0) / math.tan(beta)
+    return 2.0 * K * math.tan(beta) ** 2 / math.pi
+
+
+@njit(cache=True)
+def ittc57_friction(reynolds):
+    """ITTC-1957 model-ship correlation line, seed A.20-A.22: ``C_F = 0.075/(log10 Rn - 2)^2``.
+
+    Returns 0 for Rn <= 100 (no meaningful wetted length: the hull is clear of the water).
+    """
+    if reynolds <= 100.0:
+        return 0.0
+    d = math.log10(reynolds) - 2.0
+    return 0.075 / (d * d)
+
+
+@njit(cache=True)
+def transom_factor(x_from_transom, beam, speed, g):
+    """Garme's (2005) near-transom correction, seed eq. 3.9, and its x'-derivative.
+
+    ``C_tr = tanh(2.5 (x' - x'_tr) / (0.34 B_m C_v))`` with ``C_v = U/sqrt(g B_m)``.
+    Returns (C_tr, dC_tr/dx').
+    """
+    cv = speed / math.sqrt(g * beam)
+    if cv <= 1e-9:
+        return 1.0, 0.0
+    a = 2.5 / (0.34 * beam * cv)
+    c = math.tanh(a * x_from_transom)
+    return c, a * (1.0 - c * c)

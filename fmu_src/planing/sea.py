@@ -1,0 +1,221 @@
+"""Sea definitions: wave components (amplitude, frequency, wave number, phase, heading) built
+from a regular wave or a discretised spectrum.  Deep water: k = omega^2/g.
+
+Elevation convention (z down, MODEL-NOTES 1, 3): ``r = sum a_i cos(k_i cos(mu_i) x + omega_i t + eps_i)``
+is the z-coordinate of the surface, so the upward elevation is ``eta = -r``.  Heading mu = 0 is a
+head sea (waves travelling towards -x, against the boat).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .geometry import G_STANDARD, DefinitionError, require
+
+PM_ALPHA = 8.1e-3  # Phillips constant of the Pierson-Moskowitz spectrum (seed 4.6)
+
+
+@dataclass
+class WaveComponents:
+    a: np.ndarray        # amplitude (m)
+    omega: np.ndarray    # rad/s
+    k: np.ndarray        # rad/m
+    phase: np.ndarray    # rad
+    heading: np.ndarray  # rad, 0 = head seas
+
+    def __post_init__(self):
+        for name in ("a", "omega", "k", "phase", "heading"):
+            v = np.atleast_1d(np.asarray(getattr(self, name), dtype=float))
+            setattr(self, name, v)
+            require(bool(np.all(np.isfinite(v))), f"wave.{name}", v.tolist(), "finite numbers")
+        n = self.a.size
+        for name in ("omega", "k", "phase", "heading"):
+            require(getattr(self, name).size == n, f"wave.{name}", getattr(self, name).size, f"{n} values (as wave.a)")
+        require(bool(np.all(self.a >= 0)), "wave.a", self.a.tolist(), ">= 0")
+        require(bool(np.all(self.omega >= 0)), "wave.omega", self.omega.tolist(), ">= 0")
+
+    @property
+    def n(self) -> int:
+        return int(self.a.size)
+
+    def m0(self) -> float:
+        """Zeroth spectral moment of the realisation, sum a_i^2 / 2."""
+        return float(0.5 * np.sum(self.a ** 2))
+
+    def significant_height(self) -> float:
+        return 4.0 * math.sqrt(self.m0())
+
+    def elevation(self, x, t):
+        """Upward elevation eta(x, t) on the centreline (no ramp)."""
+        x = np.asarray(x, dtype=float)[..., None]
+        t = np.asarray(t, dtype=float)[..., None]
+        ph = self.k * np.cos(self.heading) * x + self.omega * t + self.phase
+        return -np.sum(self.a * np.cos(ph), axis=-1)
+
+    def shifted(self, dphase: float) -> "WaveComponents":
+        return WaveComponents(self.a.copy(), self.omega.copy(), self.k.copy(), self.phase + dphase,
+                              self.heading.copy())
+
+    @staticmethod
+    def calm() -> "WaveComponents":
+        return WaveComponents(np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
+
+
+def regular_wave(height: float, *, wavelength: float | None = None, omega: float | None = None,
+                 phase: float = 0.0, heading: float = 0.0, g: float = G_STANDARD) -> WaveComponents:
+    """A regular deep-water wave of height H (crest to trough) given its length or frequency."""
+    require(math.isfinite(height) and height >= 0, "wave.height", height, ">= 0 m")
+    if wavelength is not None:
+        require(math.isfinite(wavelength) and wavelength > 0, "wave.wavelength", wavelength, "> 0 m")
+        k = 2 * math.pi / wavelength
+        om = math.sqrt(g * k)
+    else:
+        require(omega is not None and math.isfinite(omega) and omega > 0, "wave.omega", omega, "> 0 rad/s")
+        om = float(omega)
+        k = om * om / g
+    return WaveComponents([0.5 * height], [om], [k], [phase], [heading])
+
+
+def encounter_frequency(omega, speed, heading=0.0, g=G_STANDARD):
+    """omega_e = omega + k U cos(mu) for deep water (head seas: mu = 0)."""
+    return omega + omega ** 2 / g * speed * np.cos(heading)
+
+
+# --- spectra (one-sided, S(omega) in m^2 s/rad) -------------------------------------------------------
+def pm_peak_frequency(hs: float, g: float = G_STANDARD) -> float:
+    """Peak frequency of the Pierson-Moskowitz spectrum for H1/3 (seed 4.6-4.7):
+    ``B = 4 A g^2/H^2 = 5/4 omega_p^4`` -> ``omega_p = (16 A/5)^(1/4) sqrt(g/H)``."""
+    return (16.0 * PM_ALPHA / 5.0) ** 0.25 * math.sqrt(g / hs)
+
+
+def pierson_moskowitz(omega, hs, g=G_STANDARD):
+    """Pierson-Moskowitz (1964), seed 4.6: ``S = A g^2/omega^5 exp(-B/omega^4)``, B = 4 A g^2/H^2."""
+    omega = np.asarray(omega, dtype=float)
+    B = 4.0 * PM_ALPHA * g * g / hs ** 2
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        s = PM_ALPHA * g * g / omega ** 5 * np.exp(-B / omega ** 4)
+    return np.where(omega > 0, s, 0.0)
+
+
+def bretschneider(omega, hs, tp):
+    """Bretschneider / ITTC two-parameter spectrum (ITTC 1978 form with the peak period):
+    ``S = 5/16 H^2 omega_p^4 / omega^5 exp(-5/4 (omega_p/omega)^4)``; its m0 is (H/4)^2."""
+    omega = np.asarray(omega, dtype=float)
+    wp = 2 * math.pi / tp
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        s = 5.0 / 16.0 * hs ** 2 * wp ** 4 / omega ** 5 * np.exp(-1.25 * (wp / omega) ** 4)
+    return np.where(omega > 0, s, 0.0)
+
+
+def jonswap(omega, hs, tp, gamma=3.3):
+    """JONSWAP (Hasselmann et al. 1973) as a peak-enhanced Bretschneider, normalised so that
+    m0 = (H/4)^2 exactly (the normalisation integral is evaluated numerically); sigma 0.07/0.09."""
+    omega = np.asarray(omega, dtype=float)
+    wp = 2 * math.pi / tp
+
+    def shape(w):
+        sig = np.where(w <= wp, 0.07, 0.09)
+        return bretschneider(w, 1.0, tp) * gamma ** np.exp(-((w - wp) ** 2) / (2 * sig ** 2 * wp ** 2))
+
+    w = np.linspace(1e-3, 12 * wp, 20001)
+    norm = (1.0 / 16.0) / np.trapezoid(shape(w), w)
+    return hs ** 2 * norm * shape(omega)
+
+
+SPECTRA = {"pierson_moskowitz": "PM", "bretschneider": "ITTC", "ittc": "ITTC", "jonswap": "JONSWAP"}
+
+
+def spectrum_components(spectrum: str, hs: float, *, tp: float | None = None, n: int = 50,
+                        seed: int = 0, gamma: float = 3.3, omega_range=(0.5, 3.0),
+                        perturb: float = 0.0, heading: float = 0.0, g: float = G_STANDARD) -> WaveComponents:
+    """Discretise a spectrum into n components of equal bandwidth over omega_range x omega_p.
+
+    Amplitude from the energy in the bin, ``a_i = sqrt(2 int_bin S d omega)``; the end bins lump
+    the tails (0 .. first edge, last edge .. infinity) so that sum a^2/2 = m0 = (H/4)^2 exactly.
+    Phases are uniform in [0, 2 pi) from ``numpy.random.default_rng(seed)``; ``perturb`` moves each
+    frequency by up to +-perturb/2 of the bin width (to lengthen the repeat period).
+    """
+    require(spectrum in SPECTRA, "sea.spectrum", spectrum, f"one of {sorted(SPECTRA)}")
+    require(math.isfinite(hs) and hs > 0, "sea.significant_height", hs, "> 0 m")
+    require(isinstance(n, int) and 1 <= n <= 4096, "sea.components", n, "an integer in [1, 4096]")
+    require(0.0 <= perturb < 1.0, "sea.perturbation", perturb, "in [0, 1)")
+    if spectrum == "pierson_moskowitz":
+        wp = pm_peak_frequency(hs, g)
+        S = lambda w: pierson_moskowitz(w, hs, g)  # noqa: E731
+    else:
+        require(tp is not None and math.isfinite(tp) and tp > 0, "sea.peak_period", tp, "> 0 s")
+        wp = 2 * math.pi / tp
+        S = (lambda w: bretschneider(w, hs, tp)) if SPECTRA[spectrum] == "ITTC" else (lambda w: jonswap(w, hs, tp, gamma))
+    lo, hi = omega_range
+    require(0 < lo < hi, "sea.omega_range", omega_range, "0 < low < high (multiples of omega_p)")
+    rng = np.random.default_rng(seed)
+    centres = wp * np.linspace(lo, hi, n) if n > 1 else np.array([wp])
+    dw = centres[1] - centres[0] if n > 1 else wp
+    edges = np.concatenate([[0.0], 0.5 * (centres[1:] + centres[:-1]), [np.inf]])
+    energy = np.array([_band_energy(S, edges[i], edges[i + 1], wp) for i in range(n)])
+    # scale away the quadrature error so that the realisation has exactly m0 = (H/4)^2
+    energy *= (hs / 4.0) ** 2 / energy.sum()
+    omega = centres + perturb * dw * (rng.random(n) - 0.5)
+    phase = rng.random(n) * 2 * math.pi
+    return WaveComponents(np.sqrt(2 * energy), omega, omega ** 2 / g, phase, np.full(n, heading))
+
+
+def _band_energy(S, w0, w1, wp):
+    top = min(w1, 40.0 * wp)
+    w = np.linspace(max(w0, 1e-6 * wp), top, 2001)
+    return float(np.trapezoid(S(w), w))
+
+
+def zarnick_pm_amplitudes() -> tuple[np.ndarray, np.ndarray]:
+    """Zarnick's (1979) ten-component Pierson-Moskowitz set (seed Table 4.1), derived.
+
+    Normalised PM spectrum (seed 4.8) ``S(W) = 5/W^5 exp(-5/(4 W^4))`` has the cumulative energy
+    ``F(W) = exp(-5/(4 W^4))``, unit area.  Nominal frequencies W = 0.8, 1.0, ..., 2.6 with bins
+    of width 0.2 about them, the first bin from 0 and the last to infinity.  A component of
+    amplitude r0 carries r0^2/2 of variance, m0 = H^2/16, so ``r0/H = sqrt((F(W+) - F(W-))/8)``
+    (the seed's garbled 4.10 corrected).  The frequencies are Zarnick's perturbed values.
+    Returns (r0/H1/3, W = omega/omega_p).
+    """
+    F = lambda w: 0.0 if w <= 0 else math.exp(-1.25 / w ** 4)  # noqa: E731
+    edges = [0.0] + [0.9 + 0.2 * i for i in range(9)] + [math.inf]
+    r = np.array([math.sqrt(((1.0 if math.isinf(edges[i + 1]) else F(edges[i + 1])) - F(edges[i])) / 8.0)
+                  for i in range(10)])
+    W = np.array([0.795, 1.000, 1.183, 1.403, 1.602, 1.795, 2.004, 2.194, 2.392, 2.612])
+    return r, W
+
+
+def zarnick_ten_component(hs: float, *, seed: int = 0, heading: float = 0.0, g: float = G_STANDARD) -> WaveComponents:
+    """Zarnick's ten-component PM sea for H1/3 = hs with seeded random phases in [0, 2 pi)."""
+    require(math.isfinite(hs) and hs > 0, "sea.significant_height", hs, "> 0 m")
+    r, W = zarnick_pm_amplitudes()
+    om = W * pm_peak_frequency(hs, g)
+    rng = np.random.default_rng(seed)
+    return WaveComponents(r * hs, om, om ** 2 / g, rng.random(10) * 2 * math.pi, np.full(10, heading))
+
+
+def sea_from_dict(d: dict, *, speed: float, length: float, beam: float, g: float = G_STANDARD) -> WaveComponents:
+    """Build wave components from a scenario's [sea] table.
+
+    kind = "calm" | "regular" (height or height_over_beam; wavelength or wavelength_over_length;
+    phase_deg, heading_deg) | "zarnick10" | "spectrum" (spectrum, significant_height or
+    h13_over_beam, peak_period, components, seed, gamma, perturbation).
+    """
+    kind = d.get("kind", "calm")
+    head = math.radians(float(d.get("heading_deg", 0.0)))
+    if kind == "calm":
+        return WaveComponents.calm()
+    if kind == "regular":
+        H = float(d["height"]) if "height" in d else float(d.get("height_over_beam", 0.111)) * beam
+        lam = float(d["wavelength"]) if "wavelength" in d else float(d.get("wavelength_over_length", 3.0)) * length
+        return regular_wave(H, wavelength=lam, phase=math.radians(float(d.get("phase_deg", 0.0))), heading=head, g=g)
+    hs = float(d["significant_height"]) if "significant_height" in d else float(d.get("h13_over_beam", 0.444)) * beam
+    if kind == "zarnick10":
+        return zarnick_ten_component(hs, seed=int(d.get("seed", 0)), heading=head, g=g)
+    if kind == "spectrum":
+        return spectrum_components(d.get("spectrum", "pierson_moskowitz"), hs, tp=d.get("peak_period"),
+                                   n=int(d.get("components", 50)), seed=int(d.get("seed", 0)),
+                                   gamma=float(d.get("gamma", 3.3)), perturb=float(d.get("perturbation", 0.0)),
+                                   heading=head, g=g)
+    raise DefinitionError(f"sea.kind = {kind!r}: must be one of ['calm', 'regular', 'spectrum', 'zarnick10']")

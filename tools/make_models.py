@@ -1,0 +1,66 @@
+"""Write models/Fridsma?.toml from data/fridsma_models_table_2_1.csv (seed Table 2.1).
+
+Run once; the TOML files are committed and are the source of truth after that.
+    python tools/make_models.py
+"""
+import csv
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+B = 0.2286            # 9 in
+L = 5 * B             # L/B = 5
+VCG = 0.06            # m above the keel, seed Table 3.10
+KNOT = 1852.0 / 3600.0
+FT = 0.3048
+
+TEMPLATE = """# Fridsma (1969) model {model}, seed Table 2.1 (data/fridsma_models_table_2_1.csv).
+# Prismatic constant-deadrise planing hull, beam 9 in, L/B = 5, towed in fresh water.
+# Bow: an elliptic bow one beam long (see models/README.md): the chine half-beam closes as a
+# quarter ellipse and the keel rises as the complementary quarter ellipse to half a beam at the
+# stem.  Mass from the load coefficient C_Delta = Delta/(rho g B^3); LCG and kyy from % L
+# (LCG given aft of the stem in the table, stored here forward of the transom); VCG = 0.06 m
+# above the keel (seed Table 3.10, the same for all models: an assumption for models other
+# than A, B, J, M).
+name = "Fridsma{model}"
+description = "Fridsma (1969) model {model}: beta {beta:g} deg, C_Delta {cd}, LCG {lcg}% L aft of stem, kyy {kyy}% L, design V/sqrt(L) = {vsl}"
+
+[geometry]
+kind = "prismatic"
+length = {L:.6f}          # m, keel length transom -> stem
+beam = {B:.6f}            # m, chine beam
+deadrise_deg = {beta}
+bow_length = {B:.6f}      # m, elliptic bow one beam long
+bow_keel_rise = {rise:.6f}  # m, keel height at the stem above the prismatic keel line
+
+[mass]
+load_coefficient = {cd}   # C_Delta = Delta/(rho g B^3)
+lcg = {lcg_m:.6f}         # m forward of the transom
+vcg = {VCG}               # m above the keel
+pitch_gyradius = {kyy_m:.6f}  # m
+
+[water]                   # fresh water, 15 C
+density = 999.1
+kinematic_viscosity = 1.139e-6
+
+[instruments]
+bow_accelerometer = {acc:.6f}  # m forward of the transom: 0.1 L aft of the stem
+
+[condition]
+speed = {V:.6f}           # m/s, design V/sqrt(L) = {vsl} knot/ft^0.5
+"""
+
+def main():
+    with open(ROOT / "data" / "fridsma_models_table_2_1.csv") as f:
+        rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
+    for r in rows:
+        vsl = float(r["v_over_sqrtL"])
+        V = vsl * (L / FT) ** 0.5 * KNOT
+        txt = TEMPLATE.format(model=r["model"], beta=float(r["beta_deg"]), cd=r["C_Delta"], lcg=r["lcg_pct_L"],
+                              kyy=r["kyy_pct_L"], vsl=r["v_over_sqrtL"], L=L, B=B, rise=0.5 * B, VCG=VCG,
+                              lcg_m=L * (1 - float(r["lcg_pct_L"]) / 100), kyy_m=L * float(r["kyy_pct_L"]) / 100,
+                              acc=0.9 * L, V=V)
+        (ROOT / "models" / f"Fridsma{r['model']}.toml").write_text(txt)
+        print("wrote", f"models/Fridsma{r['model']}.toml")
+
+if __name__ == "__main__":
+    main()
