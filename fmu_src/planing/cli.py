@@ -1,0 +1,55 @@
+"""Command line: ``planing run SCENARIO.toml [-o DIR]`` and ``planing bench``."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .geometry import DefinitionError
+
+
+def _run(args) -> int:
+    from .dynamics.model import SimulationInvalid
+    from .scenario import load_scenario
+    from .studies import run_scenario
+
+    sc = load_scenario(args.scenario)
+    out = Path(args.output) if args.output else Path("out") / Path(args.scenario).stem
+    try:
+        summary = run_scenario(sc, out)
+    except SimulationInvalid as e:
+        print(f"planing: {e}", file=sys.stderr)
+        return 3
+    print(json.dumps({k: summary[k] for k in summary if k in ("kind", "hull", "speed_mps", "running_attitude")}, indent=1))
+    print(f"results in {out}/ (summary.json, data .nc/.csv, plots .png)")
+    return 0
+
+
+def _bench(args) -> int:
+    from .bench import main as bench_main
+
+    print(json.dumps(bench_main(duration=args.duration), indent=2))
+    return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="planing", description="Strip-theory planing-hull simulations")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="run a scenario file (calm-water sweep, RAO sweep, regular or irregular run)")
+    r.add_argument("scenario")
+    r.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
+    r.set_defaults(func=_run)
+    b = sub.add_parser("bench", help="benchmark the standard case; prints JSON")
+    b.add_argument("--duration", type=float, default=100.0, help="simulated seconds (default 100)")
+    b.set_defaults(func=_bench)
+    args = ap.parse_args(argv)
+    try:
+        return args.func(args)
+    except DefinitionError as e:
+        print(f"planing: invalid input: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,95 @@
+"""PNG plots of runs, RAO sweeps and calm-water curves (matplotlib, Agg backend)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def time_history(ds, path: Path, title: str = ""):
+    fig, ax = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
+    t = ds.time.values
+    ax[0].plot(t, ds.heave.values * 1e3, label="CG heave (up)")
+    ax[0].plot(t, ds.eta_cg.values * 1e3, lw=0.8, alpha=0.7, label="wave at CG")
+    ax[0].set_ylabel("mm")
+    ax[0].legend(loc="upper right", fontsize=8)
+    ax[1].plot(t, ds.theta_deg.values)
+    ax[1].set_ylabel("trim (deg)")
+    ax[2].plot(t, ds.a_cg.values, label="CG")
+    ax[2].plot(t, ds.a_bow.values, lw=0.8, label="bow")
+    ax[2].set_ylabel("vertical acc. (g)")
+    ax[2].legend(loc="upper right", fontsize=8)
+    ax[3].plot(t, ds.F_h.values, label="F_h")
+    ax[3].plot(t, ds.F_cfd.values, label="F_cfd")
+    ax[3].plot(t, ds.F_b.values, label="F_b")
+    ax[3].plot(t, ds.R.values, label="resistance")
+    ax[3].set_ylabel("N")
+    ax[3].set_xlabel("time (s)")
+    ax[3].legend(loc="upper right", fontsize=8, ncol=4)
+    for a in ax:
+        a.grid(alpha=0.3)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def rao(ds, path: Path, title: str = ""):
+    lam = ds.wavelength_over_length.values
+    fig, ax = plt.subplots(2, 2, figsize=(9, 7), sharex=True)
+    specs = [("heave_rao", "heave / H"), ("pitch_rao", "pitch / (2 pi H / lambda)"),
+             ("a_cg_peak_g", "CG acceleration peak (g)"), ("a_bow_peak_g", "bow acceleration peak (g)")]
+    for a, (k, lab) in zip(ax.flat, specs):
+        a.plot(lam, ds[k].values, "o-")
+        a.set_ylabel(lab)
+        a.grid(alpha=0.3)
+    for a in ax[1]:
+        a.set_xlabel("lambda / L")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def calm_water(ds, path: Path, title: str = ""):
+    x = ds.v_over_sqrtL.values
+    fig, ax = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
+    for a, (k, s, lab) in zip(ax, [("trim_deg", "savitsky_trim_deg", "trim (deg)"),
+                                   ("zG_m", "savitsky_zG_m", "CG below water (m)"),
+                                   ("resistance_N", "savitsky_resistance_N", "resistance (N)")]):
+        a.plot(x, ds[k].values, "o-", label="strip theory")
+        if s in ds:
+            a.plot(x, ds[s].values, "s--", label="Savitsky (1964)")
+        a.set_ylabel(lab)
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    if "porpoising" in ds:
+        pp = ds.porpoising.values > 0.5
+        if pp.any():
+            ax[0].plot(x[pp], ds.trim_deg.values[pp], "rx", ms=12, label="porpoising")
+            ax[0].legend(fontsize=8)
+    ax[-1].set_xlabel("V / sqrt(L) (knot/ft^0.5)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def load_distribution(x, loads, path: Path, title: str = "", labels=None):
+    fig, ax = plt.subplots(figsize=(8, 4))
+    loads = np.atleast_2d(loads)
+    for i, f in enumerate(loads):
+        ax.plot(x, f, label=None if labels is None else labels[i])
+    ax.set_xlabel("x from transom (m)")
+    ax.set_ylabel("sectional force f_h C_tr (N/m)")
+    ax.grid(alpha=0.3)
+    if labels is not None:
+        ax.legend(fontsize=8)
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,125 @@
+"""Scenarios as data: a TOML file says which hull, which sea, which numerics and which study.
+
+Schema (every table optional except [scenario]; unknown keys are refused, naming the key):
+
+[scenario]  kind = "rao" | "calm_sweep" | "regular" | "irregular";  hull = name in models/ or path;
+            title = free text
+[model]     ns (80), dt (0.002 s), integrator ("rk4"), tolerance (0: fixed step), record_dt (dt),
+            speed (m/s) or v_over_sqrtL (knot/ft^0.5; default the hull's [condition] speed),
+            cm_law ("payne"), k_ar (0), cdc (1.33), abf (0.5), transom_correction (true),
+            dmdx ("continuous" | "by_parts")
+[sea]       see planing.sea.sea_from_dict (regular / irregular runs)
+[rao]       wavelengths_over_length (list), height_over_beam (0.111) or height (m),
+            periods (20), settle_periods (5)
+[calm]      v_over_sqrtL (list) or speeds (list, m/s), porpoising (true), porpoising_duration (30 s)
+[run]       duration (s) of a single regular / irregular run, settle (s, irregular statistics start)
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from .dynamics.integrators import METHODS
+from .dynamics.model import Model, ModelOptions
+from .geometry import DefinitionError, Hull, finite_number, load_hull, require
+from .sea import WaveComponents, sea_from_dict
+
+KNOT = 1852.0 / 3600.0
+FOOT = 0.3048
+
+ALLOWED = {
+    "scenario": {"kind", "hull", "title", "description"},
+    "model": {"ns", "dt", "integrator", "tolerance", "record_dt", "speed", "v_over_sqrtL", "cm_law", "k_ar", "cdc",
+              "abf", "transom_correction", "dmdx"},
+    "sea": {"kind", "height", "height_over_beam", "wavelength", "wavelength_over_length", "phase_deg", "heading_deg",
+            "significant_height", "h13_over_beam", "spectrum", "peak_period", "components", "seed", "gamma",
+            "perturbation"},
+    "rao": {"wavelengths_over_length", "height_over_beam", "height", "periods", "settle_periods"},
+    "calm": {"v_over_sqrtL", "speeds", "porpoising", "porpoising_duration"},
+    "run": {"duration", "settle"},
+}
+KINDS = ("rao", "calm_sweep", "regular", "irregular")
+
+
+def speed_from_v_over_sqrtL(v: float, length: float) -> float:
+    """V/sqrt(L) in knot/ft^0.5 -> m/s."""
+    return v * math.sqrt(length / FOOT) * KNOT
+
+
+@dataclass
+class Scenario:
+    raw: dict
+    path: Path | None
+    kind: str
+    hull: Hull
+    ns: int
+    dt: float
+    integrator: str
+    tolerance: float
+    record_dt: float
+    speed: float
+    options: ModelOptions
+
+    def model(self, waves: WaveComponents | None = None, speed: float | None = None) -> Model:
+        return Model(self.hull, self.ns, self.speed if speed is None else speed,
+                     waves if waves is not None else WaveComponents.calm(), ModelOptions(**vars(self.options)))
+
+    def table(self, name: str) -> dict:
+        return self.raw.get(name, {})
+
+    def waves(self) -> WaveComponents:
+        return sea_from_dict(self.table("sea"), speed=self.speed, length=self.hull.length, beam=self.hull.beam,
+                             g=self.hull.water.gravity)
+
+
+def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
+    for tname, t in d.items():
+        require(tname in ALLOWED, "table", tname, f"one of {sorted(ALLOWED)}")
+        require(isinstance(t, dict), tname, t, "a table")
+        for k in t:
+            require(k in ALLOWED[tname], f"{tname}.{k}", t[k], f"a known key of [{tname}]: {sorted(ALLOWED[tname])}")
+    sc = d.get("scenario", {})
+    kind = sc.get("kind")
+    require(kind in KINDS, "scenario.kind", kind, f"one of {list(KINDS)}")
+    hull_ref = sc.get("hull")
+    require(isinstance(hull_ref, str) and hull_ref, "scenario.hull", hull_ref, "a model name or a path")
+    if path is not None and not Path(hull_ref).is_absolute() and (path.parent / hull_ref).exists():
+        hull_ref = str(path.parent / hull_ref)
+    hull = load_hull(hull_ref)
+    m = d.get("model", {})
+    ns = m.get("ns", 80)
+    require(isinstance(ns, int) and not isinstance(ns, bool) and 10 <= ns <= 2000, "model.ns", ns, "an integer in [10, 2000]")
+    dt = finite_number(m, "dt", "model", default=0.002, lo=0.0, hi=0.05, hi_open=False)
+    integ = m.get("integrator", "rk4")
+    require(integ in METHODS, "model.integrator", integ, f"one of {sorted(METHODS)}")
+    tol = finite_number(m, "tolerance", "model", default=0.0, lo=0.0, lo_open=False, hi=1.0)
+    rdt = finite_number(m, "record_dt", "model", default=dt, lo=0.0)
+    if "speed" in m:
+        U = finite_number(m, "speed", "model", lo=0.0)
+    elif "v_over_sqrtL" in m:
+        U = speed_from_v_over_sqrtL(finite_number(m, "v_over_sqrtL", "model", lo=0.0), hull.length)
+    else:
+        require(hull.design_speed is not None, "model.speed", None, "given (the hull file has no [condition] speed)")
+        U = hull.design_speed
+    tc = m.get("transom_correction", True)
+    require(isinstance(tc, bool), "model.transom_correction", tc, "true or false")
+    opts = ModelOptions(cm_law=m.get("cm_law", "payne"),
+                        k_ar=finite_number(m, "k_ar", "model", default=0.0, lo=0.0, lo_open=False, hi=1.0, hi_open=False),
+                        cdc=finite_number(m, "cdc", "model", default=1.33, lo=0.0, lo_open=False, hi=3.0),
+                        abf=finite_number(m, "abf", "model", default=0.5, lo=0.0, lo_open=False, hi=1.0, hi_open=False),
+                        transom=tc, dmdx=m.get("dmdx", "continuous")).validated()
+    return Scenario(d, path, kind, hull, ns, dt, integ, tol, rdt, U, opts)
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    p = Path(path)
+    if not p.exists():
+        raise DefinitionError(f"scenario file {str(p)!r} not found")
+    with open(p, "rb") as f:
+        try:
+            d = tomllib.load(f)
+        except tomllib.TOMLDecodeError as e:
+            raise DefinitionError(f"{p}: not valid TOML: {e}") from None
+    return scenario_from_dict(d, p)

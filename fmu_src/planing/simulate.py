@@ -1,0 +1,181 @@
+"""The native runner: calm-water running attitude, a time march, labelled results.
+
+Results are xarray Datasets with units in the attrs, written as NetCDF (scipy engine, NetCDF3)
+and CSV.  Heave output convention: ``zG`` is the CG position below the calm-water plane (z down,
+as inside the model); accelerations are up-positive in g (Fridsma's convention).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from scipy import optimize
+
+import sys
+
+from tqdm import tqdm
+
+from .dynamics.model import COLUMNS, Model, SimulationInvalid, integrate, new_integrator_state
+from .geometry import require
+from .hydro.strip import S_ZK
+from .sea import WaveComponents, encounter_frequency
+
+
+@dataclass
+class Attitude:
+    """Calm-water running attitude at constant speed."""
+    zG: float          # m, CG below the calm-water plane (z down)
+    theta: float       # rad, running trim
+    resistance: float  # N, towing force
+    wetted_keel_length: float  # m
+    residual: float    # max |acceleration| / g at the solution
+    method: str        # "root" or "march"
+
+    @property
+    def y(self) -> np.ndarray:
+        return np.array([self.zG, self.theta, 0.0, 0.0])
+
+
+def _guess(model: Model, trim_deg: float, transom_draft: float) -> np.ndarray:
+    h = model.hull
+    th = math.radians(trim_deg)
+    x_tr = -h.lcg
+    zk = model.st[S_ZK, 0]  # keel depth below the CG at the transom
+    return np.array([transom_draft - zk * math.cos(th) + x_tr * math.sin(th), th])
+
+
+def running_attitude(model: Model, *, t_settle: float = 20.0, dt: float = 0.002) -> Attitude:
+    """Find the calm-water equilibrium (zero heave and pitch acceleration at rest).
+
+    A root of the steady equations (Newton-type, scipy ``root``) from several starting attitudes;
+    if none converges (e.g. a porpoising hull, which has no stable equilibrium to settle to, but
+    still has a steady solution), a calm-water march settles the hull first and the root is
+    polished from there.  The model's waves are ignored (a calm copy is solved).
+    """
+    calm = Model(model.hull, model.ns, model.speed, WaveComponents.calm(), model.options)
+    g = calm.hull.water.gravity
+    L = calm.hull.length
+
+    def residual(v):
+        yd = calm.derivatives(1e6, [v[0], v[1], 0.0, 0.0])
+        return [yd[2] / g, yd[3] * L / g]
+
+    def planing_attitude(v):
+        # a physical planing equilibrium: bow-up trim below 20 deg, the stem clear of the water
+        if not 0.0 < v[1] < math.radians(20.0):
+            return False
+        return calm.outputs(1e6, [v[0], v[1], 0.0, 0.0])["L_k"] < 0.95 * L
+
+    best = None
+    for trim in (4.0, 2.0, 7.0):
+        for draft in (0.15, 0.3, 0.5):
+            sol = optimize.root(residual, _guess(calm, trim, draft * calm.hull.beam), method="hybr", tol=1e-12)
+            r = float(np.max(np.abs(residual(sol.x))))
+            if np.all(np.isfinite(sol.x)) and r < 1e-8 and planing_attitude(sol.x):
+                best = (sol.x, r, "root")
+                break
+        if best:
+            break
+    if best is None:
+        v = _guess(calm, 4.0, 0.3 * calm.hull.beam)
+        rec, y, _ = integrate(calm, [v[0], v[1], 0.0, 0.0], 0.0, dt, int(t_settle / dt), method="rk4", rec_every=0)
+        sol = optimize.root(residual, y[:2], method="hybr", tol=1e-12)
+        r = float(np.max(np.abs(residual(sol.x))))
+        require(r < 1e-6 and planing_attitude(sol.x), "running attitude", (r, sol.x.tolist()),
+                "a converged planing equilibrium (residual < 1e-6 g, trim in (0, 20) deg, stem dry)")
+        best = (sol.x, r, "march")
+    x, r, how = best
+    out = calm.outputs(1e6, [x[0], x[1], 0.0, 0.0])
+    return Attitude(float(x[0]), float(x[1]), out["R"], out["L_k"], r, how)
+
+
+def default_ramp(model: Model, periods: float = 3.0) -> float:
+    """Ramp duration: a few encounter periods of the longest wave component (0 in calm water)."""
+    w = model.waves
+    if w.n == 0 or np.all(w.a == 0):
+        return 0.0
+    we = encounter_frequency(w.omega, model.speed, w.heading, model.hull.water.gravity)
+    we = we[(w.a > 0) & (we > 0)]
+    return float(periods * 2 * math.pi / we.min()) if we.size else 0.0
+
+
+def run(model: Model, t_end: float, *, dt: float = 0.002, method: str = "rk4", tol: float = 0.0,
+        record_dt: float | None = None, y0=None, attitude: Attitude | None = None,
+        progress: bool = False) -> xr.Dataset:
+    """March the model from the calm-water running attitude (or y0) to t_end; a labelled record.
+
+    If the run leaves the model's validity, SimulationInvalid is raised; its ``dataset`` attribute
+    holds the record up to that instant.
+    """
+    require(math.isfinite(t_end) and t_end > 0, "t_end", t_end, "> 0 s")
+    require(math.isfinite(dt) and 0 < dt <= 0.05, "dt", dt, "in (0, 0.05] s")
+    rec_every = max(1, int(round((record_dt or dt) / dt)))
+    n = int(round(t_end / dt))
+    if y0 is None:
+        attitude = attitude or running_attitude(model)
+        y0 = attitude.y
+    # march in chunks (a progress bar on long runs); the integrator state carries across chunks
+    n_chunks = 50 if (progress and n >= 50 * rec_every) else 1
+    chunk = int(math.ceil(n / n_chunks / rec_every)) * rec_every
+    state = new_integrator_state()
+    parts = []
+    y = np.array(y0, dtype=float)
+    done = 0
+    bar = tqdm(total=n * dt, desc="simulated s", unit="s", file=sys.stderr, disable=None) if n_chunks > 1 else None
+    try:
+        while done < n:
+            k = min(chunk, n - done)
+            rec, y, counter = integrate(model, y, done * dt, dt, k, method=method, tol=tol, rec_every=rec_every,
+                                        state=state)
+            parts.append(rec if not parts else rec[1:])
+            done += k
+            if bar is not None:
+                bar.update(k * dt)
+    except SimulationInvalid as e:
+        e.dataset = to_dataset(np.vstack(parts + [e.records if not parts else e.records[1:]]), model, method, dt,
+                               attitude)
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    rec = np.vstack(parts)
+    ds = to_dataset(rec, model, method, dt, attitude)
+    ds.attrs["substeps"] = int(counter[0])
+    ds.attrs["rejected_steps"] = int(counter[1])
+    return ds
+
+
+def to_dataset(rec: np.ndarray, model: Model, method: str, dt: float, attitude: Attitude | None) -> xr.Dataset:
+    data = {}
+    for i, (name, unit, desc) in enumerate(COLUMNS):
+        data[name] = ("time", rec[:, 1 + i], {"units": unit, "long_name": desc})
+    ds = xr.Dataset(data, coords={"time": ("time", rec[:, 0], {"units": "s"})})
+    ds["theta_deg"] = ("time", np.degrees(rec[:, 2]), {"units": "deg", "long_name": "pitch (trim), bow-up +"})
+    ds["heave"] = ("time", -rec[:, 1], {"units": "m", "long_name": "CG height above the calm-water plane"})
+    h = model.hull
+    ds.attrs.update({
+        "hull": h.name, "Ns": model.ns, "speed_mps": model.speed, "integrator": method, "dt_s": dt,
+        "cm_law": model.options.cm_law, "cdc": model.options.cdc, "abf": model.options.abf,
+        "transom_correction": int(model.options.transom), "dmdx": model.options.dmdx,
+        "ramp_time_s": model.options.ramp_time, "water_density": h.water.density,
+        "length_m": h.length, "beam_m": h.beam, "mass_kg": h.mass,
+        "conventions": "earth z down; theta bow-up +; accelerations up + in g",
+    })
+    if attitude is not None:
+        ds.attrs["initial_zG_m"] = attitude.zG
+        ds.attrs["initial_trim_deg"] = math.degrees(attitude.theta)
+    return ds
+
+
+def write_dataset(ds: xr.Dataset, stem: Path) -> list[Path]:
+    """Write ds as stem.nc (NetCDF3 via scipy) and stem.csv; returns the paths written."""
+    stem = Path(stem)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    nc = stem.with_suffix(".nc")
+    csv = stem.with_suffix(".csv")
+    ds.to_netcdf(nc, engine="scipy")
+    ds.to_dataframe().to_csv(csv, float_format="%.8g")
+    return [nc, csv]

@@ -1,0 +1,151 @@
+"""Studies a scenario can ask for: RAO sweep, calm-water sweep, single regular or irregular run.
+
+Each writes its data (NetCDF + CSV), its plots (PNG) and returns the summary dict that the CLI
+writes as summary.json.  Summary keys are documented in the README.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from . import plots
+from .analysis.calm import calm_water_sweep
+from .analysis.response import rao_sweep, regular_run, steady_response
+from .scenario import Scenario, speed_from_v_over_sqrtL
+from .sea import encounter_frequency
+from .simulate import default_ramp, run, running_attitude, write_dataset
+
+
+def _progress(desc):
+    return lambda it: tqdm(it, desc=desc, unit="case", file=sys.stderr, disable=None)
+
+
+def _attitude_summary(att):
+    return {"zG_m": att.zG, "trim_deg": math.degrees(att.theta), "resistance_N": att.resistance,
+            "wetted_keel_length_m": att.wetted_keel_length}
+
+
+def _common(sc: Scenario) -> dict:
+    return {"kind": sc.kind, "hull": sc.hull.name, "speed_mps": sc.speed,
+            "v_over_sqrtL": sc.speed / math.sqrt(sc.hull.length / 0.3048) / (1852 / 3600),
+            "Ns": sc.ns, "dt_s": sc.dt, "integrator": sc.integrator, "options": vars(sc.options).copy(),
+            "water_density": sc.hull.water.density}
+
+
+def study_rao(sc: Scenario, out: Path) -> dict:
+    r = sc.table("rao")
+    lam = r.get("wavelengths_over_length", [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0])
+    H = float(r["height"]) if "height" in r else float(r.get("height_over_beam", 0.111)) * sc.hull.beam
+    ds = rao_sweep(lambda w: sc.model(w), wavelengths_over_L=lam, height=H, progress=_progress("RAO"),
+                   periods=int(r.get("periods", 20)), settle_periods=int(r.get("settle_periods", 5)),
+                   dt=sc.dt, method=sc.integrator, record_dt=sc.dt)
+    write_dataset(ds, out / "rao")
+    plots.rao(ds, out / "rao.png", f"{sc.hull.name}  U = {sc.speed:.2f} m/s  H = {H * 1e3:.1f} mm")
+    s = _common(sc)
+    s["wave_height_m"] = H
+    s["running_attitude"] = {"zG_m": ds.attrs["running_zG_m"], "trim_deg": ds.attrs["running_trim_deg"]}
+    s["rao"] = [{"wavelength_over_length": float(l), **{k: float(ds[k].values[i]) for k in
+                 ("heave_rao", "pitch_rao", "a_cg_peak_g", "a_bow_peak_g", "omega_e")}}
+                for i, l in enumerate(ds.wavelength_over_length.values)]
+    return s
+
+
+def study_calm(sc: Scenario, out: Path) -> dict:
+    c = sc.table("calm")
+    if "speeds" in c:
+        speeds = [float(v) for v in c["speeds"]]
+    else:
+        speeds = [speed_from_v_over_sqrtL(float(v), sc.hull.length) for v in c.get("v_over_sqrtL", [3, 4, 5, 6, 7])]
+    ds = calm_water_sweep(lambda U: sc.model(None, speed=U), speeds, progress=_progress("calm water"),
+                          porpoising=bool(c.get("porpoising", True)), t_porpoise=float(c.get("porpoising_duration", 30.0)))
+    write_dataset(ds, out / "calm_water")
+    plots.calm_water(ds, out / "calm_water.png", f"{sc.hull.name}: running attitude in calm water")
+    s = _common(sc)
+    s["calm_water"] = [{"speed_mps": float(U), **{k: float(ds[k].values[i]) for k in ds.data_vars}}
+                       for i, U in enumerate(ds.speed.values)]
+    return s
+
+
+def _single(sc: Scenario, out: Path, regular: bool) -> dict:
+    waves = sc.waves()
+    model = sc.model(waves)
+    model.options.ramp_time = default_ramp(model)
+    model.refresh_parameters()
+    att = running_attitude(model)
+    dur = float(sc.table("run").get("duration", 100.0 if regular else 300.0))
+    ds = run(model, dur, dt=sc.dt, method=sc.integrator, tol=sc.tolerance, record_dt=sc.record_dt, attitude=att,
+             progress=True)
+    write_dataset(ds, out / "time_history")
+    plots.time_history(ds, out / "time_history.png", f"{sc.hull.name}  U = {sc.speed:.2f} m/s")
+    # sectional load distribution at a few instants of the last encounter period (seed Fig. 3.4)
+    t_last = ds.time.values[-1]
+    idx = [int(np.argmin(abs(ds.time.values - (t_last - f)))) for f in (0.3, 0.2, 0.1, 0.0)]
+    loads = [model.sectional_loads(float(ds.time.values[i]), [ds.zG.values[i], ds.theta.values[i],
+                                   ds.zG_dot.values[i], ds.theta_dot.values[i]]) for i in idx]
+    plots.load_distribution(model.x, loads, out / "load_distribution.png", "sectional hydrodynamic load",
+                            [f"t = {ds.time.values[i]:.2f} s" for i in idx])
+    s = _common(sc)
+    s["running_attitude"] = _attitude_summary(att)
+    s["duration_s"] = dur
+    s["substeps"] = ds.attrs.get("substeps")
+    s["waves"] = {"components": waves.n, "significant_height_m": waves.significant_height(),
+                  "ramp_time_s": model.options.ramp_time}
+    settle = float(sc.table("run").get("settle", 3 * model.options.ramp_time if not regular else 0.0))
+    if regular:
+        g = sc.hull.water.gravity
+        we = float(encounter_frequency(waves.omega[0], sc.speed, waves.heading[0], g))
+        T = 2 * math.pi / we
+        t0 = model.options.ramp_time + 5 * T
+        lam = 2 * math.pi / waves.k[0]
+        s["response"] = steady_response(ds, height=2 * waves.a[0], wavelength=lam, omega_e=we, t_start=t0)
+    else:
+        sel = ds.where(ds.time >= max(settle, model.options.ramp_time), drop=True)
+        s["statistics"] = peak_statistics(sel)
+    return s
+
+
+def peak_statistics(ds) -> dict:
+    """Plain statistics of an irregular record: mean, std, extremes; acceleration peaks
+    (local maxima above 0) with their mean, significant (1/3) and 1/10-highest values."""
+    out = {}
+    for k, scale in (("heave", 1.0), ("theta_deg", 1.0)):
+        v = ds[k].values * scale
+        out[k] = {"mean": float(v.mean()), "std": float(v.std()), "max": float(v.max()), "min": float(v.min())}
+    for k in ("a_cg", "a_bow"):
+        v = ds[k].values
+        pk = v[1:-1][(v[1:-1] > v[:-2]) & (v[1:-1] >= v[2:]) & (v[1:-1] > 0)]
+        pk = np.sort(pk)[::-1]
+        n = pk.size
+        out[k] = {"peaks": int(n), "mean_peak_g": float(pk.mean()) if n else 0.0,
+                  "significant_g": float(pk[: max(n // 3, 1)].mean()) if n else 0.0,
+                  "tenth_highest_g": float(pk[: max(n // 10, 1)].mean()) if n else 0.0,
+                  "max_g": float(pk[0]) if n else 0.0}
+    return out
+
+
+STUDIES = {"rao": study_rao, "calm_sweep": study_calm,
+           "regular": lambda sc, out: _single(sc, out, True),
+           "irregular": lambda sc, out: _single(sc, out, False)}
+
+
+def run_scenario(sc: Scenario, out: Path) -> dict:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    summary = STUDIES[sc.kind](sc, out)
+    if sc.path is not None:
+        summary["scenario_file"] = str(sc.path)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=_jsonable))
+    return summary
+
+
+def _jsonable(v):
+    if isinstance(v, (np.floating, np.integer)):
+        return v.item()
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    raise TypeError(type(v))
