@@ -31,6 +31,7 @@ beam = {B:.6f}            # m, chine beam
 deadrise_deg = {beta}
 bow_length = {B:.6f}      # m, elliptic bow one beam long
 bow_keel_rise = {rise:.6f}  # m, keel height at the stem above the prismatic keel line
+depth = {depth:.6f}        # m, keel to deck (flat sheer), 0.75 B: assumed, used only to stop runs that put the deck under
 
 [mass]
 load_coefficient = {cd}   # C_Delta = Delta/(rho g B^3)
@@ -56,7 +57,7 @@ def main():
         vsl = float(r["v_over_sqrtL"])
         V = vsl * (L / FT) ** 0.5 * KNOT
         txt = TEMPLATE.format(model=r["model"], beta=float(r["beta_deg"]), cd=r["C_Delta"], lcg=r["lcg_pct_L"],
-                              kyy=r["kyy_pct_L"], vsl=r["v_over_sqrtL"], L=L, B=B, rise=0.5 * B, VCG=VCG,
+                              kyy=r["kyy_pct_L"], vsl=r["v_over_sqrtL"], L=L, B=B, rise=0.5 * B, depth=0.75 * B, VCG=VCG,
                               lcg_m=L * (1 - float(r["lcg_pct_L"]) / 100), kyy_m=L * float(r["kyy_pct_L"]) / 100,
                               acc=0.9 * L, V=V)
         (ROOT / "models" / f"Fridsma{r['model']}.toml").write_text(txt)

@@ -75,6 +75,7 @@ class Hull:
     water: Water = field(default_factory=Water)
     bow_accelerometer: float = float("nan")   # m forward of the transom
     design_speed: float | None = None          # m/s, optional default for runs
+    depth: float = float("nan")                # m, keel-to-deck height at the transom (flat sheer)
     description: str = ""
     source_file: str = ""
 
@@ -90,18 +91,20 @@ class Hull:
         """Sample the hull at ns equally spaced stations from the transom (x = 0) to the stem.
 
         Returns x (from transom), x_prime (body, from the CG), beta, half_beam (chine), keel_depth
-        (z'_k: keel depth below the CG along z', = VCG - keel height), weight (trapezoid, m).
+        (z'_k: keel depth below the CG along z', = VCG - keel height), depth (deck height above the
+        keel), weight (trapezoid, m).
         """
         require(isinstance(ns, (int, np.integer)) and ns >= 10, "Ns", ns, "an integer >= 10")
         x = np.linspace(0.0, self.length, int(ns))
         beta = np.interp(x, self.x_table, self.beta_table)
         bc = np.interp(x, self.x_table, self.half_beam_table)
-        zk = self.vcg - np.interp(x, self.x_table, self.keel_table)
+        keel = np.interp(x, self.x_table, self.keel_table)
+        zk = self.vcg - keel
         w = np.full(ns, x[1] - x[0])
         w[0] *= 0.5
         w[-1] *= 0.5
         return {"x": x, "x_prime": x - self.lcg, "beta": beta, "half_beam": bc,
-                "keel_depth": zk, "weight": w}
+                "keel_depth": zk, "depth": self.depth - keel, "weight": w}
 
     def scaled(self, s: float) -> "Hull":
         """Geometrically similar hull at scale s (Froude similitude: mass x s^3)."""
@@ -109,7 +112,7 @@ class Hull:
                     self.half_beam_table * s, self.keel_table * s, self.mass * s ** 3, self.lcg * s,
                     self.vcg * s, self.pitch_gyradius * s, self.water, self.bow_accelerometer * s,
                     None if self.design_speed is None else self.design_speed * math.sqrt(s),
-                    self.description, self.source_file)
+                    self.depth * s, self.description, self.source_file)
 
 
 def _prismatic_table(g: dict, where: str):
@@ -183,7 +186,9 @@ def hull_from_dict(d: dict, source: str = "") -> Hull:
                         lo_open=False, hi_open=False)
     cond = d.get("condition", {})
     speed = finite_number(cond, "speed", "condition", lo=0.0) if "speed" in cond else None
-    return Hull(d["name"], L, x, beta, hb, keel, mass, lcg, vcg, ryy, water, acc, speed,
+    # hull depth (keel to deck at the transom): default twice the VCG, the CG at mid-depth
+    depth = finite_number(g, "depth", "geometry", default=2.0 * vcg, lo=vcg)
+    return Hull(d["name"], L, x, beta, hb, keel, mass, lcg, vcg, ryy, water, acc, speed, depth,
                 d.get("description", ""), source)
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from .geometry import G_STANDARD, DefinitionError, require
 
 PM_ALPHA = 8.1e-3  # Phillips constant of the Pierson-Moskowitz spectrum (seed 4.6)
+ZARNICK_UPPER_CUTOFF = 10.0  # omega/omega_p where Zarnick's (1979) table truncates the PM tail
 
 
 @dataclass
@@ -173,15 +174,17 @@ def zarnick_pm_amplitudes() -> tuple[np.ndarray, np.ndarray]:
 
     Normalised PM spectrum (seed 4.8) ``S(W) = 5/W^5 exp(-5/(4 W^4))`` has the cumulative energy
     ``F(W) = exp(-5/(4 W^4))``, unit area.  Nominal frequencies W = 0.8, 1.0, ..., 2.6 with bins
-    of width 0.2 about them, the first bin from 0 and the last to infinity.  A component of
-    amplitude r0 carries r0^2/2 of variance, m0 = H^2/16, so ``r0/H = sqrt((F(W+) - F(W-))/8)``
-    (the seed's garbled 4.10 corrected).  The frequencies are Zarnick's perturbed values.
-    Returns (r0/H1/3, W = omega/omega_p).
+    of width 0.2 about them, the first bin from 0 and the last lumping the upper tail.  A
+    component of amplitude r0 carries r0^2/2 of variance, m0 = H^2/16, so
+    ``r0/H = sqrt((F(W+) - F(W-))/8)`` (the seed's garbled 4.10 corrected).  The printed last
+    amplitude, 0.0626, is reproduced when the upper tail is integrated to W = 10 (to infinity it
+    would be 0.0627; the tail beyond 10 holds 1.25e-4 of the energy): Zarnick's table evidently
+    truncated the spectrum there, and so does this function.  The frequencies are Zarnick's
+    perturbed values.  Returns (r0/H1/3, W = omega/omega_p).
     """
     F = lambda w: 0.0 if w <= 0 else math.exp(-1.25 / w ** 4)  # noqa: E731
-    edges = [0.0] + [0.9 + 0.2 * i for i in range(9)] + [math.inf]
-    r = np.array([math.sqrt(((1.0 if math.isinf(edges[i + 1]) else F(edges[i + 1])) - F(edges[i])) / 8.0)
-                  for i in range(10)])
+    edges = [0.0] + [0.9 + 0.2 * i for i in range(9)] + [ZARNICK_UPPER_CUTOFF]
+    r = np.array([math.sqrt((F(edges[i + 1]) - F(edges[i])) / 8.0) for i in range(10)])
     W = np.array([0.795, 1.000, 1.183, 1.403, 1.602, 1.795, 2.004, 2.194, 2.392, 2.612])
     return r, W
 

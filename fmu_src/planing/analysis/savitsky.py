@@ -11,11 +11,15 @@ D. Savitsky, "Hydrodynamic Design of Planing Hulls", Marine Technology 1(1), 196
 6. friction ``D_f = 0.5 rho V_m^2 C_F lambda B^2/cos(beta)``, C_F from the ITTC-57 line on
    ``Rn = V_m lambda B / nu`` (Savitsky used Schoenherr; ITTC-57 is what the strip model uses, so
    the two methods differ only in the lift/trim model, not in the friction line);
-7. moment about the CG with the towing force horizontal through the CG (as in Fridsma's towed
-   tests): the bottom normal force N = Delta/cos(tau) at l_p and the friction D_f along the keel
-   at a = VCG - (B/4) tan(beta) below the CG balance,
-   ``N (l_p - LCG) - D_f a = 0``; solved for tau.
-Then the resistance ``R = Delta tan(tau) + D_f/cos(tau)`` and the keel wetted length
+7. equilibrium of the bottom normal force N (normal to the keel at l_p), the friction D_f (along
+   the keel, a = VCG - (B/4) tan(beta) below the CG) and the thrust or tow T (at epsilon to the
+   keel, f below the CG), derived here: vertical ``N cos(tau) + T sin(tau+eps) - D_f sin(tau) = Delta``,
+   horizontal ``T cos(tau+eps) = N sin(tau) + D_f cos(tau)``, so
+   ``N = (Delta cos(tau+eps) - D_f sin(eps))/cos(eps)``, and moment about the CG (bow-up +)
+   ``N (l_p - LCG) - D_f a + T f = 0``, solved for tau.  The default is Fridsma's towed
+   condition: a horizontal tow through the CG (tau + eps = 0, f = 0).
+Then the resistance (the horizontal force) ``R = T cos(tau+eps)`` (= Delta tan(tau) + D_f/cos(tau)
+for the towed case) and the keel wetted length
 ``L_k = lambda B + B tan(beta)/(2 pi tan(tau))`` (chine-keel wetted-length difference, Savitsky
 eq. 12 of the 1964 paper); the CG lies ``zG = L_k sin(tau) - LCG sin(tau) - VCG cos(tau)``
 below the calm-water plane.
@@ -74,15 +78,27 @@ def _state(tau_deg, *, mass, beam, beta_deg, speed, rho, nu, g):
     return dict(cv=cv, clb=clb, cl0=cl0, lam=lam, lp=lp, df=df, delta=delta)
 
 
-def savitsky(*, mass: float, beam: float, beta_deg: float, lcg: float, vcg: float, speed: float,
-             rho: float, nu: float, g: float = 9.80665) -> SavitskyResult:
-    """Equilibrium trim, resistance and attitude by Savitsky (1964) for a towed prismatic hull."""
-    kw = dict(mass=mass, beam=beam, beta_deg=beta_deg, speed=speed, rho=rho, nu=nu, g=g)
+def forces(tau_deg, *, mass, beam, beta_deg, lcg, vcg, speed, rho, nu, g=9.80665, eps_deg=None, f=0.0):
+    """N, T, D_f and the moment residual at a trial trim (eps None: horizontal tow, tau + eps = 0)."""
+    s = _state(tau_deg, mass=mass, beam=beam, beta_deg=beta_deg, speed=speed, rho=rho, nu=nu, g=g)
+    tau = math.radians(tau_deg)
+    eps = -tau if eps_deg is None else math.radians(eps_deg)
     a = vcg - 0.25 * beam * math.tan(math.radians(beta_deg))
+    N = (s["delta"] * math.cos(tau + eps) - s["df"] * math.sin(eps)) / math.cos(eps)
+    T = (N * math.sin(tau) + s["df"] * math.cos(tau)) / math.cos(tau + eps)
+    s.update(N=N, T=T, a=a, tau=tau, eps=eps, moment=N * (s["lp"] - lcg) - s["df"] * a + T * f)
+    return s
+
+
+def savitsky(*, mass: float, beam: float, beta_deg: float, lcg: float, vcg: float, speed: float,
+             rho: float, nu: float, g: float = 9.80665, eps_deg: float | None = None, f: float = 0.0) -> SavitskyResult:
+    """Equilibrium trim, resistance and attitude by Savitsky (1964) for a prismatic hull, towed
+    horizontally through the CG (default) or with a thrust line at eps_deg to the keel, f below the CG."""
+    kw = dict(mass=mass, beam=beam, beta_deg=beta_deg, lcg=lcg, vcg=vcg, speed=speed, rho=rho, nu=nu, g=g,
+              eps_deg=eps_deg, f=f)
 
     def moment(tau_deg):
-        s = _state(tau_deg, **kw)
-        return s["delta"] / math.cos(math.radians(tau_deg)) * (s["lp"] - lcg) - s["df"] * a
+        return forces(tau_deg, **kw)["moment"]
 
     taus = [0.5 + 0.25 * i for i in range(80)]
     vals = [moment(t) for t in taus]
@@ -93,11 +109,11 @@ def savitsky(*, mass: float, beam: float, beta_deg: float, lcg: float, vcg: floa
             break
     if root is None:
         raise ValueError(f"Savitsky: no trim in [0.5, 20] deg balances the moment (speed {speed} m/s, LCG {lcg} m)")
-    s = _state(root, **kw)
-    tau = math.radians(root)
+    s = forces(root, **kw)
+    tau = s["tau"]
     lk = s["lam"] * beam + beam * math.tan(math.radians(beta_deg)) / (2 * math.pi * math.tan(tau))
     lc = 2 * s["lam"] * beam - lk
-    R = s["delta"] * math.tan(tau) + s["df"] / math.cos(tau)
+    R = s["T"] * math.cos(tau + s["eps"])
     zG = lk * math.sin(tau) - lcg * math.sin(tau) - vcg * math.cos(tau)
     notes = []
     if not 1.0 <= s["lam"] <= 4.0:

@@ -49,7 +49,7 @@ N_COLS = 1 + len(COLUMNS)  # time first
 # validity codes of the planing model
 VALIDITY = {
     1: "pitch left (-34, 34) deg: outside a planing hull's small-angle strip model",
-    2: "CG sank deeper than half a hull length: the hull is submerged, beyond a planing model",
+    2: "water over the deck: a section is submerged deeper than the hull depth, beyond a planing model",
     3: "CG rose more than a hull length above the water: the hull was thrown clear",
 }
 
@@ -76,11 +76,16 @@ def record(t, y, m, row):
 
 @njit(cache=True)
 def valid(t, y, m):
+    """Validity of the planing model after a step (the submergences are those of the step's
+    last evaluation)."""
     if abs(y[1]) > 0.6:
         return 1
-    L = m[0][S.S_X, m[0].shape[1] - 1] - m[0][S.S_X, 0]
-    if y[0] > 0.5 * L:
-        return 2
+    st = m[0]
+    wk = m[3]
+    for i in range(st.shape[1]):
+        if wk[S.K_H, i] > st[S.S_DEPTH, i]:
+            return 2
+    L = st[S.S_X, st.shape[1] - 1] - st[S.S_X, 0]
     if y[0] < -L:
         return 3
     return 0
@@ -140,6 +145,7 @@ class Model:
         st[S.S_CM] = [added_mass_coefficient(b, law, self.options.k_ar) for b in stn["beta"]]
         st[S.S_CPU] = [pile_up_factor(b) for b in stn["beta"]]
         st[S.S_W] = stn["weight"]
+        st[S.S_DEPTH] = stn["depth"]
         self.st = st
         self._set_transom_factor()
         self.x = stn["x"]
@@ -213,6 +219,16 @@ class Model:
         row = np.zeros(N_COLS)
         record(t, np.ascontiguousarray(y, dtype=float), self.m, row)
         return {name: float(row[1 + i]) for i, (name, _, _) in enumerate(COLUMNS)}
+
+    def prescribed_loads(self, t: float, y, zG_ddot: float, theta_ddot: float) -> dict[str, float]:
+        """Loads for a prescribed motion (no equation of motion solved): the outputs of
+        :meth:`outputs` plus the generalised forces Q_z (N, + down) and Q_theta (N m, bow-up +)."""
+        S.strip_prescribed(t, np.ascontiguousarray(y, dtype=float), float(zG_ddot), float(theta_ddot), self.st,
+                           self.wv, self.p, self.wk, self.o, self.Am, self.Bv)
+        o = self.o
+        out = {name: float(o[slot]) for (name, _, _), slot in zip(COLUMNS[6:], _OUT_SLOTS)}
+        out.update({"Q_z": float(o[S.O_QZ]), "Q_theta": float(o[S.O_QT])})
+        return out
 
     def sectional_loads(self, t: float, y) -> np.ndarray:
         """Sectional hydrodynamic force per unit length (N/m) at each station, seed Fig. 3.4."""

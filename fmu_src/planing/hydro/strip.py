@@ -45,7 +45,8 @@ S_CPU = 9    # pile-up factor
 S_W = 10     # trapezoid weight (m)
 S_CTR = 11   # Garme's near-transom factor C_tr (1 when the correction is off); depends on U0 only
 S_DCTR = 12  # dC_tr/dx'
-N_ST = 13
+S_DEPTH = 13  # deck height above the keel at the station (m): submergence beyond it is invalid
+N_ST = 14
 
 # --- wave component rows (wv) ------------------------------------------------------------
 W_A = 0      # amplitude (m)
@@ -116,9 +117,13 @@ O_ACG = 15    # CG vertical acceleration, up + (g)
 O_ABOW = 16   # bow vertical acceleration, up + (g)
 O_ETA = 17    # wave elevation at the CG, up + (m)
 O_NWET = 18   # number of wetted stations
-O_B1 = 19
+O_B1 = 19     # right side of the equations of motion
 O_B2 = 20
-N_O = 21
+O_FH_REST = 21  # F_h without the added-mass (acceleration) part
+O_MH_REST = 22
+O_QZ = 23     # generalised hydro + hydrostatic + friction force, heave (N, + down)
+O_QT = 24     # the same, pitch (N m, bow-up +)
+N_O = 25
 
 
 @njit(cache=True)
@@ -199,10 +204,11 @@ def _solve(A, b, n, out):
 
 
 @njit(cache=True, fastmath=True)
-def strip_rhs(t, y, ydot, st, wv, p, wk, o, Am, Bv):
-    """Right-hand side of the heave-pitch equations of motion; fills ydot and the outputs o.
+def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
+    """Sectional forces and their integrals at (t, y): the mass matrix Am and right side Bv of
+    ``Am q_ddot = Bv``, and the acceleration-free parts of every force in o.
 
-    Am (N_DOF x N_DOF) and Bv (N_DOF) are caller-owned scratch.
+    Am (N_DOF x N_DOF) and Bv (N_DOF) are caller-owned.
     Sectional force (seed 3.10): ``f_h = D/Dt(m_a V) = m_a V_dot + m_a_dot V - U d(m_a V)/dx'``.
     """
     ns = st.shape[1]
@@ -347,46 +353,73 @@ def strip_rhs(t, y, ydot, st, wv, p, wk, o, Am, Bv):
     D = 0.5 * rho * Uk * abs(Uk) * Sw * Cf
     xd = p[P_XD]
 
-    # --- equations of motion ---------------------------------------------------------------------
+    # --- equations of motion (right side) -------------------------------------------------------
     Am[0, 0] = p[P_MASS] + A11
     Am[0, 1] = A12
     Am[1, 0] = A12
     Am[1, 1] = p[P_IYY] + A22
-    B1 = -(Fh + Fcfd) * c - Fb + D * s + p[P_MASS] * g + p[P_FZ_EXT]
-    B2 = Mh + Mcfd + Mb - D * xd + p[P_MY_EXT]
-    Bv[0] = B1
-    Bv[1] = B2
-    o[O_B1] = B1
-    o[O_B2] = B2
+    Bv[0] = -(Fh + Fcfd) * c - Fb + D * s + p[P_MASS] * g + p[P_FZ_EXT]
+    Bv[1] = Mh + Mcfd + Mb - D * xd + p[P_MY_EXT]
+    o[O_B1] = Bv[0]
+    o[O_B2] = Bv[1]
     o[O_A11] = A11
     o[O_A12] = A12
     o[O_A22] = A22
-    _solve(Am, Bv, N_DOF, ydot[2:])
-    zdd = ydot[2]
-    tdd = ydot[3]
-    ydot[0] = zGd
-    ydot[1] = thd
-
-    # totals including the acceleration part (f_h with the full V_dot)
-    o[O_ZDD] = zdd
-    o[O_TDD] = tdd
-    # int C_tr m_a dx' = A11/cos^2, int C_tr m_a x' dx' = -A12/cos (A is built with J = (cos, -x'))
-    o[O_FH] = Fh + (A11 / c) * zdd + (A12 / c) * tdd
-    o[O_MH] = Mh - A12 * zdd - A22 * tdd
+    o[O_FH_REST] = Fh
+    o[O_MH_REST] = Mh
     o[O_FCFD] = Fcfd
     o[O_MCFD] = Mcfd
     o[O_FB] = Fb
     o[O_MB] = Mb
     o[O_D] = D
-    o[O_RES] = D * c + (o[O_FH] + Fcfd) * s
     o[O_LK] = Lk
     o[O_SW] = Sw
-    xa = p[P_XACC]
-    o[O_ACG] = -zdd / g
-    o[O_ABOW] = -(zdd - xa * (c * tdd - s * thd * thd)) / g
     r0, _, _, _, _ = wave_at(xG, t, xGd, wv, nw, R, Rd)
     o[O_ETA] = -r0
     o[O_NWET] = nwet
+
+
+@njit(cache=True)
+def totals(y, zdd, tdd, p, o):
+    """Complete the outputs for given accelerations: hydrodynamic force and moment with the
+    added-mass part, resistance, CG and bow accelerations."""
+    th = y[1]
+    thd = y[3]
+    c = math.cos(th)
+    s = math.sin(th)
+    g = p[P_G]
+    A11 = o[O_A11]
+    A12 = o[O_A12]
+    A22 = o[O_A22]
+    o[O_ZDD] = zdd
+    o[O_TDD] = tdd
+    # int C_tr m_a dx' = A11/cos^2, int C_tr m_a x' dx' = -A12/cos (A is built with J = (cos, -x'))
+    o[O_FH] = o[O_FH_REST] + (A11 / c) * zdd + (A12 / c) * tdd
+    o[O_MH] = o[O_MH_REST] - A12 * zdd - A22 * tdd
+    o[O_RES] = o[O_D] * c + (o[O_FH] + o[O_FCFD]) * s
+    xa = p[P_XACC]
+    o[O_ACG] = -zdd / g
+    o[O_ABOW] = -(zdd - xa * (c * tdd - s * thd * thd)) / g
+    # generalised hydrodynamic + hydrostatic + friction forces (heave + down, pitch bow-up)
+    o[O_QZ] = o[O_B1] - A11 * zdd - A12 * tdd - p[P_MASS] * g - p[P_FZ_EXT]
+    o[O_QT] = o[O_B2] - A12 * zdd - A22 * tdd - p[P_MY_EXT]
+
+
+@njit(cache=True, fastmath=True)
+def strip_rhs(t, y, ydot, st, wv, p, wk, o, Am, Bv):
+    """Right-hand side of the free heave-pitch equations of motion; fills ydot and o."""
+    strip_forces(t, y, st, wv, p, wk, o, Am, Bv)
+    _solve(Am, Bv, N_DOF, ydot[2:])
+    ydot[0] = y[2]
+    ydot[1] = y[3]
+    totals(y, ydot[2], ydot[3], p, o)
+
+
+@njit(cache=True)
+def strip_prescribed(t, y, zdd, tdd, st, wv, p, wk, o, Am, Bv):
+    """Loads for a prescribed motion (y and its accelerations given): no equation is solved."""
+    strip_forces(t, y, st, wv, p, wk, o, Am, Bv)
+    totals(y, zdd, tdd, p, o)
 
 
 @njit(cache=True)

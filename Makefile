@@ -1,0 +1,26 @@
+# The two commands of the README:
+#   make run    set up .venv, install the project, run the default scenario (Fridsma B RAO)
+#   make test   set up .venv, install the project with its test tools, run the tests
+PYTHON ?= python3
+VENV   ?= .venv
+BIN     = $(VENV)/bin
+
+.PHONY: run test bench clean
+
+$(BIN)/.installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip
+	$(BIN)/python -m pip install -q -e ".[test]"
+	touch $@
+
+run: $(BIN)/.installed
+	$(BIN)/planing run scenarios/fridsma_b_rao.toml -o out/fridsma_b_rao
+
+test: $(BIN)/.installed
+	$(BIN)/python -m pytest
+
+bench: $(BIN)/.installed
+	$(BIN)/python tools/bench.py
+
+clean:
+	rm -rf $(VENV) out build

@@ -1,0 +1,31 @@
+import math
+
+import numpy as np
+import pytest
+
+from planing.dynamics.model import Model, ModelOptions
+from planing.geometry import hull_from_dict, load_hull
+from planing.sea import WaveComponents
+
+
+def wedge_hull_dict(beta_deg=20.0, length=1.0, beam=0.3, **mass):
+    """A purely prismatic wedge (no bow) for analytic checks."""
+    m = {"mass": 10.0, "lcg": 0.5 * length, "vcg": 0.05, "pitch_gyradius": 0.25 * length}
+    m.update(mass)
+    return {"name": "wedge", "geometry": {"kind": "prismatic", "length": length, "beam": beam,
+                                          "deadrise_deg": beta_deg},
+            "mass": m, "water": {"density": 1025.0, "kinematic_viscosity": 1.19e-6}}
+
+
+@pytest.fixture(scope="session")
+def fridsma_b():
+    return load_hull("FridsmaB")
+
+
+@pytest.fixture(scope="session")
+def wedge():
+    return hull_from_dict(wedge_hull_dict())
+
+
+def calm(hull, ns=80, speed=None, **opts):
+    return Model(hull, ns, speed or hull.design_speed, WaveComponents.calm(), ModelOptions(**opts))

@@ -1,0 +1,149 @@
+"""The assembled strip model: independent paths agree, invariances hold (layers 2 and 4)."""
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from planing.dynamics.model import Model, ModelOptions, SimulationInvalid, integrate
+from planing.geometry import Water
+from planing.sea import WaveComponents, regular_wave
+from planing.simulate import run, running_attitude
+
+from conftest import calm
+
+
+def _wave_state(hull):
+    """A state with the hull in a wave crest, moving: every term of the section law is active."""
+    m = calm(hull)
+    att = running_attitude(m)
+    return [att.zG + 0.004, att.theta + math.radians(1.0), 0.05, -0.2]
+
+
+def test_dmdx_methods_agree_on_totals_as_ns_grows(fridsma_b):
+    y = _wave_state(fridsma_b)
+    waves = regular_wave(0.03, wavelength=3 * fridsma_b.length, phase=1.0)
+    diffs = []
+    for ns in (40, 80, 160, 320, 640):
+        out = {}
+        for meth in ("continuous", "by_parts"):
+            m = Model(fridsma_b, ns, fridsma_b.design_speed, waves, ModelOptions(dmdx=meth))
+            out[meth] = m.prescribed_loads(0.7, y, 0.0, 0.0)
+        scale = fridsma_b.mass * fridsma_b.water.gravity
+        diffs.append((abs(out["continuous"]["F_h"] - out["by_parts"]["F_h"]) / scale,
+                      abs(out["continuous"]["M_h"] - out["by_parts"]["M_h"]) / (scale * fridsma_b.length)))
+    d = np.array(diffs)
+    assert np.all(np.diff(d[:, 0]) < 0) and np.all(np.diff(d[:, 1]) < 0), d   # monotone
+    assert d[-1, 0] < 2e-3 and d[-1, 1] < 2e-3, d                             # and small
+
+
+def test_mass_matrix_is_the_seed_a32_form(fridsma_b):
+    """A = [[M + CA cos^2, -CD cos], [-CD cos, Iyy + CN]] with CA = int C_tr m_a, CD = int C_tr m_a x',
+    CN = int C_tr m_a x'^2 (seed A.32), computed here independently from the sampled m_a."""
+    m = calm(fridsma_b)
+    y = _wave_state(fridsma_b)
+    out = m.prescribed_loads(0.0, y, 0.0, 0.0)
+    w = m.st[10] * m.st[11]          # trapezoid weight x C_tr
+    ma = m.wk[4]
+    x = m.st[0]
+    c = math.cos(y[1])
+    assert out["A_zz"] == pytest.approx(np.sum(w * ma) * c * c, rel=1e-12)
+    assert out["A_zt"] == pytest.approx(-np.sum(w * ma * x) * c, rel=1e-12)
+    assert out["A_tt"] == pytest.approx(np.sum(w * ma * x * x), rel=1e-12)
+    assert out["A_zz"] * out["A_tt"] - out["A_zt"] ** 2 > 0
+
+
+def test_running_attitude_is_an_equilibrium(fridsma_b):
+    m = calm(fridsma_b)
+    att = running_attitude(m)
+    yd = m.derivatives(0.0, att.y)
+    assert abs(yd[2]) < 1e-8 * 9.81 and abs(yd[3]) < 1e-6
+    rec, y, _ = integrate(m, att.y, 0.0, 0.002, 2500)
+    assert abs(y[0] - att.zG) < 1e-7 and abs(y[1] - att.theta) < 1e-7
+    # Fridsma B runs at about 4 deg trim at V/sqrt(L) = 6 (seed Fig. 3.19)
+    assert 3.0 < math.degrees(att.theta) < 6.0
+
+
+def test_load_distribution_integrates_to_the_total(fridsma_b):
+    m = calm(fridsma_b, ns=161)
+    y = _wave_state(fridsma_b)
+    f = m.sectional_loads(0.0, y)
+    out = m.outputs(0.0, y)
+    assert np.sum(f * m.st[10]) == pytest.approx(out["F_h"], rel=1e-10)
+    assert f[0] == 0.0   # the transom correction takes the load to zero at the transom
+
+
+def _froude_run(hull, s, t_end=6.0):
+    h = hull.scaled(s)
+    # keep Rn in proportion too (nu x s^1.5) so that the friction line does not break similitude
+    h = replace(h, water=Water(hull.water.density, hull.water.kinematic_viscosity * s ** 1.5, hull.water.gravity))
+    U = hull.design_speed * math.sqrt(s)
+    waves = regular_wave(0.111 * h.beam, wavelength=3 * h.length)
+    m = Model(h, 80, U, waves, ModelOptions(ramp_time=1.0 * math.sqrt(s)))
+    dt = 0.002 * math.sqrt(s)
+    return run(m, t_end * math.sqrt(s), dt=dt), h
+
+
+def test_froude_scaled_hull_and_waves_give_identical_nondimensional_response(fridsma_b):
+    base, h1 = _froude_run(fridsma_b, 1.0)
+    for s in (2.0, 10.0):
+        big, hs = _froude_run(fridsma_b, s)
+        assert np.allclose(big.theta.values, base.theta.values, rtol=0, atol=1e-9)
+        assert np.allclose(big.zG.values / hs.length, base.zG.values / h1.length, rtol=0, atol=1e-10)
+        assert np.allclose(big.a_cg.values, base.a_cg.values, rtol=0, atol=1e-7)
+        assert np.allclose(big.a_bow.values, base.a_bow.values, rtol=0, atol=1e-7)
+        assert np.allclose(big.F_h.values / (hs.mass * 9.80665), base.F_h.values / (h1.mass * 9.80665), atol=1e-8)
+
+
+def _steady(hull, height, phase=0.0, lam=3.0, settle=6):
+    from planing.analysis.response import regular_run
+    return regular_run(lambda w: Model(hull, 80, hull.design_speed, w), wavelength=lam * hull.length,
+                       height=height, periods=8, settle_periods=settle, phase=phase)
+
+
+def test_wave_phase_shift_shifts_not_changes_the_response(fridsma_b):
+    ds0, r0 = _steady(fridsma_b, 0.111 * fridsma_b.beam)
+    ds1, r1 = _steady(fridsma_b, 0.111 * fridsma_b.beam, phase=math.pi / 2)
+    for k in ("heave_rao", "pitch_rao", "a_cg_peak_g", "a_bow_peak_g"):
+        assert r1[k] == pytest.approx(r0[k], rel=5e-3), k
+    # the steady record is the same curve, delayed by dphi/omega_e
+    we = r0["omega_e"]
+    shift = (math.pi / 2) / we
+    t = ds0.time.values
+    late = t > t[-1] - 3 * r0["encounter_period_s"]
+    z1 = np.interp(t[late] - shift, ds1.time.values, ds1.zG.values)
+    assert np.max(np.abs(z1 - ds0.zG.values[late])) < 0.01 * r0["heave_pp_m"]
+
+
+def test_small_waves_give_raos_independent_of_height(fridsma_b):
+    # away from resonance (lambda/L = 6) the small-wave RAO does not depend on the height
+    r = [_steady(fridsma_b, hb * fridsma_b.beam, lam=6.0)[1] for hb in (0.0025, 0.005, 0.01)]
+    for k in ("heave_rao", "pitch_rao"):
+        assert r[1][k] == pytest.approx(r[0][k], rel=2e-3) and r[2][k] == pytest.approx(r[0][k], rel=2e-3)
+    # near resonance (lambda/L = 3) it approaches a limit as H -> 0: each halving of H changes it
+    # less than the one before (the wetted-keel front moves by less than a station spacing there)
+    r = [_steady(fridsma_b, hb * fridsma_b.beam, lam=3.0, settle=30)[1]["heave_rao"] for hb in (0.0025, 0.005, 0.01)]
+    assert abs(r[0] - r[1]) < 0.75 * abs(r[1] - r[2])
+    assert abs(r[0] - r[1]) / r[0] < 0.02
+
+
+def test_leaving_the_model_validity_stops_with_a_message(fridsma_b):
+    # a downward force of ten times the weight drives the hull under: the run must stop, not NaN
+    m = Model(fridsma_b, 40, fridsma_b.design_speed, WaveComponents.calm(),
+              ModelOptions(force_ext=10 * fridsma_b.mass * 9.81))
+    att = running_attitude(calm(fridsma_b, ns=40))
+    with pytest.raises(SimulationInvalid, match=r"t = .* s: .*(submerged|pitch)") as e:
+        run(m, 10.0, attitude=att)
+    assert e.value.dataset.time.size > 1 and np.all(np.isfinite(e.value.dataset.zG.values))
+
+
+def test_bad_run_inputs_are_refused(fridsma_b):
+    from planing.geometry import DefinitionError
+    with pytest.raises(DefinitionError, match="speed"):
+        Model(fridsma_b, 80, -1.0, WaveComponents.calm())
+    with pytest.raises(DefinitionError, match="cm_law"):
+        Model(fridsma_b, 80, 5.0, WaveComponents.calm(), ModelOptions(cm_law="magic"))
+    with pytest.raises(DefinitionError, match="Ns"):
+        Model(fridsma_b, 4, 5.0, WaveComponents.calm())
+    with pytest.raises(DefinitionError, match="integrator"):
+        integrate(calm(fridsma_b), [0, 0.07, 0, 0], 0.0, 0.002, 10, method="euler")
