@@ -95,7 +95,10 @@ K_FB = 13      # buoyancy (vertical, up +)
 K_GIRTH = 14
 K_FH = 15      # sectional hydrodynamic force (normal, out of the water +), filled by outputs
 K_R = 16       # wave elevation at the station (z-down)
-N_WK = 17
+K_J = 17       # K_J + d: dV/dq_dot_d, the normal-velocity Jacobian of dof d (N_DOF rows)
+K_DJ = K_J + N_DOF    # K_DJ + d: its x'-derivative
+K_JV = K_DJ + N_DOF   # K_JV + d: d(vertical velocity of the keel-normal line at x')/dq_dot_d
+N_WK = K_JV + N_DOF
 
 # --- scalar outputs (o) -----------------------------------------------------------------------
 O_ZDD = 0
@@ -250,6 +253,14 @@ def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
         wk[K_R, i] = r
         wk[K_DUDX, i] = s * dwdx / c          # dU/dx' = sin(theta) dww/dx * dx_e/dx', dx_e/dx' = 1/cos
         wk[K_VDR, i] = thd * U - wwd * c      # V_dot minus (cos th zG_ddot - x' th_ddot)
+        # Jacobians for q = (zG, theta): V = ... + zG_dot cos(theta) - theta_dot x';
+        # vertical position of the keel-normal line at x': zG - x' sin(theta)
+        wk[K_J, i] = c
+        wk[K_J + 1, i] = -xp
+        wk[K_DJ, i] = 0.0
+        wk[K_DJ + 1, i] = -1.0
+        wk[K_JV, i] = 1.0
+        wk[K_JV + 1, i] = -xp * c
         wk[K_CTR, i] = st[S_CTR, i]
         wk[K_DCTR, i] = st[S_DCTR, i]
         # wedge section: three zones (seed B.7, B.8, B.16, B.17, B.19)
@@ -293,11 +304,14 @@ def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
     wk[K_DQ, 0] = (-3.0 * wk[K_Q, 0] + 4.0 * wk[K_Q, 1] - wk[K_Q, 2]) / (2.0 * dx)
     wk[K_DQ, ns - 1] = (3.0 * wk[K_Q, ns - 1] - 4.0 * wk[K_Q, ns - 2] + wk[K_Q, ns - 3]) / (2.0 * dx)
 
-    # --- integrals: mass matrix and generalised forces ---------------------------------------
-    A11 = 0.0
-    A12 = 0.0
-    A22 = 0.0
-    Fh = 0.0   # normal hydrodynamic force without the acceleration part
+    # --- integrals: mass matrix and generalised forces, assembled from the Jacobians ------------
+    # A_ab = M_ab + int C_tr m_a J_a J_b dx';  Q_a = -int C_tr (J_a f_n + JV_a f_b) dx'
+    # (f_n: the normal force without its acceleration part, f_b: buoyancy, upward).
+    for a_ in range(N_DOF):
+        Bv[a_] = 0.0
+        for b_ in range(N_DOF):
+            Am[a_, b_] = 0.0
+    Fh = 0.0   # diagnostics: normal hydrodynamic force and moment without the acceleration part
     Mh = 0.0
     Fcfd = 0.0
     Mcfd = 0.0
@@ -309,24 +323,37 @@ def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
         w = st[S_W, i] * wk[K_CTR, i]
         xp = st[S_X, i]
         ma = wk[K_MA, i]
-        A11 += w * ma * c * c
-        A12 -= w * ma * c * xp
-        A22 += w * ma * xp * xp
         f = ma * wk[K_VDR, i] + wk[K_MADOT, i] * wk[K_V, i]
         if not by_parts:
             f -= wk[K_U, i] * wk[K_DQ, i]
+        fc = wk[K_FCFD, i]
+        fb = wk[K_FB, i]
+        for a_ in range(N_DOF):
+            ja = wk[K_J + a_, i]
+            Bv[a_] -= w * (ja * (f + fc) + wk[K_JV + a_, i] * fb)
+            for b_ in range(N_DOF):
+                Am[a_, b_] += w * ma * ja * wk[K_J + b_, i]
         Fh += w * f
         Mh += w * f * xp
-        Fcfd += w * wk[K_FCFD, i]
-        Mcfd += w * wk[K_FCFD, i] * xp
-        Fb += w * wk[K_FB, i]
-        Mb += w * wk[K_FB, i] * xp * c
+        Fcfd += w * fc
+        Mcfd += w * fc * xp
+        Fb += w * fb
+        Mb += w * fb * xp * c
         Sw += st[S_W, i] * wk[K_GIRTH, i]
     if by_parts:
-        # int C_tr J (-U q') dx' = -[C_tr J U q] + int q d(C_tr J U)/dx' dx'   (seed B.11-B.13)
-        # J_z = 1 (the cos(theta) is applied with the generalised force below), J_th = x'.
+        # Zarnick's integration by parts (seed B.11-B.13), for any weight g(x'):
+        # int g (-U q') dx' = -[g U q]_transom^bow + int q d(g U)/dx' dx',  q = m_a V.
+        # Generalised force, g = C_tr J_a; diagnostics, g = C_tr and C_tr x'.
         i0 = 0
         i1 = ns - 1
+        for a_ in range(N_DOF):
+            gq = -(wk[K_CTR, i1] * wk[K_J + a_, i1] * wk[K_U, i1] * wk[K_Q, i1]
+                   - wk[K_CTR, i0] * wk[K_J + a_, i0] * wk[K_U, i0] * wk[K_Q, i0])
+            for i in range(ns):
+                dgu = ((wk[K_DCTR, i] * wk[K_J + a_, i] + wk[K_CTR, i] * wk[K_DJ + a_, i]) * wk[K_U, i]
+                       + wk[K_CTR, i] * wk[K_J + a_, i] * wk[K_DUDX, i])
+                gq += st[S_W, i] * wk[K_Q, i] * dgu
+            Bv[a_] -= gq
         bz = -(wk[K_CTR, i1] * wk[K_U, i1] * wk[K_Q, i1] - wk[K_CTR, i0] * wk[K_U, i0] * wk[K_Q, i0])
         bm = -(wk[K_CTR, i1] * st[S_X, i1] * wk[K_U, i1] * wk[K_Q, i1]
                - wk[K_CTR, i0] * st[S_X, i0] * wk[K_U, i0] * wk[K_Q, i0])
@@ -353,13 +380,15 @@ def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
     D = 0.5 * rho * Uk * abs(Uk) * Sw * Cf
     xd = p[P_XD]
 
-    # --- equations of motion (right side) -------------------------------------------------------
-    Am[0, 0] = p[P_MASS] + A11
-    Am[0, 1] = A12
-    Am[1, 0] = A12
-    Am[1, 1] = p[P_IYY] + A22
-    Bv[0] = -(Fh + Fcfd) * c - Fb + D * s + p[P_MASS] * g + p[P_FZ_EXT]
-    Bv[1] = Mh + Mcfd + Mb - D * xd + p[P_MY_EXT]
+    # --- equations of motion: rigid-body mass, weight, friction and external loads --------------
+    A11 = Am[0, 0]
+    A12 = Am[0, 1]
+    A22 = Am[1, 1]
+    Am[0, 0] += p[P_MASS]
+    Am[1, 1] += p[P_IYY]
+    # weight (down, at the CG) and friction D along -x' at x_d below the CG: Q = (D sin, -D x_d)
+    Bv[0] += p[P_MASS] * g + D * s + p[P_FZ_EXT]
+    Bv[1] += -D * xd + p[P_MY_EXT]
     o[O_B1] = Bv[0]
     o[O_B2] = Bv[1]
     o[O_A11] = A11
