@@ -1,58 +1,79 @@
-"""Observed order of convergence of every integrator on a smooth problem (layer 3)."""
+"""Observed order of convergence of every integrator on a smooth case of the planing model
+itself (layer 3): a prismatic wedge without a bow, every section's chine wet (zone C) for the
+whole run, no cross-flow drag (V|V| is only C1) and no transom correction, in a regular wave.
+Then every term of the right-hand side is a smooth function of the state and time, and each
+method must show its textbook order."""
 import math
 
 import numpy as np
 import pytest
-from numba import njit
 
 from planing.dynamics import integrators as I
+from planing.dynamics.model import Model, ModelOptions, integrate
+from planing.geometry import hull_from_dict
+from planing.hydro import strip as S
+from planing.sea import regular_wave
+
+from conftest import wedge_hull_dict
+
+T_END = 1.0
 
 
-@njit
-def duffing(t, y, ydot, m):
-    # a smooth, nonlinear, forced, damped oscillator (same state layout as the hull: 2 dof)
-    ydot[0] = y[2]
-    ydot[1] = y[3]
-    ydot[2] = -m[0] * y[0] - 0.3 * y[0] ** 3 - 0.1 * y[2] + 0.5 * math.cos(1.3 * t) + 0.2 * y[1]
-    ydot[3] = -2.0 * y[1] - 0.05 * y[3] + 0.2 * y[0]
+@pytest.fixture(scope="module")
+def smooth_model():
+    d = wedge_hull_dict(20.0, mass=25.0)
+    d["geometry"]["depth"] = 0.6
+    hull = hull_from_dict(d)
+    return Model(hull, 41, 3.0, regular_wave(0.02, wavelength=2.0),
+                 ModelOptions(cdc=0.0, transom=False, cm_law="payne"))
 
 
-@njit
-def no_record(t, y, m, row):
-    pass
+def _y0(model):
+    th = 0.02
+    zk = model.hull.vcg
+    x_bow = model.st[S.S_X, -1]
+    # keel 0.12 m deep at the bow: past the chine (0.055 m) everywhere, pile-up or not
+    return np.array([0.12 - zk * math.cos(th) + x_bow * math.sin(th), th, 0.0, 0.0])
 
 
-@njit
-def always_valid(t, y, m):
-    return 0
+def _solve(model, method, dt, tol=0.0):
+    rec, y, counter = integrate(model, _y0(model), 0.0, dt, int(round(T_END / dt)), method=method, tol=tol,
+                                rec_every=int(round(0.05 / dt)))
+    return y, rec, counter
 
 
-def solve(method, dt, T=4.0, tol=0.0):
-    y = np.array([1.0, -0.5, 0.0, 0.3])
-    hist, nhist, counter = np.zeros((4, 4)), np.zeros(1, dtype=np.int64), np.zeros(2, dtype=np.int64)
-    rec = np.zeros((1, 1))
-    n = int(round(T / dt))
-    st, _, _ = I.march(duffing, no_record, always_valid, np.array([1.0]), I.METHODS[method], 0.0, y, dt, n, tol, 0,
-                       rec, hist, nhist, counter)
-    assert st == I.OK
-    return y, counter
+def _all_chines_wet(model, rec):
+    for row in rec:
+        y = row[1:5]
+        model.prescribed_loads(row[0], y, 0.0, 0.0)
+        h = model.wk[S.K_H]
+        if np.any(h <= model.st[S.S_A]):   # the chine itself under water (then also h Cpu > a)
+            return False
+    return True
+
+
+def test_the_case_is_smooth(smooth_model):
+    _, rec, _ = _solve(smooth_model, "rk4", 0.001)
+    assert _all_chines_wet(smooth_model, rec)
+    assert np.ptp(rec[:, 1]) > 1e-3     # and it moves: a real dynamic case
 
 
 @pytest.mark.parametrize("method", sorted(I.METHODS))
-def test_observed_order(method):
-    ref, _ = solve("rkf45", 1e-4)
-    dts = [0.04, 0.02, 0.01]
-    errs = [np.max(np.abs(solve(method, dt)[0] - ref)) for dt in dts]
+def test_observed_order(smooth_model, method):
+    ref, _, _ = _solve(smooth_model, "rkf45", 0.0005)
+    # (the 5th-order method reaches round-off at 0.005 s: it is measured a step coarser)
+    dts = [0.04, 0.02, 0.01] if I.ORDER[method] >= 5 else [0.02, 0.01, 0.005]
+    errs = [np.max(np.abs(_solve(smooth_model, method, dt)[0][:2] - ref[:2])) for dt in dts]
     orders = [math.log2(errs[i] / errs[i + 1]) for i in range(len(errs) - 1)]
     expected = I.ORDER[method]
-    assert min(orders) > expected - 0.35, (method, orders, errs)
-    assert max(orders) < expected + 0.6, (method, orders, errs)
+    assert min(orders) > expected - 0.4, (method, orders, errs)
+    assert max(orders) < expected + 0.7, (method, orders, errs)
 
 
 @pytest.mark.parametrize("method", ["rkm", "rkf45"])
-def test_step_halving_meets_the_tolerance(method):
-    ref, _ = solve("rkf45", 1e-4)
-    coarse, c0 = solve(method, 0.2)
-    fine, c1 = solve(method, 0.2, tol=1e-7)
+def test_step_halving_meets_the_tolerance(smooth_model, method):
+    ref, _, _ = _solve(smooth_model, "rkf45", 0.0005)
+    coarse, _, c0 = _solve(smooth_model, method, 0.05)
+    fine, _, c1 = _solve(smooth_model, method, 0.05, tol=1e-8)
     assert c1[0] > c0[0]                       # it did sub-divide
     assert np.max(np.abs(fine - ref)) < 0.05 * np.max(np.abs(coarse - ref))

@@ -1,6 +1,9 @@
 """Time-marching integrators (seed Appendix B.8), compiled, generic over the right-hand side.
 
-``rhs(t, y, ydot, m)`` is any compiled function filling ydot; ``m`` is its model tuple.
+The right-hand side is the planing kernel's ``rhs(t, y, ydot, m)`` (m: the model tuple), with
+``record`` and ``valid`` (planing.dynamics.kernel), called as module globals: passing compiled
+functions as arguments, or closing over them, makes numba recompile in every process (their
+cache keys change), while module-level functions are cached on disk once.
 Methods, selected by name through :data:`METHODS`:
 
 ``pce``   Euler predictor-corrector (Heun / modified Euler, B.8.3), order 2, 2 evaluations/step.
@@ -22,6 +25,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .kernel import record, rhs, valid
+
 METHODS = {"pce": 0, "pca": 1, "rk4": 2, "rkm": 3, "rkf45": 4}
 ORDER = {"pce": 2, "pca": 4, "rk4": 4, "rkm": 4, "rkf45": 5}
 
@@ -40,7 +45,7 @@ def _axpy(out, y, dt, k, c):
 
 
 @njit(cache=True)
-def step_pce(rhs, m, t, y, dt, s):
+def step_pce(m, t, y, dt, s):
     k1, k2, yt = s[0], s[1], s[2]
     rhs(t, y, k1, m)
     _axpy(yt, y, dt, k1, 1.0)
@@ -50,7 +55,7 @@ def step_pce(rhs, m, t, y, dt, s):
 
 
 @njit(cache=True)
-def step_rk4(rhs, m, t, y, dt, s):
+def step_rk4(m, t, y, dt, s):
     k1, k2, k3, k4, yt = s[0], s[1], s[2], s[3], s[6]
     rhs(t, y, k1, m)
     _axpy(yt, y, dt, k1, 0.5)
@@ -75,7 +80,7 @@ def _err_norm(e, y, tol):
 
 
 @njit(cache=True)
-def try_rkm(rhs, m, t, y, dt, s, ynew, tol):
+def try_rkm(m, t, y, dt, s, ynew, tol):
     """One Merson step from (t, y) into ynew; returns the scaled error estimate."""
     k1, k2, k3, k4, k5, yt = s[0], s[1], s[2], s[3], s[4], s[6]
     h = dt
@@ -99,7 +104,7 @@ def try_rkm(rhs, m, t, y, dt, s, ynew, tol):
 
 
 @njit(cache=True)
-def try_rkf45(rhs, m, t, y, dt, s, ynew, tol):
+def try_rkf45(m, t, y, dt, s, ynew, tol):
     """One Fehlberg 4(5) step into ynew (5th-order solution); returns the scaled error."""
     k1, k2, k3, k4, k5, k6, yt = s[0], s[1], s[2], s[3], s[4], s[5], s[6]
     h = dt
@@ -131,7 +136,7 @@ def try_rkf45(rhs, m, t, y, dt, s, ynew, tol):
 
 
 @njit(cache=True)
-def step_embedded(rhs, m, t, y, dt, s, tol, which, counter):
+def step_embedded(m, t, y, dt, s, tol, which, counter):
     """Advance y by dt with an embedded method; with tol > 0 subdivide by halving (Zarnick).
 
     counter[0] accumulates the sub-steps taken, counter[1] the rejected attempts.
@@ -139,9 +144,9 @@ def step_embedded(rhs, m, t, y, dt, s, tol, which, counter):
     ynew = s[7]
     if tol <= 0.0:
         if which == 3:
-            try_rkm(rhs, m, t, y, dt, s, ynew, tol)
+            try_rkm(m, t, y, dt, s, ynew, tol)
         else:
-            try_rkf45(rhs, m, t, y, dt, s, ynew, tol)
+            try_rkf45(m, t, y, dt, s, ynew, tol)
         for i in range(y.size):
             y[i] = ynew[i]
         counter[0] += 1
@@ -153,9 +158,9 @@ def step_embedded(rhs, m, t, y, dt, s, tol, which, counter):
         if t + h > t_end:
             h = t_end - t
         if which == 3:
-            err = try_rkm(rhs, m, t, y, h, s, ynew, tol)
+            err = try_rkm(m, t, y, h, s, ynew, tol)
         else:
-            err = try_rkf45(rhs, m, t, y, h, s, ynew, tol)
+            err = try_rkf45(m, t, y, h, s, ynew, tol)
         if err <= 1.0 or h <= hmin:
             for i in range(y.size):
                 y[i] = ynew[i]
@@ -169,14 +174,14 @@ def step_embedded(rhs, m, t, y, dt, s, tol, which, counter):
 
 
 @njit(cache=True)
-def step_pca(rhs, m, t, y, dt, s, hist, nhist):
+def step_pca(m, t, y, dt, s, hist, nhist):
     """Adams-Bashforth-Moulton 4 (PECE).  hist[0..3] hold f_n, f_{n-1}, f_{n-2}, f_{n-3};
     nhist[0] counts the valid entries (restart: set it to 0).  RK4 starts the history."""
     if nhist[0] == 0:
         rhs(t, y, hist[0], m)
         nhist[0] = 1
     if nhist[0] < 4:
-        step_rk4(rhs, m, t, y, dt, s)
+        step_rk4(m, t, y, dt, s)
         for j in range(3, 0, -1):
             hist[j, :] = hist[j - 1, :]
         rhs(t + dt, y, hist[0], m)
@@ -194,27 +199,28 @@ def step_pca(rhs, m, t, y, dt, s, hist, nhist):
 
 
 @njit(cache=True)
-def step(rhs, m, method, t, y, dt, s, tol, hist, nhist, counter):
+def step(m, method, t, y, dt, s, tol, hist, nhist, counter):
     """Advance (t, y) by one nominal step dt with the method code."""
     if method == 0:
-        step_pce(rhs, m, t, y, dt, s)
+        step_pce(m, t, y, dt, s)
         counter[0] += 1
     elif method == 1:
-        step_pca(rhs, m, t, y, dt, s, hist, nhist)
+        step_pca(m, t, y, dt, s, hist, nhist)
         counter[0] += 1
     elif method == 2:
-        step_rk4(rhs, m, t, y, dt, s)
+        step_rk4(m, t, y, dt, s)
         counter[0] += 1
     else:
-        step_embedded(rhs, m, t, y, dt, s, tol, method, counter)
+        step_embedded(m, t, y, dt, s, tol, method, counter)
 
 
 @njit(cache=True)
-def march(rhs, record, valid, m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, counter):
+def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, counter):
     """March n_steps of dt from (t0, y) in place, recording every rec_every steps.
 
     ``record(t, y, m, row)`` fills one row of rec (rec[0] is the initial state);
     ``valid(t, y, m)`` returns 0 when the state is inside the model's validity, else a code.
+    Scratch is allocated here, once, before the step loop.
     Returns (status, steps done, code): status OK, NOT_FINITE or INVALID.
     """
     ny = y.size
@@ -225,7 +231,7 @@ def march(rhs, record, valid, m, method, t0, y, dt, n_steps, tol, rec_every, rec
         record(t, y, m, rec[irec])
         irec += 1
     for n in range(n_steps):
-        step(rhs, m, method, t, y, dt, s, tol, hist, nhist, counter)
+        step(m, method, t, y, dt, s, tol, hist, nhist, counter)
         t = t0 + (n + 1) * dt
         for i in range(ny):
             if not math.isfinite(y[i]):
