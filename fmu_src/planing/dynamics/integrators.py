@@ -25,6 +25,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ..hydro.fast import FAST
+
 from .kernel import record, rhs, valid
 
 METHODS = {"pce": 0, "pca": 1, "rk4": 2, "rkm": 3, "rkf45": 4}
@@ -38,13 +40,13 @@ NOT_FINITE = 1
 INVALID = 2  # the model's own validity check (see the valid function's codes)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def _axpy(out, y, dt, k, c):
     for i in range(y.size):
         out[i] = y[i] + dt * c * k[i]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def step_pce(m, t, y, dt, s):
     k1, k2, yt = s[0], s[1], s[2]
     rhs(t, y, k1, m)
@@ -54,7 +56,7 @@ def step_pce(m, t, y, dt, s):
         y[i] += 0.5 * dt * (k1[i] + k2[i])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def step_rk4(m, t, y, dt, s):
     k1, k2, k3, k4, yt = s[0], s[1], s[2], s[3], s[6]
     rhs(t, y, k1, m)
@@ -68,7 +70,7 @@ def step_rk4(m, t, y, dt, s):
         y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def _err_norm(e, y, tol):
     err = 0.0
     for i in range(y.size):
@@ -79,7 +81,7 @@ def _err_norm(e, y, tol):
     return err
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def try_rkm(m, t, y, dt, s, ynew, tol):
     """One Merson step from (t, y) into ynew; returns the scaled error estimate."""
     k1, k2, k3, k4, k5, yt = s[0], s[1], s[2], s[3], s[4], s[6]
@@ -103,7 +105,7 @@ def try_rkm(m, t, y, dt, s, ynew, tol):
     return _err_norm(yt, ynew, tol if tol > 0 else 1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def try_rkf45(m, t, y, dt, s, ynew, tol):
     """One Fehlberg 4(5) step into ynew (5th-order solution); returns the scaled error."""
     k1, k2, k3, k4, k5, k6, yt = s[0], s[1], s[2], s[3], s[4], s[5], s[6]
@@ -135,7 +137,7 @@ def try_rkf45(m, t, y, dt, s, ynew, tol):
     return _err_norm(yt, ynew, tol if tol > 0 else 1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def step_embedded(m, t, y, dt, s, tol, which, counter):
     """Advance y by dt with an embedded method; with tol > 0 subdivide by halving (Zarnick).
 
@@ -173,7 +175,7 @@ def step_embedded(m, t, y, dt, s, tol, which, counter):
             counter[1] += 1
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def step_pca(m, t, y, dt, s, hist, nhist):
     """Adams-Bashforth-Moulton 4 (PECE).  hist[0..3] hold f_n, f_{n-1}, f_{n-2}, f_{n-3};
     nhist[0] counts the valid entries (restart: set it to 0).  RK4 starts the history."""
@@ -198,7 +200,7 @@ def step_pca(m, t, y, dt, s, hist, nhist):
     rhs(t + dt, y, hist[0], m)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def step(m, method, t, y, dt, s, tol, hist, nhist, counter):
     """Advance (t, y) by one nominal step dt with the method code."""
     if method == 0:
@@ -214,7 +216,7 @@ def step(m, method, t, y, dt, s, tol, hist, nhist, counter):
         step_embedded(m, t, y, dt, s, tol, method, counter)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, counter):
     """March n_steps of dt from (t0, y) in place, recording every rec_every steps.
 

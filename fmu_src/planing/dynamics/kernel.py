@@ -9,6 +9,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..hydro.fast import FAST
+
 from ..hydro import strip as S
 
 # recorded columns: (name, unit, description)
@@ -48,12 +50,12 @@ VALIDITY = {
 }
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def rhs(t, y, ydot, m):
     S.strip_rhs(t, y, ydot, m[0], m[1], m[2], m[3], m[4], m[5], m[6])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def record(t, y, m, row):
     ydot = m[7]
     S.strip_rhs(t, y, ydot, m[0], m[1], m[2], m[3], m[4], m[5], m[6])
@@ -68,7 +70,7 @@ def record(t, y, m, row):
         row[7 + j] = o[slots[j]]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def valid(t, y, m):
     """Validity of the planing model after a step (the submergences are those of the step's
     last evaluation)."""

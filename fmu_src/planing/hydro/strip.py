@@ -27,6 +27,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .fast import FAST
+
 from .laws import ittc57_friction
 
 N_DOF = 2  # heave, pitch
@@ -98,7 +100,14 @@ K_R = 16       # wave elevation at the station (z-down)
 K_J = 17       # K_J + d: dV/dq_dot_d, the normal-velocity Jacobian of dof d (N_DOF rows)
 K_DJ = K_J + N_DOF    # K_DJ + d: its x'-derivative
 K_JV = K_DJ + N_DOF   # K_JV + d: d(vertical velocity of the keel-normal line at x')/dq_dot_d
-N_WK = K_JV + N_DOF
+K_RD = K_JV + N_DOF   # wave kinematics at the station: r_dot, ww, ww_dot, dww/dx (K_R holds r)
+K_WW = K_RD + 1
+K_WWD = K_RD + 2
+K_DWDX = K_RD + 3
+K_WMA = K_RD + 4      # w C_tr m_a
+K_WFN = K_WMA + 1     # w C_tr f_n (normal force without its acceleration part)
+K_WFB = K_WMA + 2     # w C_tr f_b (buoyancy, upward)
+N_WK = K_WMA + 3
 
 # --- scalar outputs (o) -----------------------------------------------------------------------
 O_ZDD = 0
@@ -129,7 +138,7 @@ O_QT = 24     # the same, pitch (N m, bow-up +)
 N_O = 25
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def ramp(t, T):
     """Smooth amplitude ramp 0 -> 1 over T seconds and its time derivative (raised cosine)."""
     if T <= 0.0 or t >= T:
@@ -139,7 +148,7 @@ def ramp(t, T):
     return 0.5 * (1.0 - math.cos(math.pi * t / T)), 0.5 * math.pi / T * math.sin(math.pi * t / T)
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=FAST)
 def wave_at(x, t, xdot, wv, n, R, Rd):
     """Wave kinematics at earth x on the centreline, following a point moving at x_dot.
 
@@ -178,7 +187,50 @@ def wave_at(x, t, xdot, wv, n, R, Rd):
     return r, rd, ww, wwd, dwdx
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
+def waves_along_keel(t, xe0, dxe, xed0, dxed, ns, wv, n, R, Rd, wk):
+    """The wave kinematics of :func:`wave_at` at every station at once.
+
+    The stations are equally spaced and the earth x of each section line,
+    ``x_e = xG - zG tan(theta) + x'/cos(theta)``, is linear in x' (so is its rate), so the phase
+    of a component advances by the same angle from station to station: cos and sin are carried
+    by rotation, two transcendental calls per component instead of two per station.
+    xe0, xed0: x_e and its rate at station 0; dxe, dxed: their increments per station.
+    Fills wk[K_R], wk[K_RD], wk[K_WW], wk[K_WWD], wk[K_DWDX].
+    """
+    for i in range(ns):
+        wk[K_R, i] = 0.0
+        wk[K_RD, i] = 0.0
+        wk[K_WW, i] = 0.0
+        wk[K_WWD, i] = 0.0
+        wk[K_DWDX, i] = 0.0
+    for j in range(n):
+        a = wv[W_A, j]
+        if a == 0.0:
+            continue
+        om = wv[W_OMEGA, j]
+        kx = wv[W_K, j] * wv[W_COSMU, j]
+        ph = kx * xe0 + om * t + wv[W_PHASE, j]
+        cph = math.cos(ph)
+        sph = math.sin(ph)
+        dph = kx * dxe
+        cd = math.cos(dph)
+        sd = math.sin(dph)
+        for i in range(ns):
+            rate = kx * (xed0 + i * dxed) + om
+            rc = a * cph
+            ws = -a * om * sph
+            wk[K_R, i] += R * rc
+            wk[K_RD, i] += -R * a * rate * sph + Rd * rc
+            wk[K_WW, i] += R * ws
+            wk[K_WWD, i] += -R * a * om * rate * cph + Rd * ws
+            wk[K_DWDX, i] += -R * a * om * kx * cph
+            c2 = cph * cd - sph * sd
+            sph = sph * cd + cph * sd
+            cph = c2
+
+
+@njit(cache=True, fastmath=FAST)
 def _solve(A, b, n, out):
     """Gaussian elimination with partial pivoting for the small n x n system (in place)."""
     for c in range(n):
@@ -206,7 +258,7 @@ def _solve(A, b, n, out):
         out[c] = s / A[c, c]
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=FAST)
 def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
     """Sectional forces and their integrals at (t, y): the mass matrix Am and right side Bv of
     ``Am q_ddot = Bv``, and the acceleration-free parts of every force in o.
@@ -234,12 +286,23 @@ def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
     # --- kinematics and section law, station by station -----------------------------------
     nwet = 0
     i_fore = -1
+    # earth x where each section line meets z = 0 (MODEL-NOTES 2) and its rate, linear in x':
+    # x_e = xG + x' cos - (zG - x' sin) tan,  dx_e/dt = xG_dot - x' sin th_dot - (zG_dot - x' cos th_dot) tan
+    #       - (zG - x' sin) th_dot / cos^2
+    x0 = st[S_X, 0]
+    dx = st[S_X, 1] - x0
+    xe0 = xG + x0 * c - (zG - x0 * s) * tn
+    xed0 = xGd - x0 * s * thd - (zGd - x0 * c * thd) * tn - (zG - x0 * s) * thd / (c * c)
+    dxe = dx * (c + s * tn)
+    dxed = dx * (-s * thd + c * thd * tn + s * thd / (c * c))
+    waves_along_keel(t, xe0, dxe, xed0, dxed, ns, wv, nw, R, Rd, wk)
     for i in range(ns):
         xp = st[S_X, i]
-        # earth x where the section line meets z = 0 (MODEL-NOTES 2) and its rate
-        xe = xG + xp * c - (zG - xp * s) * tn
-        xed = xGd - xp * s * thd - (zGd - xp * c * thd) * tn - (zG - xp * s) * thd / (c * c)
-        r, rd, ww, wwd, dwdx = wave_at(xe, t, xed, wv, nw, R, Rd)
+        r = wk[K_R, i]
+        rd = wk[K_RD, i]
+        ww = wk[K_WW, i]
+        wwd = wk[K_WWD, i]
+        dwdx = wk[K_DWDX, i]
         # submergence along z' (seed 3.21) and its time derivative at a fixed station (3.22)
         h = st[S_ZK, i] + (zG - xp * s) / c - r / c
         hd = (zGd - xp * c * thd) / c + (zG - xp * s) * s * thd / (c * c) - rd / c - r * s * thd / (c * c)
@@ -250,7 +313,6 @@ def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
         wk[K_HDOT, i] = hd
         wk[K_U, i] = U
         wk[K_V, i] = V
-        wk[K_R, i] = r
         wk[K_DUDX, i] = s * dwdx / c          # dU/dx' = sin(theta) dww/dx * dx_e/dx', dx_e/dx' = 1/cos
         wk[K_VDR, i] = thd * U - wwd * c      # V_dot minus (cos th zG_ddot - x' th_ddot)
         # Jacobians for q = (zG, theta): V = ... + zG_dot cos(theta) - theta_dot x';
@@ -298,7 +360,6 @@ def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
         wk[K_Q, i] = ma * V
 
     # --- d(m_a V)/dx' by second-order finite differences (continuous method) --------------
-    dx = st[S_X, 1] - st[S_X, 0]
     for i in range(1, ns - 1):
         wk[K_DQ, i] = (wk[K_Q, i + 1] - wk[K_Q, i - 1]) / (2.0 * dx)
     wk[K_DQ, 0] = (-3.0 * wk[K_Q, 0] + 4.0 * wk[K_Q, 1] - wk[K_Q, 2]) / (2.0 * dx)
@@ -307,10 +368,6 @@ def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
     # --- integrals: mass matrix and generalised forces, assembled from the Jacobians ------------
     # A_ab = M_ab + int C_tr m_a J_a J_b dx';  Q_a = -int C_tr (J_a f_n + JV_a f_b) dx'
     # (f_n: the normal force without its acceleration part, f_b: buoyancy, upward).
-    for a_ in range(N_DOF):
-        Bv[a_] = 0.0
-        for b_ in range(N_DOF):
-            Am[a_, b_] = 0.0
     Fh = 0.0   # diagnostics: normal hydrodynamic force and moment without the acceleration part
     Mh = 0.0
     Fcfd = 0.0
@@ -322,17 +379,14 @@ def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
     for i in range(ns):
         w = st[S_W, i] * wk[K_CTR, i]
         xp = st[S_X, i]
-        ma = wk[K_MA, i]
-        f = ma * wk[K_VDR, i] + wk[K_MADOT, i] * wk[K_V, i]
+        f = wk[K_MA, i] * wk[K_VDR, i] + wk[K_MADOT, i] * wk[K_V, i]
         if not by_parts:
             f -= wk[K_U, i] * wk[K_DQ, i]
         fc = wk[K_FCFD, i]
         fb = wk[K_FB, i]
-        for a_ in range(N_DOF):
-            ja = wk[K_J + a_, i]
-            Bv[a_] -= w * (ja * (f + fc) + wk[K_JV + a_, i] * fb)
-            for b_ in range(N_DOF):
-                Am[a_, b_] += w * ma * ja * wk[K_J + b_, i]
+        wk[K_WMA, i] = w * wk[K_MA, i]
+        wk[K_WFN, i] = w * (f + fc)
+        wk[K_WFB, i] = w * fb
         Fh += w * f
         Mh += w * f * xp
         Fcfd += w * fc
@@ -340,6 +394,17 @@ def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
         Fb += w * fb
         Mb += w * fb * xp * c
         Sw += st[S_W, i] * wk[K_GIRTH, i]
+    for a_ in range(N_DOF):
+        q_ = 0.0
+        for i in range(ns):
+            q_ -= wk[K_J + a_, i] * wk[K_WFN, i] + wk[K_JV + a_, i] * wk[K_WFB, i]
+        Bv[a_] = q_
+        for b_ in range(a_, N_DOF):
+            m_ = 0.0
+            for i in range(ns):
+                m_ += wk[K_WMA, i] * wk[K_J + a_, i] * wk[K_J + b_, i]
+            Am[a_, b_] = m_
+            Am[b_, a_] = m_
     if by_parts:
         # Zarnick's integration by parts (seed B.11-B.13), for any weight g(x'):
         # int g (-U q') dx' = -[g U q]_transom^bow + int q d(g U)/dx' dx',  q = m_a V.
@@ -408,7 +473,7 @@ def strip_forces(t, y, st, wv, p, wk, o, Am, Bv):
     o[O_NWET] = nwet
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def totals(y, zdd, tdd, p, o):
     """Complete the outputs for given accelerations: hydrodynamic force and moment with the
     added-mass part, resistance, CG and bow accelerations."""
@@ -434,7 +499,7 @@ def totals(y, zdd, tdd, p, o):
     o[O_QT] = o[O_B2] - A12 * zdd - A22 * tdd - p[P_MY_EXT]
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=FAST)
 def strip_rhs(t, y, ydot, st, wv, p, wk, o, Am, Bv):
     """Right-hand side of the free heave-pitch equations of motion; fills ydot and o."""
     strip_forces(t, y, st, wv, p, wk, o, Am, Bv)
@@ -444,14 +509,14 @@ def strip_rhs(t, y, ydot, st, wv, p, wk, o, Am, Bv):
     totals(y, ydot[2], ydot[3], p, o)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def strip_prescribed(t, y, zdd, tdd, st, wv, p, wk, o, Am, Bv):
     """Loads for a prescribed motion (y and its accelerations given): no equation is solved."""
     strip_forces(t, y, st, wv, p, wk, o, Am, Bv)
     totals(y, zdd, tdd, p, o)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FAST)
 def sectional_loads(t, y, st, wv, p, wk, o, Am, Bv, ydot):
     """Evaluate the RHS and fill wk[K_FH] with the sectional hydrodynamic force per unit length
     (continuous form, including the acceleration part and C_tr), for load-distribution plots

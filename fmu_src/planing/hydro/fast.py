@@ -1,0 +1,7 @@
+"""Floating-point flags of every compiled function of the hot path.
+
+Fast-math without the no-NaN / no-Inf assumptions: the integrators must still see a NaN to stop
+a run that left the model's validity.  One set for all, because LLVM inlines a call only
+between functions compiled with the same flags (a mismatch cost a factor 2.5 here).
+"""
+FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}
