@@ -16,13 +16,21 @@ def _run(args) -> int:
 
     sc = load_scenario(args.scenario)
     out = Path(args.output) if args.output else Path("out") / Path(args.scenario).stem
+    from .cosim.master import CosimError
     try:
         summary = run_scenario(sc, out)
-    except SimulationInvalid as e:
+    except (SimulationInvalid, CosimError) as e:
         print(f"planing: {e}", file=sys.stderr)
         return 3
     print(json.dumps({k: summary[k] for k in summary if k in ("kind", "hull", "speed_mps", "running_attitude")}, indent=1))
     print(f"results in {out}/ (summary.json, data .nc/.csv, plots .png)")
+    return 0
+
+
+def _fmu(args) -> int:
+    from .fmus.build import main as build_main
+
+    build_main(args.rest)
     return 0
 
 
@@ -40,6 +48,10 @@ def main(argv=None) -> int:
     r.add_argument("scenario")
     r.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
     r.set_defaults(func=_run)
+    f = sub.add_parser("fmu", help="FMU tools: planing fmu build [-o DIR] [--sections K] [--only NAME ...]")
+    f.add_argument("action", choices=["build"])
+    f.add_argument("rest", nargs=argparse.REMAINDER)
+    f.set_defaults(func=_fmu)
     b = sub.add_parser("bench", help="benchmark the standard case; prints JSON")
     b.add_argument("--duration", type=float, default=100.0, help="simulated seconds (default 100)")
     b.set_defaults(func=_bench)

@@ -13,6 +13,7 @@ Schema (every table optional except [scenario]; unknown keys are refused, naming
             periods (20), settle_periods (5)
 [calm]      v_over_sqrtL (list) or speeds (list, m/s), porpoising (true), porpoising_duration (30 s)
 [run]       duration (s) of a single regular / irregular run, settle (s, irregular statistics start)
+[cosim]     kind = "cosim": a system of FMUs (planing.cosim.system), master = "fmpy" | "libcosim" | "both"
 """
 from __future__ import annotations
 
@@ -39,8 +40,9 @@ ALLOWED = {
     "rao": {"wavelengths_over_length", "height_over_beam", "height", "periods", "settle_periods"},
     "calm": {"v_over_sqrtL", "speeds", "porpoising", "porpoising_duration"},
     "run": {"duration", "settle"},
+    "cosim": {"step", "stop_time", "algorithm", "fmu_dir", "record", "components", "connections", "master"},
 }
-KINDS = ("rao", "calm_sweep", "regular", "irregular")
+KINDS = ("rao", "calm_sweep", "regular", "irregular", "cosim")
 
 
 def speed_from_v_over_sqrtL(v: float, length: float) -> float:
@@ -83,6 +85,8 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     sc = d.get("scenario", {})
     kind = sc.get("kind")
     require(kind in KINDS, "scenario.kind", kind, f"one of {list(KINDS)}")
+    if kind == "cosim":
+        return cosim_scenario(d, path)
     hull_ref = sc.get("hull")
     require(isinstance(hull_ref, str) and hull_ref, "scenario.hull", hull_ref, "a model name or a path")
     if path is not None and not Path(hull_ref).is_absolute() and (path.parent / hull_ref).exists():
@@ -111,6 +115,25 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
                         abf=finite_number(m, "abf", "model", default=0.5, lo=0.0, lo_open=False, hi=1.0, hi_open=False),
                         transom=tc, dmdx=m.get("dmdx", "continuous")).validated()
     return Scenario(d, path, kind, hull, ns, dt, integ, tol, rdt, U, opts)
+
+
+@dataclass
+class CosimScenario:
+    """A co-simulation scenario: a system of FMUs (see planing.cosim.system) and the master."""
+    raw: dict
+    path: Path | None
+    system: object
+    master: str          # "fmpy" | "libcosim" | "both"
+    kind: str = "cosim"
+
+
+def cosim_scenario(d: dict, path: Path | None) -> CosimScenario:
+    from .cosim.system import system_from_dict
+    c = dict(d.get("cosim", {}))
+    master = c.pop("master", "fmpy")
+    require(master in ("fmpy", "libcosim", "both"), "cosim.master", master, "one of ['both', 'fmpy', 'libcosim']")
+    base = path.parent.parent if path is not None else None   # scenarios/x.toml -> project root
+    return CosimScenario(d, path, system_from_dict(c, base), master)
 
 
 def load_scenario(path: str | Path) -> Scenario:

@@ -128,7 +128,35 @@ def peak_statistics(ds) -> dict:
     return out
 
 
-STUDIES = {"rao": study_rao, "calm_sweep": study_calm,
+def study_cosim(sc, out: Path) -> dict:
+    """Run a system of FMUs with the fmpy master and/or libcosim; export OSP and SSP files."""
+    from .cosim.master import run_fmpy
+    from .cosim.osp import export_osp, export_ssd, run_libcosim
+    system = sc.system
+    summary = {"kind": "cosim", "step_s": system.step, "stop_time_s": system.stop_time,
+               "components": {c.name: {"fmu": c.fmu, "parameters": c.parameters} for c in system.components},
+               "files": {}}
+    runs = {}
+    if sc.master in ("fmpy", "both"):
+        runs["fmpy"] = run_fmpy(system)
+    if sc.master in ("libcosim", "both"):
+        runs["libcosim"] = run_libcosim(system, out / "osp")
+    else:
+        export_osp(system, out / "osp")
+    summary["files"]["osp"] = str(out / "osp" / "OspSystemStructure.xml")
+    summary["files"]["ssd"] = str(export_ssd(system, out / "osp"))
+    for name, ds in runs.items():
+        stem = out / ("time_history" if len(runs) == 1 else f"time_history_{name}")
+        write_dataset(ds, stem)
+        plots.records(ds, stem.with_suffix(".png"), f"co-simulation ({name})")
+        summary[name] = {"wall_s": ds.attrs["wall_s"],
+                         "final": {k: float(ds[k].values[-1]) for k in ds.data_vars},
+                         "max": {k: float(np.nanmax(ds[k].values)) for k in ds.data_vars},
+                         "min": {k: float(np.nanmin(ds[k].values)) for k in ds.data_vars}}
+    return summary
+
+
+STUDIES = {"rao": study_rao, "calm_sweep": study_calm, "cosim": study_cosim,
            "regular": lambda sc, out: _single(sc, out, True),
            "irregular": lambda sc, out: _single(sc, out, False)}
 

@@ -54,7 +54,7 @@ class Model:
     options: ModelOptions = field(default_factory=ModelOptions)
 
     def __post_init__(self):
-        require(math.isfinite(self.speed) and self.speed > 0, "speed", self.speed, "> 0 m/s")
+        require(math.isfinite(self.speed) and self.speed >= 0, "speed", self.speed, ">= 0 m/s")
         self.options = self.options.validated()
         h = self.hull
         stn = h.stations(self.ns)

@@ -1,0 +1,260 @@
+"""A co-simulation master on fmpy's low-level FMU2Slave API.
+
+Fixed communication step; Gauss-Seidel (each component gets its sources' newest outputs before
+it steps, in the order the components are listed) or Jacobi (every component steps on the
+outputs of the previous communication point).  Connected values are transferred only when they
+changed (wave components are constant in time: a hull with 64 x 5 connected wave inputs then
+costs nothing per step).  A component that refuses a step (fmi2Discard / fmi2Error) stops the
+run with the FMU's own logged reason.
+"""
+from __future__ import annotations
+
+import ctypes
+import time as _time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
+    fmi2CallbackFreeMemoryTYPE, calloc, free
+
+from ..geometry import DefinitionError, require
+from .system import System
+
+_EXTRACTED: dict[Path, str] = {}
+
+
+class CosimError(RuntimeError):
+    """A component refused a step or an input; the message holds the FMU's logged reason."""
+
+
+def ensure_fmus(system: System):
+    """Build the project's FMUs the system names but fmu_dir does not hold yet."""
+    from ..fmus.build import OTHERS, build_all
+    from ..geometry import models_dir
+    known = {p.stem for p in models_dir().glob("*.toml")} | set(OTHERS)
+    missing = [c.fmu for c in system.components if not Path(c.fmu).suffix and not system.fmu_path(c).exists()]
+    bad = [m for m in missing if m not in known]
+    require(not bad, "cosim.components.fmu", bad, f"FMUs in {system.fmu_dir} or project FMUs {sorted(known)}")
+    if missing:
+        build_all(system.fmu_dir, only=missing)
+
+
+def _extract(path: Path) -> str:
+    path = path.resolve()
+    if path not in _EXTRACTED:
+        _EXTRACTED[path] = extract(str(path))
+    return _EXTRACTED[path]
+
+
+@dataclass
+class Instance:
+    name: str
+    md: object
+    slave: FMU2Slave
+    vars: dict = field(default_factory=dict)     # name -> ScalarVariable
+    log: list = field(default_factory=list)
+
+
+def _logger_callbacks(log: list):
+    def logger(env, instance, status, category, message):
+        log.append((status, (category or b"").decode(errors="replace"), (message or b"").decode(errors="replace")))
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(logger)
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    return cb
+
+
+def _set(inst: Instance, name: str, value):
+    v = inst.vars.get(name)
+    if v is None:
+        raise DefinitionError(f"{inst.name}: no variable {name!r} in {inst.md.modelName}")
+    vr = [v.valueReference]
+    s = inst.slave
+    try:
+        if v.type == "Real":
+            s.setReal(vr, [float(value)])
+        elif v.type in ("Integer", "Enumeration"):
+            s.setInteger(vr, [int(value)])
+        elif v.type == "Boolean":
+            s.setBoolean(vr, [bool(value)])
+        else:
+            s.setString(vr, [str(value)])
+    except Exception as e:  # fmpy raises FMICallException on fmi2Error
+        raise CosimError(f"{inst.name}.{name} = {value!r} refused: {_last(inst) or e}") from None
+
+
+def _last(inst: Instance) -> str:
+    return inst.log[-1][2] if inst.log else ""
+
+
+class FmpyMaster:
+    """Run a :class:`System` with fmpy.  ``run()`` returns an xarray Dataset of the records."""
+
+    def __init__(self, system: System):
+        self.system = system
+        self.instances: list[Instance] = []
+        self.links = []  # (src Instance, dst Instance, type, src vrs, dst vrs, last values)
+        self._callbacks = []
+
+    def setup(self):
+        sysm = self.system
+        ensure_fmus(sysm)
+        for comp in sysm.components:
+            path = sysm.fmu_path(comp)
+            require(path.exists(), f"cosim.components.{comp.name}.fmu", str(path), "an existing FMU file")
+            md = read_model_description(str(path))
+            inst = Instance(comp.name, md, None)
+            cb = _logger_callbacks(inst.log)
+            self._callbacks.append(cb)
+            slave = FMU2Slave(guid=md.guid, unzipDirectory=_extract(path),
+                              modelIdentifier=md.coSimulation.modelIdentifier, instanceName=comp.name)
+            slave.instantiate(callbacks=cb, loggingOn=True)
+            inst.slave = slave
+            inst.vars = {v.name: v for v in md.modelVariables}
+            slave.setupExperiment(startTime=0.0)
+            for k, v in comp.parameters.items():
+                _set(inst, k, v)
+            self.instances.append(inst)
+        by_name = {i.name: i for i in self.instances}
+        for conn in sysm.connections:
+            src, dst = by_name[conn.src], by_name[conn.dst]
+            outs = [n for n, v in src.vars.items() if v.causality == "output"]
+            ins = [n for n, v in dst.vars.items() if v.causality == "input"]
+            groups: dict[str, tuple[list, list]] = {}
+            for a, b in sysm.pairs(conn, outs, ins):
+                ta, tb = src.vars[a].type, dst.vars[b].type
+                require(ta == tb, f"cosim.connections {conn.src}.{a} -> {conn.dst}.{b}", (ta, tb), "equal types")
+                g = groups.setdefault(ta, ([], []))
+                g[0].append(src.vars[a].valueReference)
+                g[1].append(dst.vars[b].valueReference)
+            for typ, (va, vb) in groups.items():
+                self.links.append([src, dst, typ, va, vb, None])
+        for inst in self.instances:
+            try:
+                inst.slave.enterInitializationMode()
+            except Exception:
+                raise CosimError(f"{inst.name}: enterInitializationMode failed: {_last(inst)}") from None
+        for inst in self.instances:  # sources first: components are listed in dependency order
+            self._transfer_into(inst)
+            try:
+                inst.slave.exitInitializationMode()
+            except Exception:
+                raise CosimError(f"{inst.name}: initialisation failed: {_last(inst)}") from None
+        for inst in self.instances:
+            self._transfer_into(inst)
+
+    def _get(self, inst, typ, vrs):
+        s = inst.slave
+        return {"Real": s.getReal, "Integer": s.getInteger, "Boolean": s.getBoolean}.get(typ, s.getString)(vrs)
+
+    def _put(self, inst, typ, vrs, vals):
+        s = inst.slave
+        {"Real": s.setReal, "Integer": s.setInteger, "Boolean": s.setBoolean}.get(typ, s.setString)(vrs, vals)
+
+    def _transfer(self, link, vals=None):
+        src, dst, typ, va, vb, last = link
+        if vals is None:
+            vals = self._get(src, typ, va)
+        if last is not None and vals == last:
+            return
+        if last is None:
+            sel_b, sel_v = vb, list(vals)
+        else:
+            idx = [i for i, (x, y) in enumerate(zip(vals, last)) if x != y]
+            sel_b, sel_v = [vb[i] for i in idx], [vals[i] for i in idx]
+        try:
+            self._put(dst, typ, sel_b, sel_v)
+        except Exception:
+            raise CosimError(f"{dst.name}: input from {src.name} refused: {_last(dst)}") from None
+        link[5] = list(vals)
+
+    def _transfer_into(self, inst):
+        for link in self.links:
+            if link[1] is inst:
+                self._transfer(link)
+
+    def run(self) -> xr.Dataset:
+        if not self.instances:
+            self.setup()
+        sysm = self.system
+        rec = self._record_plan()
+        n = int(round(sysm.stop_time / sysm.step))
+        out = np.full((n + 1, len(rec)), np.nan)
+        times = np.arange(n + 1) * sysm.step
+        self._sample(rec, out[0])
+        t0 = _time.perf_counter()
+        done = n
+        error = None
+        for k in range(n):
+            t = k * sysm.step
+            if sysm.algorithm == "jacobi":
+                snap = [(link, self._get(link[0], link[2], link[3])) for link in self.links]
+                for link, vals in snap:
+                    self._transfer(link, vals)
+            for inst in self.instances:
+                if sysm.algorithm == "gauss_seidel":
+                    self._transfer_into(inst)
+                try:
+                    inst.slave.doStep(currentCommunicationPoint=t, communicationStepSize=sysm.step)
+                except Exception:
+                    error = CosimError(f"{inst.name} refused the step at t = {t:.6g} s: {_last(inst)}")
+                    break
+            if error:
+                done = k
+                break
+            self._sample(rec, out[k + 1])
+        wall = _time.perf_counter() - t0
+        ds = self._dataset(rec, times[: done + 1], out[: done + 1])
+        ds.attrs.update({"master": "fmpy", "algorithm": sysm.algorithm, "step_s": sysm.step, "wall_s": wall})
+        if error:
+            error.dataset = ds
+            raise error
+        return ds
+
+    def _record_plan(self):
+        plan = []
+        by_name = {i.name: i for i in self.instances}
+        names = self.system.record or [f"{i.name}.{n}" for i in self.instances for n, v in i.vars.items()
+                                       if v.causality == "output" and v.type == "Real"][:50]
+        for full in names:
+            comp, _, var = full.partition(".")
+            require(comp in by_name and var in by_name[comp].vars, "cosim.record", full, "'component.variable' of the system")
+            v = by_name[comp].vars[var]
+            plan.append((by_name[comp], v, full))
+        return plan
+
+    def _sample(self, plan, row):
+        for j, (inst, v, _) in enumerate(plan):
+            row[j] = self._get(inst, v.type, [v.valueReference])[0]
+
+    def _dataset(self, plan, times, data):
+        ds = xr.Dataset(coords={"time": ("time", times, {"units": "s"})})
+        for j, (inst, v, full) in enumerate(plan):
+            ds[full] = ("time", data[:, j], {"units": v.unit or "", "long_name": v.description or ""})
+        return ds
+
+    def terminate(self):
+        for inst in self.instances:
+            try:
+                inst.slave.terminate()
+            except Exception:
+                pass
+            # free the instance but keep the shared library loaded: unloading a pythonfmu binary
+            # while the interpreter lives on leaves dangling pointers, and a later host in the
+            # same process (libcosim loading the same FMU) then crashes
+            inst.slave.fmi2FreeInstance(inst.slave.component)
+        self.instances = []
+        self.links = []
+
+
+def run_fmpy(system: System) -> xr.Dataset:
+    m = FmpyMaster(system)
+    try:
+        m.setup()
+        return m.run()
+    finally:
+        m.terminate()

@@ -1,0 +1,190 @@
+"""The same co-simulation system for the Open Simulation Platform: export as
+OspSystemStructure.xml and as an SSP 1.0 SystemStructure.ssd, and run it in libcosim
+(libcosimpy) from the exported OSP file.
+
+libcosim's fixedStep algorithm is a Jacobi scheme; the components here are coupled one way
+(sea -> hull, motion -> hull), so it gives the same results as the fmpy master's Gauss-Seidel
+up to the one-step delay of the sources' outputs, which are constant (wave components) or
+known in advance.
+"""
+from __future__ import annotations
+
+import os
+import time as _time
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+import numpy as np
+import xarray as xr
+from fmpy import read_model_description
+
+from .master import CosimError, ensure_fmus
+from .system import System
+
+OSP_NS = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
+SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
+SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
+SSV_NS = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+
+
+def _variables(system: System):
+    return {c.name: {v.name: v for v in read_model_description(str(system.fmu_path(c))).modelVariables}
+            for c in system.components}
+
+
+def _resolved_connections(system: System, vars_):
+    out = []
+    for conn in system.connections:
+        outs = [n for n, v in vars_[conn.src].items() if v.causality == "output"]
+        ins = [n for n, v in vars_[conn.dst].items() if v.causality == "input"]
+        for a, b in system.pairs(conn, outs, ins):
+            out.append((conn.src, a, conn.dst, b, vars_[conn.src][a].type))
+    return out
+
+
+def _value_element(parent, typ, value, ns=""):
+    tag = {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean", "String": "String"}[typ]
+    if typ == "Boolean":
+        value = "true" if value else "false"
+    ET.SubElement(parent, f"{ns}{tag}", value=str(value))
+
+
+def export_osp(system: System, out_dir: Path) -> Path:
+    """Write out_dir/OspSystemStructure.xml (FMU sources as paths relative to out_dir)."""
+    ensure_fmus(system)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    vars_ = _variables(system)
+    ET.register_namespace("", OSP_NS)
+    root = ET.Element(f"{{{OSP_NS}}}OspSystemStructure", version="0.1")
+    ET.SubElement(root, f"{{{OSP_NS}}}StartTime").text = "0.0"
+    ET.SubElement(root, f"{{{OSP_NS}}}BaseStepSize").text = repr(system.step)
+    ET.SubElement(root, f"{{{OSP_NS}}}Algorithm").text = "fixedStep"
+    sims = ET.SubElement(root, f"{{{OSP_NS}}}Simulators")
+    for c in system.components:
+        src = os.path.relpath(system.fmu_path(c).resolve(), out_dir.resolve())
+        s = ET.SubElement(sims, f"{{{OSP_NS}}}Simulator", name=c.name, source=src, stepSize=repr(system.step))
+        if c.parameters:
+            iv = ET.SubElement(s, f"{{{OSP_NS}}}InitialValues")
+            for k, v in c.parameters.items():
+                e = ET.SubElement(iv, f"{{{OSP_NS}}}InitialValue", variable=k)
+                _value_element(e, vars_[c.name][k].type, v, f"{{{OSP_NS}}}")
+    cons = ET.SubElement(root, f"{{{OSP_NS}}}Connections")
+    for src, a, dst, b, _ in _resolved_connections(system, vars_):
+        vc = ET.SubElement(cons, f"{{{OSP_NS}}}VariableConnection")
+        ET.SubElement(vc, f"{{{OSP_NS}}}Variable", simulator=src, name=a)
+        ET.SubElement(vc, f"{{{OSP_NS}}}Variable", simulator=dst, name=b)
+    ET.indent(root)
+    path = out_dir / "OspSystemStructure.xml"
+    ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
+    return path
+
+
+def export_ssd(system: System, out_dir: Path) -> Path:
+    """Write out_dir/SystemStructure.ssd (SSP 1.0): components, connectors, connections,
+    parameter values as ssv bindings, the default experiment."""
+    ensure_fmus(system)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    vars_ = _variables(system)
+    for p, ns in (("ssd", SSD_NS), ("ssc", SSC_NS), ("ssv", SSV_NS)):
+        ET.register_namespace(p, ns)
+    d, c_, v_ = f"{{{SSD_NS}}}", f"{{{SSC_NS}}}", f"{{{SSV_NS}}}"
+    root = ET.Element(f"{d}SystemStructureDescription", version="1.0", name="planing-system")
+    sysel = ET.SubElement(root, f"{d}System", name="system")
+    elements = ET.SubElement(sysel, f"{d}Elements")
+    conns = _resolved_connections(system, vars_)
+    used = {}
+    for src, a, dst, b, typ in conns:
+        used.setdefault(src, {})[a] = ("output", typ)
+        used.setdefault(dst, {})[b] = ("input", typ)
+    for comp in system.components:
+        src = os.path.relpath(system.fmu_path(comp).resolve(), out_dir.resolve())
+        ce = ET.SubElement(elements, f"{d}Component", name=comp.name, source=src,
+                           type="application/x-fmu-sharedlibrary")
+        cn = ET.SubElement(ce, f"{d}Connectors")
+        for name, (kind, typ) in sorted(used.get(comp.name, {}).items()):
+            con = ET.SubElement(cn, f"{d}Connector", name=name, kind=kind)
+            unit = vars_[comp.name][name].unit
+            ET.SubElement(con, f"{c_}{typ}", **({"unit": unit} if unit else {}))
+        if comp.parameters:
+            pb = ET.SubElement(ET.SubElement(ce, f"{d}ParameterBindings"), f"{d}ParameterBinding")
+            pv = ET.SubElement(ET.SubElement(pb, f"{d}ParameterValues"), f"{v_}ParameterSet", version="1.0",
+                               name=f"{comp.name}-parameters")
+            ps = ET.SubElement(pv, f"{v_}Parameters")
+            for k, val in comp.parameters.items():
+                pe = ET.SubElement(ps, f"{v_}Parameter", name=k)
+                _value_element(pe, vars_[comp.name][k].type, val, v_)
+    ce = ET.SubElement(sysel, f"{d}Connections")
+    for src, a, dst, b, _ in conns:
+        ET.SubElement(ce, f"{d}Connection", startElement=src, startConnector=a, endElement=dst, endConnector=b)
+    ET.SubElement(root, f"{d}DefaultExperiment", startTime="0.0", stopTime=repr(system.stop_time))
+    ET.indent(root)
+    path = out_dir / "SystemStructure.ssd"
+    ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
+    return path
+
+
+def run_libcosim(system: System, work_dir: Path) -> xr.Dataset:
+    """Export the system as OspSystemStructure.xml in work_dir and run it in libcosim.
+
+    libcosim runs in a fresh process: a process in which another host (fmpy) has already run
+    pythonfmu FMUs crashes inside libcosim when it loads them again (seen with libcosimpy
+    0.0.6), and a separate process is how an OSP user runs a system anyway.
+    """
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn")) as ex:
+        ds, error = ex.submit(_run_libcosim, system, Path(work_dir)).result()
+    if error:
+        err = CosimError(error)
+        err.dataset = ds
+        raise err
+    return ds
+
+
+def _run_libcosim(system: System, work_dir: Path):
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+
+    log_output_level(CosimLogLevel.WARNING)
+    osp = export_osp(system, work_dir)
+    try:
+        ex = CosimExecution.from_osp_config_file(str(osp))
+    except AssertionError as e:
+        return None, f"libcosim could not load {osp}: {e}"
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    index = {c.name: ex.slave_index_from_instance_name(c.name) for c in system.components}
+    vars_ = {c.name: {(v.name.decode() if isinstance(v.name, bytes) else v.name): v
+                      for v in ex.slave_variables(index[c.name])} for c in system.components}
+    plan = []
+    for full in system.record:
+        comp, _, var = full.partition(".")
+        if comp not in vars_ or var not in vars_[comp]:
+            raise CosimError(f"cosim.record: {full!r} is not a variable of the system")
+        plan.append((index[comp], vars_[comp][var].reference, full))
+    n = int(round(system.stop_time / system.step))
+    data = np.full((n, len(plan)), np.nan)
+    step_ns = int(round(system.step * 1e9))
+    t0 = _time.perf_counter()
+    done = 0
+    for k in range(n):
+        if not ex.step(1):
+            break
+        for j, (si, vr, _) in enumerate(plan):
+            data[k, j] = obs.last_real_values(si, [vr])[0]
+        done = k + 1
+    wall = _time.perf_counter() - t0
+    times = np.arange(1, done + 1) * system.step   # libcosim reports after each step
+    ds = xr.Dataset(coords={"time": ("time", times, {"units": "s"})})
+    for j, (_, _, full) in enumerate(plan):
+        ds[full] = ("time", data[:done, j])
+    ds.attrs.update({"master": "libcosim", "algorithm": "fixedStep", "step_s": system.step, "wall_s": wall,
+                     "step_ns": step_ns})
+    if done < n:
+        return ds, (f"libcosim stopped at t = {done * system.step:.6g} s (a component refused the step; "
+                    "see the FMU's log)")
+    return ds, None

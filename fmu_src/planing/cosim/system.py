@@ -1,0 +1,115 @@
+"""A co-simulation system as data: components (an FMU and its parameters), connections, the
+communication step and stop time, what to record.  Read from a scenario's [cosim] table:
+
+    [cosim]
+    step = 0.01                 # communication step (s)
+    stop_time = 100.0           # s
+    algorithm = "gauss_seidel"  # or "jacobi" (the fmpy master); libcosim runs fixedStep
+    fmu_dir = "build/fmus"      # where the FMUs are (built there when missing)
+    record = ["hull.zG", "hull.theta", "hull.a_cg", "hull.a_bow", "waves.eta_probe"]
+
+    [[cosim.components]]
+    name = "waves"
+    fmu = "RegularWave"         # an FMU name in fmu_dir, or a path to a .fmu
+    parameters = { height = 0.0254, wavelength = 3.429 }
+
+    [[cosim.connections]]
+    from = "waves"
+    to = "hull"
+    variables = "wave.*"        # equal names, glob; or a list of names, or "out_name -> in_name" pairs
+"""
+from __future__ import annotations
+
+import fnmatch
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..geometry import DefinitionError, require
+
+ALGORITHMS = ("gauss_seidel", "jacobi")
+
+
+@dataclass
+class Component:
+    name: str
+    fmu: str
+    parameters: dict = field(default_factory=dict)
+
+
+@dataclass
+class Connection:
+    src: str
+    dst: str
+    variables: list[str] | str  # glob pattern, list of names, or list of "a -> b"
+
+
+@dataclass
+class System:
+    components: list[Component]
+    connections: list[Connection]
+    step: float
+    stop_time: float
+    algorithm: str = "gauss_seidel"
+    fmu_dir: Path = Path("build/fmus")
+    record: list[str] = field(default_factory=list)
+
+    def component(self, name: str) -> Component:
+        for c in self.components:
+            if c.name == name:
+                return c
+        raise DefinitionError(f"cosim: no component named {name!r} (have {[c.name for c in self.components]})")
+
+    def fmu_path(self, comp: Component) -> Path:
+        p = Path(comp.fmu)
+        return p if p.suffix == ".fmu" else self.fmu_dir / f"{comp.fmu}.fmu"
+
+    def pairs(self, conn: Connection, outputs: list[str], inputs: list[str]) -> list[tuple[str, str]]:
+        """The (output name, input name) pairs of a connection, given the two FMUs' variables."""
+        v = conn.variables
+        if isinstance(v, str):
+            out = [(n, n) for n in outputs if fnmatch.fnmatchcase(n, v) and n in inputs]
+        else:
+            out = []
+            for item in v:
+                a, _, b = item.partition("->")
+                a, b = a.strip(), (b.strip() or a.strip())
+                require(a in outputs, f"cosim.connections {conn.src}->{conn.dst}", a, f"an output of {conn.src}")
+                require(b in inputs, f"cosim.connections {conn.src}->{conn.dst}", b, f"an input of {conn.dst}")
+                out.append((a, b))
+        require(bool(out), f"cosim.connections {conn.src}->{conn.dst}", v, "matching at least one output/input pair")
+        return out
+
+
+def system_from_dict(d: dict, base: Path | None = None) -> System:
+    require(isinstance(d, dict), "cosim", d, "a table")
+    allowed = {"step", "stop_time", "algorithm", "fmu_dir", "record", "components", "connections"}
+    for k in d:
+        require(k in allowed, f"cosim.{k}", d[k], f"a known key of [cosim]: {sorted(allowed)}")
+    step = d.get("step", 0.01)
+    stop = d.get("stop_time", 10.0)
+    for name, v in (("cosim.step", step), ("cosim.stop_time", stop)):
+        require(isinstance(v, (int, float)) and math.isfinite(v) and v > 0, name, v, "a number > 0 s")
+    alg = d.get("algorithm", "gauss_seidel")
+    require(alg in ALGORITHMS, "cosim.algorithm", alg, f"one of {list(ALGORITHMS)}")
+    comps = []
+    for i, c in enumerate(d.get("components", [])):
+        require(isinstance(c, dict) and isinstance(c.get("name"), str) and isinstance(c.get("fmu"), str),
+                f"cosim.components[{i}]", c, "a table with name and fmu")
+        require(isinstance(c.get("parameters", {}), dict), f"cosim.components[{i}].parameters", c.get("parameters"),
+                "a table")
+        comps.append(Component(c["name"], c["fmu"], dict(c.get("parameters", {}))))
+    require(bool(comps), "cosim.components", d.get("components"), "at least one component")
+    names = [c.name for c in comps]
+    require(len(set(names)) == len(names), "cosim.components", names, "unique names")
+    conns = []
+    for i, c in enumerate(d.get("connections", [])):
+        require(isinstance(c, dict) and c.get("from") in names and c.get("to") in names, f"cosim.connections[{i}]", c,
+                f"a table with from/to naming components {names}")
+        conns.append(Connection(c["from"], c["to"], c.get("variables", "*")))
+    fmu_dir = Path(d.get("fmu_dir", "build/fmus"))
+    if base is not None and not fmu_dir.is_absolute():
+        fmu_dir = (base / fmu_dir) if (base / fmu_dir).exists() else fmu_dir
+    rec = d.get("record", [])
+    require(isinstance(rec, list), "cosim.record", rec, "a list of 'component.variable'")
+    return System(comps, conns, float(step), float(stop), alg, fmu_dir, list(rec))

@@ -1,0 +1,113 @@
+"""What every FMU slave of the project shares: declaring variables with explicit causality,
+variability, units and ranges (pythonfmu writes neither units nor ranges: the build step adds
+them to modelDescription.xml from :attr:`PlaningSlave.meta`), validated setters that refuse bad
+input with a logged message, and logging.
+
+The slaves are thin adapters over the physics core (planing.*): no physics here.
+"""
+from __future__ import annotations
+
+import math
+
+from pythonfmu import Fmi2Slave
+from pythonfmu.enums import Fmi2Causality as C
+from pythonfmu.enums import Fmi2Initial as Init
+from pythonfmu.enums import Fmi2Status
+from pythonfmu.enums import Fmi2Variability as Var
+from pythonfmu.variables import Boolean, Integer, Real, String
+
+NMAX_WAVES = 64  # wave components an FMU can carry (indexed scalars wave.a[1..64] ...)
+WAVE_FIELDS = (("a", "m", "amplitude"), ("omega", "rad/s", "circular frequency"),
+               ("k", "rad/m", "wave number"), ("phase", "rad", "phase"),
+               ("heading", "rad", "heading, 0 = head seas, pi/2 = from starboard"))
+
+# unit -> (SI base-unit exponents, display units {name: factor}); displayValue = factor * value
+UNITS = {
+    "m": ({"m": 1}, {}),
+    "m/s": ({"m": 1, "s": -1}, {"knot": 1.0 / 0.514444}),
+    "m/s2": ({"m": 1, "s": -2}, {"g": 1.0 / 9.80665}),
+    "rad": ({"rad": 1}, {"deg": 180.0 / math.pi}),
+    "rad/s": ({"rad": 1, "s": -1}, {"deg/s": 180.0 / math.pi}),
+    "rad/s2": ({"rad": 1, "s": -2}, {"deg/s2": 180.0 / math.pi}),
+    "rad/m": ({"rad": 1, "m": -1}, {}),
+    "s": ({"s": 1}, {}),
+    "N": ({"kg": 1, "m": 1, "s": -2}, {}),
+    "N.m": ({"kg": 1, "m": 2, "s": -2}, {}),
+    "N/m": ({"kg": 1, "s": -2}, {}),
+    "kg": ({"kg": 1}, {}),
+    "kg.m": ({"kg": 1, "m": 1}, {}),
+    "kg.m2": ({"kg": 1, "m": 2}, {}),
+    "kg/m3": ({"kg": 1, "m": -3}, {}),
+    "m2/s": ({"m": 2, "s": -1}, {}),
+    "m2": ({"m": 2}, {}),
+    "1": ({}, {}),
+}
+DISPLAY = {"rad": "deg", "rad/s": "deg/s", "rad/s2": "deg/s2", "m/s2": "g"}
+
+
+class InputRefused(ValueError):
+    """A value set on the FMU is outside its allowed range (the FMU returns fmi2Error)."""
+
+
+class PlaningSlave(Fmi2Slave):
+    """Base of the project's slaves.  Subclasses call :meth:`declare` for every variable."""
+
+    author = "planing contributors"
+    license = "MIT"
+    version = "0.1.0"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.meta: dict[str, dict] = {}
+
+    # --- declarations ------------------------------------------------------------------------------
+    def declare(self, kind, name, causality, *, getter, setter=None, start=None, unit=None, lo=None, hi=None,
+                description="", variability=None):
+        """Register a variable with explicit variability (parameters fixed, Real outputs and
+        inputs continuous, Integer/Boolean/String inputs and outputs discrete)."""
+        cls = {"real": Real, "integer": Integer, "boolean": Boolean, "string": String}[kind]
+        caus = {"parameter": C.parameter, "input": C.input, "output": C.output}[causality]
+        if variability is None:
+            if causality == "parameter":
+                variability = Var.fixed
+            elif kind == "real":
+                variability = Var.continuous
+            else:
+                variability = Var.discrete
+        initial = {"parameter": Init.exact, "input": None, "output": Init.calculated}[causality]
+        kw = dict(causality=caus, variability=variability, description=description, getter=getter)
+        if initial is not None:
+            kw["initial"] = initial
+        if setter is not None:
+            kw["setter"] = setter
+        self.register_variable(cls(name, **kw), nested=False)
+        self.meta[name] = {"unit": unit if kind == "real" else None, "min": lo, "max": hi}
+
+    def param(self, kind, name, attr, *, unit=None, lo=None, hi=None, lo_open=False, hi_open=False, choices=None,
+              description=""):
+        """A parameter stored in self.<attr>, validated when set."""
+        def setter(v, attr=attr, name=name):
+            self._check(name, v, kind, lo, hi, lo_open, hi_open, choices)
+            setattr(self, attr, v)
+        self.declare(kind, name, "parameter", getter=lambda attr=attr: getattr(self, attr), setter=setter,
+                     unit=unit, lo=lo, hi=hi, description=description)
+
+    def _check(self, name, v, kind, lo=None, hi=None, lo_open=False, hi_open=False, choices=None):
+        if kind == "real" and not math.isfinite(v):
+            self._refuse(name, v, "finite")
+        if choices is not None and v not in choices:
+            self._refuse(name, v, f"one of {sorted(choices)}")
+        if lo is not None and (v < lo or (lo_open and v == lo)):
+            self._refuse(name, v, f"{'>' if lo_open else '>='} {lo}")
+        if hi is not None and (v > hi or (hi_open and v == hi)):
+            self._refuse(name, v, f"{'<' if hi_open else '<='} {hi}")
+
+    def _refuse(self, name, v, allowed):
+        msg = f"{self.instance_name}: {name} = {v!r} refused: must be {allowed}"
+        self.log(msg, Fmi2Status.error)
+        raise InputRefused(msg)
+
+    def discard(self, why: str) -> bool:
+        """Log why the step is refused and return False (the host sees fmi2Discard)."""
+        self.log(f"{self.instance_name}: step discarded: {why}", Fmi2Status.discard)
+        return False

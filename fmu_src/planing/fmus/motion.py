@@ -1,0 +1,123 @@
+"""The PrescribedMotion FMU slave: drives a body through a motion and outputs it with its
+derivatives under the names the hull FMU takes in prescribed mode (motion.zG, motion.theta,
+motion.zG_dot, motion.theta_dot, motion.zG_ddot, motion.theta_ddot, motion.xG_dot).
+
+kind ``steady``: fixed zG0, theta0 at forward speed xG_dot (seed Table 6.1);
+``constant_velocity``: zG = zG0 + zG_dot0 t (Table 6.2); ``constant_acceleration``:
+zG = zG0 + zG_dot0 t + zG_ddot0 t^2/2 (Tables 6.3-6.4); ``table``: a CSV file with columns
+time, zG, theta [, xG_dot] (SI, radians), differentiated smoothly through a cubic spline
+(``smoothing`` = 0: interpolating; > 0: scipy's smoothing spline with that lambda), ends held.
+"""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+from pythonfmu.enums import Fmi2Status
+from scipy.interpolate import CubicSpline, make_smoothing_spline
+
+from ..geometry import DefinitionError
+from .base import PlaningSlave
+from .hull import MOTION
+
+KINDS = {"steady", "constant_velocity", "constant_acceleration", "table"}
+
+
+def read_motion_table(path: Path) -> dict[str, np.ndarray]:
+    """Read a motion CSV (header: time, zG, theta[, xG_dot]); lines starting with # are comments."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(line for line in f if not line.lstrip().startswith("#")))
+    if not rows:
+        raise DefinitionError(f"table_file {str(path)!r}: no rows")
+    cols = {}
+    for key in ("time", "zG", "theta", "xG_dot"):
+        if key in rows[0]:
+            try:
+                cols[key] = np.array([float(r[key]) for r in rows])
+            except ValueError as e:
+                raise DefinitionError(f"table_file {str(path)!r}: column {key}: {e}") from None
+    for key in ("time", "zG", "theta"):
+        if key not in cols:
+            raise DefinitionError(f"table_file {str(path)!r}: column {key!r} missing (need time, zG, theta)")
+    t = cols["time"]
+    if t.size < 4 or not np.all(np.diff(t) > 0) or not all(np.all(np.isfinite(c)) for c in cols.values()):
+        raise DefinitionError(f"table_file {str(path)!r}: time must be >= 4 strictly increasing finite values")
+    return cols
+
+
+class PrescribedMotionSlave(PlaningSlave):
+    """Prescribed rigid-body motion (heave, pitch, forward speed) and its derivatives."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.description = "Prescribed motion: drops, steady, or a smoothed table; outputs motion.* for a body FMU"
+        self.kind = "steady"
+        self.zG0 = 0.0
+        self.theta0 = 0.0
+        self.zG_dot0 = 0.0
+        self.zG_ddot0 = 0.0
+        self.xG_dot = 0.0
+        self.table_file = ""
+        self.smoothing = 0.0
+        self.time = 0.0
+        self.splines = None
+        P = self.param
+        P("string", "kind", "kind", choices=KINDS, description="steady | constant_velocity | constant_acceleration | table")
+        P("real", "zG0", "zG0", unit="m", description="initial CG position, z down")
+        P("real", "theta0", "theta0", unit="rad", lo=-0.6, hi=0.6, description="trim")
+        P("real", "zG_dot0", "zG_dot0", unit="m/s", description="initial vertical velocity, + down")
+        P("real", "zG_ddot0", "zG_ddot0", unit="m/s2", description="vertical acceleration, + down")
+        P("real", "xG_dot", "xG_dot", unit="m/s", lo=0.0, description="forward speed")
+        P("string", "table_file", "table_file", description="CSV: time, zG, theta[, xG_dot] (kind = table)")
+        P("real", "smoothing", "smoothing", lo=0.0, description="spline smoothing lambda; 0 = interpolate")
+        self.values = np.zeros(len(MOTION))
+        for j, (name, unit, desc) in enumerate(MOTION):
+            self.declare("real", f"motion.{name}", "output", unit=unit, description=desc,
+                         getter=lambda j=j: float(self._motion()[j]))
+
+    def exit_initialization_mode(self):
+        if self.kind == "table":
+            p = Path(self.table_file)
+            if not p.is_absolute() and not p.exists() and self.resources:
+                p = Path(self.resources) / p
+            try:
+                cols = read_motion_table(p)
+            except (OSError, DefinitionError) as e:
+                self.log(f"{self.instance_name}: {e}", Fmi2Status.error)
+                raise
+            t = cols["time"]
+            fit = (lambda y: CubicSpline(t, y)) if self.smoothing == 0 else (
+                lambda y: make_smoothing_spline(t, y, lam=self.smoothing))
+            self.splines = {k: fit(cols[k]) for k in ("zG", "theta")}
+            self.t_range = (t[0], t[-1])
+            self.speed_col = cols.get("xG_dot")
+            self.t_table = t
+
+    def _motion(self):
+        t = self.time
+        v = self.values
+        if self.kind == "table" and self.splines is not None:
+            tc = min(max(t, self.t_range[0]), self.t_range[1])
+            inside = self.t_range[0] <= t <= self.t_range[1]
+            for j, k in ((0, "zG"), (1, "theta")):
+                s = self.splines[k]
+                v[j] = s(tc)
+                v[j + 2] = s.derivative(1)(tc) if inside else 0.0
+                v[j + 4] = s.derivative(2)(tc) if inside else 0.0
+            v[6] = np.interp(tc, self.t_table, self.speed_col) if self.speed_col is not None else self.xG_dot
+            return v
+        a = self.zG_ddot0 if self.kind == "constant_acceleration" else 0.0
+        w = self.zG_dot0 if self.kind in ("constant_velocity", "constant_acceleration") else 0.0
+        v[0] = self.zG0 + w * t + 0.5 * a * t * t
+        v[1] = self.theta0
+        v[2] = w + a * t
+        v[3] = 0.0
+        v[4] = a
+        v[5] = 0.0
+        v[6] = self.xG_dot
+        return v
+
+    def do_step(self, current_time, step_size):
+        self.time = current_time + step_size
+        return True

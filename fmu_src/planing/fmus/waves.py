@@ -1,0 +1,126 @@
+"""Wave-generator FMU slaves: RegularWave and IrregularSea.  Their outputs are the wave
+components under the same indexed names the hull FMU takes as inputs (wave.n, wave.a[i],
+wave.omega[i], wave.k[i], wave.phase[i], wave.heading[i]), so connecting a generator to a hull
+is a one-to-one wiring of equal names, and the elevation at a probe point (eta_probe, up +).
+The components come from planing.sea (the same code the native runs use).
+"""
+from __future__ import annotations
+
+
+import numpy as np
+from pythonfmu.enums import Fmi2Status
+
+from ..geometry import G_STANDARD, DefinitionError
+from ..hydro.strip import ramp
+from ..sea import SPECTRA, WaveComponents, regular_wave, spectrum_components, zarnick_ten_component
+from .base import NMAX_WAVES, WAVE_FIELDS, PlaningSlave
+
+
+class WaveSlave(PlaningSlave):
+    """Common part: component outputs, the probe, the ramp of the probe elevation."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.time = 0.0
+        self.probe_x = 0.0
+        self.ramp_time = 0.0
+        self.gravity = G_STANDARD
+        self.waves = WaveComponents.calm()
+        self.table = np.zeros((len(WAVE_FIELDS), NMAX_WAVES))
+        self.n = 0
+
+    def declare_outputs(self):
+        self.param("real", "probe_x", "probe_x", unit="m", description="earth x of the elevation probe")
+        self.param("real", "ramp_time", "ramp_time", unit="s", lo=0.0,
+                   description="ramp of the probe elevation (give the hull the same ramp_time)")
+        self.param("real", "gravity", "gravity", unit="m/s2", lo=0.0, lo_open=True, description="gravity")
+        self.declare("integer", "wave.n", "output", getter=lambda: self.n, description="number of components")
+        for f, (name, unit, desc) in enumerate(WAVE_FIELDS):
+            for i in range(NMAX_WAVES):
+                self.declare("real", f"wave.{name}[{i + 1}]", "output", unit=unit, description=f"component {desc}",
+                             getter=lambda f=f, i=i: float(self.table[f, i]))
+        self.declare("real", "eta_probe", "output", unit="m", getter=self._eta,
+                     description="wave elevation at the probe, up +")
+
+    def make_waves(self) -> WaveComponents:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def exit_initialization_mode(self):
+        try:
+            w = self.make_waves()
+        except (DefinitionError, ValueError) as e:
+            self.log(f"{self.instance_name}: {e}", Fmi2Status.error)
+            raise
+        if w.n > NMAX_WAVES:
+            msg = f"{self.instance_name}: {w.n} components: at most {NMAX_WAVES}"
+            self.log(msg, Fmi2Status.error)
+            raise DefinitionError(msg)
+        self.waves = w
+        self.n = w.n
+        self.table[:] = 0.0
+        for f, (name, _, _) in enumerate(WAVE_FIELDS):
+            self.table[f, : w.n] = getattr(w, name)
+
+    def _eta(self):
+        R, _ = ramp(self.time, self.ramp_time)
+        return float(R * self.waves.elevation(self.probe_x, self.time))
+
+    def do_step(self, current_time, step_size):
+        self.time = current_time + step_size
+        return True
+
+
+class RegularWaveSlave(WaveSlave):
+    """A regular deep-water wave (one component)."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.description = "Regular deep-water wave: components for the hull FMUs and a probe"
+        self.height = 0.0254
+        self.wavelength = 3.429
+        self.phase = 0.0
+        self.heading = 0.0
+        self.param("real", "height", "height", unit="m", lo=0.0, description="wave height H (crest to trough)")
+        self.param("real", "wavelength", "wavelength", unit="m", lo=0.0, lo_open=True, description="wave length")
+        self.param("real", "phase", "phase", unit="rad", description="phase")
+        self.param("real", "heading", "heading", unit="rad", description="heading, 0 = head seas")
+        self.declare_outputs()
+
+    def make_waves(self):
+        return regular_wave(self.height, wavelength=self.wavelength, phase=self.phase, heading=self.heading,
+                            g=self.gravity)
+
+
+class IrregularSeaSlave(WaveSlave):
+    """An irregular sea: Zarnick's ten components or a discretised spectrum, seeded phases."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.description = "Irregular sea (Zarnick 10-component PM, PM, ITTC, JONSWAP): components and a probe"
+        self.spectrum = "zarnick10"
+        self.significant_height = 0.1
+        self.peak_period = 1.5
+        self.components = 10
+        self.seed = 0
+        self.gamma = 3.3
+        self.perturbation = 0.0
+        self.heading = 0.0
+        self.param("string", "spectrum", "spectrum", choices=set(SPECTRA) | {"zarnick10"},
+                   description="zarnick10 | pierson_moskowitz | bretschneider | ittc | jonswap")
+        self.param("real", "significant_height", "significant_height", unit="m", lo=0.0, lo_open=True)
+        self.param("real", "peak_period", "peak_period", unit="s", lo=0.0, lo_open=True,
+                   description="peak period (not used by the PM spectra, which follow from H1/3)")
+        self.param("integer", "components", "components", lo=1, hi=NMAX_WAVES, description="number of components")
+        self.param("integer", "seed", "seed", lo=0, description="random-phase seed")
+        self.param("real", "gamma", "gamma", lo=1.0, hi=10.0, description="JONSWAP peak enhancement")
+        self.param("real", "perturbation", "perturbation", lo=0.0, hi=1.0, hi_open=True,
+                   description="frequency perturbation, fraction of a bin")
+        self.param("real", "heading", "heading", unit="rad", description="heading, 0 = head seas")
+        self.declare_outputs()
+
+    def make_waves(self):
+        if self.spectrum == "zarnick10":
+            return zarnick_ten_component(self.significant_height, seed=self.seed, heading=self.heading, g=self.gravity)
+        return spectrum_components(self.spectrum, self.significant_height, tp=self.peak_period, n=int(self.components),
+                                   seed=int(self.seed), gamma=self.gamma, perturb=self.perturbation,
+                                   heading=self.heading, g=self.gravity)
