@@ -29,3 +29,11 @@ def wedge():
 
 def calm(hull, ns=80, speed=None, **opts):
     return Model(hull, ns, speed or hull.design_speed, WaveComponents.calm(), ModelOptions(**opts))
+
+
+@pytest.fixture(scope="session")
+def fmus(tmp_path_factory):
+    """Every FMU of the project, built once per test session (planing.fmus.build)."""
+    from planing.fmus.build import build_all
+    d = tmp_path_factory.mktemp("fmus")
+    return {p.stem: p for p in build_all(d)}

@@ -74,6 +74,7 @@ def _set(inst: Instance, name: str, value):
         raise DefinitionError(f"{inst.name}: no variable {name!r} in {inst.md.modelName}")
     vr = [v.valueReference]
     s = inst.slave
+    n_log = len(inst.log)
     try:
         if v.type == "Real":
             s.setReal(vr, [float(value)])
@@ -85,6 +86,9 @@ def _set(inst: Instance, name: str, value):
             s.setString(vr, [str(value)])
     except Exception as e:  # fmpy raises FMICallException on fmi2Error
         raise CosimError(f"{inst.name}.{name} = {value!r} refused: {_last(inst) or e}") from None
+    errors = [m for st, _, m in inst.log[n_log:] if st >= 3]   # our FMUs log a refusal (see fmus.base)
+    if errors:
+        raise CosimError(errors[-1])
 
 
 def _last(inst: Instance) -> str:

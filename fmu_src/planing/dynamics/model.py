@@ -157,10 +157,12 @@ class Model:
         out.update({"Q_z": float(o[S.O_QZ]), "Q_theta": float(o[S.O_QT])})
         return out
 
-    def sectional_loads(self, t: float, y) -> np.ndarray:
-        """Sectional hydrodynamic force per unit length (N/m) at each station, seed Fig. 3.4."""
+    def sectional_loads(self, t: float, y, accelerations=None) -> np.ndarray:
+        """Sectional hydrodynamic force per unit length (N/m) at each station, seed Fig. 3.4;
+        the accelerations (zG_ddot, theta_ddot) are solved, or given for a prescribed motion."""
+        zdd, tdd = (0.0, 0.0) if accelerations is None else map(float, accelerations)
         S.sectional_loads(t, np.ascontiguousarray(y, dtype=float), self.st, self.wv, self.p, self.wk,
-                          self.o, self.Am, self.Bv, self.ydot)
+                          self.o, self.Am, self.Bv, self.ydot, accelerations is not None, zdd, tdd)
         return self.wk[S.K_FH].copy()
 
 

@@ -4,6 +4,13 @@ them to modelDescription.xml from :attr:`PlaningSlave.meta`), validated setters 
 input with a logged message, and logging.
 
 The slaves are thin adapters over the physics core (planing.*): no physics here.
+
+Refused input.  pythonfmu 0.7.0 offers no safe way to return fmi2Error from a setter: an
+exception raised in a setter comes back as fmi2Fatal, and logging before raising corrupts the
+interpreter (a crash at the next garbage collection).  So a refused value is logged with status
+error, is NOT applied, and the instance refuses to step (fmi2Discard, reason logged) until a
+valid value is set for that variable; initialisation with a refused parameter fails the same
+way.
 """
 from __future__ import annotations
 
@@ -45,10 +52,6 @@ UNITS = {
 DISPLAY = {"rad": "deg", "rad/s": "deg/s", "rad/s2": "deg/s2", "m/s2": "g"}
 
 
-class InputRefused(ValueError):
-    """A value set on the FMU is outside its allowed range (the FMU returns fmi2Error)."""
-
-
 class PlaningSlave(Fmi2Slave):
     """Base of the project's slaves.  Subclasses call :meth:`declare` for every variable."""
 
@@ -59,6 +62,8 @@ class PlaningSlave(Fmi2Slave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.meta: dict[str, dict] = {}
+        self.refused: dict[str, str] = {}   # variable -> message of a refused value still standing
+        self.fault = ""                      # why initialisation failed ('' when it did not)
 
     # --- declarations ------------------------------------------------------------------------------
     def declare(self, kind, name, causality, *, getter, setter=None, start=None, unit=None, lo=None, hi=None,
@@ -87,25 +92,37 @@ class PlaningSlave(Fmi2Slave):
               description=""):
         """A parameter stored in self.<attr>, validated when set."""
         def setter(v, attr=attr, name=name):
-            self._check(name, v, kind, lo, hi, lo_open, hi_open, choices)
-            setattr(self, attr, v)
+            if self._check(name, v, kind, lo, hi, lo_open, hi_open, choices):
+                setattr(self, attr, v)
         self.declare(kind, name, "parameter", getter=lambda attr=attr: getattr(self, attr), setter=setter,
                      unit=unit, lo=lo, hi=hi, description=description)
 
-    def _check(self, name, v, kind, lo=None, hi=None, lo_open=False, hi_open=False, choices=None):
+    def _check(self, name, v, kind, lo=None, hi=None, lo_open=False, hi_open=False, choices=None) -> bool:
+        """True when v is allowed; otherwise log the refusal, remember it, return False."""
+        why = None
         if kind == "real" and not math.isfinite(v):
-            self._refuse(name, v, "finite")
-        if choices is not None and v not in choices:
-            self._refuse(name, v, f"one of {sorted(choices)}")
-        if lo is not None and (v < lo or (lo_open and v == lo)):
-            self._refuse(name, v, f"{'>' if lo_open else '>='} {lo}")
-        if hi is not None and (v > hi or (hi_open and v == hi)):
-            self._refuse(name, v, f"{'<' if hi_open else '<='} {hi}")
-
-    def _refuse(self, name, v, allowed):
-        msg = f"{self.instance_name}: {name} = {v!r} refused: must be {allowed}"
+            why = "finite"
+        elif choices is not None and v not in choices:
+            why = f"one of {sorted(choices)}"
+        elif lo is not None and (v < lo or (lo_open and v == lo)):
+            why = f"{'>' if lo_open else '>='} {lo}"
+        elif hi is not None and (v > hi or (hi_open and v == hi)):
+            why = f"{'<' if hi_open else '<='} {hi}"
+        if why is None:
+            self.refused.pop(name, None)
+            return True
+        msg = f"{self.instance_name}: {name} = {v!r} refused: must be {why}"
+        self.refused[name] = msg
         self.log(msg, Fmi2Status.error)
-        raise InputRefused(msg)
+        return False
+
+    def refused_inputs(self) -> str:
+        """The refusals still standing ('' when none)."""
+        return "; ".join(self.refused.values())
+
+    def blocked(self) -> str:
+        """Why the instance must not step now: a failed initialisation or refused inputs."""
+        return self.fault or self.refused_inputs()
 
     def discard(self, why: str) -> bool:
         """Log why the step is refused and return False (the host sees fmi2Discard)."""

@@ -154,38 +154,43 @@ class HullSlave(PlaningSlave):
 
     # --- setters -----------------------------------------------------------------------------------
     def _set_wave_n(self, v):
-        self._check("wave.n", v, "integer", 0, NMAX_WAVES)
-        self.wave_n = int(v)
-        self._waves_dirty = self._dirty = True
+        if self._check("wave.n", v, "integer", 0, NMAX_WAVES):
+            self.wave_n = int(v)
+            self._waves_dirty = self._dirty = True
 
     def _set_wave(self, f, i, v):
         name = f"wave.{WAVE_FIELDS[f][0]}[{i + 1}]"
-        self._check(name, v, "real", 0.0 if f in (0, 1, 2) else None)
-        if self.wave[f, i] != v:
+        if self._check(name, v, "real", 0.0 if f in (0, 1, 2) else None) and self.wave[f, i] != v:
             self.wave[f, i] = v
             self._waves_dirty = self._dirty = True
 
     def _set_input(self, attr, v):
-        self._check(attr, v, "real")
-        setattr(self, attr, float(v))
-        self._dirty = True
+        if self._check(attr, v, "real"):
+            setattr(self, attr, float(v))
+            self._dirty = True
 
     def _set_motion(self, j, v):
-        self._check(f"motion.{MOTION[j][0]}", v, "real", 0.0 if j == 6 else None)
-        self.motion[j] = v
-        self._dirty = True
+        if self._check(f"motion.{MOTION[j][0]}", v, "real", 0.0 if j == 6 else None):
+            self.motion[j] = v
+            self._dirty = True
 
     def _set_section_x(self, k, v):
-        self._check(f"section.x[{k + 1}]", v, "real", 0.0, self.hull.length)
-        self.section_x[k] = v
+        if self._check(f"section.x[{k + 1}]", v, "real", 0.0, self.hull.length):
+            self.section_x[k] = v
 
     # --- life cycle ----------------------------------------------------------------------------------
     def exit_initialization_mode(self):
-        try:
-            self._build()
-        except (DefinitionError, ValueError) as e:
-            self.log(f"{self.instance_name}: initialisation failed: {e}", Fmi2Status.error)
-            raise
+        self.fault = ""
+        if self.refused:
+            self.fault = f"initialisation with refused values: {self.refused_inputs()}"
+        else:
+            try:
+                self._build()
+            except (DefinitionError, ValueError) as e:
+                self.fault = f"initialisation failed: {e}"
+        if self.fault:
+            self.model = None
+            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
 
     def _build(self):
         if self.mode == "free" and not self.speed > 0:
@@ -235,6 +240,8 @@ class HullSlave(PlaningSlave):
             m.p[S.P_XG0] = self.xG - U * self.time
 
     def do_step(self, current_time, step_size):
+        if self.blocked():
+            return self.discard(self.blocked())
         if self.model is None:
             return self.discard("do_step before exit_initialization_mode")
         if not (math.isfinite(step_size) and step_size > 0):
@@ -306,8 +313,10 @@ class HullSlave(PlaningSlave):
             return 0.0
         if self._sections_dirty:
             m = self.model
-            y = self.y if self.mode == "free" else np.ascontiguousarray(self.motion[:4])
-            f = m.sectional_loads(self.time, y)
+            if self.mode == "free":
+                f = m.sectional_loads(self.time, self.y)
+            else:
+                f = m.sectional_loads(self.time, np.ascontiguousarray(self.motion[:4]), self.motion[4:6])
             self.sections[:] = np.interp(self.section_x, m.x, f)
             self._sections_dirty = False
         return float(self.sections[k])

@@ -77,6 +77,11 @@ class PrescribedMotionSlave(PlaningSlave):
                          getter=lambda j=j: float(self._motion()[j]))
 
     def exit_initialization_mode(self):
+        self.fault = ""
+        if self.refused:
+            self.fault = f"initialisation with refused values: {self.refused_inputs()}"
+            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
+            return
         if self.kind == "table":
             p = Path(self.table_file)
             if not p.is_absolute() and not p.exists() and self.resources:
@@ -84,8 +89,9 @@ class PrescribedMotionSlave(PlaningSlave):
             try:
                 cols = read_motion_table(p)
             except (OSError, DefinitionError) as e:
-                self.log(f"{self.instance_name}: {e}", Fmi2Status.error)
-                raise
+                self.fault = f"initialisation failed: {e}"
+                self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
+                return
             t = cols["time"]
             fit = (lambda y: CubicSpline(t, y)) if self.smoothing == 0 else (
                 lambda y: make_smoothing_spline(t, y, lam=self.smoothing))
@@ -119,5 +125,7 @@ class PrescribedMotionSlave(PlaningSlave):
         return v
 
     def do_step(self, current_time, step_size):
+        if self.blocked():
+            return self.discard(self.blocked())
         self.time = current_time + step_size
         return True

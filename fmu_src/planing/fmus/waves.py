@@ -46,15 +46,16 @@ class WaveSlave(PlaningSlave):
         raise NotImplementedError
 
     def exit_initialization_mode(self):
+        self.fault = ""
         try:
-            w = self.make_waves()
+            w = self.make_waves() if not self.refused else None
         except (DefinitionError, ValueError) as e:
-            self.log(f"{self.instance_name}: {e}", Fmi2Status.error)
-            raise
-        if w.n > NMAX_WAVES:
-            msg = f"{self.instance_name}: {w.n} components: at most {NMAX_WAVES}"
-            self.log(msg, Fmi2Status.error)
-            raise DefinitionError(msg)
+            self.fault = f"initialisation failed: {e}"
+        if self.refused:
+            self.fault = f"initialisation with refused values: {self.refused_inputs()}"
+        if self.fault:
+            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
+            return
         self.waves = w
         self.n = w.n
         self.table[:] = 0.0
@@ -66,6 +67,8 @@ class WaveSlave(PlaningSlave):
         return float(R * self.waves.elevation(self.probe_x, self.time))
 
     def do_step(self, current_time, step_size):
+        if self.blocked():
+            return self.discard(self.blocked())
         self.time = current_time + step_size
         return True
 

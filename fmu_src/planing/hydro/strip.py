@@ -517,14 +517,19 @@ def strip_prescribed(t, y, zdd, tdd, st, wv, p, wk, o, Am, Bv):
 
 
 @njit(cache=True, fastmath=FAST)
-def sectional_loads(t, y, st, wv, p, wk, o, Am, Bv, ydot):
-    """Evaluate the RHS and fill wk[K_FH] with the sectional hydrodynamic force per unit length
-    (continuous form, including the acceleration part and C_tr), for load-distribution plots
-    (seed Figure 3.4).  The distribution always uses the continuous d(m_a V)/dx'."""
-    strip_rhs(t, y, ydot, st, wv, p, wk, o, Am, Bv)
+def sectional_loads(t, y, st, wv, p, wk, o, Am, Bv, ydot, prescribed, zdd, tdd):
+    """Fill wk[K_FH] with the sectional hydrodynamic force per unit length (continuous form,
+    with the acceleration part and C_tr), for load-distribution plots (seed Figure 3.4) and the
+    FMU's sectional-load outputs.  The accelerations are solved from the equations of motion, or,
+    when ``prescribed``, the given zdd, tdd.  The distribution always uses the continuous
+    d(m_a V)/dx'."""
+    if prescribed:
+        strip_prescribed(t, y, zdd, tdd, st, wv, p, wk, o, Am, Bv)
+    else:
+        strip_rhs(t, y, ydot, st, wv, p, wk, o, Am, Bv)
+        zdd = ydot[2]
+        tdd = ydot[3]
     c = math.cos(y[1])
-    zdd = ydot[2]
-    tdd = ydot[3]
     for i in range(st.shape[1]):
         xp = st[S_X, i]
         vdot = wk[K_VDR, i] + c * zdd - xp * tdd

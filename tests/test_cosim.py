@@ -1,0 +1,122 @@
+"""Co-simulation: the Fridsma B regular-wave case through the native runner, through the FMUs
+in the fmpy master and through the FMUs in libcosim must agree to solver tolerance; OSP and SSP
+exports; a prescribed-motion system."""
+import math
+from xml.etree import ElementTree as ET
+
+import numpy as np
+import pytest
+
+from planing.cosim.master import run_fmpy
+from planing.cosim.osp import export_osp, export_ssd, run_libcosim
+from planing.cosim.system import system_from_dict
+from planing.dynamics.model import Model, ModelOptions
+from planing.geometry import load_hull
+from planing.sea import regular_wave
+from planing.simulate import run
+
+T_END = 8.0
+
+
+def _system(fmus, algorithm="gauss_seidel", stop=T_END):
+    h = load_hull("FridsmaB")
+    return system_from_dict({
+        "step": 0.01, "stop_time": stop, "algorithm": algorithm, "fmu_dir": str(fmus["FridsmaB"].parent),
+        "record": ["hull.zG", "hull.theta", "hull.a_bow", "hull.F_h", "waves.eta_probe"],
+        "components": [{"name": "waves", "fmu": "RegularWave",
+                        "parameters": {"height": 0.111 * h.beam, "wavelength": 3 * h.length}},
+                       {"name": "hull", "fmu": "FridsmaB", "parameters": {"ramp_time": 1.5}}],
+        "connections": [{"from": "waves", "to": "hull", "variables": "wave.*"}]})
+
+
+@pytest.fixture(scope="module")
+def three_paths(fmus, tmp_path_factory):
+    h = load_hull("FridsmaB")
+    w = regular_wave(0.111 * h.beam, wavelength=3 * h.length)
+    native = run(Model(h, 80, h.design_speed, w, ModelOptions(ramp_time=1.5)), T_END, dt=0.002, record_dt=0.01)
+    fm = run_fmpy(_system(fmus))
+    lc = run_libcosim(_system(fmus), tmp_path_factory.mktemp("osp"))
+    return native, fm, lc
+
+
+def test_native_fmpy_and_libcosim_agree(three_paths):
+    native, fm, lc = three_paths
+    assert fm.time.size == native.time.size
+    # fmpy master vs native: the same integration, bit for bit up to round-off
+    assert np.max(np.abs(fm["hull.zG"].values - native.zG.values)) < 1e-12
+    assert np.max(np.abs(fm["hull.theta"].values - native.theta.values)) < 1e-12
+    assert np.max(np.abs(fm["hull.a_bow"].values - native.a_bow.values * 9.80665)) < 1e-8
+    # libcosim reports from the first step on (fixedStep, Jacobi: the hull's first step sees the
+    # wave inputs of the initialisation exchange)
+    sel = np.searchsorted(fm.time.values, lc.time.values)
+    assert np.allclose(lc.time.values, fm.time.values[sel])
+    for k, tol in (("hull.zG", 1e-9), ("hull.theta", 1e-8), ("hull.a_bow", 1e-6), ("waves.eta_probe", 1e-12)):
+        assert np.max(np.abs(lc[k].values - fm[k].values[sel])) < tol, k
+    # and the case is not trivial: the hull moves in the wave
+    assert np.ptp(native.zG.values) > 0.01 and np.ptp(np.degrees(native.theta.values)) > 2.0
+
+
+def test_jacobi_equals_gauss_seidel_for_one_way_coupling(fmus, three_paths):
+    _, fm, _ = three_paths
+    jac = run_fmpy(_system(fmus, "jacobi", stop=2.0))
+    n = jac.time.size
+    assert np.max(np.abs(jac["hull.zG"].values - fm["hull.zG"].values[:n])) < 1e-9
+
+
+def test_osp_and_ssp_exports(fmus, tmp_path):
+    sysm = _system(fmus)
+    osp = ET.parse(export_osp(sysm, tmp_path)).getroot()
+    ns = {"o": "http://opensimulationplatform.com/MSMI/OSPSystemStructure"}
+    assert [s.get("name") for s in osp.find("o:Simulators", ns)] == ["waves", "hull"]
+    assert len(osp.find("o:Connections", ns)) == 1 + 5 * 64          # wave.n and 5 x 64 components
+    assert osp.find("o:BaseStepSize", ns).text == "0.01"
+    ssd = ET.parse(export_ssd(sysm, tmp_path)).getroot()
+    d = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
+    comps = ssd.find(f"{d}System/{d}Elements")
+    assert [c.get("name") for c in comps] == ["waves", "hull"]
+    assert len(ssd.find(f"{d}System/{d}Connections")) == 321
+    for c in comps:
+        assert (tmp_path / c.get("source")).resolve().exists()
+
+
+def test_prescribed_motion_drives_a_hull(fmus):
+    h = load_hull("FridsmaB")
+    sysm = system_from_dict({
+        "step": 0.005, "stop_time": 0.2, "fmu_dir": str(fmus["FridsmaB"].parent),
+        "record": ["drive.motion.zG", "hull.F_h", "hull.A_zz", "hull.L_k"],
+        "components": [{"name": "drive", "fmu": "PrescribedMotion",
+                        "parameters": {"kind": "constant_velocity", "zG0": -0.06, "zG_dot0": 0.5,
+                                       "theta0": math.radians(4), "xG_dot": h.design_speed}},
+                       {"name": "hull", "fmu": "FridsmaB", "parameters": {"mode": "prescribed"}}],
+        "connections": [{"from": "drive", "to": "hull", "variables": "motion.*"}]})
+    ds = run_fmpy(sysm)
+    core = Model(h, 80, h.design_speed, regular_wave(0.0, wavelength=1.0))
+    for i in (5, 20, 40):
+        t = float(ds.time.values[i])
+        y = [-0.06 + 0.5 * t, math.radians(4), 0.5, 0.0]
+        ref = core.prescribed_loads(t, y, 0.0, 0.0)
+        assert ds["hull.F_h"].values[i] == pytest.approx(ref["F_h"], rel=1e-10)
+    # the hull is driven into the water: wetted length and added mass grow
+    assert np.all(np.diff(ds["hull.L_k"].values[5:]) >= 0) and ds["hull.A_zz"].values[-1] > ds["hull.A_zz"].values[5]
+
+
+def test_cosim_scenario_end_to_end(tmp_path, fmus):
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[1]
+    text = (root / "scenarios" / "cosim_fridsma_b_regular.toml").read_text()
+    text = text.replace('fmu_dir = "build/fmus"', f'fmu_dir = "{fmus["FridsmaB"].parent}"')
+    text = text.replace("stop_time = 20.0", "stop_time = 2.0")
+    f = tmp_path / "cosim.toml"
+    f.write_text(text)
+    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(f), "-o", str(tmp_path / "out")],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr[-2000:]
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert s["kind"] == "cosim" and set(s) >= {"fmpy", "libcosim", "files"}
+    assert s["fmpy"]["final"]["hull.zG"] == pytest.approx(s["libcosim"]["final"]["hull.zG"], abs=1e-9)
+    for name in ("time_history_fmpy.nc", "time_history_libcosim.csv", "osp/OspSystemStructure.xml",
+                 "osp/SystemStructure.ssd", "time_history_fmpy.png"):
+        assert (tmp_path / "out" / name).exists(), name

@@ -1,0 +1,342 @@
+"""The FMUs as FMUs: validation, units, agreement with the native runner, communication-step
+independence, several instances in one process, reset, state rollback, refused inputs,
+discarded steps; the wave generators and the prescribed-motion driver."""
+import math
+import zipfile
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+from planing.cosim.master import _logger_callbacks
+from planing.dynamics.model import Model, ModelOptions
+from planing.geometry import load_hull, models_dir
+from planing.sea import regular_wave, zarnick_ten_component
+from planing.simulate import run
+
+ALL = sorted([p.stem for p in models_dir().glob("*.toml")] + ["RegularWave", "IrregularSea", "PrescribedMotion"])
+
+
+class Slave:
+    """A thin test harness over fmpy's FMU2Slave with variables by name and a captured log."""
+
+    _dirs = {}
+
+    def __init__(self, path, name="inst", **params):
+        self.md = read_model_description(str(path))
+        if path not in Slave._dirs:
+            Slave._dirs[path] = extract(str(path))
+        self.log = []
+        self.cb = _logger_callbacks(self.log)
+        self.s = FMU2Slave(guid=self.md.guid, unzipDirectory=Slave._dirs[path],
+                           modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.s.instantiate(callbacks=self.cb, loggingOn=True)
+        self.v = {v.name: v for v in self.md.modelVariables}
+        self.s.setupExperiment(startTime=0.0)
+        for k, val in params.items():
+            self.set(k, val)
+
+    def set(self, name, value):
+        v = self.v[name]
+        f = {"Real": self.s.setReal, "Integer": self.s.setInteger, "Boolean": self.s.setBoolean,
+             "String": self.s.setString}[v.type]
+        f([v.valueReference], [value])
+
+    def get(self, *names):
+        out = []
+        for n in names:
+            v = self.v[n]
+            f = {"Real": self.s.getReal, "Integer": self.s.getInteger}[v.type]
+            out.append(f([v.valueReference])[0])
+        return out if len(out) > 1 else out[0]
+
+    def init(self):
+        self.s.enterInitializationMode()
+        self.s.exitInitializationMode()
+        return self
+
+    def free(self):
+        self.s.terminate()
+        self.s.fmi2FreeInstance(self.s.component)
+
+
+def set_wave(sl, w):
+    sl.set("wave.n", w.n)
+    for i in range(w.n):
+        for f in ("a", "omega", "k", "phase", "heading"):
+            sl.set(f"wave.{f}[{i + 1}]", float(getattr(w, f)[i]))
+
+
+@pytest.fixture(scope="session")
+def wave_b():
+    h = load_hull("FridsmaB")
+    return h, regular_wave(0.111 * h.beam, wavelength=3 * h.length)
+
+
+def test_every_model_and_generator_has_an_fmu(fmus):
+    assert sorted(fmus) == ALL
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_fmpy_validate_reports_no_problem(fmus, name):
+    assert validate_fmu(str(fmus[name])) == []
+
+
+def test_units_and_display_units(fmus):
+    root = ET.fromstring(zipfile.ZipFile(fmus["FridsmaB"]).read("modelDescription.xml"))
+    units = {u.get("name"): u for u in root.find("UnitDefinitions")}
+    g = [d for d in units["m/s2"] if d.tag == "DisplayUnit"][0]
+    assert g.get("name") == "g" and float(g.get("factor")) == pytest.approx(1 / 9.80665)
+    deg = [d for d in units["rad"] if d.tag == "DisplayUnit"][0]
+    assert deg.get("name") == "deg" and float(deg.get("factor")) == pytest.approx(180 / math.pi)
+    md = read_model_description(str(fmus["FridsmaB"]))
+    v = {x.name: x for x in md.modelVariables}
+    assert v["theta"].unit == "rad" and v["theta"].displayUnit == "deg"
+    assert v["a_bow"].unit == "m/s2" and v["a_bow"].displayUnit == "g"
+    assert v["F_h"].unit == "N" and v["speed"].unit == "m/s"
+    assert v["Ns"].min == "10" or float(v["Ns"].min) == 10
+    # every output is an initial unknown
+    outs = [i for i, x in enumerate(md.modelVariables, 1) if x.causality == "output"]
+    assert sorted(u.variable.valueReference for u in md.initialUnknowns) == \
+        sorted(md.modelVariables[i - 1].valueReference for i in outs)
+
+
+def _fmu_run(path, w, t_end, step, name="hull", **params):
+    sl = Slave(path, name, ramp_time=1.5, **params)
+    set_wave(sl, w)
+    sl.init()
+    n = int(round(t_end / step))
+    out = [sl.get("zG", "theta", "a_bow")]
+    for k in range(n):
+        sl.s.doStep(currentCommunicationPoint=k * step, communicationStepSize=step)
+        out.append(sl.get("zG", "theta", "a_bow"))
+    sl.free()
+    return np.arange(n + 1) * step, np.array(out)
+
+
+def test_fmu_agrees_with_the_native_runner(fmus, wave_b):
+    h, w = wave_b
+    t, fm = _fmu_run(fmus["FridsmaB"], w, 6.0, 0.01)
+    ds = run(Model(h, 80, h.design_speed, w, ModelOptions(ramp_time=1.5)), 6.0, dt=0.002, record_dt=0.01)
+    assert np.allclose(ds.zG.values, fm[:, 0], rtol=0, atol=1e-12)
+    assert np.allclose(ds.theta.values, fm[:, 1], rtol=0, atol=1e-12)
+    assert np.allclose(ds.a_bow.values * 9.80665, fm[:, 2], rtol=0, atol=1e-8)
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "pca"])
+def test_results_do_not_depend_on_the_communication_step(fmus, wave_b, integrator):
+    h, w = wave_b
+    t1, a = _fmu_run(fmus["FridsmaB"], w, 4.0, 0.01, integrator=integrator)
+    t2, b = _fmu_run(fmus["FridsmaB"], w, 4.0, 0.002, integrator=integrator)
+    # identical up to round-off (the sub-step times are summed differently): 1e-12 m, 1e-12 rad,
+    # 1e-8 m/s^2 on a bow acceleration of several m/s^2
+    d = np.abs(a - b[::5]).max(axis=0)
+    assert d[0] < 1e-12 and d[1] < 1e-12 and d[2] < 1e-8, d
+
+
+def test_instances_do_not_interfere(fmus, wave_b):
+    h, w = wave_b
+    solo_b = _fmu_run(fmus["FridsmaB"], w, 2.0, 0.01)[1]
+    solo_j = _fmu_run(fmus["FridsmaJ"], w, 2.0, 0.01)[1]
+    solo_b2 = _fmu_run(fmus["FridsmaB"], w, 2.0, 0.01, Ns=60)[1]
+    s = [Slave(fmus["FridsmaB"], "b1", ramp_time=1.5), Slave(fmus["FridsmaJ"], "j", ramp_time=1.5),
+         Slave(fmus["FridsmaB"], "b2", ramp_time=1.5, Ns=60)]
+    for x in s:
+        set_wave(x, w)
+        x.init()
+    rows = [[x.get("zG", "theta", "a_bow")] for x in s]
+    for k in range(200):
+        for x, r in zip(s, rows):
+            x.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+            r.append(x.get("zG", "theta", "a_bow"))
+    for x in s:
+        x.free()
+    assert np.array_equal(np.array(rows[0]), solo_b)
+    assert np.array_equal(np.array(rows[1]), solo_j)
+    assert np.array_equal(np.array(rows[2]), solo_b2)
+    assert not np.allclose(solo_b, solo_b2)
+
+
+def test_reset_and_run_again(fmus, wave_b):
+    h, w = wave_b
+    sl = Slave(fmus["FridsmaB"], "r", ramp_time=1.5)
+    runs = []
+    for rep in range(2):
+        if rep:
+            sl.s.reset()
+            sl.s.setupExperiment(startTime=0.0)
+            sl.set("ramp_time", 1.5)
+        set_wave(sl, w)
+        sl.init()
+        r = []
+        for k in range(100):
+            sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+            r.append(sl.get("zG", "theta"))
+        runs.append(np.array(r))
+    sl.free()
+    assert np.array_equal(runs[0], runs[1])
+
+
+def test_state_rollback_and_serialisation(fmus, wave_b):
+    h, w = wave_b
+    sl = Slave(fmus["FridsmaB"], "st", ramp_time=1.5, integrator="pca")
+    set_wave(sl, w)
+    sl.init()
+    for k in range(50):
+        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+    state = sl.s.getFMUstate()
+    blob = sl.s.serializeFMUstate(state)
+    ahead = []
+    for k in range(50, 80):
+        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+        ahead.append(sl.get("zG", "theta", "a_bow"))
+    for restore in ("state", "bytes"):
+        if restore == "state":
+            sl.s.setFMUstate(state)
+        else:
+            sl.s.setFMUstate(sl.s.deSerializeFMUstate(blob))
+        again = []
+        for k in range(50, 80):
+            sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+            again.append(sl.get("zG", "theta", "a_bow"))
+        assert np.array_equal(np.array(ahead), np.array(again)), restore
+    sl.s.freeFMUstate(state)
+    sl.free()
+
+
+@pytest.mark.parametrize("name,value,needle", [
+    ("speed", -1.0, "speed = -1.0 refused: must be >= 0.0"),
+    ("Ns", 5, "Ns = 5 refused: must be >= 10"),
+    ("dt", float("nan"), "dt = nan refused: must be finite"),
+    ("integrator", "euler", "integrator = 'euler' refused"),
+    ("wave.a[1]", float("inf"), "wave.a[1] = inf refused: must be finite"),
+    ("wave.omega[3]", -2.0, "wave.omega[3] = -2.0 refused"),
+    ("wave.n", 65, "wave.n = 65 refused: must be <= 64"),
+])
+def test_bad_inputs_are_refused_with_a_logged_reason(fmus, name, value, needle):
+    """A refused value is logged with status error and not applied; the instance then refuses
+    to initialise or to step (fmi2Discard, reason logged) until the value is corrected
+    (pythonfmu 0.7.0 cannot return fmi2Error from a setter safely: see planing.fmus.base)."""
+    from fmpy.fmi1 import FMICallException
+    sl = Slave(fmus["FridsmaB"], "bad")
+    before = sl.get(name) if sl.v[name].type in ("Real", "Integer") else None
+    sl.set(name, value)
+    assert any(st == 3 and needle in m for st, _, m in sl.log), sl.log
+    if before is not None:
+        assert sl.get(name) == before           # not applied
+    sl.init()
+    with pytest.raises(FMICallException):
+        sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    assert any("refused" in m and name in m for st, _, m in sl.log if st == 2), sl.log
+    sl.free()
+
+
+def test_a_corrected_input_lifts_the_refusal(fmus, wave_b):
+    h, w = wave_b
+    sl = Slave(fmus["FridsmaB"], "fix")
+    set_wave(sl, w)
+    sl.init()
+    sl.set("F_ext", float("nan"))
+    from fmpy.fmi1 import FMICallException
+    with pytest.raises(FMICallException):
+        sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    sl.set("F_ext", 0.0)
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    assert np.isfinite(sl.get("zG"))
+    sl.free()
+
+
+def test_master_reports_a_refused_parameter(fmus):
+    from planing.cosim.master import CosimError, run_fmpy
+    from planing.cosim.system import system_from_dict
+    sysm = system_from_dict({"step": 0.01, "stop_time": 0.05, "fmu_dir": str(fmus["FridsmaB"].parent),
+                             "components": [{"name": "hull", "fmu": "FridsmaB", "parameters": {"Ns": 3}}],
+                             "record": ["hull.zG"]})
+    with pytest.raises(CosimError, match=r"Ns = 3 refused: must be >= 10"):
+        run_fmpy(sysm)
+
+
+def test_leaving_the_validity_discards_the_step_with_the_reason(fmus):
+    from fmpy.fmi1 import FMICallException
+    h = load_hull("FridsmaB")
+    sl = Slave(fmus["FridsmaB"], "sink").init()
+    sl.set("F_ext", 10 * h.mass * 9.81)
+    with pytest.raises(FMICallException) as e:
+        for k in range(1000):
+            sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+    assert "Discard" in str(e.value) or "2" in str(e.value)
+    assert any("water over the deck" in m for _, _, m in sl.log), sl.log
+    assert np.isfinite(sl.get("zG"))
+    sl.free()
+
+
+def test_regular_wave_fmu_outputs_the_components(fmus):
+    sl = Slave(fmus["RegularWave"], "w", height=0.03, wavelength=2.5, phase=0.4, probe_x=1.0).init()
+    w = regular_wave(0.03, wavelength=2.5, phase=0.4)
+    assert sl.get("wave.n") == 1
+    assert sl.get("wave.a[1]") == pytest.approx(w.a[0]) and sl.get("wave.k[1]") == pytest.approx(w.k[0])
+    assert sl.get("wave.omega[1]") == pytest.approx(w.omega[0]) and sl.get("wave.a[2]") == 0.0
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.37)
+    assert sl.get("eta_probe") == pytest.approx(float(w.elevation(1.0, 0.37)), abs=1e-15)
+    sl.free()
+
+
+def test_irregular_sea_fmu_is_the_seeded_zarnick_sea(fmus):
+    sl = Slave(fmus["IrregularSea"], "s", spectrum="zarnick10", significant_height=0.1, seed=5).init()
+    w = zarnick_ten_component(0.1, seed=5)
+    assert sl.get("wave.n") == 10
+    for i in range(10):
+        assert sl.get(f"wave.a[{i + 1}]") == pytest.approx(w.a[i], rel=1e-14)
+        assert sl.get(f"wave.phase[{i + 1}]") == pytest.approx(w.phase[i], rel=1e-14)
+    sl.free()
+    sl = Slave(fmus["IrregularSea"], "j", spectrum="jonswap", significant_height=0.1, peak_period=1.3,
+               components=64, seed=2).init()
+    a = np.array([sl.get(f"wave.a[{i + 1}]") for i in range(64)])
+    assert 4 * math.sqrt(0.5 * np.sum(a ** 2)) == pytest.approx(0.1, rel=1e-9)
+    sl.free()
+
+
+def test_prescribed_motion_fmu(fmus, tmp_path):
+    sl = Slave(fmus["PrescribedMotion"], "m", kind="constant_acceleration", zG0=-0.5, zG_dot0=2.0, zG_ddot0=3.0,
+               theta0=0.1, xG_dot=4.0).init()
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.2)
+    assert sl.get("motion.zG") == pytest.approx(-0.5 + 2.0 * 0.2 + 0.5 * 3.0 * 0.04)
+    assert sl.get("motion.zG_dot") == pytest.approx(2.0 + 3.0 * 0.2)
+    assert sl.get("motion.zG_ddot") == pytest.approx(3.0)
+    assert sl.get("motion.theta") == pytest.approx(0.1) and sl.get("motion.xG_dot") == pytest.approx(4.0)
+    sl.free()
+    # a table, differentiated smoothly: z = 0.1 sin(2 t)
+    t = np.linspace(0, 3, 301)
+    f = tmp_path / "motion.csv"
+    f.write_text("time,zG,theta\n" + "\n".join(f"{a},{0.1 * math.sin(2 * a)},0.05" for a in t))
+    sl = Slave(fmus["PrescribedMotion"], "tab", kind="table", table_file=str(f)).init()
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1.3)
+    assert sl.get("motion.zG") == pytest.approx(0.1 * math.sin(2.6), abs=1e-8)
+    assert sl.get("motion.zG_dot") == pytest.approx(0.2 * math.cos(2.6), abs=1e-5)
+    assert sl.get("motion.zG_ddot") == pytest.approx(-0.4 * math.sin(2.6), abs=2e-3)
+    sl.free()
+
+
+def test_hull_in_prescribed_mode_returns_the_loads_of_the_core(fmus):
+    h = load_hull("FridsmaB")
+    sl = Slave(fmus["FridsmaB"], "p", mode="prescribed").init()
+    y = [-0.03, 0.07, 0.2, -0.1]
+    for name, v in zip(("zG", "theta", "zG_dot", "theta_dot", "zG_ddot", "theta_ddot", "xG_dot"),
+                       y + [1.0, 0.5, h.design_speed]):
+        sl.set(f"motion.{name}", v)
+    core = Model(h, 80, h.design_speed, regular_wave(0.0, wavelength=1.0))
+    ref = core.prescribed_loads(0.0, y, 1.0, 0.5)
+    for k in ("F_h", "M_h", "F_cfd", "F_b", "R", "L_k"):
+        assert sl.get(k) == pytest.approx(ref[k], rel=1e-12), k
+    assert sl.get("Q_z") == pytest.approx(ref["Q_z"], rel=1e-12)
+    f = core.sectional_loads(0.0, y, (1.0, 0.5))
+    xk = [sl.get(f"section.x[{k}]") for k in range(1, 10)]
+    assert [sl.get(f"section.f[{k}]") for k in range(1, 10)] == pytest.approx(np.interp(xk, core.x, f), rel=1e-12)
+    # outputs follow new inputs without a step (direct feed-through): F_h gains A_zz/cos * dz''
+    sl.set("motion.zG_ddot", 3.0)
+    assert sl.get("F_h") - ref["F_h"] == pytest.approx(ref["A_zz"] / math.cos(0.07) * 2.0, rel=1e-10)
+    sl.free()
