@@ -4,7 +4,7 @@
 import json
 import sys
 
-from planing.bench import main
+from planing.bench import fmu_bench, main
 
 if __name__ == "__main__":
-    print(json.dumps(main(), indent=2))
+    print(json.dumps(fmu_bench() if "--fmu" in sys.argv else main(), indent=2))

@@ -78,6 +78,65 @@ def main(duration: float = 100.0) -> dict:
     return res
 
 
+def fmu_bench(duration: float = 100.0, step: float = 0.01) -> dict:
+    """The standard case through the hull FMU in the fmpy master (communication step 0.01 s)
+    against the same run natively; the difference per communication step is the FMU overhead."""
+    from .cosim.master import FmpyMaster
+    from .cosim.system import system_from_dict
+    from .dynamics.model import Model, ModelOptions, integrate
+    from .fmus.build import build_all
+    from .geometry import load_hull
+    from .sea import regular_wave
+    from .simulate import running_attitude
+
+    h = load_hull("FridsmaB")
+    w = regular_wave(0.111 * h.beam, wavelength=3 * h.length)
+    res = {"case": "FridsmaB FMU in fmpy, lambda/L=3, H/B=0.111, Ns=80, dt=0.002 s, RK4", "simulated_s": duration,
+           "communication_step_s": step}
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        build_all(d, only=["FridsmaB"])
+        res["build_one_fmu_s"] = time.perf_counter() - t0
+        params = {"ramp_time": 2.0, "wave.n": 1, "wave.a[1]": float(w.a[0]), "wave.omega[1]": float(w.omega[0]),
+                  "wave.k[1]": float(w.k[0])}
+        out = {}
+        for rec, key in ((["hull.zG", "hull.theta", "hull.a_cg", "hull.a_bow"], "recording_4_outputs"),
+                         (["hull.zG"], "recording_1_output")):
+            best = None
+            for _ in range(3):
+                sysm = system_from_dict({"step": step, "stop_time": duration, "fmu_dir": d, "record": rec,
+                                         "components": [{"name": "hull", "fmu": "FridsmaB", "parameters": params}]})
+                m = FmpyMaster(sysm)
+                t0 = time.perf_counter()
+                m.setup()
+                setup = time.perf_counter() - t0
+                ds = m.run()
+                m.terminate()
+                if best is None or ds.attrs["wall_s"] < best[0]:
+                    best = (ds.attrs["wall_s"], setup)
+            out[key] = {"wall_s": best[0], "setup_s": best[1]}
+    model = Model(h, 80, h.design_speed, w, ModelOptions(ramp_time=2.0))
+    y0 = running_attitude(model).y
+    n = int(round(duration / 0.002))
+    every = int(round(step / 0.002))
+    integrate(model, y0, 0.0, 0.002, 10)
+    native = min(_timed(lambda: integrate(model, y0, 0.0, 0.002, n, rec_every=every)) for _ in range(3))
+    res["native_wall_s"] = native
+    steps = int(round(duration / step))
+    for key, v in out.items():
+        v["overhead_fraction_of_native"] = (v["wall_s"] - native) / native
+        v["overhead_per_doStep_us"] = (v["wall_s"] - native) / steps * 1e6
+        v["real_time_factor"] = duration / v["wall_s"]
+        res[key] = v
+    return res
+
+
+def _timed(f) -> float:
+    t0 = time.perf_counter()
+    f()
+    return time.perf_counter() - t0
+
+
 if __name__ == "__main__":
     import json
 

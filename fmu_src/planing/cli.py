@@ -35,9 +35,10 @@ def _fmu(args) -> int:
 
 
 def _bench(args) -> int:
+    from .bench import fmu_bench
     from .bench import main as bench_main
 
-    print(json.dumps(bench_main(duration=args.duration), indent=2))
+    print(json.dumps(fmu_bench(duration=args.duration) if args.fmu else bench_main(duration=args.duration), indent=2))
     return 0
 
 
@@ -54,6 +55,7 @@ def main(argv=None) -> int:
     f.set_defaults(func=_fmu)
     b = sub.add_parser("bench", help="benchmark the standard case; prints JSON")
     b.add_argument("--duration", type=float, default=100.0, help="simulated seconds (default 100)")
+    b.add_argument("--fmu", action="store_true", help="the standard case through the hull FMU in fmpy")
     b.set_defaults(func=_bench)
     args = ap.parse_args(argv)
     try:

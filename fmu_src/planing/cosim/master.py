@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
-    fmi2CallbackFreeMemoryTYPE, calloc, free
+from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2ValueReference, free)
 
 from ..geometry import DefinitionError, require
 from .system import System
@@ -203,7 +203,7 @@ class FmpyMaster:
                 if sysm.algorithm == "gauss_seidel":
                     self._transfer_into(inst)
                 try:
-                    inst.slave.doStep(currentCommunicationPoint=t, communicationStepSize=sysm.step)
+                    inst.slave.fmi2DoStep(inst.slave.component, t, sysm.step, 1)   # raises on non-OK
                 except Exception:
                     error = CosimError(f"{inst.name} refused the step at t = {t:.6g} s: {_last(inst)}")
                     break
@@ -220,6 +220,8 @@ class FmpyMaster:
         return ds
 
     def _record_plan(self):
+        """[(instance, type, [vrs], [column indices])] grouped per instance and type, so that one
+        get call per FMU and type samples a communication point; and the column descriptions."""
         plan = []
         by_name = {i.name: i for i in self.instances}
         names = self.system.record or [f"{i.name}.{n}" for i in self.instances for n, v in i.vars.items()
@@ -229,11 +231,29 @@ class FmpyMaster:
             require(comp in by_name and var in by_name[comp].vars, "cosim.record", full, "'component.variable' of the system")
             v = by_name[comp].vars[var]
             plan.append((by_name[comp], v, full))
+        groups = {}
+        for j, (inst, v, _) in enumerate(plan):
+            g = groups.setdefault((inst.name, v.type), (inst, v.type, [], []))
+            g[2].append(v.valueReference)
+            g[3].append(j)
+        self._groups = []
+        for inst, typ, vrs, cols in groups.values():
+            if typ == "Real":   # the hot path: raw fmi2GetReal into buffers allocated once
+                cvr = (fmi2ValueReference * len(vrs))(*vrs)
+                buf = (fmi2Real * len(vrs))()
+                self._groups.append((inst, typ, (cvr, buf, np.frombuffer(buf, dtype=np.float64)), cols))
+            else:
+                self._groups.append((inst, typ, vrs, cols))
         return plan
 
     def _sample(self, plan, row):
-        for j, (inst, v, _) in enumerate(plan):
-            row[j] = self._get(inst, v.type, [v.valueReference])[0]
+        for inst, typ, vrs, cols in self._groups:
+            if typ == "Real":
+                cvr, buf, view = vrs
+                inst.slave.fmi2GetReal(inst.slave.component, cvr, len(cvr), buf)
+                row[cols] = view
+            else:
+                row[cols] = self._get(inst, typ, vrs)
 
     def _dataset(self, plan, times, data):
         ds = xr.Dataset(coords={"time": ("time", times, {"units": "s"})})

@@ -217,10 +217,11 @@ def step(m, method, t, y, dt, s, tol, hist, nhist, counter):
 
 
 @njit(cache=True, fastmath=FAST)
-def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, counter):
+def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, counter, rec_first=True):
     """March n_steps of dt from (t0, y) in place, recording every rec_every steps.
 
-    ``record(t, y, m, row)`` fills one row of rec (rec[0] is the initial state);
+    ``record(t, y, m, row)`` fills one row of rec (rec[0] is the initial state unless
+    rec_first is False);
     ``valid(t, y, m)`` returns 0 when the state is inside the model's validity, else a code.
     Scratch is allocated here, once, before the step loop.
     Returns (status, steps done, code): status OK, NOT_FINITE or INVALID.
@@ -229,7 +230,7 @@ def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, count
     s = np.zeros((8, ny))
     t = t0
     irec = 0
-    if rec_every > 0:
+    if rec_every > 0 and rec_first:
         record(t, y, m, rec[irec])
         irec += 1
     for n in range(n_steps):

@@ -88,10 +88,12 @@ class HullSlave(PlaningSlave):
         self.row = np.zeros(N_COLS)
         self.sections = np.zeros(self.n_sections)
         self.section_x = (np.arange(self.n_sections) + 0.5) / self.n_sections * h.length
-        self._dirty = True
+        self._dirty = True            # outputs (row) must be recomputed before they are read
+        self._inputs_dirty = True     # inputs must be pushed into the model before the next step
         self._waves_dirty = True
         self._sections_dirty = True
         self._rec_dummy = np.zeros((1, N_COLS))
+        self._y_prev = np.zeros(4)
         self._declare()
 
     # --- the interface -----------------------------------------------------------------------------
@@ -156,23 +158,23 @@ class HullSlave(PlaningSlave):
     def _set_wave_n(self, v):
         if self._check("wave.n", v, "integer", 0, NMAX_WAVES):
             self.wave_n = int(v)
-            self._waves_dirty = self._dirty = True
+            self._waves_dirty = self._dirty = self._inputs_dirty = True
 
     def _set_wave(self, f, i, v):
         name = f"wave.{WAVE_FIELDS[f][0]}[{i + 1}]"
         if self._check(name, v, "real", 0.0 if f in (0, 1, 2) else None) and self.wave[f, i] != v:
             self.wave[f, i] = v
-            self._waves_dirty = self._dirty = True
+            self._waves_dirty = self._dirty = self._inputs_dirty = True
 
     def _set_input(self, attr, v):
         if self._check(attr, v, "real"):
             setattr(self, attr, float(v))
-            self._dirty = True
+            self._dirty = self._inputs_dirty = True
 
     def _set_motion(self, j, v):
         if self._check(f"motion.{MOTION[j][0]}", v, "real", 0.0 if j == 6 else None):
             self.motion[j] = v
-            self._dirty = True
+            self._dirty = self._inputs_dirty = True
 
     def _set_section_x(self, k, v):
         if self._check(f"section.x[{k + 1}]", v, "real", 0.0, self.hull.length):
@@ -203,7 +205,9 @@ class HullSlave(PlaningSlave):
         self.model = Model(hull, int(self.Ns), speed, WaveComponents.calm(), opts)
         self.model.set_waves(WaveComponents.calm(), capacity=NMAX_WAVES)
         self._push_waves()
+        self._inputs_dirty = True
         self.int_state = new_integrator_state()
+        self._method = I.METHODS[self.integrator]
         if self.mode == "free":
             if self.start_at_equilibrium:
                 self.y = running_attitude(self.model).y
@@ -238,41 +242,45 @@ class HullSlave(PlaningSlave):
                 m.p[S.P_U0] = U
             # xG = xG0 + U0 t must equal the integrated forward position
             m.p[S.P_XG0] = self.xG - U * self.time
+        self._inputs_dirty = False
 
     def do_step(self, current_time, step_size):
-        if self.blocked():
+        if self.fault or self.refused:
             return self.discard(self.blocked())
         if self.model is None:
             return self.discard("do_step before exit_initialization_mode")
-        if not (math.isfinite(step_size) and step_size > 0):
+        if not step_size > 0:
             return self.discard(f"communication step {step_size!r} must be > 0")
-        self._sync_inputs()
+        if self._inputs_dirty:
+            self._sync_inputs()
         t = self.time
         if self.mode == "prescribed":
             self.xG += float(self.motion[6]) * step_size
             self.time = t + step_size
-            self._dirty = True
+            self._dirty = self._inputs_dirty = True   # xG moved: the loads are recomputed when read
             return True
-        y_prev = self.y.copy()
+        y_prev = self._y_prev
+        y_prev[:] = self.y
         hist, nhist, counter = self.int_state
-        saved = (hist.copy(), nhist.copy(), counter.copy())
         n = int(step_size / self.dt + 1e-9)
         rem = step_size - n * self.dt
-        code_m = I.METHODS[self.integrator]
-        status, done, code = I.march(self.model.m, code_m, t, self.y, self.dt, n, self.tolerance, 0,
-                                     self._rec_dummy, hist, nhist, counter)
-        if status == I.OK and rem > 1e-12 * self.dt:
+        last = rem <= 1e-12 * self.dt
+        # the outputs at t + h are recorded by the march itself on its last sub-step (row)
+        status, done, code = I.march(self.model.m, self._method, t, self.y, self.dt, n, self.tolerance,
+                                     n if last else 0, self.row[None, :], hist, nhist, counter, False)
+        if status == I.OK and not last:
             nhist[0] = 0  # an unequal step: restart the multistep history
-            status, done, code = I.march(self.model.m, code_m, t + n * self.dt, self.y, rem, 1, self.tolerance, 0,
-                                         self._rec_dummy, hist, nhist, counter)
-        self.xG += self.speed * step_size
+            status, done, code = I.march(self.model.m, self._method, t + n * self.dt, self.y, rem, 1, self.tolerance,
+                                         1, self.row[None, :], hist, nhist, counter, False)
         if status != I.OK:
             why = "a state variable became non-finite" if status == I.NOT_FINITE else VALIDITY.get(code, str(code))
-            self.y = y_prev
-            self.int_state = saved
+            self.y[:] = y_prev   # the master sees the last good state
+            nhist[0] = 0         # (and a multistep method restarts from it)
             return self.discard(f"t = {t:.6g} s + {step_size:.6g} s: {why}")
+        self.xG += self.speed * step_size
         self.time = t + step_size
-        self._dirty = True
+        self._dirty = self._inputs_dirty   # row already holds the outputs at the new time
+        self._sections_dirty = True
         return True
 
     # --- outputs -----------------------------------------------------------------------------------------
@@ -339,6 +347,7 @@ class HullSlave(PlaningSlave):
         self.motion = np.array(state["motion"], dtype=float)
         self.F_ext = float(state["F_ext"])
         self.M_ext = float(state["M_ext"])
+        self._inputs_dirty = True
         self.int_state = (np.array(state["hist"], dtype=float), np.array(state["nhist"], dtype=np.int64),
                           np.array(state["counter"], dtype=np.int64))
         self._waves_dirty = self._dirty = True
