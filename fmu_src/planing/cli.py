@@ -27,6 +27,20 @@ def _run(args) -> int:
     return 0
 
 
+def _verify(args) -> int:
+    from .scenario import load_scenario
+    from .verification.verify import verify
+
+    sc = load_scenario(args.scenario)
+    if sc.kind != "verify":
+        raise DefinitionError(f"scenario.kind = {sc.kind!r}: planing verify needs kind = \"verify\"")
+    out = Path(args.output) if args.output else Path("out") / Path(args.scenario).stem
+    s = verify(sc, out, scheduler=args.scheduler, workers=args.workers)
+    print(json.dumps({"recommendation": s["recommendation"], "grid_wall_s": s["grid_wall_s"]}, indent=1))
+    print(f"results in {out}/ (summary.json, verification.nc, table_*.csv, error_pareto_*.png)")
+    return 0
+
+
 def _fmu(args) -> int:
     from .fmus.build import main as build_main
 
@@ -49,6 +63,12 @@ def main(argv=None) -> int:
     r.add_argument("scenario")
     r.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
     r.set_defaults(func=_run)
+    v = sub.add_parser("verify", help="the Ns/dt verification study of a scenario (kind = verify)")
+    v.add_argument("scenario")
+    v.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
+    v.add_argument("--scheduler", help="Dask scheduler address, tcp://host:port (default: a local process pool)")
+    v.add_argument("--workers", type=int, help="local worker processes (default: the number of cores)")
+    v.set_defaults(func=_verify)
     f = sub.add_parser("fmu", help="FMU tools: planing fmu build [-o DIR] [--sections K] [--only NAME ...]")
     f.add_argument("action", choices=["build"])
     f.add_argument("rest", nargs=argparse.REMAINDER)

@@ -108,3 +108,34 @@ def records(ds, path: Path, title: str = ""):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def probability_paper(stats: dict, path: Path, title: str = ""):
+    """The seed's fit plots: motion extremes X against the CLH variate y (a straight line through
+    the origin and the mean point is a good fit); impact peaks on inverted semi-log paper."""
+    fig, ax = plt.subplots(1, 3, figsize=(13, 4))
+    for a, key, lab in ((ax[0], "heave_over_2B", "heave / 2B"), (ax[1], "pitch_deg", "pitch (deg)")):
+        for kind, mk in (("maxima", "o"), ("minima", "s")):
+            f = stats[key][kind]
+            if "paper_X" in f:
+                a.plot(f["paper_y"], f["paper_X"], mk, label=kind)
+                yy = np.array([0.0, max(f["paper_y"])])
+                a.plot(yy, f["sigma_fit"] * yy, "k--", lw=0.8)
+        a.set_xlabel("CLH variate y")
+        a.set_ylabel(lab)
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    for key, mk in (("a_cg_g", "o"), ("a_bow_g", "s")):
+        f = stats[key]
+        if f["n"]:
+            p = np.sort(np.asarray(f.get("peaks", []))) if "peaks" in f else None
+            eta = np.linspace(0, 3 * f["mean"], 50)
+            ax[2].semilogy(eta, np.exp(-eta / f["mean"]), "--", label=f"{key}: exponential, mean {f['mean']:.2f} g")
+    ax[2].set_xlabel("impact peak (g)")
+    ax[2].set_ylabel("1 - P (probability of exceeding)")
+    ax[2].grid(alpha=0.3, which="both")
+    ax[2].legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -14,6 +14,9 @@ Schema (every table optional except [scenario]; unknown keys are refused, naming
 [calm]      v_over_sqrtL (list) or speeds (list, m/s), porpoising (true), porpoising_duration (30 s)
 [run]       duration (s) of a single regular / irregular run, settle (s, irregular statistics start)
 [cosim]     kind = "cosim": a system of FMUs (planing.cosim.system), master = "fmpy" | "libcosim" | "both"
+[verify]    kind = "verify" (planing verify): ns, dt (lists), integrator, step (communication, 0.01 s),
+            duration (100 s), steady_after (s), target_rmse (1e-3), integrators (comparison study),
+            integrator_ns (80), merson_tolerance (0: no variable-step Merson run)
 """
 from __future__ import annotations
 
@@ -39,10 +42,12 @@ ALLOWED = {
             "perturbation"},
     "rao": {"wavelengths_over_length", "height_over_beam", "height", "periods", "settle_periods"},
     "calm": {"v_over_sqrtL", "speeds", "porpoising", "porpoising_duration"},
-    "run": {"duration", "settle"},
+    "run": {"duration", "settle", "seeds"},
     "cosim": {"step", "stop_time", "algorithm", "fmu_dir", "record", "components", "connections", "master"},
+    "verify": {"ns", "dt", "integrator", "step", "duration", "steady_after", "ramp_time", "target_rmse",
+               "integrators", "integrator_ns", "merson_tolerance"},
 }
-KINDS = ("rao", "calm_sweep", "regular", "irregular", "cosim")
+KINDS = ("rao", "calm_sweep", "regular", "irregular", "cosim", "verify")
 
 
 def speed_from_v_over_sqrtL(v: float, length: float) -> float:

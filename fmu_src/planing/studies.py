@@ -104,9 +104,51 @@ def _single(sc: Scenario, out: Path, regular: bool) -> dict:
         lam = 2 * math.pi / waves.k[0]
         s["response"] = steady_response(ds, height=2 * waves.a[0], wavelength=lam, omega_e=we, t_start=t0)
     else:
-        sel = ds.where(ds.time >= max(settle, model.options.ramp_time), drop=True)
+        t0 = max(settle, model.options.ramp_time)
+        sel = ds.where(ds.time >= t0, drop=True)
         s["statistics"] = peak_statistics(sel)
+        s["seed_statistics"] = irregular_study(sc, out, ds, t0, att)
     return s
+
+
+def irregular_study(sc, out: Path, ds, t0: float, att) -> dict:
+    """The seed's irregular-sea statistics (CLH fits of the motions, exponential fits of the
+    impacts) for the run's seed and, in parallel, for every seed of [run] seeds; the
+    seed-to-seed scatter; Savitsky & Brown (1976) beside them."""
+    from .analysis.statistics import irregular_statistics, savitsky_brown
+    from .verification.cases import native_case
+    from .verification.sweep import run_sweep
+
+    B = sc.hull.beam
+    stats = {"seed " + str(sc.table("sea").get("seed", 0)): irregular_statistics(ds, beam=B, t_start=t0)}
+    seeds = [int(x) for x in sc.table("run").get("seeds", [])]
+    if seeds and sc.path is not None:
+        dur = float(sc.table("run").get("duration", 300.0))
+        cases = {f"seed{x:04d}": {"scenario": str(sc.path), "seed": x, "duration": dur, "record_dt": sc.record_dt}
+                 for x in seeds}
+        for key, r in run_sweep(native_case, cases, out / "cases", desc="seeds").items():
+            import xarray as xr
+            d = xr.Dataset({k: ("time", r[k]) for k in ("zG", "theta", "a_cg", "a_bow")},
+                           coords={"time": r["time"]})
+            stats[key.replace("seed", "seed ").lstrip()] = irregular_statistics(d, beam=B, t_start=t0)
+    keys = [("heave_over_2B", "maxima", "p50"), ("heave_over_2B", "maxima", "p90"), ("pitch_deg", "maxima", "p50"),
+            ("pitch_deg", "maxima", "p90"), ("a_cg_g", None, "mean"), ("a_cg_g", None, "p90"),
+            ("a_bow_g", None, "mean"), ("a_bow_g", None, "p90"), ("a_bow_g", None, "significant"),
+            ("a_bow_g", None, "tenth_highest")]
+    scatter = {}
+    for a, b, c in keys:
+        vals = np.array([(st[a][b][c] if b else st[a][c]) for st in stats.values()], dtype=float)
+        scatter[f"{a}.{b + '.' if b else ''}{c}"] = {"mean": float(np.nanmean(vals)), "std": float(np.nanstd(vals)),
+                                                      "min": float(np.nanmin(vals)), "max": float(np.nanmax(vals)),
+                                                      "seeds": len(vals)}
+    h = sc.hull
+    waves = sc.waves()
+    sb = savitsky_brown(mass=h.mass, length=h.length, beam=B, beta_deg=float(np.degrees(h.beta_table[0])),
+                        trim_deg=float(np.degrees(att.theta)), speed=sc.speed, h13=waves.significant_height(),
+                        rho=h.water.density, g=h.water.gravity)
+    first = next(iter(stats.values()))
+    plots.probability_paper(first, out / "probability_paper.png", f"{h.name}: irregular-sea statistics")
+    return {"per_seed": stats, "scatter": scatter, "savitsky_brown_1976": sb}
 
 
 def peak_statistics(ds) -> dict:
@@ -156,7 +198,12 @@ def study_cosim(sc, out: Path) -> dict:
     return summary
 
 
-STUDIES = {"rao": study_rao, "calm_sweep": study_calm, "cosim": study_cosim,
+def study_verify(sc, out: Path) -> dict:
+    from .verification.verify import verify
+    return verify(sc, out)
+
+
+STUDIES = {"rao": study_rao, "calm_sweep": study_calm, "cosim": study_cosim, "verify": study_verify,
            "regular": lambda sc, out: _single(sc, out, True),
            "irregular": lambda sc, out: _single(sc, out, False)}
 

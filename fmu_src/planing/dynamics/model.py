@@ -186,7 +186,7 @@ def integrate(model: Model, y0, t0: float, dt: float, n_steps: int, *, method: s
         state = new_integrator_state()
     hist, nhist, counter = state
     status, done, code = I.march(model.m, I.METHODS[method], float(t0), y, float(dt), int(n_steps), float(tol),
-                                       int(rec_every), rec, hist, nhist, counter)
+                                       int(rec_every), rec, hist, nhist, counter, True)
     if status != I.OK:
         t_fail = t0 + done * dt
         why = "a state variable became non-finite" if status == I.NOT_FINITE else VALIDITY.get(code, f"code {code}")

@@ -142,6 +142,8 @@ class HullSlave(PlaningSlave):
                          getter=lambda i=i, scale=scale: self._out(1 + i) * scale)
         self.declare("real", "heave", "output", unit="m", getter=lambda: -self._out(1),
                      description="CG height above the calm-water plane")
+        self.declare("real", "steps_taken", "output", getter=lambda: float(self.int_state[2][0]),
+                     description="integrator steps taken so far (sub-steps of rkm/rkf45 with a tolerance)")
         self.declare("real", "Q_z", "output", unit="N", getter=lambda: self._extra(S.O_QZ),
                      description="generalised hydrodynamic+hydrostatic+friction force, heave, + down")
         self.declare("real", "Q_theta", "output", unit="N.m", getter=lambda: self._extra(S.O_QT),

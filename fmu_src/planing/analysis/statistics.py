@@ -1,0 +1,165 @@
+"""Irregular-sea statistics (seed 4.2.2, after Fridsma 1971 and Zarnick 1979) and Savitsky &
+Brown's (1976) empirical impact accelerations.
+
+Motions.  Maxima and minima about the mean (the mean is halfway between the average maximum and
+the average minimum) follow the Cartwright & Longuet-Higgins (1956) distribution of the
+normalised extreme y = X/sqrt(m0) (seed 4.11-4.13):
+
+    p(y) = 1/sqrt(2 pi) [eps exp(-y^2/(2 eps^2)) + sqrt(1-eps^2) y exp(-y^2/2) int_{-inf}^{y sqrt(1-eps^2)/eps} exp(-x^2/2) dx]
+    P(y) = Phi(y/eps) - sqrt(1-eps^2) exp(-y^2/2) Phi(y sqrt(1-eps^2)/eps)      (its integral)
+    eps = sqrt(1 - (1 - 2 r)^2),  r = proportion of negative maxima (positive minima)
+
+The fit follows the seed: sort the extremes, group them in 15 bins, take the cumulative
+probability at each bin's upper edge, the theoretical y at that probability, and draw the line
+through the origin and (X_mean, y_mean) on the X-y "probability paper"; its slope is the fitted
+sqrt(m0).  The values with 50% and 90% probability of not being exceeded are that slope times
+y(0.5), y(0.9).
+
+Accelerations.  Impact peaks follow the exponential distribution (seed 4.14-4.15)
+``P(eta) = 1 - exp(-eta/eta_mean)``: the 50% and 90% values are eta_mean ln 2 and eta_mean ln 10,
+the significant (mean of the 1/3 highest) eta_mean (1 + ln 3) and the 1/10-highest
+eta_mean (1 + ln 10).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import optimize, special
+
+N_BINS = 15
+
+
+def _phi(x):
+    return 0.5 * special.erfc(-np.asarray(x, dtype=float) / math.sqrt(2.0))
+
+
+def clh_pdf(y, eps):
+    """Cartwright & Longuet-Higgins density of the normalised maxima (seed 4.11)."""
+    y = np.asarray(y, dtype=float)
+    e = max(float(eps), 1e-9)
+    q = math.sqrt(max(1.0 - e * e, 0.0))
+    return (e * np.exp(-0.5 * y * y / (e * e)) / math.sqrt(2 * math.pi)
+            + q * y * np.exp(-0.5 * y * y) * _phi(y * q / e))
+
+
+def clh_cdf(y, eps):
+    """P(maximum <= y): the integral of :func:`clh_pdf` from -infinity (derived, see module doc)."""
+    y = np.asarray(y, dtype=float)
+    e = max(float(eps), 1e-9)
+    q = math.sqrt(max(1.0 - e * e, 0.0))
+    return _phi(y / e) - q * np.exp(-0.5 * y * y) * _phi(y * q / e)
+
+
+def clh_quantile(P, eps):
+    """The y with clh_cdf(y) = P (0 < P < 1)."""
+    return optimize.brentq(lambda y: float(clh_cdf(y, eps)) - P, -12.0, 12.0, xtol=1e-12)
+
+
+def epsilon_from_r(r: float) -> float:
+    """Spectral width from the proportion of negative maxima (seed 4.13)."""
+    r = min(max(r, 0.0), 0.5)
+    return math.sqrt(max(1.0 - (1.0 - 2.0 * r) ** 2, 0.0))
+
+
+def extremes(x: np.ndarray):
+    """Local maxima and minima of a record (interior points)."""
+    x = np.asarray(x, dtype=float)
+    a, b, c = x[:-2], x[1:-1], x[2:]
+    return b[(b > a) & (b >= c)], b[(b < a) & (b <= c)]
+
+
+def fit_clh(values: np.ndarray) -> dict:
+    """Fit extremes (maxima, or minima with their sign flipped) measured from the mean."""
+    v = np.sort(np.asarray(values, dtype=float))
+    n = v.size
+    if n < N_BINS:
+        return {"n": int(n), "epsilon": float("nan"), "sigma_fit": float("nan"), "p50": float("nan"),
+                "p90": float("nan"), "mean": float(v.mean()) if n else float("nan")}
+    r = float(np.mean(v < 0))
+    eps = epsilon_from_r(r)
+    edges = np.linspace(v[0], v[-1], N_BINS + 1)[1:]
+    P = np.array([np.mean(v <= e) for e in edges])
+    P = np.clip(P, 0.5 / n, 1 - 0.5 / n)
+    y = np.array([clh_quantile(p, eps) for p in P])
+    # theoretical mean of y: int y p(y) dy
+    yy = np.linspace(-10, 10, 4001)
+    y_mean = float(np.trapezoid(yy * clh_pdf(yy, eps), yy))
+    slope = float(v.mean() / y_mean) if y_mean != 0 else float("nan")
+    k = max(n // 3, 1)
+    k10 = max(n // 10, 1)
+    return {"n": int(n), "r": r, "epsilon": eps, "mean": float(v.mean()), "sigma_fit": slope,
+            "p50": slope * clh_quantile(0.5, eps), "p90": slope * clh_quantile(0.9, eps),
+            "significant": float(v[-k:].mean()), "tenth_highest": float(v[-k10:].mean()),
+            "paper_X": edges.tolist(), "paper_y": y.tolist()}
+
+
+def motion_statistics(x: np.ndarray) -> dict:
+    """Maxima and minima of a motion record about its mean, each fitted to CLH."""
+    mx, mn = extremes(x)
+    if mx.size == 0 or mn.size == 0:
+        return {"mean": float(np.mean(x)), "maxima": fit_clh(np.zeros(0)), "minima": fit_clh(np.zeros(0))}
+    mean = 0.5 * (mx.mean() + mn.mean())
+    return {"mean": float(mean), "std": float(np.std(x)), "maxima": fit_clh(mx - mean),
+            "minima": fit_clh(mean - mn)}
+
+
+def impact_peaks(a: np.ndarray) -> np.ndarray:
+    """Positive (upward) peaks of an acceleration record: local maxima above zero."""
+    mx, _ = extremes(a)
+    return mx[mx > 0]
+
+
+def fit_exponential(peaks: np.ndarray) -> dict:
+    """Exponential fit of acceleration peaks (seed 4.14-4.15) and the same values from the data."""
+    p = np.sort(np.asarray(peaks, dtype=float))[::-1]
+    n = p.size
+    if n == 0:
+        return {"n": 0, "mean": 0.0, "p50": 0.0, "p90": 0.0, "significant": 0.0, "tenth_highest": 0.0}
+    m = float(p.mean())
+    k = max(n // 3, 1)
+    k10 = max(n // 10, 1)
+    return {"n": int(n), "mean": m, "p50": m * math.log(2.0), "p90": m * math.log(10.0),
+            "significant": m * (1 + math.log(3.0)), "tenth_highest": m * (1 + math.log(10.0)),
+            "significant_data": float(p[:k].mean()), "tenth_highest_data": float(p[:k10].mean()),
+            "max": float(p[0])}
+
+
+def irregular_statistics(ds, *, beam: float, t_start: float = 0.0) -> dict:
+    """The seed's irregular-sea statistics of a record: pitch in degrees, heave / (2 B)... as the
+    seed normalises them (heave divided by twice the beam), accelerations in g."""
+    sel = ds.time.values >= t_start
+    heave = -ds.zG.values[sel] / (2.0 * beam)
+    pitch = np.degrees(ds.theta.values[sel])
+    out = {"heave_over_2B": motion_statistics(heave), "pitch_deg": motion_statistics(pitch)}
+    for k in ("a_cg", "a_bow"):
+        out[f"{k}_g"] = fit_exponential(impact_peaks(ds[k].values[sel]))
+    return out
+
+
+def savitsky_brown(*, mass: float, length: float, beam: float, beta_deg: float, trim_deg: float, speed: float,
+                   h13: float, rho: float, g: float = 9.80665) -> dict:
+    """Savitsky & Brown (1976) average impact accelerations at the CG and the bow (g), seed 2.8-2.9:
+
+    n_cg = 0.0104 (H1/3/b + 0.084) (tau/4) (5/3 - beta/30) (V/sqrt(L))^2 (L/b) / C_Delta
+    n_bow = n_cg (1 + 3.8 (L/b - 2.25) / (V/sqrt(L)))
+
+    with tau and beta in degrees, V/sqrt(L) in knot/ft^0.5, C_Delta = Delta/(w b^3).  The sign of
+    0.084 is Savitsky & Brown's (the seed's text prints a minus).  Range of validity (seed Table
+    2.2): Delta/(0.01 L)^3 100-250 (long tons, ft), L/b 3-5, tau 3-7 deg, beta 10-30 deg,
+    H1/3/b 0.2-0.7, V/sqrt(L) 2-6; every bound outside is reported.
+    """
+    vsl = speed / 0.514444 / math.sqrt(length / 0.3048)
+    cd = mass / (rho * beam ** 3)
+    lb = length / beam
+    ncg = 0.0104 * (h13 / beam + 0.084) * (trim_deg / 4.0) * (5.0 / 3.0 - beta_deg / 30.0) * vsl ** 2 * lb / cd
+    nbow = ncg * (1.0 + 3.8 * (lb - 2.25) / vsl)
+    disp_lt = mass * g / 9964.02  # long tons (2240 lbf)
+    ratio = disp_lt / (0.01 * length / 0.3048) ** 3
+    checks = {"Delta/(0.01L)^3": (ratio, 100, 250), "L/b": (lb, 3, 5), "trim_deg": (trim_deg, 3, 7),
+              "beta_deg": (beta_deg, 10, 30), "H13/b": (h13 / beam, 0.2, 0.7), "V/sqrtL": (vsl, 2, 6)}
+    # (a relative 1e-6 slack, so that a speed set from V/sqrt(L) = 6 is not 'outside' by rounding)
+    outside = {k: v for k, (v, lo, hi) in checks.items() if not lo * (1 - 1e-6) <= v <= hi * (1 + 1e-6)}
+    return {"n_cg_g": ncg, "n_bow_g": nbow, "C_Delta": cd, "valid": not outside,
+            "outside_range": {k: float(v) for k, v in outside.items()},
+            "parameters": {k: float(v) for k, (v, _, _) in checks.items()}}

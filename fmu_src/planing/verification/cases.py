@@ -1,0 +1,37 @@
+"""Case functions for sweeps (top level, picklable, run in worker processes)."""
+from __future__ import annotations
+
+import time as _time
+
+import numpy as np
+
+
+def native_case(p: dict) -> dict:
+    """One native run of a scenario's hull in its sea, with the phases of ``p['seed']``.
+
+    p: scenario (path), seed, duration, record_dt; returns the records as arrays.
+    """
+    from ..dynamics.model import SimulationInvalid
+    from ..scenario import load_scenario
+    from ..simulate import default_ramp, run, running_attitude
+
+    sc = load_scenario(p["scenario"])
+    sea = dict(sc.table("sea"))
+    if "seed" in p:
+        sea["seed"] = int(p["seed"])
+    sc.raw["sea"] = sea
+    model = sc.model(sc.waves())
+    model.options.ramp_time = default_ramp(model)
+    model.refresh_parameters()
+    att = running_attitude(model)
+    t0 = _time.perf_counter()
+    status, message = "ok", ""
+    try:
+        ds = run(model, float(p["duration"]), dt=sc.dt, method=sc.integrator, tol=sc.tolerance,
+                 record_dt=float(p.get("record_dt", sc.record_dt)), attitude=att)
+    except SimulationInvalid as e:
+        ds, status, message = e.dataset, "diverged", str(e)
+    out = {k: ds[k].values for k in ("zG", "theta", "a_cg", "a_bow", "eta_cg")}
+    out.update({"time": ds.time.values, "wall_s": _time.perf_counter() - t0, "status": status, "message": message,
+                "ramp_time": model.options.ramp_time, "trim0": att.theta, "seed": int(p.get("seed", -1))})
+    return out

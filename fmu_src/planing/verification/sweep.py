@@ -1,0 +1,116 @@
+"""Sweeps that scale out and resume.
+
+A sweep is a mapping of case keys to case parameters and a top-level (picklable) function
+``fn(params) -> dict[str, array-like | float | str]``.  Each finished case is stored as its own
+file ``store/<key>.npz``, written atomically (a temporary file in the same directory, then
+``os.replace``), with a completion marker; an interrupted sweep resumes by loading the cases
+whose files are complete and computing the rest; a corrupt or partial file is detected (it does
+not load, or lacks the marker) and the case is rerun.
+
+Cases run on a local process pool by default (processes: every FMU call holds the GIL) or on a
+Dask cluster when a scheduler address is given (``tcp://host:port``; ``dask.distributed``).
+The workers write the case files themselves, so what finished is kept even if the master dies.
+"""
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import sys
+import tempfile
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+MARKER = "__complete__"
+
+
+def case_path(store: Path, key: str) -> Path:
+    return Path(store) / f"{key}.npz"
+
+
+def load_case(path: Path) -> dict | None:
+    """The stored result, or None when the file is missing, partial or corrupt."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            if MARKER not in z.files or int(z[MARKER]) != 1:
+                return None
+            out = {}
+            for k in z.files:
+                if k == MARKER:
+                    continue
+                v = z[k]
+                out[k] = v.item() if v.ndim == 0 else v
+            return out
+    except Exception:  # noqa: BLE001 - any unreadable file is a case to rerun
+        return None
+
+
+def save_case(path: Path, result: dict):
+    """Write atomically: a reader sees the old file, no file, or the complete new one."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".npz.tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        arrays = {k: np.asarray(v) for k, v in result.items()}
+        arrays[MARKER] = np.asarray(1)
+        with open(tmp, "wb") as f:
+            np.savez(f, **arrays)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def _run_and_store(fn, key, params, store):
+    result = fn(params)
+    save_case(case_path(store, key), result)
+    return key
+
+
+def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str | None = None,
+              workers: int | None = None, progress: bool = True, desc: str = "cases") -> dict[str, dict]:
+    """Run every case not already stored; return all results by key."""
+    store = Path(store)
+    store.mkdir(parents=True, exist_ok=True)
+    results = {}
+    todo = {}
+    for key, params in cases.items():
+        r = load_case(case_path(store, key))
+        if r is None:
+            todo[key] = params
+        else:
+            results[key] = r
+    bar = tqdm(total=len(cases), initial=len(results), desc=desc, unit="case", file=sys.stderr,
+               disable=None if progress else True)
+    try:
+        if todo and scheduler:
+            from distributed import Client, as_completed as dask_completed
+            with Client(scheduler) as client:
+                futs = [client.submit(_run_and_store, fn, k, p, str(store), key=f"planing-{store.name}-{k}", pure=False)
+                        for k, p in todo.items()]
+                for f in dask_completed(futs):
+                    k = f.result()
+                    results[k] = load_case(case_path(store, k))
+                    bar.update(1)
+        elif todo:
+            n = workers or min(len(todo), os.cpu_count() or 1)
+            if n <= 1:
+                for k, p in todo.items():
+                    _run_and_store(fn, k, p, store)
+                    results[k] = load_case(case_path(store, k))
+                    bar.update(1)
+            else:
+                with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn")) as ex:
+                    futs = {ex.submit(_run_and_store, fn, k, p, store): k for k, p in todo.items()}
+                    for f in as_completed(futs):
+                        k = f.result()
+                        results[k] = load_case(case_path(store, k))
+                        bar.update(1)
+    finally:
+        bar.close()
+    return {k: results[k] for k in cases}

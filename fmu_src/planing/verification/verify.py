@@ -1,0 +1,314 @@
+"""The Ns / dt verification master (seed 3.3, 4.3; MODEL-NOTES 7).
+
+The hull FMU is run through the fmpy master for every pair of (Ns, dt) of a grid (default the
+seed's: Ns 40 .. 200, dt 0.01 .. 0.0002 s), regular or irregular sea, any integrator.  For every
+pair: the RMSE of normalised heave (/H, or /H1/3), pitch (/(2 pi H/lambda), lambda the wave
+length or, irregular, the peak wave length), CG and bow accelerations (/g) against the finest
+pair on the common communication grid over the steady part of the record, the wall time Tc
+and Tcs = Tc/Tc_min.  A run that diverges or leaves the model's validity is kept, marked
+``diverged`` with its reason, and has no RMSE.  The Pareto front of (Tcs, RMSE) and the
+recommended pair (the cheapest pair on the heave front whose RMSE is below ``target_rmse``)
+complete the study, with the seed's tables, error-metric and Pareto plots.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time as _time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ..geometry import G_STANDARD, require
+from .sweep import run_sweep
+
+QUANTITIES = ("heave", "pitch", "a_cg", "a_bow")
+SEED_NS = [40, 80, 120, 160, 200]
+SEED_DT = [0.01, 0.002, 0.001, 0.0005, 0.0002]
+
+
+_WARM = []
+
+
+def _warm_up():
+    """Load the compiled kernel and integrators once per worker process, so that no case's
+    wall time includes loading them from numba's cache (that would distort Tcs)."""
+    if _WARM:
+        return
+    from ..dynamics.model import Model, integrate
+    from ..geometry import load_hull
+    from ..sea import regular_wave
+    h = load_hull("FridsmaB")
+    m = Model(h, 20, h.design_speed, regular_wave(0.01, wavelength=2.0))
+    for method in ("pce", "pca", "rk4", "rkm", "rkf45"):
+        integrate(m, [-0.03, 0.07, 0.0, 0.0], 0.0, 0.002, 2, method=method, rec_every=1)
+    _WARM.append(True)
+
+
+def fmu_case(p: dict) -> dict:
+    """One run of the hull FMU in the fmpy master (a sweep case; runs in a worker process)."""
+    from ..cosim.master import CosimError, FmpyMaster
+    from ..cosim.system import system_from_dict
+
+    _warm_up()
+    params = {"Ns": int(p["ns"]), "dt": float(p["dt"]), "integrator": p["integrator"],
+              "tolerance": float(p.get("tolerance", 0.0)), "ramp_time": float(p["ramp_time"]),
+              "speed": float(p["speed"]), "wave.n": len(p["a"])}
+    params.update(p.get("options", {}))
+    for i, (a, w, k, ph, mu) in enumerate(zip(p["a"], p["omega"], p["k"], p["phase"], p["heading"]), start=1):
+        params.update({f"wave.a[{i}]": a, f"wave.omega[{i}]": w, f"wave.k[{i}]": k, f"wave.phase[{i}]": ph,
+                       f"wave.heading[{i}]": mu})
+    rec = ["hull.zG", "hull.theta", "hull.a_cg", "hull.a_bow", "hull.steps_taken"]
+    sysm = system_from_dict({"step": p["step"], "stop_time": p["duration"], "fmu_dir": p["fmu_dir"], "record": rec,
+                             "components": [{"name": "hull", "fmu": p["fmu"], "parameters": params}]})
+    m = FmpyMaster(sysm)
+    status, message = "ok", ""
+    try:
+        m.setup()
+        try:
+            ds = m.run()
+        except CosimError as e:
+            ds, status, message = e.dataset, "diverged", str(e)
+        wall = ds.attrs["wall_s"]   # the stepping loop only (not set-up, not building the Dataset)
+    finally:
+        m.terminate()
+    out = {k.split(".")[1]: ds[k].values for k in rec}
+    out.update({"time": ds.time.values, "wall_s": wall, "status": status, "message": message})
+    return out
+
+
+@dataclass
+class Grid:
+    ns: list = field(default_factory=lambda: list(SEED_NS))
+    dt: list = field(default_factory=lambda: list(SEED_DT))
+    integrator: str = "rk4"
+
+
+def case_key(ns, dt, integrator, tol=0.0) -> str:
+    return f"Ns{int(ns):04d}_dt{dt:.6f}_{integrator}" + (f"_tol{tol:g}" if tol else "")
+
+
+def rmse(a, b):
+    return float(np.sqrt(np.mean((np.asarray(a) - np.asarray(b)) ** 2)))
+
+
+def normalised(res: dict, H: float, lam: float, g: float) -> dict:
+    return {"heave": res["zG"] / H, "pitch": res["theta"] / (2 * math.pi * H / lam),
+            "a_cg": res["a_cg"] / g, "a_bow": res["a_bow"] / g}
+
+
+def pareto_front(points):
+    """Indices of the non-dominated (Tcs, RMSE) points (both minimised), sorted by Tcs."""
+    idx = sorted(range(len(points)), key=lambda i: (points[i][0], points[i][1]))
+    front, best = [], math.inf
+    for i in idx:
+        if points[i][1] < best:
+            front.append(i)
+            best = points[i][1]
+    return front
+
+
+def analyse(results: dict, grid: Grid, *, H: float, lam: float, t_steady: float, target_rmse: float,
+            g: float = G_STANDARD) -> tuple[xr.Dataset, dict]:
+    """RMSE tables against the finest pair, Tcs, Pareto fronts and the recommendation."""
+    ns, dts = sorted(grid.ns), sorted(grid.dt, reverse=True)
+    ref_key = case_key(ns[-1], dts[-1], grid.integrator)
+    ref = results[ref_key]
+    require(ref["status"] == "ok", "verification reference", ref_key, f"a run that completed ({ref['message']})")
+    sel = ref["time"] >= t_steady
+    ref_n = normalised(ref, H, lam, g)
+    walls = np.array([[results[case_key(n, d, grid.integrator)]["wall_s"] for d in dts] for n in ns])
+    ds = xr.Dataset(coords={"Ns": ("Ns", np.array(ns)), "dt": ("dt", np.array(dts), {"units": "s"})})
+    ds["wall_s"] = (("Ns", "dt"), walls, {"units": "s"})
+    ds["tcs"] = (("Ns", "dt"), walls / walls.min(), {"long_name": "Tc / Tc_min"})
+    status = np.array([[results[case_key(n, d, grid.integrator)]["status"] for d in dts] for n in ns])
+    ds["diverged"] = (("Ns", "dt"), (status != "ok").astype(int))
+    for q in QUANTITIES:
+        tab = np.full((len(ns), len(dts)), np.nan)
+        for i, n in enumerate(ns):
+            for j, d in enumerate(dts):
+                r = results[case_key(n, d, grid.integrator)]
+                if r["status"] != "ok" or r["time"].size != ref["time"].size:
+                    continue
+                tab[i, j] = rmse(normalised(r, H, lam, g)[q][sel], ref_n[q][sel])
+        ds[f"rmse_{q}"] = (("Ns", "dt"), tab)
+    summary = {"reference": {"Ns": ns[-1], "dt_s": dts[-1], "integrator": grid.integrator},
+               "steady_after_s": t_steady, "target_rmse": target_rmse, "pareto": {},
+               "diverged": [{"Ns": int(n), "dt_s": float(d), "message": str(results[case_key(n, d, grid.integrator)]["message"])}
+                            for n in ns for d in dts if results[case_key(n, d, grid.integrator)]["status"] != "ok"]}
+    for q in QUANTITIES:
+        pts, labels = [], []
+        for i, n in enumerate(ns):
+            for j, d in enumerate(dts):
+                v = float(ds[f"rmse_{q}"].values[i, j])
+                if (n, d) == (ns[-1], dts[-1]) or not math.isfinite(v):
+                    continue
+                pts.append((float(ds.tcs.values[i, j]), v))
+                labels.append((int(n), float(d)))
+        front = pareto_front(pts)
+        summary["pareto"][q] = [{"Ns": labels[k][0], "dt_s": labels[k][1], "tcs": pts[k][0], "rmse": pts[k][1]}
+                                for k in front]
+    heave_front = summary["pareto"]["heave"]
+    ok = [p for p in heave_front if p["rmse"] <= target_rmse]
+    rec = ok[0] if ok else (min(heave_front, key=lambda p: p["rmse"]) if heave_front else None)
+    summary["recommendation"] = dict(rec, meets_target=bool(ok)) if rec else None
+    return ds, summary
+
+
+def write_tables(ds: xr.Dataset, out: Path):
+    """The seed's tables 3.3-3.8: one per quantity, Ns rows, dt columns, 'RMSE (Tcs)'."""
+    for q in QUANTITIES:
+        lines = ["Ns," + ",".join(f"rmse dt={d:g},tcs dt={d:g}" for d in ds.dt.values)]
+        for i, n in enumerate(ds.Ns.values):
+            cells = []
+            for j in range(ds.dt.size):
+                v = ds[f"rmse_{q}"].values[i, j]
+                cells += ["diverged" if ds.diverged.values[i, j] else f"{v:.6f}", f"{ds.tcs.values[i, j]:.2f}"]
+            lines.append(f"{n}," + ",".join(cells))
+        (out / f"table_{q}.csv").write_text("\n".join(lines) + "\n")
+
+
+def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    for q in QUANTITIES:
+        fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+        for i, n in enumerate(ds.Ns.values):
+            ax[0].loglog(ds.dt.values, ds[f"rmse_{q}"].values[i], "o-", label=f"Ns = {n}")
+            ax[1].loglog(ds.tcs.values[i], ds[f"rmse_{q}"].values[i], "o", label=f"Ns = {n}")
+        fr = summary["pareto"][q]
+        if fr:
+            ax[1].loglog([p["tcs"] for p in fr], [p["rmse"] for p in fr], "k--", label="Pareto front")
+        rec = summary.get("recommendation")
+        if q == "heave" and rec:
+            ax[1].loglog([rec["tcs"]], [rec["rmse"]], "r*", ms=14, label=f"recommended Ns {rec['Ns']}, dt {rec['dt_s']:g}")
+        ax[0].set_xlabel("dt (s)")
+        ax[0].set_ylabel(f"RMSE of normalised {q}")
+        ax[1].set_xlabel("Tcs = Tc / Tc_min")
+        for a in ax:
+            a.grid(alpha=0.3, which="both")
+            a.legend(fontsize=7)
+        fig.suptitle(f"{title}: {q}")
+        fig.tight_layout()
+        fig.savefig(out / f"error_pareto_{q}.png", dpi=110)
+        plt.close(fig)
+
+
+def integrator_study(results: dict, integrators, ns, dts, *, H, lam, t_steady, g=G_STANDARD) -> xr.Dataset:
+    """RMSE of normalised heave of each integrator against RK4 at the finest dt (seed Figs 3.7-3.10)."""
+    dts = sorted(dts, reverse=True)
+    ref = results[case_key(ns, dts[-1], "rk4")]
+    sel = ref["time"] >= t_steady
+    ref_h = normalised(ref, H, lam, g)["heave"][sel]
+    tab = np.full((len(integrators), len(dts)), np.nan)
+    wall = np.full_like(tab, np.nan)
+    for i, m in enumerate(integrators):
+        for j, d in enumerate(dts):
+            r = results[case_key(ns, d, m)]
+            wall[i, j] = r["wall_s"]
+            if r["status"] == "ok" and r["time"].size == ref["time"].size:
+                tab[i, j] = rmse(normalised(r, H, lam, g)["heave"][sel], ref_h)
+    ds = xr.Dataset(coords={"integrator": ("integrator", list(integrators)), "dt": ("dt", np.array(dts))})
+    ds["rmse_heave"] = (("integrator", "dt"), tab)
+    ds["wall_s"] = (("integrator", "dt"), wall)
+    return ds
+
+
+def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None = None) -> dict:
+    """Run the verification study of a ``kind = "verify"`` scenario into out/."""
+    from ..fmus.build import build_all
+    from ..sea import encounter_frequency, pm_peak_frequency
+
+    v = sc.table("verify")
+    grid = Grid(list(v.get("ns", SEED_NS)), [float(d) for d in v.get("dt", SEED_DT)], v.get("integrator", "rk4"))
+    for n in grid.ns:
+        require(isinstance(n, int) and 10 <= n <= 2000, "verify.ns", n, "integers in [10, 2000]")
+    for d in grid.dt:
+        require(0 < d <= 0.05, "verify.dt", d, "in (0, 0.05] s")
+    step = float(v.get("step", 0.01))
+    for d in grid.dt:
+        require(abs(step / d - round(step / d)) < 1e-9, "verify.dt", d, f"a divisor of the communication step {step} s")
+    duration = float(v.get("duration", 100.0))
+    target = float(v.get("target_rmse", 1e-3))
+    waves = sc.waves()
+    g = sc.hull.water.gravity
+    irregular = waves.n > 1
+    if irregular:
+        H = waves.significant_height()
+        wp = pm_peak_frequency(H, g) if sc.table("sea").get("kind") == "zarnick10" else float(
+            waves.omega[np.argmax(waves.a)])
+        lam = 2 * math.pi * g / wp ** 2
+    else:
+        H = 2 * float(waves.a[0])
+        lam = 2 * math.pi / float(waves.k[0])
+    we = encounter_frequency(waves.omega, sc.speed, waves.heading, g)
+    ramp = float(v.get("ramp_time", 3 * 2 * math.pi / float(np.min(we[we > 0]))))
+    t_steady = float(v.get("steady_after", max(ramp + 5.0, 0.2 * duration)))
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    fmu_dir = out / "fmus"
+    if not (fmu_dir / f"{sc.hull.name}.fmu").exists():
+        build_all(fmu_dir, only=[sc.hull.name])
+    base = {"fmu": sc.hull.name, "fmu_dir": str(fmu_dir), "speed": sc.speed, "ramp_time": ramp, "step": step,
+            "duration": duration, "a": waves.a.tolist(), "omega": waves.omega.tolist(), "k": waves.k.tolist(),
+            "phase": waves.phase.tolist(), "heading": waves.heading.tolist(),
+            "options": {"cm_law": sc.options.cm_law, "cdc": sc.options.cdc, "abf": sc.options.abf,
+                        "transom_correction": sc.options.transom, "dmdx": sc.options.dmdx}}
+    cases = {case_key(n, d, grid.integrator): dict(base, ns=n, dt=d, integrator=grid.integrator)
+             for n in grid.ns for d in grid.dt}
+    integrators = v.get("integrators", [])
+    ins = int(v.get("integrator_ns", 80))
+    for m in integrators:
+        for d in grid.dt:
+            cases.setdefault(case_key(ins, d, m), dict(base, ns=ins, dt=d, integrator=m))
+    if integrators:
+        cases.setdefault(case_key(ins, min(grid.dt), "rk4"), dict(base, ns=ins, dt=min(grid.dt), integrator="rk4"))
+    mtol = float(v.get("merson_tolerance", 0.0))
+    if mtol > 0:   # Zarnick's variable-step Merson: nominal step 0.01 s, halved until within tolerance
+        cases[case_key(ins, 0.01, "rkm", mtol)] = dict(base, ns=ins, dt=0.01, integrator="rkm", tolerance=mtol)
+    t0 = _time.perf_counter()
+    results = run_sweep(fmu_case, cases, out / "cases", scheduler=scheduler, workers=workers, desc="verify")
+    wall = _time.perf_counter() - t0
+    ds, summary = analyse(results, grid, H=H, lam=lam, t_steady=t_steady, target_rmse=target, g=g)
+    ds.attrs.update({"hull": sc.hull.name, "integrator": grid.integrator, "H_m": H, "lambda_m": lam})
+    ds.to_netcdf(out / "verification.nc", engine="scipy")
+    write_tables(ds, out)
+    plot(ds, summary, out, f"{sc.hull.name} {'irregular' if irregular else 'regular'} sea")
+    summary.update({"kind": "verify", "hull": sc.hull.name, "speed_mps": sc.speed, "sea": "irregular" if irregular else "regular",
+                    "H_m": H, "lambda_m": lam, "duration_s": duration, "step_s": step, "grid_wall_s": wall,
+                    "cases": len(cases), "tables": {q: ds[f"rmse_{q}"].values.tolist() for q in QUANTITIES},
+                    "tcs": ds.tcs.values.tolist(), "Ns": grid.ns, "dt_s": sorted(grid.dt, reverse=True)})
+    if integrators:
+        st = integrator_study(results, integrators, ins, grid.dt, H=H, lam=lam, t_steady=t_steady, g=g)
+        st.to_netcdf(out / "integrators.nc", engine="scipy")
+        summary["integrators"] = {m: {f"{d:g}": float(x) for d, x in zip(st.dt.values, st.rmse_heave.values[i])}
+                                  for i, m in enumerate(st.integrator.values)}
+        _plot_integrators(st, out / "integrators.png")
+    if mtol > 0:
+        r = results[case_key(ins, 0.01, "rkm", mtol)]
+        steps = float(np.asarray(r["steps_taken"])[-1]) if np.size(r["steps_taken"]) else float("nan")
+        summary["merson_variable_step"] = {"tolerance": mtol, "nominal_dt_s": 0.01, "steps_taken": steps,
+                                           "fixed_steps_equivalent": duration / 0.01,
+                                           "mean_dt_s": duration / steps if steps else float("nan"),
+                                           "status": str(r["status"])}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    return summary
+
+
+def _plot_integrators(st, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for i, m in enumerate(st.integrator.values):
+        ax.loglog(st.dt.values, st.rmse_heave.values[i], "o-", label=str(m).upper())
+    ax.set_xlabel("dt (s)")
+    ax.set_ylabel("RMSE of heave / H against RK4 at the finest dt")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

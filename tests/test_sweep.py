@@ -1,0 +1,52 @@
+"""Sweeps: parallel, resumable, on a local pool and on a Dask cluster."""
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from planing.verification.cases import native_case
+from planing.verification.sweep import case_path, load_case, run_sweep, save_case
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _cases(n=3, duration=3.0):
+    sc = str(ROOT / "scenarios" / "irregular_run1_zarnick10.toml")
+    return {f"seed{s}": {"scenario": sc, "seed": s, "duration": duration, "record_dt": 0.01} for s in range(1, n + 1)}
+
+
+def test_atomic_save_and_corruption_detection(tmp_path):
+    p = tmp_path / "c.npz"
+    save_case(p, {"x": np.arange(3.0), "status": "ok"})
+    assert load_case(p)["status"] == "ok"
+    assert not [f for f in tmp_path.iterdir() if f.suffix == ".tmp"]
+    p.write_bytes(p.read_bytes()[:40])                     # a partial file
+    assert load_case(p) is None
+    assert load_case(tmp_path / "missing.npz") is None
+
+
+def test_interrupted_sweep_resumes_and_reruns_only_broken_cases(tmp_path):
+    cases = _cases()
+    first = run_sweep(native_case, cases, tmp_path, workers=2, progress=False)
+    mtimes = {k: case_path(tmp_path, k).stat().st_mtime_ns for k in cases}
+    os.remove(case_path(tmp_path, "seed1"))                 # interrupted before this case finished
+    p2 = case_path(tmp_path, "seed2")
+    p2.write_bytes(p2.read_bytes()[:100])                   # a corrupt (half-written) file
+    again = run_sweep(native_case, cases, tmp_path, workers=2, progress=False)
+    assert case_path(tmp_path, "seed3").stat().st_mtime_ns == mtimes["seed3"]      # not recomputed
+    assert case_path(tmp_path, "seed2").stat().st_mtime_ns != mtimes["seed2"]
+    for k in cases:   # deterministic: the reruns give the same records
+        assert np.array_equal(first[k]["zG"], again[k]["zG"])
+    assert not np.array_equal(first["seed1"]["zG"], first["seed2"]["zG"])   # seeds differ
+
+
+def test_dask_local_cluster_gives_the_local_results(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    cases = _cases(2, 2.0)
+    local = run_sweep(native_case, cases, tmp_path / "local", workers=1, progress=False)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+        remote = run_sweep(native_case, cases, tmp_path / "dask", scheduler=cl.scheduler_address, progress=False)
+    for k in cases:
+        assert np.array_equal(local[k]["zG"], remote[k]["zG"])
+        assert remote[k]["status"] == "ok"
