@@ -131,6 +131,24 @@ def fmu_bench(duration: float = 100.0, step: float = 0.01) -> dict:
     return res
 
 
+def verify_grid_bench(workers: int | None = None, scheduler: str | None = None) -> dict:
+    """Wall time of the full 5 x 5 verification grid of the standard case (100 s simulated)."""
+    from .scenario import scenario_from_dict
+    from .verification.verify import verify
+
+    d = {"scenario": {"kind": "verify", "hull": "FridsmaB"},
+         "sea": {"kind": "regular", "height_over_beam": 0.111, "wavelength_over_length": 3.0},
+         "verify": {"duration": 100.0, "steady_after": 20.0}}
+    with tempfile.TemporaryDirectory() as out:
+        t0 = time.perf_counter()
+        s = verify(scenario_from_dict(d), out, workers=workers, scheduler=scheduler)
+        total = time.perf_counter() - t0
+    return {"case": "5 x 5 grid (Ns 40..200, dt 0.01..0.0002 s), FridsmaB, lambda/L=3, H/B=0.111, 100 s, RK4, "
+                    "hull FMU in fmpy", "grid_wall_s": s["grid_wall_s"], "total_wall_s_with_build_and_analysis": total,
+            "cases": s["cases"], "recommendation": s["recommendation"],
+            "rmse_heave": s["tables"]["heave"], "tcs": s["tcs"]}
+
+
 def _timed(f) -> float:
     t0 = time.perf_counter()
     f()

@@ -52,7 +52,13 @@ def _bench(args) -> int:
     from .bench import fmu_bench
     from .bench import main as bench_main
 
-    print(json.dumps(fmu_bench(duration=args.duration) if args.fmu else bench_main(duration=args.duration), indent=2))
+    from .bench import verify_grid_bench
+
+    if args.verify_grid:
+        r = verify_grid_bench()
+    else:
+        r = fmu_bench(duration=args.duration) if args.fmu else bench_main(duration=args.duration)
+    print(json.dumps(r, indent=2))
     return 0
 
 
@@ -76,6 +82,7 @@ def main(argv=None) -> int:
     b = sub.add_parser("bench", help="benchmark the standard case; prints JSON")
     b.add_argument("--duration", type=float, default=100.0, help="simulated seconds (default 100)")
     b.add_argument("--fmu", action="store_true", help="the standard case through the hull FMU in fmpy")
+    b.add_argument("--verify-grid", action="store_true", help="the full 5 x 5 verification grid of the standard case")
     b.set_defaults(func=_bench)
     args = ap.parse_args(argv)
     try:
