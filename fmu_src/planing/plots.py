@@ -10,6 +10,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+def _save(fig, path: Path, title: str = ""):
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def time_history(ds, path: Path, title: str = ""):
     fig, ax = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
     t = ds.time.values
@@ -32,10 +39,7 @@ def time_history(ds, path: Path, title: str = ""):
     ax[3].legend(loc="upper right", fontsize=8, ncol=4)
     for a in ax:
         a.grid(alpha=0.3)
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, title)
 
 
 def rao(ds, path: Path, title: str = ""):
@@ -49,10 +53,7 @@ def rao(ds, path: Path, title: str = ""):
         a.grid(alpha=0.3)
     for a in ax[1]:
         a.set_xlabel("lambda / L")
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, title)
 
 
 def calm_water(ds, path: Path, title: str = ""):
@@ -73,10 +74,7 @@ def calm_water(ds, path: Path, title: str = ""):
             ax[0].plot(x[pp], ds.trim_deg.values[pp], "rx", ms=12, label="porpoising")
             ax[0].legend(fontsize=8)
     ax[-1].set_xlabel("V / sqrt(L) (knot/ft^0.5)")
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, title)
 
 
 def load_distribution(x, loads, path: Path, title: str = "", labels=None):
@@ -104,10 +102,7 @@ def records(ds, path: Path, title: str = ""):
         a.set_ylabel(f"{n}\n({ds[n].attrs.get('units', '')})", fontsize=8)
         a.grid(alpha=0.3)
     ax[-1, 0].set_xlabel("time (s)")
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, title)
 
 
 def probability_paper(stats: dict, path: Path, title: str = ""):
@@ -135,7 +130,4 @@ def probability_paper(stats: dict, path: Path, title: str = ""):
     ax[2].set_ylabel("1 - P (probability of exceeding)")
     ax[2].grid(alpha=0.3, which="both")
     ax[2].legend(fontsize=8)
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path, title)
