@@ -50,3 +50,15 @@ def test_dask_local_cluster_gives_the_local_results(tmp_path):
     for k in cases:
         assert np.array_equal(local[k]["zG"], remote[k]["zG"])
         assert remote[k]["status"] == "ok"
+
+
+def test_a_changed_case_is_rerun(tmp_path):
+    cases = _cases(1, 1.0)
+    run_sweep(native_case, cases, tmp_path, workers=1, progress=False)
+    t = case_path(tmp_path, "seed1").stat().st_mtime_ns
+    run_sweep(native_case, cases, tmp_path, workers=1, progress=False)
+    assert case_path(tmp_path, "seed1").stat().st_mtime_ns == t          # same case: reused
+    cases["seed1"]["duration"] = 1.5
+    r = run_sweep(native_case, cases, tmp_path, workers=1, progress=False)
+    assert case_path(tmp_path, "seed1").stat().st_mtime_ns != t          # changed: recomputed
+    assert r["seed1"]["time"][-1] == pytest.approx(1.5)

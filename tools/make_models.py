@@ -1,4 +1,6 @@
-"""Write models/Fridsma?.toml from data/fridsma_models_table_2_1.csv (seed Table 2.1).
+"""Write models/Fridsma?.toml from data/fridsma_models_table_2_1.csv (seed Table 2.1) and
+models/IrregularRun?.toml from data/irregular_runs_table_4_2.csv (seed Table 4.2), and a
+scenario per Table 4.2 run.
 
 Run once; the TOML files are committed and are the source of truth after that.
     python tools/make_models.py
@@ -50,6 +52,49 @@ bow_accelerometer = {acc:.6f}  # m forward of the transom: 0.1 L aft of the stem
 speed = {V:.6f}           # m/s, design V/sqrt(L) = {vsl} knot/ft^0.5
 """
 
+IRREGULAR_NOTE = """# Seed Table 4.2, run {run} (Zarnick 1979 after Fridsma 1971; the seed's symbol {symbol}):
+# the Fridsma geometry (beam 9 in, L/B 5, elliptic bow: see models/README.md) with the run's
+# deadrise, LCG and kyy.  The table gives no load coefficient: C_Delta = 0.608 (Fridsma's
+# standard loading) is ASSUMED.  VCG 0.06 m as the other Fridsma models.
+"""
+
+SCENARIO = """# Seed Table 4.2, run {run}: {hull} at V/sqrt(L) = {vsl} in Zarnick's ten-component
+# Pierson-Moskowitz sea, H1/3/B = {h13}; five random-phase seeds, statistics as the seed's 4.2.2.
+[scenario]
+kind = "irregular"
+hull = "{hull}"
+
+[sea]
+kind = "zarnick10"
+h13_over_beam = {h13}
+seed = 1
+
+[run]
+duration = 600.0
+seeds = [2, 3, 4, 5]
+"""
+
+
+def irregular(template_rows):
+    with open(ROOT / "data" / "irregular_runs_table_4_2.csv") as f:
+        rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
+    for r in rows:
+        name = f"IrregularRun{r['run']}"
+        vsl = float(r["v_over_sqrtL"])
+        V = vsl * (L / FT) ** 0.5 * KNOT
+        txt = TEMPLATE.format(model=name, beta=float(r["beta_deg"]), cd="0.608", lcg=r["lcg_pct_L"],
+                              kyy=r["kyy_pct_L"], vsl=r["v_over_sqrtL"], L=L, B=B, rise=0.5 * B, depth=0.75 * B,
+                              VCG=VCG, lcg_m=L * (1 - float(r["lcg_pct_L"]) / 100),
+                              kyy_m=L * float(r["kyy_pct_L"]) / 100, acc=0.9 * L, V=V)
+        txt = txt.replace(f'name = "Fridsma{name}"', f'name = "{name}"')
+        txt = txt.replace(f"Fridsma (1969) model {name}", f"Seed Table 4.2 run {r['run']} ({r['symbol']})")
+        txt = IRREGULAR_NOTE.format(run=r["run"], symbol=r["symbol"]) + "\n".join(txt.splitlines()[8:]) + "\n"
+        (ROOT / "models" / f"{name}.toml").write_text(txt)
+        (ROOT / "scenarios" / f"irregular_table_4_2_run{r['run']}.toml").write_text(
+            SCENARIO.format(run=r["run"], hull=name, vsl=r["v_over_sqrtL"], h13=r["H13_over_B"]))
+        print("wrote", f"models/{name}.toml", f"scenarios/irregular_table_4_2_run{r['run']}.toml")
+
+
 def main():
     with open(ROOT / "data" / "fridsma_models_table_2_1.csv") as f:
         rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
@@ -62,6 +107,7 @@ def main():
                               acc=0.9 * L, V=V)
         (ROOT / "models" / f"Fridsma{r['model']}.toml").write_text(txt)
         print("wrote", f"models/Fridsma{r['model']}.toml")
+    irregular(rows)
 
 if __name__ == "__main__":
     main()

@@ -15,7 +15,7 @@ from tqdm import tqdm
 
 from . import plots
 from .analysis.calm import calm_water_sweep
-from .analysis.response import rao_sweep, regular_run, steady_response
+from .analysis.response import RAO_UNITS, rao_sweep, regular_run, steady_response
 from .scenario import Scenario, speed_from_v_over_sqrtL
 from .sea import encounter_frequency
 from .simulate import default_ramp, run, running_attitude, write_dataset
@@ -38,12 +38,31 @@ def _common(sc: Scenario) -> dict:
 
 
 def study_rao(sc: Scenario, out: Path) -> dict:
+    """RAO over lambda/L; the wavelengths run in parallel (a resumable sweep) when the scenario
+    is a file, else in this process."""
+    import xarray as xr
+
+    from .verification.cases import rao_case
+    from .verification.sweep import run_sweep
+
     r = sc.table("rao")
-    lam = r.get("wavelengths_over_length", [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0])
+    lam = [float(x) for x in r.get("wavelengths_over_length", [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0])]
     H = float(r["height"]) if "height" in r else float(r.get("height_over_beam", 0.111)) * sc.hull.beam
-    ds = rao_sweep(lambda w: sc.model(w), wavelengths_over_L=lam, height=H, progress=_progress("RAO"),
-                   periods=int(r.get("periods", 20)), settle_periods=int(r.get("settle_periods", 5)),
-                   dt=sc.dt, method=sc.integrator, record_dt=sc.dt)
+    periods, settle = int(r.get("periods", 20)), int(r.get("settle_periods", 5))
+    if sc.path is not None:
+        att = running_attitude(sc.model())
+        cases = {f"lam{x:07.4f}": {"scenario": str(sc.path), "lam": x, "height": H, "periods": periods,
+                                   "settle_periods": settle, "zG0": att.zG, "theta0": att.theta} for x in lam}
+        res = run_sweep(rao_case, cases, out / "cases", desc="RAO")
+        rows = [res[k] for k in cases]
+        ds = xr.Dataset(coords={"wavelength_over_length": ("wavelength_over_length", np.array(lam), {"units": "1"})})
+        for k, u in RAO_UNITS.items():
+            ds[k] = ("wavelength_over_length", np.array([row[k] for row in rows]), {"units": u})
+        ds.attrs.update({"hull": sc.hull.name, "speed_mps": sc.speed, "wave_height_m": H, "Ns": sc.ns,
+                         "running_trim_deg": math.degrees(att.theta), "running_zG_m": att.zG})
+    else:
+        ds = rao_sweep(lambda w: sc.model(w), wavelengths_over_L=lam, height=H, progress=_progress("RAO"),
+                       periods=periods, settle_periods=settle, dt=sc.dt, method=sc.integrator, record_dt=sc.dt)
     write_dataset(ds, out / "rao")
     plots.rao(ds, out / "rao.png", f"{sc.hull.name}  U = {sc.speed:.2f} m/s  H = {H * 1e3:.1f} mm")
     s = _common(sc)

@@ -18,6 +18,10 @@ from ..sea import encounter_frequency, regular_wave
 from ..simulate import Attitude, default_ramp, run, running_attitude
 
 
+RAO_UNITS = {"heave_rao": "1", "pitch_rao": "1", "a_cg_peak_g": "g", "a_bow_peak_g": "g", "heave_pp_m": "m",
+             "pitch_pp_deg": "deg", "omega_e": "rad/s", "encounter_period_s": "s", "heave_pp_cv": "1"}
+
+
 def encounter_windows(time: np.ndarray, t_start: float, period: float):
     """Index slices of whole encounter periods from t_start to the end of the record."""
     n = int((time[-1] - t_start) // period)
@@ -95,9 +99,7 @@ def rao_sweep(model_factory, *, wavelengths_over_L, height: float, progress=None
         rows.append(resp)
     lam = np.asarray(wavelengths_over_L, dtype=float)
     ds = xr.Dataset(coords={"wavelength_over_length": ("wavelength_over_length", lam, {"units": "1"})})
-    units = {"heave_rao": "1", "pitch_rao": "1", "a_cg_peak_g": "g", "a_bow_peak_g": "g", "heave_pp_m": "m",
-             "pitch_pp_deg": "deg", "omega_e": "rad/s", "encounter_period_s": "s", "heave_pp_cv": "1"}
-    for k, u in units.items():
+    for k, u in RAO_UNITS.items():
         ds[k] = ("wavelength_over_length", np.array([row[k] for row in rows]), {"units": u})
     ds.attrs.update({"hull": calm.hull.name, "speed_mps": calm.speed, "wave_height_m": height,
                      "Ns": calm.ns, "running_trim_deg": math.degrees(att.theta), "running_zG_m": att.zG})

@@ -35,3 +35,17 @@ def native_case(p: dict) -> dict:
     out.update({"time": ds.time.values, "wall_s": _time.perf_counter() - t0, "status": status, "message": message,
                 "ramp_time": model.options.ramp_time, "trim0": att.theta, "seed": int(p.get("seed", -1))})
     return out
+
+
+def rao_case(p: dict) -> dict:
+    """One regular-wave run of an RAO sweep: the scenario's hull at lambda/L = p['lam']."""
+    from ..analysis.response import regular_run
+    from ..scenario import load_scenario
+    from ..simulate import Attitude
+
+    sc = load_scenario(p["scenario"])
+    att = Attitude(p["zG0"], p["theta0"], 0.0, 0.0, 0.0, "given")
+    _, resp = regular_run(lambda w: sc.model(w), wavelength=p["lam"] * sc.hull.length, height=p["height"],
+                          periods=p["periods"], settle_periods=p["settle_periods"], dt=sc.dt, method=sc.integrator,
+                          record_dt=sc.dt, attitude=att)
+    return {k: float(v) for k, v in resp.items()}

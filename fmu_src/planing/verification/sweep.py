@@ -3,9 +3,10 @@
 A sweep is a mapping of case keys to case parameters and a top-level (picklable) function
 ``fn(params) -> dict[str, array-like | float | str]``.  Each finished case is stored as its own
 file ``store/<key>.npz``, written atomically (a temporary file in the same directory, then
-``os.replace``), with a completion marker; an interrupted sweep resumes by loading the cases
-whose files are complete and computing the rest; a corrupt or partial file is detected (it does
-not load, or lacks the marker) and the case is rerun.
+``os.replace``), with a completion marker and the fingerprint of what it was computed from; an
+interrupted sweep resumes by loading the cases whose files are complete and current and
+computing the rest; a corrupt or partial file is detected (it does not load, or lacks the
+marker) and rerun, and so is a case whose parameters or scenario file changed.
 
 Cases run on a local process pool by default (processes: every FMU call holds the GIL) or on a
 Dask cluster when a scheduler address is given (``tcp://host:port``; ``dask.distributed``).
@@ -13,6 +14,8 @@ The workers write the case files themselves, so what finished is kept even if th
 """
 from __future__ import annotations
 
+import hashlib
+import json
 import multiprocessing as mp
 import os
 import sys
@@ -24,21 +27,35 @@ import numpy as np
 from tqdm import tqdm
 
 MARKER = "__complete__"
+FINGERPRINT = "__fingerprint__"
+
+
+def fingerprint(params: dict) -> str:
+    """What a stored case was computed from: its parameters and, when they name a scenario
+    file, that file's text; a stored case with another fingerprint is stale and rerun."""
+    h = hashlib.sha256(json.dumps(params, sort_keys=True, default=str).encode())
+    sc = params.get("scenario")
+    if isinstance(sc, str) and Path(sc).exists():
+        h.update(Path(sc).read_bytes())
+    return h.hexdigest()
 
 
 def case_path(store: Path, key: str) -> Path:
     return Path(store) / f"{key}.npz"
 
 
-def load_case(path: Path) -> dict | None:
-    """The stored result, or None when the file is missing, partial or corrupt."""
+def load_case(path: Path, expect: str | None = None) -> dict | None:
+    """The stored result, or None when the file is missing, partial, corrupt, or (with
+    ``expect``) computed from other parameters."""
     try:
         with np.load(path, allow_pickle=False) as z:
             if MARKER not in z.files or int(z[MARKER]) != 1:
                 return None
+            if expect is not None and (FINGERPRINT not in z.files or str(z[FINGERPRINT]) != expect):
+                return None
             out = {}
             for k in z.files:
-                if k == MARKER:
+                if k in (MARKER, FINGERPRINT):
                     continue
                 v = z[k]
                 out[k] = v.item() if v.ndim == 0 else v
@@ -47,7 +64,7 @@ def load_case(path: Path) -> dict | None:
         return None
 
 
-def save_case(path: Path, result: dict):
+def save_case(path: Path, result: dict, fp: str | None = None):
     """Write atomically: a reader sees the old file, no file, or the complete new one."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -56,6 +73,8 @@ def save_case(path: Path, result: dict):
     try:
         arrays = {k: np.asarray(v) for k, v in result.items()}
         arrays[MARKER] = np.asarray(1)
+        if fp is not None:
+            arrays[FINGERPRINT] = np.asarray(fp)
         with open(tmp, "wb") as f:
             np.savez(f, **arrays)
             f.flush()
@@ -68,7 +87,7 @@ def save_case(path: Path, result: dict):
 
 def _run_and_store(fn, key, params, store):
     result = fn(params)
-    save_case(case_path(store, key), result)
+    save_case(case_path(store, key), result, fingerprint(params))
     return key
 
 
@@ -80,7 +99,7 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
     results = {}
     todo = {}
     for key, params in cases.items():
-        r = load_case(case_path(store, key))
+        r = load_case(case_path(store, key), fingerprint(params))
         if r is None:
             todo[key] = params
         else:
