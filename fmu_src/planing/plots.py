@@ -123,9 +123,11 @@ def probability_paper(stats: dict, path: Path, title: str = ""):
     for key, mk in (("a_cg_g", "o"), ("a_bow_g", "s")):
         f = stats[key]
         if f["n"]:
-            p = np.sort(np.asarray(f.get("peaks", []))) if "peaks" in f else None
-            eta = np.linspace(0, 3 * f["mean"], 50)
-            ax[2].semilogy(eta, np.exp(-eta / f["mean"]), "--", label=f"{key}: exponential, mean {f['mean']:.2f} g")
+            eta = np.linspace(0, max(f["paper_eta"]), 50)
+            line, = ax[2].semilogy(eta, np.exp(-eta / f["mean"]), "--", label=f"{key}: exponential, mean {f['mean']:.2f} g")
+            ex = np.array(f["paper_exceed"])
+            ok = ex > 0
+            ax[2].semilogy(np.array(f["paper_eta"])[ok], ex[ok], mk, color=line.get_color(), label=f"{key}: data")
     ax[2].set_xlabel("impact peak (g)")
     ax[2].set_ylabel("1 - P (probability of exceeding)")
     ax[2].grid(alpha=0.3, which="both")

@@ -119,7 +119,11 @@ def fit_exponential(peaks: np.ndarray) -> dict:
     m = float(p.mean())
     k = max(n // 3, 1)
     k10 = max(n // 10, 1)
+    # inverted semi-log paper (seed 4.2.2): probability of exceeding at 15 bin edges
+    edges = np.linspace(0.0, p[0], N_BINS + 1)[1:]
+    exceed = [float(np.mean(p > e)) for e in edges]
     return {"n": int(n), "mean": m, "p50": m * math.log(2.0), "p90": m * math.log(10.0),
+            "paper_eta": edges.tolist(), "paper_exceed": exceed,
             "significant": m * (1 + math.log(3.0)), "tenth_highest": m * (1 + math.log(10.0)),
             "significant_data": float(p[:k].mean()), "tenth_highest_data": float(p[:k10].mean()),
             "max": float(p[0])}
