@@ -82,6 +82,8 @@ def test_irregular_scenario(tmp_path):
     st = s["statistics"]
     assert st["a_bow"]["peaks"] > 10 and st["a_bow"]["tenth_highest_g"] >= st["a_bow"]["significant_g"] >= st["a_bow"]["mean_peak_g"]
     assert (tmp_path / "time_history.csv").exists() and (tmp_path / "load_distribution.png").exists()
+    lines = (tmp_path / "load_distribution.csv").read_text().splitlines()
+    assert lines[0].startswith("x_from_transom_m") and len(lines) == sc.ns + 1
 
 
 @pytest.mark.parametrize("name", sorted(p.name for p in (ROOT / "scenarios").glob("*.toml")))

@@ -106,8 +106,10 @@ def _single(sc: Scenario, out: Path, regular: bool) -> dict:
     idx = [int(np.argmin(abs(ds.time.values - (t_last - f)))) for f in (0.3, 0.2, 0.1, 0.0)]
     loads = [model.sectional_loads(float(ds.time.values[i]), [ds.zG.values[i], ds.theta.values[i],
                                    ds.zG_dot.values[i], ds.theta_dot.values[i]]) for i in idx]
-    plots.load_distribution(model.x, loads, out / "load_distribution.png", "sectional hydrodynamic load",
-                            [f"t = {ds.time.values[i]:.2f} s" for i in idx])
+    labels = [f"t = {ds.time.values[i]:.2f} s" for i in idx]
+    plots.load_distribution(model.x, loads, out / "load_distribution.png", "sectional hydrodynamic load", labels)
+    np.savetxt(out / "load_distribution.csv", np.column_stack([model.x] + loads), delimiter=",", fmt="%.8g",
+               header="x_from_transom_m," + ",".join(f"f_h_N_per_m at {lab}" for lab in labels), comments="")
     s = _common(sc)
     s["running_attitude"] = _attitude_summary(att)
     s["duration_s"] = dur
