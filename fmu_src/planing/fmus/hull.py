@@ -86,6 +86,7 @@ class HullSlave(PlaningSlave):
         self.int_state = new_integrator_state()
         self.xG = 0.0
         self.row = np.zeros(N_COLS)
+        self._row2d = self.row[None, :]   # the march's one-row record buffer (a view of row)
         self.sections = np.zeros(self.n_sections)
         self.section_x = (np.arange(self.n_sections) + 0.5) / self.n_sections * h.length
         self._dirty = True            # outputs (row) must be recomputed before they are read
@@ -134,12 +135,14 @@ class HullSlave(PlaningSlave):
             self.declare("real", f"motion.{name}", "input", unit=unit, description=f"prescribed {desc}",
                          getter=lambda j=j: float(self.motion[j]), setter=lambda v, j=j: self._set_motion(j, v))
         # outputs
+        self._fast_out = {}   # value reference -> (row index, scale) of the recorded outputs
         for i, (name, _, desc) in enumerate(COLUMNS):
             scale = self.hull.water.gravity if name in ("a_cg", "a_bow") else 1.0
             if name in ("a_cg", "a_bow"):
                 desc = desc.replace(", in g", "")
             self.declare("real", name, "output", unit=OUT_UNITS[name], description=desc,
                          getter=lambda i=i, scale=scale: self._out(1 + i) * scale)
+            self._fast_out[len(self.vars) - 1] = (1 + i, scale)
         self.declare("real", "heave", "output", unit="m", getter=lambda: -self._out(1),
                      description="CG height above the calm-water plane")
         self.declare("real", "steps_taken", "output", getter=lambda: float(self.int_state[2][0]),
@@ -269,11 +272,11 @@ class HullSlave(PlaningSlave):
         last = rem <= 1e-12 * self.dt
         # the outputs at t + h are recorded by the march itself on its last sub-step (row)
         status, done, code = I.march(self.model.m, self._method, t, self.y, self.dt, n, self.tolerance,
-                                     n if last else 0, self.row[None, :], hist, nhist, counter, False)
+                                     n if last else 0, self._row2d, hist, nhist, counter, False)
         if status == I.OK and not last:
             nhist[0] = 0  # an unequal step: restart the multistep history
             status, done, code = I.march(self.model.m, self._method, t + n * self.dt, self.y, rem, 1, self.tolerance,
-                                         1, self.row[None, :], hist, nhist, counter, False)
+                                         1, self._row2d, hist, nhist, counter, False)
         if status != I.OK:
             why = "a state variable became non-finite" if status == I.NOT_FINITE else VALIDITY.get(code, str(code))
             self.y[:] = y_prev   # the master sees the last good state
@@ -305,6 +308,16 @@ class HullSlave(PlaningSlave):
             row[7:7 + OUT_SLOTS.size] = m.o[OUT_SLOTS]
         self._sections_dirty = True
         self._dirty = False
+
+    def get_real(self, vrs):
+        """pythonfmu's get_real with a fast path for the recorded outputs (one row lookup each)."""
+        fast = self._fast_out
+        if all(vr in fast for vr in vrs):
+            if self._dirty:
+                self._refresh()
+            row = self.row
+            return [float(row[fast[vr][0]] * fast[vr][1]) for vr in vrs]
+        return super().get_real(vrs)
 
     def _out(self, i):
         if self._dirty:
