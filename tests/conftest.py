@@ -1,6 +1,4 @@
-import math
 
-import numpy as np
 import pytest
 
 from planing.dynamics.model import Model, ModelOptions

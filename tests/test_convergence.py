@@ -5,7 +5,7 @@ import pytest
 
 from planing.dynamics.model import Model, ModelOptions
 from planing.sea import regular_wave
-from planing.simulate import run, running_attitude
+from planing.simulate import run
 
 T_END = 10.0
 T_STEADY = 3.0

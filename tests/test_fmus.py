@@ -3,7 +3,6 @@ independence, several instances in one process, reset, state rollback, refused i
 discarded steps; the wave generators and the prescribed-motion driver."""
 import math
 import zipfile
-from pathlib import Path
 from xml.etree import ElementTree as ET
 
 import numpy as np

@@ -1,5 +1,4 @@
 """Hull definitions: every model file loads; bad definitions are refused naming the field."""
-import copy
 import math
 
 import numpy as np

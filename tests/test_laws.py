@@ -1,7 +1,6 @@
 """Section laws against their closed forms (layer 1: analytic)."""
 import math
 
-import numpy as np
 import pytest
 
 from planing.hydro.laws import (CM_LAWS, added_mass_coefficient, ittc57_friction, pile_up_factor,

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from planing.analysis.statistics import (clh_cdf, clh_pdf, clh_quantile, epsilon_from_r, fit_clh, fit_exponential,
+from planing.analysis.statistics import (clh_cdf, clh_pdf, clh_quantile, epsilon_from_r, fit_exponential,
                                          motion_statistics, savitsky_brown)
 
 

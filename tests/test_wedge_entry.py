@@ -3,7 +3,6 @@ same 2D wedge, so the strip integral must be Wagner's sectional force with pile-
 length, exactly (layer 1: analytic)."""
 import math
 
-import numpy as np
 import pytest
 
 from planing.dynamics.model import Model, ModelOptions

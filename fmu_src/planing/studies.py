@@ -15,7 +15,7 @@ from tqdm import tqdm
 
 from . import plots
 from .analysis.calm import calm_water_sweep
-from .analysis.response import RAO_UNITS, rao_sweep, regular_run, steady_response
+from .analysis.response import RAO_UNITS, rao_sweep, steady_response
 from .scenario import Scenario, speed_from_v_over_sqrtL
 from .sea import encounter_frequency
 from .simulate import default_ramp, run, running_attitude, write_dataset

@@ -13,7 +13,6 @@ import math
 import numpy as np
 import xarray as xr
 
-from ..dynamics.model import Model
 from ..sea import encounter_frequency, regular_wave
 from ..simulate import Attitude, default_ramp, run, running_attitude
 

@@ -9,7 +9,6 @@ run with the FMU's own logged reason.
 """
 from __future__ import annotations
 
-import ctypes
 import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path

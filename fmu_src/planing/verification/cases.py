@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import time as _time
 
-import numpy as np
 
 
 def native_case(p: dict) -> dict:
