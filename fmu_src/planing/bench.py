@@ -84,6 +84,7 @@ def fmu_bench(duration: float = 100.0, step: float = 0.01) -> dict:
     from .cosim.master import FmpyMaster
     from .cosim.system import system_from_dict
     from .dynamics.model import Model, ModelOptions, integrate
+    from .fmus.base import wave_inputs
     from .fmus.build import build_all
     from .geometry import load_hull
     from .sea import regular_wave
@@ -97,8 +98,7 @@ def fmu_bench(duration: float = 100.0, step: float = 0.01) -> dict:
         t0 = time.perf_counter()
         build_all(d, only=["FridsmaB"])
         res["build_one_fmu_s"] = time.perf_counter() - t0
-        params = {"ramp_time": 2.0, "wave.n": 1, "wave.a[1]": float(w.a[0]), "wave.omega[1]": float(w.omega[0]),
-                  "wave.k[1]": float(w.k[0])}
+        params = {"ramp_time": 2.0, **wave_inputs(w.a, w.omega, w.k, w.phase, w.heading)}
         out = {}
         for rec, key in ((["hull.zG", "hull.theta", "hull.a_cg", "hull.a_bow"], "recording_4_outputs"),
                          (["hull.zG"], "recording_1_output")):

@@ -15,7 +15,8 @@ from tqdm import tqdm
 
 from . import plots
 from .analysis.calm import calm_water_sweep
-from .analysis.response import RAO_UNITS, rao_sweep, steady_response
+from .analysis.response import rao_dataset, rao_sweep, steady_response
+from .analysis.statistics import impact_peaks
 from .scenario import Scenario, speed_from_v_over_sqrtL
 from .sea import encounter_frequency
 from .simulate import default_ramp, run, running_attitude, write_dataset
@@ -40,8 +41,6 @@ def _common(sc: Scenario) -> dict:
 def study_rao(sc: Scenario, out: Path) -> dict:
     """RAO over lambda/L; the wavelengths run in parallel (a resumable sweep) when the scenario
     is a file, else in this process."""
-    import xarray as xr
-
     from .verification.cases import rao_case
     from .verification.sweep import run_sweep
 
@@ -50,16 +49,12 @@ def study_rao(sc: Scenario, out: Path) -> dict:
     H = float(r["height"]) if "height" in r else float(r.get("height_over_beam", 0.111)) * sc.hull.beam
     periods, settle = int(r.get("periods", 20)), int(r.get("settle_periods", 5))
     if sc.path is not None:
-        att = running_attitude(sc.model())
+        calm = sc.model()
+        att = running_attitude(calm)
         cases = {f"lam{x:07.4f}": {"scenario": str(sc.path), "lam": x, "height": H, "periods": periods,
                                    "settle_periods": settle, "zG0": att.zG, "theta0": att.theta} for x in lam}
         res = run_sweep(rao_case, cases, out / "cases", desc="RAO")
-        rows = [res[k] for k in cases]
-        ds = xr.Dataset(coords={"wavelength_over_length": ("wavelength_over_length", np.array(lam), {"units": "1"})})
-        for k, u in RAO_UNITS.items():
-            ds[k] = ("wavelength_over_length", np.array([row[k] for row in rows]), {"units": u})
-        ds.attrs.update({"hull": sc.hull.name, "speed_mps": sc.speed, "wave_height_m": H, "Ns": sc.ns,
-                         "running_trim_deg": math.degrees(att.theta), "running_zG_m": att.zG})
+        ds = rao_dataset(lam, [res[k] for k in cases], calm, H, att)
     else:
         ds = rao_sweep(lambda w: sc.model(w), wavelengths_over_L=lam, height=H, progress=_progress("RAO"),
                        periods=periods, settle_periods=settle, dt=sc.dt, method=sc.integrator, record_dt=sc.dt)
@@ -180,9 +175,7 @@ def peak_statistics(ds) -> dict:
         v = ds[k].values * scale
         out[k] = {"mean": float(v.mean()), "std": float(v.std()), "max": float(v.max()), "min": float(v.min())}
     for k in ("a_cg", "a_bow"):
-        v = ds[k].values
-        pk = v[1:-1][(v[1:-1] > v[:-2]) & (v[1:-1] >= v[2:]) & (v[1:-1] > 0)]
-        pk = np.sort(pk)[::-1]
+        pk = np.sort(impact_peaks(ds[k].values))[::-1]
         n = pk.size
         out[k] = {"peaks": int(n), "mean_peak_g": float(pk.mean()) if n else 0.0,
                   "significant_g": float(pk[: max(n // 3, 1)].mean()) if n else 0.0,

@@ -13,6 +13,7 @@ import math
 import numpy as np
 import xarray as xr
 
+from ..dynamics.model import Model
 from ..sea import encounter_frequency, regular_wave
 from ..simulate import Attitude, default_ramp, run, running_attitude
 
@@ -96,10 +97,15 @@ def rao_sweep(model_factory, *, wavelengths_over_L, height: float, progress=None
     for r in it:
         _, resp = regular_run(model_factory, wavelength=r * calm.hull.length, height=height, attitude=att, **kw)
         rows.append(resp)
+    return rao_dataset(wavelengths_over_L, rows, calm, height, att)
+
+
+def rao_dataset(wavelengths_over_L, rows, model: Model, height: float, att: Attitude) -> xr.Dataset:
+    """The RAO table (one regular_run response per lambda/L) as a labelled Dataset."""
     lam = np.asarray(wavelengths_over_L, dtype=float)
     ds = xr.Dataset(coords={"wavelength_over_length": ("wavelength_over_length", lam, {"units": "1"})})
     for k, u in RAO_UNITS.items():
         ds[k] = ("wavelength_over_length", np.array([row[k] for row in rows]), {"units": u})
-    ds.attrs.update({"hull": calm.hull.name, "speed_mps": calm.speed, "wave_height_m": height,
-                     "Ns": calm.ns, "running_trim_deg": math.degrees(att.theta), "running_zG_m": att.zG})
+    ds.attrs.update({"hull": model.hull.name, "speed_mps": model.speed, "wave_height_m": height,
+                     "Ns": model.ns, "running_trim_deg": math.degrees(att.theta), "running_zG_m": att.zG})
     return ds

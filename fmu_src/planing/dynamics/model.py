@@ -165,6 +165,11 @@ class Model:
         return self.wk[S.K_FH].copy()
 
 
+def failure_reason(status: int, code: int) -> str:
+    """Why a march stopped, in words (its status and the model's validity code)."""
+    return "a state variable became non-finite" if status == I.NOT_FINITE else VALIDITY.get(code, f"code {code}")
+
+
 class SimulationInvalid(RuntimeError):
     """The run left the model's validity; the message says when and why."""
 
@@ -188,7 +193,7 @@ def integrate(model: Model, y0, t0: float, dt: float, n_steps: int, *, method: s
                                        int(rec_every), rec, hist, nhist, counter, True)
     if status != I.OK:
         t_fail = t0 + done * dt
-        why = "a state variable became non-finite" if status == I.NOT_FINITE else VALIDITY.get(code, f"code {code}")
+        why = failure_reason(status, code)
         err = SimulationInvalid(f"run stopped at t = {t_fail:.4f} s: {why}")
         err.records = rec[: (done // rec_every + 1) if rec_every > 0 else 0]
         err.t = t_fail

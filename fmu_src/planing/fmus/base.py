@@ -23,6 +23,8 @@ from pythonfmu.enums import Fmi2Status
 from pythonfmu.enums import Fmi2Variability as Var
 from pythonfmu.variables import Boolean, Integer, Real, String
 
+from ..geometry import DefinitionError
+
 NMAX_WAVES = 64  # wave components an FMU can carry (indexed scalars wave.a[1..64] ...)
 WAVE_FIELDS = (("a", "m", "amplitude"), ("omega", "rad/s", "circular frequency"),
                ("k", "rad/m", "wave number"), ("phase", "rad", "phase"),
@@ -50,6 +52,14 @@ UNITS = {
     "1": ({}, {}),
 }
 DISPLAY = {"rad": "deg", "rad/s": "deg/s", "rad/s2": "deg/s2", "m/s2": "g"}
+
+
+def wave_inputs(a, omega, k, phase, heading) -> dict:
+    """The wave-component inputs of a hull FMU (wave.n, wave.a[i], ...) for component lists."""
+    out = {"wave.n": len(a)}
+    for i, comp in enumerate(zip(a, omega, k, phase, heading), start=1):
+        out.update({f"wave.{name}[{i}]": float(v) for (name, _, _), v in zip(WAVE_FIELDS, comp)})
+    return out
 
 
 class PlaningSlave(Fmi2Slave):
@@ -119,6 +129,21 @@ class PlaningSlave(Fmi2Slave):
     def refused_inputs(self) -> str:
         """The refusals still standing ('' when none)."""
         return "; ".join(self.refused.values())
+
+    def initialise(self, build) -> bool:
+        """exit_initialization_mode of every slave: refuse to start with refused values, run
+        build(), and record (and log) why when it cannot; True when the instance may step."""
+        self.fault = ""
+        if self.refused:
+            self.fault = f"initialisation with refused values: {self.refused_inputs()}"
+        else:
+            try:
+                build()
+            except (DefinitionError, ValueError, OSError) as e:
+                self.fault = f"initialisation failed: {e}"
+        if self.fault:
+            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
+        return not self.fault
 
     def blocked(self) -> str:
         """Why the instance must not step now: a failed initialisation or refused inputs."""

@@ -17,11 +17,10 @@ import math
 from pathlib import Path
 
 import numpy as np
-from pythonfmu.enums import Fmi2Status
 
 from ..dynamics import integrators as I
-from ..dynamics.kernel import COLUMNS, N_COLS, OUT_SLOTS, VALIDITY, record
-from ..dynamics.model import Model, ModelOptions, new_integrator_state
+from ..dynamics.kernel import COLUMNS, N_COLS, OUT_SLOTS, record
+from ..dynamics.model import Model, ModelOptions, failure_reason, new_integrator_state
 from ..geometry import DefinitionError, load_hull
 from ..hydro import strip as S
 from ..hydro.laws import CM_LAWS, DMDX_METHODS
@@ -187,17 +186,8 @@ class HullSlave(PlaningSlave):
 
     # --- life cycle ----------------------------------------------------------------------------------
     def exit_initialization_mode(self):
-        self.fault = ""
-        if self.refused:
-            self.fault = f"initialisation with refused values: {self.refused_inputs()}"
-        else:
-            try:
-                self._build()
-            except (DefinitionError, ValueError) as e:
-                self.fault = f"initialisation failed: {e}"
-        if self.fault:
+        if not self.initialise(self._build):
             self.model = None
-            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
 
     def _build(self):
         if self.mode == "free" and not self.speed > 0:
@@ -278,7 +268,7 @@ class HullSlave(PlaningSlave):
             status, done, code = I.march(self.model.m, self._method, t + n * self.dt, self.y, rem, 1, self.tolerance,
                                          1, self._row2d, hist, nhist, counter, False)
         if status != I.OK:
-            why = "a state variable became non-finite" if status == I.NOT_FINITE else VALIDITY.get(code, str(code))
+            why = failure_reason(status, code)
             self.y[:] = y_prev   # the master sees the last good state
             nhist[0] = 0         # (and a multistep method restarts from it)
             return self.discard(f"t = {t:.6g} s + {step_size:.6g} s: {why}")
@@ -345,8 +335,6 @@ class HullSlave(PlaningSlave):
         return float(self.sections[k])
 
     # --- state: deep copies, serialisable (rollback-capable masters) ------------------------------------------
-    _STATE_ARRAYS = ("y", "wave", "motion")
-
     def _get_fmu_state(self):
         hist, nhist, counter = self.int_state
         return {"time": self.time, "xG": self.xG, "y": self.y.copy(), "wave": self.wave.copy(),

@@ -14,7 +14,6 @@ import csv
 from pathlib import Path
 
 import numpy as np
-from pythonfmu.enums import Fmi2Status
 from scipy.interpolate import CubicSpline, make_smoothing_spline
 
 from ..geometry import DefinitionError
@@ -77,28 +76,22 @@ class PrescribedMotionSlave(PlaningSlave):
                          getter=lambda j=j: float(self._motion()[j]))
 
     def exit_initialization_mode(self):
-        self.fault = ""
-        if self.refused:
-            self.fault = f"initialisation with refused values: {self.refused_inputs()}"
-            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
+        self.initialise(self._load_table)
+
+    def _load_table(self):
+        if self.kind != "table":
             return
-        if self.kind == "table":
-            p = Path(self.table_file)
-            if not p.is_absolute() and not p.exists() and self.resources:
-                p = Path(self.resources) / p
-            try:
-                cols = read_motion_table(p)
-            except (OSError, DefinitionError) as e:
-                self.fault = f"initialisation failed: {e}"
-                self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
-                return
-            t = cols["time"]
-            fit = (lambda y: CubicSpline(t, y)) if self.smoothing == 0 else (
-                lambda y: make_smoothing_spline(t, y, lam=self.smoothing))
-            self.splines = {k: fit(cols[k]) for k in ("zG", "theta")}
-            self.t_range = (t[0], t[-1])
-            self.speed_col = cols.get("xG_dot")
-            self.t_table = t
+        p = Path(self.table_file)
+        if not p.is_absolute() and not p.exists() and self.resources:
+            p = Path(self.resources) / p
+        cols = read_motion_table(p)
+        t = cols["time"]
+        fit = (lambda y: CubicSpline(t, y)) if self.smoothing == 0 else (
+            lambda y: make_smoothing_spline(t, y, lam=self.smoothing))
+        self.splines = {k: fit(cols[k]) for k in ("zG", "theta")}
+        self.t_range = (t[0], t[-1])
+        self.speed_col = cols.get("xG_dot")
+        self.t_table = t
 
     def _motion(self):
         t = self.time

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 
 import numpy as np
-from pythonfmu.enums import Fmi2Status
 
 from ..geometry import G_STANDARD, DefinitionError
 from ..hydro.strip import ramp
@@ -46,16 +45,12 @@ class WaveSlave(PlaningSlave):
         raise NotImplementedError
 
     def exit_initialization_mode(self):
-        self.fault = ""
-        try:
-            w = self.make_waves() if not self.refused else None
-        except (DefinitionError, ValueError) as e:
-            self.fault = f"initialisation failed: {e}"
-        if self.refused:
-            self.fault = f"initialisation with refused values: {self.refused_inputs()}"
-        if self.fault:
-            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
-            return
+        self.initialise(self._apply_waves)
+
+    def _apply_waves(self):
+        w = self.make_waves()
+        if w.n > NMAX_WAVES:
+            raise DefinitionError(f"{w.n} wave components: at most {NMAX_WAVES}")
         self.waves = w
         self.n = w.n
         self.table[:] = 0.0

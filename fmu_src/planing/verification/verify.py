@@ -51,15 +51,14 @@ def fmu_case(p: dict) -> dict:
     """One run of the hull FMU in the fmpy master (a sweep case; runs in a worker process)."""
     from ..cosim.master import CosimError, FmpyMaster
     from ..cosim.system import system_from_dict
+    from ..fmus.base import wave_inputs
 
     _warm_up()
     params = {"Ns": int(p["ns"]), "dt": float(p["dt"]), "integrator": p["integrator"],
               "tolerance": float(p.get("tolerance", 0.0)), "ramp_time": float(p["ramp_time"]),
-              "speed": float(p["speed"]), "wave.n": len(p["a"])}
+              "speed": float(p["speed"])}
     params.update(p.get("options", {}))
-    for i, (a, w, k, ph, mu) in enumerate(zip(p["a"], p["omega"], p["k"], p["phase"], p["heading"]), start=1):
-        params.update({f"wave.a[{i}]": a, f"wave.omega[{i}]": w, f"wave.k[{i}]": k, f"wave.phase[{i}]": ph,
-                       f"wave.heading[{i}]": mu})
+    params.update(wave_inputs(p["a"], p["omega"], p["k"], p["phase"], p["heading"]))
     rec = ["hull.zG", "hull.theta", "hull.a_cg", "hull.a_bow", "hull.steps_taken"]
     sysm = system_from_dict({"step": p["step"], "stop_time": p["duration"], "fmu_dir": p["fmu_dir"], "record": rec,
                              "components": [{"name": "hull", "fmu": p["fmu"], "parameters": params}]})
