@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from planing.geometry import DefinitionError
+from planing.checks import DefinitionError
 from planing.scenario import load_scenario, scenario_from_dict
 from planing.studies import run_scenario
 

@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from planing.geometry import DefinitionError, hull_from_dict, load_hull, models_dir
+from planing.checks import DefinitionError
+from planing.geometry import hull_from_dict, load_hull, models_dir
 
 from conftest import wedge_hull_dict
 

@@ -11,7 +11,7 @@ import pytest
 from planing.dynamics import integrators as I
 from planing.dynamics.model import Model, ModelOptions, integrate
 from planing.geometry import hull_from_dict
-from planing.hydro import strip as S
+from planing.dynamics import layout as L
 from planing.sea import regular_wave
 
 from conftest import wedge_hull_dict
@@ -25,15 +25,15 @@ def smooth_model():
     d["geometry"]["depth"] = 0.6
     hull = hull_from_dict(d)
     return Model(hull, 41, 3.0, regular_wave(0.02, wavelength=2.0),
-                 ModelOptions(cdc=0.0, transom=False, cm_law="payne"))
+                 ModelOptions(cdc=0.0, transom_correction=False, cm_law="payne"))
 
 
 def _y0(model):
     th = 0.02
     zk = model.hull.vcg
-    x_bow = model.st[S.S_X, -1]
+    x_bow = model.st[L.S_X, -1]
     # keel 0.12 m deep at the bow: past the chine (0.055 m) everywhere, pile-up or not
-    return np.array([0.12 - zk * math.cos(th) + x_bow * math.sin(th), th, 0.0, 0.0])
+    return np.array(model.layout.state(zG=0.12 - zk * math.cos(th) + x_bow * math.sin(th), theta=th))
 
 
 def _solve(model, method, dt, tol=0.0):
@@ -43,11 +43,12 @@ def _solve(model, method, dt, tol=0.0):
 
 
 def _all_chines_wet(model, rec):
+    lay = model.layout
     for row in rec:
-        y = row[1:5]
-        model.prescribed_loads(row[0], y, 0.0, 0.0)
-        h = model.wk[S.K_H]
-        if np.any(h <= model.st[S.S_A]):   # the chine itself under water (then also h Cpu > a)
+        y = [row[lay.column(k)] for k in lay.state_names]
+        model.prescribed_loads(row[lay.column("time")], y, 0.0, 0.0)
+        h = model.wk[L.K_H]
+        if np.any(h <= model.st[L.S_A]):   # the chine itself under water (then also h Cpu > a)
             return False
     return True
 
@@ -55,7 +56,7 @@ def _all_chines_wet(model, rec):
 def test_the_case_is_smooth(smooth_model):
     _, rec, _ = _solve(smooth_model, "rk4", 0.001)
     assert _all_chines_wet(smooth_model, rec)
-    assert np.ptp(rec[:, 1]) > 1e-3     # and it moves: a real dynamic case
+    assert np.ptp(rec[:, smooth_model.layout.column("zG")]) > 1e-3     # and it moves: a real dynamic case
 
 
 @pytest.mark.parametrize("method", sorted(I.METHODS))
@@ -63,7 +64,8 @@ def test_observed_order(smooth_model, method):
     ref, _, _ = _solve(smooth_model, "rkf45", 0.0005)
     # (the 5th-order method reaches round-off at 0.005 s: it is measured a step coarser)
     dts = [0.04, 0.02, 0.01] if I.ORDER[method] >= 5 else [0.02, 0.01, 0.005]
-    errs = [np.max(np.abs(_solve(smooth_model, method, dt)[0][:2] - ref[:2])) for dt in dts]
+    q = [smooth_model.layout.index("zG"), smooth_model.layout.index("theta")]
+    errs = [np.max(np.abs(_solve(smooth_model, method, dt)[0][q] - ref[q])) for dt in dts]
     orders = [math.log2(errs[i] / errs[i + 1]) for i in range(len(errs) - 1)]
     expected = I.ORDER[method]
     assert min(orders) > expected - 0.4, (method, orders, errs)

@@ -5,6 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from planing.dynamics import layout as L
 from planing.dynamics.model import Model, ModelOptions, SimulationInvalid, integrate
 from planing.geometry import Water
 from planing.sea import WaveComponents, regular_wave
@@ -17,7 +18,7 @@ def _wave_state(hull):
     """A state with the hull in a wave crest, moving: every term of the section law is active."""
     m = calm(hull)
     att = running_attitude(m)
-    return [att.zG + 0.004, att.theta + math.radians(1.0), 0.05, -0.2]
+    return m.layout.state(zG=att.zG + 0.004, theta=att.theta + math.radians(1.0), zG_dot=0.05, theta_dot=-0.2)
 
 
 def test_dmdx_methods_agree_on_totals_as_ns_grows(fridsma_b):
@@ -43,10 +44,10 @@ def test_mass_matrix_is_the_seed_a32_form(fridsma_b):
     m = calm(fridsma_b)
     y = _wave_state(fridsma_b)
     out = m.prescribed_loads(0.0, y, 0.0, 0.0)
-    w = m.st[10] * m.st[11]          # trapezoid weight x C_tr
-    ma = m.wk[4]
-    x = m.st[0]
-    c = math.cos(y[1])
+    w = m.st[L.S_W] * m.st[L.S_CTR]          # trapezoid weight x C_tr
+    ma = m.wk[L.K_MA]
+    x = m.st[L.S_X]
+    c = math.cos(y[m.layout.index("theta")])
     assert out["A_zz"] == pytest.approx(np.sum(w * ma) * c * c, rel=1e-12)
     assert out["A_zt"] == pytest.approx(-np.sum(w * ma * x) * c, rel=1e-12)
     assert out["A_tt"] == pytest.approx(np.sum(w * ma * x * x), rel=1e-12)
@@ -56,10 +57,11 @@ def test_mass_matrix_is_the_seed_a32_form(fridsma_b):
 def test_running_attitude_is_an_equilibrium(fridsma_b):
     m = calm(fridsma_b)
     att = running_attitude(m)
-    yd = m.derivatives(0.0, att.y)
-    assert abs(yd[2]) < 1e-8 * 9.81 and abs(yd[3]) < 1e-6
-    rec, y, _ = integrate(m, att.y, 0.0, 0.002, 2500)
-    assert abs(y[0] - att.zG) < 1e-7 and abs(y[1] - att.theta) < 1e-7
+    lay = m.layout
+    yd = m.derivatives(0.0, att.state(m))
+    assert abs(yd[lay.index("zG_dot")]) < 1e-8 * 9.81 and abs(yd[lay.index("theta_dot")]) < 1e-6
+    rec, y, _ = integrate(m, att.state(m), 0.0, 0.002, 2500)
+    assert abs(y[lay.index("zG")] - att.zG) < 1e-7 and abs(y[lay.index("theta")] - att.theta) < 1e-7
     # Fridsma B runs at about 4 deg trim at V/sqrt(L) = 6 (seed Fig. 3.19)
     assert 3.0 < math.degrees(att.theta) < 6.0
 
@@ -69,7 +71,7 @@ def test_load_distribution_integrates_to_the_total(fridsma_b):
     y = _wave_state(fridsma_b)
     f = m.sectional_loads(0.0, y)
     out = m.outputs(0.0, y)
-    assert np.sum(f * m.st[10]) == pytest.approx(out["F_h"], rel=1e-10)
+    assert np.sum(f * m.st[L.S_W]) == pytest.approx(out["F_h"], rel=1e-10)
     assert f[0] == 0.0   # the transom correction takes the load to zero at the transom
 
 
@@ -138,7 +140,7 @@ def test_leaving_the_model_validity_stops_with_a_message(fridsma_b):
 
 
 def test_bad_run_inputs_are_refused(fridsma_b):
-    from planing.geometry import DefinitionError
+    from planing.checks import DefinitionError
     with pytest.raises(DefinitionError, match="speed"):
         Model(fridsma_b, 80, -1.0, WaveComponents.calm())
     with pytest.raises(DefinitionError, match="cm_law"):
@@ -146,4 +148,5 @@ def test_bad_run_inputs_are_refused(fridsma_b):
     with pytest.raises(DefinitionError, match="Ns"):
         Model(fridsma_b, 4, 5.0, WaveComponents.calm())
     with pytest.raises(DefinitionError, match="integrator"):
-        integrate(calm(fridsma_b), [0, 0.07, 0, 0], 0.0, 0.002, 10, method="euler")
+        m = calm(fridsma_b)
+        integrate(m, m.layout.state(theta=0.07), 0.0, 0.002, 10, method="euler")

@@ -6,7 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planing.hydro.strip import N_WV, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE, ramp, wave_at
+from planing.dynamics.layout import N_WV, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE
+from planing.hydro.kinematics import ramp, wave_at
 from planing.sea import (SPECTRA, WaveComponents, pm_peak_frequency, regular_wave, spectrum_components,
                          zarnick_pm_amplitudes, zarnick_ten_component)
 
@@ -99,7 +100,7 @@ def test_orbital_velocity_is_the_time_derivative_of_the_surface():
 
 
 def test_invalid_sea_inputs_are_refused():
-    from planing.geometry import DefinitionError
+    from planing.checks import DefinitionError
     with pytest.raises(DefinitionError, match="wave.height"):
         regular_wave(-1.0, wavelength=2.0)
     with pytest.raises(DefinitionError, match="wave.wavelength"):

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from scipy import integrate
 
+from planing.constants import speed_from_v_over_sqrtL
 from planing.analysis.statistics import (clh_cdf, clh_pdf, clh_quantile, epsilon_from_r, fit_exponential,
                                          motion_statistics, savitsky_brown)
 
@@ -68,7 +69,7 @@ def test_savitsky_brown_by_hand():
     B = 0.2286
     L = 5 * B
     mass = 0.608 * 1000 * B ** 3
-    U = 6 * 0.514444 * math.sqrt(L / 0.3048)
+    U = speed_from_v_over_sqrtL(6.0, L)   # the exact knot, 1852/3600 m/s
     r = savitsky_brown(mass=mass, length=L, beam=B, beta_deg=20, trim_deg=4, speed=U, h13=0.444 * B, rho=1000)
     ncg = 0.0104 * (0.444 + 0.084) * 1.0 * (5 / 3 - 20 / 30) * 36 * 5 / 0.608
     assert r["n_cg_g"] == pytest.approx(ncg, rel=1e-6)

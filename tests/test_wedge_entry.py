@@ -5,6 +5,7 @@ import math
 
 import pytest
 
+from planing.dynamics import layout as L
 from planing.dynamics.model import Model, ModelOptions
 from planing.geometry import hull_from_dict
 from planing.hydro.laws import pile_up_factor
@@ -20,12 +21,12 @@ def _model(dmdx="continuous", cm_law="zarnick"):
     hull = hull_from_dict(wedge_hull_dict(BETA))
     # no drag, no buoyancy, no transom correction: the pure momentum force
     return Model(hull, 41, 1e-3, WaveComponents.calm(),
-                 ModelOptions(cm_law=cm_law, cdc=0.0, abf=0.0, transom=False, dmdx=dmdx))
+                 ModelOptions(cm_law=cm_law, cdc=0.0, abf=0.0, transom_correction=False, dmdx=dmdx))
 
 
 def _state(model, h):
     zk = model.hull.vcg  # keel depth below the CG
-    return [h - zk, 0.0, V, 0.0]
+    return model.layout.state(zG=h - zk, zG_dot=V)
 
 
 @pytest.mark.parametrize("dmdx", ["continuous", "by_parts"])
@@ -34,7 +35,7 @@ def test_constant_velocity_entry_is_wagner_with_pile_up(dmdx, cm_law):
     m = _model(dmdx, cm_law)
     beta = math.radians(BETA)
     cpu = pile_up_factor(beta)
-    cm = m.st[8, 0]
+    cm = m.st[L.S_CM, 0]
     rho = m.hull.water.density
     for h in (0.005, 0.01, 0.02):
         out = m.prescribed_loads(0.0, _state(m, h), 0.0, 0.0)
@@ -54,7 +55,7 @@ def test_zone_logic_at_the_chine():
     above = m.prescribed_loads(0.0, _state(m, h_chine * (1 + 1e-6)), 0.0, 0.0)
     # m_a is continuous through the chine: the added mass is frozen at its chine value
     assert above["A_zz"] == pytest.approx(below["A_zz"], rel=1e-5)
-    assert above["A_zz"] == pytest.approx(m.st[8, 0] * math.pi / 2 * m.hull.water.density
+    assert above["A_zz"] == pytest.approx(m.st[L.S_CM, 0] * math.pi / 2 * m.hull.water.density
                                           * (0.5 * m.hull.beam) ** 2 * m.hull.length, rel=1e-9)
     # ... while m_a_dot (the slamming force) drops to zero once the chine is wet (zone C)
     assert below["F_h"] > 0.1

@@ -46,7 +46,8 @@ def _cold(cache_dir: str | None) -> float:
 
 
 def main(duration: float = 100.0) -> dict:
-    from .dynamics.model import Model, integrate, rhs
+    from .dynamics.eom import rhs
+    from .dynamics.model import Model, ModelOptions, integrate
     from .geometry import load_hull
     from .sea import regular_wave
     from .simulate import running_attitude
@@ -57,10 +58,8 @@ def main(duration: float = 100.0) -> dict:
     res["cold_start_warm_cache_s"] = _cold(None)
 
     h = load_hull("FridsmaB")
-    m = Model(h, 80, h.design_speed, regular_wave(0.111 * h.beam, wavelength=3 * h.length))
-    m.options.ramp_time = 2.0
-    m.refresh_parameters()
-    y0 = running_attitude(m).y
+    m = Model(h, 80, h.design_speed, regular_wave(0.111 * h.beam, wavelength=3 * h.length), ModelOptions(ramp_time=2.0))
+    y0 = running_attitude(m).state(m)
     integrate(m, y0, 0.0, 0.002, 10)  # warm
     _eval_loop(rhs, m.m, y0.copy(), 10)
     n_eval = 200_000
@@ -116,7 +115,7 @@ def fmu_bench(duration: float = 100.0, step: float = 0.01) -> dict:
                     best = (ds.attrs["wall_s"], setup)
             out[key] = {"wall_s": best[0], "setup_s": best[1]}
     model = Model(h, 80, h.design_speed, w, ModelOptions(ramp_time=2.0))
-    y0 = running_attitude(model).y
+    y0 = running_attitude(model).state(model)
     n = int(round(duration / 0.002))
     every = int(round(step / 0.002))
     integrate(model, y0, 0.0, 0.002, 10)

@@ -21,36 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-G_STANDARD = 9.80665
-
-
-class DefinitionError(ValueError):
-    """A hull, sea or scenario definition names a field outside its allowed range."""
-
-
-def require(ok: bool, field_name: str, value, allowed: str):
-    if not ok:
-        raise DefinitionError(f"{field_name} = {value!r}: must be {allowed}")
-
-
-def finite_number(table: dict, key: str, where: str, *, default=None, lo=None, hi=None,
-                  lo_open=True, hi_open=True):
-    """Read table[key] as a finite float in (lo, hi) (bounds open unless told), naming the field."""
-    name = f"{where}.{key}"
-    if key not in table:
-        if default is None:
-            raise DefinitionError(f"{name} is missing")
-        return float(default)
-    v = table[key]
-    require(isinstance(v, (int, float)) and not isinstance(v, bool), name, v, "a number")
-    v = float(v)
-    require(math.isfinite(v), name, v, "finite")
-    if lo is not None:
-        require(v > lo if lo_open else v >= lo, name, v, f"{'>' if lo_open else '>='} {lo}")
-    if hi is not None:
-        require(v < hi if hi_open else v <= hi, name, v, f"{'<' if hi_open else '<='} {hi}")
-    return v
-
+from .checks import DefinitionError, finite_number, require
+from .constants import G_STANDARD
 
 @dataclass(frozen=True)
 class Water:
@@ -78,6 +50,7 @@ class Hull:
     depth: float = float("nan")                # m, keel-to-deck height at the transom (flat sheer)
     description: str = ""
     source_file: str = ""
+    section_law: str = "wedge"                 # the section law by name (planing.hydro.sections)
 
     @property
     def beam(self) -> float:
@@ -112,7 +85,7 @@ class Hull:
                     self.half_beam_table * s, self.keel_table * s, self.mass * s ** 3, self.lcg * s,
                     self.vcg * s, self.pitch_gyradius * s, self.water, self.bow_accelerometer * s,
                     None if self.design_speed is None else self.design_speed * math.sqrt(s),
-                    self.depth * s, self.description, self.source_file)
+                    self.depth * s, self.description, self.source_file, self.section_law)
 
 
 def _prismatic_table(g: dict, where: str):
@@ -163,6 +136,9 @@ def hull_from_dict(d: dict, source: str = "") -> Hull:
     builders = {"prismatic": _prismatic_table, "stations": _stations_table}
     require(kind in builders, "geometry.kind", kind, f"one of {sorted(builders)}")
     L, x, beta, hb, keel = builders[kind](g, "geometry")
+    from .hydro.sections import section_law
+    law = g.get("section_law", "wedge")
+    section_law(law)   # refused by name when unknown
 
     wt = d.get("water", {})
     water = Water(
@@ -189,7 +165,7 @@ def hull_from_dict(d: dict, source: str = "") -> Hull:
     # hull depth (keel to deck at the transom): default twice the VCG, the CG at mid-depth
     depth = finite_number(g, "depth", "geometry", default=2.0 * vcg, lo=vcg)
     return Hull(d["name"], L, x, beta, hb, keel, mass, lcg, vcg, ryy, water, acc, speed, depth,
-                d.get("description", ""), source)
+                d.get("description", ""), source, law)
 
 
 def load_hull(path: str | Path) -> Hull:

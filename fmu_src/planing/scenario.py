@@ -4,10 +4,9 @@ Schema (every table optional except [scenario]; unknown keys are refused, naming
 
 [scenario]  kind = "rao" | "calm_sweep" | "regular" | "irregular";  hull = name in models/ or path;
             title = free text
-[model]     ns (80), dt (0.002 s), integrator ("rk4"), tolerance (0: fixed step), record_dt (dt),
-            speed (m/s) or v_over_sqrtL (knot/ft^0.5; default the hull's [condition] speed),
-            cm_law ("payne"), k_ar (0), cdc (1.33), abf (0.5), transom_correction (true),
-            dmdx ("continuous" | "by_parts")
+[model]     the options table (planing.options: ns, dt, integrator, tolerance, cm_law, k_ar, cdc,
+            abf, transom_correction, dmdx, ramp_time), record_dt (dt), speed (m/s) or v_over_sqrtL
+            (knot/ft^0.5; default the hull's [condition] speed)
 [sea]       see planing.sea.sea_from_dict (regular / irregular runs)
 [rao]       wavelengths_over_length (list), height_over_beam (0.111) or height (m),
             periods (20), settle_periods (5)
@@ -20,23 +19,20 @@ Schema (every table optional except [scenario]; unknown keys are refused, naming
 """
 from __future__ import annotations
 
-import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from .dynamics.integrators import METHODS
-from .dynamics.model import Model, ModelOptions
-from .geometry import DefinitionError, Hull, finite_number, load_hull, require
+from .checks import DefinitionError, finite_number, require
+from .constants import speed_from_v_over_sqrtL
+from .dynamics.model import Model
+from .geometry import Hull, load_hull
+from .options import NUMERICS, OPTIONS, ModelOptions, options_from_table
 from .sea import WaveComponents, sea_from_dict
-
-KNOT = 1852.0 / 3600.0
-FOOT = 0.3048
 
 ALLOWED = {
     "scenario": {"kind", "hull", "title", "description"},
-    "model": {"ns", "dt", "integrator", "tolerance", "record_dt", "speed", "v_over_sqrtL", "cm_law", "k_ar", "cdc",
-              "abf", "transom_correction", "dmdx"},
+    "model": set(OPTIONS) | {"record_dt", "speed", "v_over_sqrtL"},
     "sea": {"kind", "height", "height_over_beam", "wavelength", "wavelength_over_length", "phase_deg", "heading_deg",
             "significant_height", "h13_over_beam", "spectrum", "peak_period", "components", "seed", "gamma",
             "perturbation"},
@@ -48,11 +44,6 @@ ALLOWED = {
                "integrators", "integrator_ns", "merson_tolerance"},
 }
 KINDS = ("rao", "calm_sweep", "regular", "irregular", "cosim", "verify")
-
-
-def speed_from_v_over_sqrtL(v: float, length: float) -> float:
-    """V/sqrt(L) in knot/ft^0.5 -> m/s."""
-    return v * math.sqrt(length / FOOT) * KNOT
 
 
 @dataclass
@@ -68,10 +59,18 @@ class Scenario:
     record_dt: float
     speed: float
     options: ModelOptions
+    ramp_given: bool = False     # [model] ramp_time given: used instead of the default ramp
 
     def model(self, waves: WaveComponents | None = None, speed: float | None = None) -> Model:
         return Model(self.hull, self.ns, self.speed if speed is None else speed,
                      waves if waves is not None else WaveComponents.calm(), ModelOptions(**vars(self.options)))
+
+    def sea_model(self, waves: WaveComponents | None = None) -> Model:
+        """A model in the scenario's sea (or the given waves), its wave ramp the scenario's
+        ramp_time or, by default, a few encounter periods (planing.simulate.default_ramp)."""
+        from .simulate import default_ramp
+        m = self.model(self.waves() if waves is None else waves)
+        return m if self.ramp_given else m.update(ramp_time=default_ramp(m))
 
     def table(self, name: str) -> dict:
         return self.raw.get(name, {})
@@ -98,12 +97,8 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
         hull_ref = str(path.parent / hull_ref)
     hull = load_hull(hull_ref)
     m = d.get("model", {})
-    ns = m.get("ns", 80)
-    require(isinstance(ns, int) and not isinstance(ns, bool) and 10 <= ns <= 2000, "model.ns", ns, "an integer in [10, 2000]")
-    dt = finite_number(m, "dt", "model", default=0.002, lo=0.0, hi=0.05, hi_open=False)
-    integ = m.get("integrator", "rk4")
-    require(integ in METHODS, "model.integrator", integ, f"one of {sorted(METHODS)}")
-    tol = finite_number(m, "tolerance", "model", default=0.0, lo=0.0, lo_open=False, hi=1.0)
+    num = {o.name: (o.check(m[o.name], "model") if o.name in m else o.default) for o in NUMERICS}
+    ns, dt, integ, tol = num["ns"], num["dt"], num["integrator"], num["tolerance"]
     rdt = finite_number(m, "record_dt", "model", default=dt, lo=0.0)
     if "speed" in m:
         U = finite_number(m, "speed", "model", lo=0.0)
@@ -112,14 +107,8 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     else:
         require(hull.design_speed is not None, "model.speed", None, "given (the hull file has no [condition] speed)")
         U = hull.design_speed
-    tc = m.get("transom_correction", True)
-    require(isinstance(tc, bool), "model.transom_correction", tc, "true or false")
-    opts = ModelOptions(cm_law=m.get("cm_law", "payne"),
-                        k_ar=finite_number(m, "k_ar", "model", default=0.0, lo=0.0, lo_open=False, hi=1.0, hi_open=False),
-                        cdc=finite_number(m, "cdc", "model", default=1.33, lo=0.0, lo_open=False, hi=3.0),
-                        abf=finite_number(m, "abf", "model", default=0.5, lo=0.0, lo_open=False, hi=1.0, hi_open=False),
-                        transom=tc, dmdx=m.get("dmdx", "continuous")).validated()
-    return Scenario(d, path, kind, hull, ns, dt, integ, tol, rdt, U, opts)
+    opts = options_from_table(m, "model")
+    return Scenario(d, path, kind, hull, ns, dt, integ, tol, rdt, U, opts, "ramp_time" in m)
 
 
 @dataclass
@@ -134,6 +123,9 @@ class CosimScenario:
 
 def cosim_scenario(d: dict, path: Path | None) -> CosimScenario:
     from .cosim.system import system_from_dict
+    for t in ("model", "sea", "rao", "calm", "run", "verify"):
+        require(t not in d, f"[{t}]", "a table", "absent from a cosim scenario: a co-simulation takes its "
+                "model options, sea and numerics as the components' parameters ([[cosim.components]] parameters)")
     c = dict(d.get("cosim", {}))
     master = c.pop("master", "fmpy")
     require(master in ("fmpy", "libcosim", "both"), "cosim.master", master, "one of ['both', 'fmpy', 'libcosim']")

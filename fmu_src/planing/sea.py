@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import G_STANDARD, DefinitionError, require
+from .checks import DefinitionError, require
+from .constants import G_STANDARD
 
 PM_ALPHA = 8.1e-3  # Phillips constant of the Pierson-Moskowitz spectrum (seed 4.6)
 ZARNICK_UPPER_CUTOFF = 10.0  # omega/omega_p where Zarnick's (1979) table truncates the PM tail
@@ -54,10 +55,6 @@ class WaveComponents:
         t = np.asarray(t, dtype=float)[..., None]
         ph = self.k * np.cos(self.heading) * x + self.omega * t + self.phase
         return -np.sum(self.a * np.cos(ph), axis=-1)
-
-    def shifted(self, dphase: float) -> "WaveComponents":
-        return WaveComponents(self.a.copy(), self.omega.copy(), self.k.copy(), self.phase + dphase,
-                              self.heading.copy())
 
     @staticmethod
     def calm() -> "WaveComponents":

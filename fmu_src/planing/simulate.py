@@ -10,17 +10,16 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import sys
+
 import numpy as np
 import xarray as xr
 from scipy import optimize
-
-import sys
-
 from tqdm import tqdm
 
-from .dynamics.model import COLUMNS, Model, SimulationInvalid, integrate, new_integrator_state
-from .geometry import require
-from .hydro.strip import S_ZK
+from .checks import require
+from .dynamics.layout import S_ZK
+from .dynamics.model import Marcher, Model, SimulationInvalid, integrate
 from .sea import WaveComponents, encounter_frequency
 
 
@@ -34,9 +33,9 @@ class Attitude:
     residual: float    # max |acceleration| / g at the solution
     method: str        # "root" or "march"
 
-    @property
-    def y(self) -> np.ndarray:
-        return np.array([self.zG, self.theta, 0.0, 0.0])
+    def state(self, model: Model) -> np.ndarray:
+        """The state vector of this attitude in the model's layout (rates zero)."""
+        return np.array(model.layout.state(zG=self.zG, theta=self.theta))
 
 
 def _guess(model: Model, trim_deg: float, transom_draft: float) -> np.ndarray:
@@ -55,19 +54,24 @@ def running_attitude(model: Model, *, t_settle: float = 20.0, dt: float = 0.002)
     still has a steady solution), a calm-water march settles the hull first and the root is
     polished from there.  The model's waves are ignored (a calm copy is solved).
     """
-    calm = Model(model.hull, model.ns, model.speed, WaveComponents.calm(), model.options)
+    calm = Model(model.hull, model.ns, model.speed, WaveComponents.calm(), model.options, model.dofs)
     g = calm.hull.water.gravity
     L = calm.hull.length
+    lay = calm.layout
+    i_zdd, i_tdd = lay.index("zG_dot"), lay.index("theta_dot")   # their rates are the accelerations
+
+    def y_of(v):
+        return lay.state(zG=v[0], theta=v[1])
 
     def residual(v):
-        yd = calm.derivatives(1e6, [v[0], v[1], 0.0, 0.0])
-        return [yd[2] / g, yd[3] * L / g]
+        yd = calm.derivatives(1e6, y_of(v))
+        return [yd[i_zdd] / g, yd[i_tdd] * L / g]
 
     def planing_attitude(v):
         # a physical planing equilibrium: bow-up trim below 20 deg, the stem clear of the water
         if not 0.0 < v[1] < math.radians(20.0):
             return False
-        return calm.outputs(1e6, [v[0], v[1], 0.0, 0.0])["L_k"] < 0.95 * L
+        return calm.outputs(1e6, y_of(v))["L_k"] < 0.95 * L
 
     best = None
     for trim in (4.0, 2.0, 7.0):
@@ -81,14 +85,14 @@ def running_attitude(model: Model, *, t_settle: float = 20.0, dt: float = 0.002)
             break
     if best is None:
         v = _guess(calm, 4.0, 0.3 * calm.hull.beam)
-        rec, y, _ = integrate(calm, [v[0], v[1], 0.0, 0.0], 0.0, dt, int(t_settle / dt), method="rk4", rec_every=0)
-        sol = optimize.root(residual, y[:2], method="hybr", tol=1e-12)
+        rec, y, _ = integrate(calm, y_of(v), 0.0, dt, int(t_settle / dt), method="rk4", rec_every=0)
+        sol = optimize.root(residual, [y[lay.index("zG")], y[lay.index("theta")]], method="hybr", tol=1e-12)
         r = float(np.max(np.abs(residual(sol.x))))
         require(r < 1e-6 and planing_attitude(sol.x), "running attitude", (r, sol.x.tolist()),
                 "a converged planing equilibrium (residual < 1e-6 g, trim in (0, 20) deg, stem dry)")
         best = (sol.x, r, "march")
     x, r, how = best
-    out = calm.outputs(1e6, [x[0], x[1], 0.0, 0.0])
+    out = calm.outputs(1e6, y_of(x))
     return Attitude(float(x[0]), float(x[1]), out["R"], out["L_k"], r, how)
 
 
@@ -116,20 +120,18 @@ def run(model: Model, t_end: float, *, dt: float = 0.002, method: str = "rk4", t
     n = int(round(t_end / dt))
     if y0 is None:
         attitude = attitude or running_attitude(model)
-        y0 = attitude.y
+        y0 = attitude.state(model)
     # march in chunks (a progress bar on long runs); the integrator state carries across chunks
     n_chunks = 50 if (progress and n >= 50 * rec_every) else 1
     chunk = int(math.ceil(n / n_chunks / rec_every)) * rec_every
-    state = new_integrator_state()
+    marcher = Marcher(model, y0, dt=dt, method=method, tol=tol)
     parts = []
-    y = np.array(y0, dtype=float)
     done = 0
     bar = tqdm(total=n * dt, desc="simulated s", unit="s", file=sys.stderr, disable=None) if n_chunks > 1 else None
     try:
         while done < n:
             k = min(chunk, n - done)
-            rec, y, counter = integrate(model, y, done * dt, dt, k, method=method, tol=tol, rec_every=rec_every,
-                                        state=state)
+            rec, _, counter = integrate(model, None, 0.0, dt, k, rec_every=rec_every, marcher=marcher)
             parts.append(rec if not parts else rec[1:])
             done += k
             if bar is not None:
@@ -149,17 +151,18 @@ def run(model: Model, t_end: float, *, dt: float = 0.002, method: str = "rk4", t
 
 
 def to_dataset(rec: np.ndarray, model: Model, method: str, dt: float, attitude: Attitude | None) -> xr.Dataset:
+    lay = model.layout
     data = {}
-    for i, (name, unit, desc) in enumerate(COLUMNS):
-        data[name] = ("time", rec[:, 1 + i], {"units": unit, "long_name": desc})
-    ds = xr.Dataset(data, coords={"time": ("time", rec[:, 0], {"units": "s"})})
-    ds["theta_deg"] = ("time", np.degrees(rec[:, 2]), {"units": "deg", "long_name": "pitch (trim), bow-up +"})
-    ds["heave"] = ("time", -rec[:, 1], {"units": "m", "long_name": "CG height above the calm-water plane"})
+    for name, unit, desc in lay.columns:
+        data[name] = ("time", rec[:, lay.column(name)], {"units": unit, "long_name": desc})
+    ds = xr.Dataset(data, coords={"time": ("time", rec[:, lay.column("time")], {"units": "s"})})
+    ds["theta_deg"] = ("time", np.degrees(ds.theta.values), {"units": "deg", "long_name": "pitch (trim), bow-up +"})
+    ds["heave"] = ("time", -ds.zG.values, {"units": "m", "long_name": "CG height above the calm-water plane"})
     h = model.hull
+    opts = {k: (int(v) if isinstance(v, bool) else v) for k, v in model.options.table().items()}
     ds.attrs.update({
         "hull": h.name, "Ns": model.ns, "speed_mps": model.speed, "integrator": method, "dt_s": dt,
-        "cm_law": model.options.cm_law, "cdc": model.options.cdc, "abf": model.options.abf,
-        "transom_correction": int(model.options.transom), "dmdx": model.options.dmdx,
+        "dofs": " ".join(model.dofs), "section_law": h.section_law, **opts,
         "ramp_time_s": model.options.ramp_time, "water_density": h.water.density,
         "length_m": h.length, "beam_m": h.beam, "mass_kg": h.mass,
         "conventions": "earth z down; theta bow-up +; accelerations up + in g",

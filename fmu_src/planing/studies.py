@@ -17,9 +17,10 @@ from . import plots
 from .analysis.calm import calm_water_sweep
 from .analysis.response import rao_dataset, rao_sweep, steady_response
 from .analysis.statistics import impact_peaks
-from .scenario import Scenario, speed_from_v_over_sqrtL
+from .constants import speed_from_v_over_sqrtL, v_over_sqrtL
+from .scenario import Scenario
 from .sea import encounter_frequency
-from .simulate import default_ramp, run, running_attitude, write_dataset
+from .simulate import run, running_attitude, write_dataset
 
 
 def _progress(desc):
@@ -33,7 +34,7 @@ def _attitude_summary(att):
 
 def _common(sc: Scenario) -> dict:
     return {"kind": sc.kind, "hull": sc.hull.name, "speed_mps": sc.speed,
-            "v_over_sqrtL": sc.speed / math.sqrt(sc.hull.length / 0.3048) / (1852 / 3600),
+            "v_over_sqrtL": v_over_sqrtL(sc.speed, sc.hull.length),
             "Ns": sc.ns, "dt_s": sc.dt, "integrator": sc.integrator, "options": vars(sc.options).copy(),
             "water_density": sc.hull.water.density}
 
@@ -87,9 +88,7 @@ def study_calm(sc: Scenario, out: Path) -> dict:
 
 def _single(sc: Scenario, out: Path, regular: bool) -> dict:
     waves = sc.waves()
-    model = sc.model(waves)
-    model.options.ramp_time = default_ramp(model)
-    model.refresh_parameters()
+    model = sc.sea_model(waves)
     att = running_attitude(model)
     dur = float(sc.table("run").get("duration", 100.0 if regular else 300.0))
     ds = run(model, dur, dt=sc.dt, method=sc.integrator, tol=sc.tolerance, record_dt=sc.record_dt, attitude=att,
@@ -99,8 +98,8 @@ def _single(sc: Scenario, out: Path, regular: bool) -> dict:
     # sectional load distribution at a few instants of the last encounter period (seed Fig. 3.4)
     t_last = ds.time.values[-1]
     idx = [int(np.argmin(abs(ds.time.values - (t_last - f)))) for f in (0.3, 0.2, 0.1, 0.0)]
-    loads = [model.sectional_loads(float(ds.time.values[i]), [ds.zG.values[i], ds.theta.values[i],
-                                   ds.zG_dot.values[i], ds.theta_dot.values[i]]) for i in idx]
+    loads = [model.sectional_loads(float(ds.time.values[i]), [ds[k].values[i] for k in model.layout.state_names])
+             for i in idx]
     labels = [f"t = {ds.time.values[i]:.2f} s" for i in idx]
     plots.load_distribution(model.x, loads, out / "load_distribution.png", "sectional hydrodynamic load", labels)
     np.savetxt(out / "load_distribution.csv", np.column_stack([model.x] + loads), delimiter=",", fmt="%.8g",

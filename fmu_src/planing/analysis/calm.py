@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from ..constants import v_over_sqrtL
 from ..dynamics.model import Model, SimulationInvalid
 from ..sea import WaveComponents
 from ..simulate import run, running_attitude
@@ -33,10 +34,10 @@ class Porpoising:
 
 def detect_porpoising(model: Model, *, t_end: float = 30.0, dt: float = 0.002, kick_deg: float = 0.5,
                       threshold_deg: float = 0.05, method: str = "rk4") -> Porpoising:
-    calm = Model(model.hull, model.ns, model.speed, WaveComponents.calm(), model.options)
+    calm = Model(model.hull, model.ns, model.speed, WaveComponents.calm(), model.options, model.dofs)
     att = running_attitude(calm)
-    y0 = att.y.copy()
-    y0[1] += math.radians(kick_deg)
+    y0 = att.state(calm)
+    y0[calm.layout.index("theta")] += math.radians(kick_deg)
     try:
         ds = run(calm, t_end, dt=dt, method=method, record_dt=max(dt, 0.01), y0=y0)
     except SimulationInvalid as e:
@@ -91,7 +92,7 @@ def calm_water_sweep(model_factory, speeds, *, progress=None, porpoising: bool =
     m0 = model_factory(float(U[0]))
     L = m0.hull.length
     ds = xr.Dataset(coords={"speed": ("speed", U, {"units": "m/s"})})
-    ds["v_over_sqrtL"] = ("speed", U / 0.514444 / math.sqrt(L / 0.3048), {"units": "knot/ft^0.5"})
+    ds["v_over_sqrtL"] = ("speed", v_over_sqrtL(U, L), {"units": "knot/ft^0.5"})
     units = {"trim_deg": "deg", "zG_m": "m", "resistance_N": "N", "wetted_keel_length_m": "m",
              "savitsky_trim_deg": "deg", "savitsky_zG_m": "m", "savitsky_resistance_N": "N",
              "savitsky_wetted_keel_length_m": "m", "savitsky_valid": "1", "porpoising": "1",

@@ -77,8 +77,7 @@ def regular_run(model_factory, *, wavelength: float, height: float, periods: int
     we = float(encounter_frequency(model.waves.omega[0], model.speed, 0.0, g))
     T = 2 * math.pi / we
     ramp = default_ramp(model)
-    model.options.ramp_time = ramp
-    model.refresh_parameters()
+    model.update(ramp_time=ramp)
     t_start = ramp + settle_periods * T
     t_end = t_start + periods * T + 2 * dt
     ds = run(model, t_end, dt=dt, method=method, record_dt=record_dt, attitude=attitude)

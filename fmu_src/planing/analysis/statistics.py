@@ -27,6 +27,8 @@ import math
 import numpy as np
 from scipy import optimize, special
 
+from ..constants import FOOT, v_over_sqrtL
+
 N_BINS = 15
 
 
@@ -153,13 +155,13 @@ def savitsky_brown(*, mass: float, length: float, beam: float, beta_deg: float, 
     2.2): Delta/(0.01 L)^3 100-250 (long tons, ft), L/b 3-5, tau 3-7 deg, beta 10-30 deg,
     H1/3/b 0.2-0.7, V/sqrt(L) 2-6; every bound outside is reported.
     """
-    vsl = speed / 0.514444 / math.sqrt(length / 0.3048)
+    vsl = v_over_sqrtL(speed, length)
     cd = mass / (rho * beam ** 3)
     lb = length / beam
     ncg = 0.0104 * (h13 / beam + 0.084) * (trim_deg / 4.0) * (5.0 / 3.0 - beta_deg / 30.0) * vsl ** 2 * lb / cd
     nbow = ncg * (1.0 + 3.8 * (lb - 2.25) / vsl)
     disp_lt = mass * g / 9964.02  # long tons (2240 lbf)
-    ratio = disp_lt / (0.01 * length / 0.3048) ** 3
+    ratio = disp_lt / (0.01 * length / FOOT) ** 3
     checks = {"Delta/(0.01L)^3": (ratio, 100, 250), "L/b": (lb, 3, 5), "trim_deg": (trim_deg, 3, 7),
               "beta_deg": (beta_deg, 10, 30), "H13/b": (h13 / beam, 0.2, 0.7), "V/sqrtL": (vsl, 2, 6)}
     # (a relative 1e-6 slack, so that a speed set from V/sqrt(L) = 6 is not 'outside' by rounding)

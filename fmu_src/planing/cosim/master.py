@@ -19,7 +19,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2ValueReference, free)
 
-from ..geometry import DefinitionError, require
+from ..checks import DefinitionError, require
 from .system import System
 
 _EXTRACTED: dict[Path, str] = {}

@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..geometry import DefinitionError, require
+from ..checks import DefinitionError, require
 
 ALGORITHMS = ("gauss_seidel", "jacobi")
 

@@ -1,9 +1,11 @@
 """Time-marching integrators (seed Appendix B.8), compiled, generic over the right-hand side.
 
-The right-hand side is the planing kernel's ``rhs(t, y, ydot, m)`` (m: the model tuple), with
-``record`` and ``valid`` (planing.dynamics.kernel), called as module globals: passing compiled
+The right-hand side is the body's ``rhs(t, y, ydot, m)`` (m: the compiled :data:`Body`), with
+``record`` and ``valid`` (planing.dynamics.eom), called as module globals: passing compiled
 functions as arguments, or closing over them, makes numba recompile in every process (their
-cache keys change), while module-level functions are cached on disk once.
+cache keys change), while module-level functions are cached on disk once.  They are generic
+over the body: a body with another section law or other DoFs is another type of ``m``, for
+which numba compiles (and caches) its own specialisation; nothing here changes.
 Methods, selected by name through :data:`METHODS`:
 
 ``pce``   Euler predictor-corrector (Heun / modified Euler, B.8.3), order 2, 2 evaluations/step.
@@ -27,9 +29,10 @@ from numba import njit
 
 from ..hydro.fast import FAST
 
-from .kernel import record, rhs, valid
+from .eom import record, rhs, valid
 
-METHODS = {"pce": 0, "pca": 1, "rk4": 2, "rkm": 3, "rkf45": 4}
+PCE, PCA, RK4, RKM, RKF45 = 0, 1, 2, 3, 4
+METHODS = {"pce": PCE, "pca": PCA, "rk4": RK4, "rkm": RKM, "rkf45": RKF45}
 ORDER = {"pce": 2, "pca": 4, "rk4": 4, "rkm": 4, "rkf45": 5}
 
 ATOL = 1e-9  # absolute floor of the error scaling of the adaptive methods
@@ -145,7 +148,7 @@ def step_embedded(m, t, y, dt, s, tol, which, counter):
     """
     ynew = s[7]
     if tol <= 0.0:
-        if which == 3:
+        if which == RKM:
             try_rkm(m, t, y, dt, s, ynew, tol)
         else:
             try_rkf45(m, t, y, dt, s, ynew, tol)
@@ -159,7 +162,7 @@ def step_embedded(m, t, y, dt, s, tol, which, counter):
     while t < t_end - 1e-12 * dt:
         if t + h > t_end:
             h = t_end - t
-        if which == 3:
+        if which == RKM:
             err = try_rkm(m, t, y, h, s, ynew, tol)
         else:
             err = try_rkf45(m, t, y, h, s, ynew, tol)
@@ -203,13 +206,13 @@ def step_pca(m, t, y, dt, s, hist, nhist):
 @njit(cache=True, fastmath=FAST)
 def step(m, method, t, y, dt, s, tol, hist, nhist, counter):
     """Advance (t, y) by one nominal step dt with the method code."""
-    if method == 0:
+    if method == PCE:
         step_pce(m, t, y, dt, s)
         counter[0] += 1
-    elif method == 1:
+    elif method == PCA:
         step_pca(m, t, y, dt, s, hist, nhist)
         counter[0] += 1
-    elif method == 2:
+    elif method == RK4:
         step_rk4(m, t, y, dt, s)
         counter[0] += 1
     else:
@@ -246,3 +249,9 @@ def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, count
             record(t, y, m, rec[irec])
             irec += 1
     return OK, n_steps, 0
+
+
+def new_integrator_state(ny: int):
+    """Integrator state carried between marches: multistep history (4 x ny), its count, and the
+    counters (sub-steps taken, rejected attempts)."""
+    return np.zeros((4, ny)), np.zeros(1, dtype=np.int64), np.zeros(2, dtype=np.int64)

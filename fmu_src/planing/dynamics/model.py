@@ -1,205 +1,306 @@
-"""Packing of a hull, a sea and the run options into the compiled kernel's arrays, and the
-compiled rhs / record / validity functions the integrators drive.
+"""A body packed for the compiled core, and the one way into the integrators.
 
-This is the one physics core every shell (native runner, FMU, verification master) uses.
+:class:`Model` packs a hull, a sea, the options and the body's DoFs into the compiled
+:data:`~planing.dynamics.eom.Body` (station data through the body's section law, parameters,
+wave components, scratch) and offers the operations every shell needs: change the waves, the
+external load or the forward motion, evaluate the right side, the outputs, the loads of a
+prescribed motion or the sectional load distribution.  :class:`Marcher` holds one run's
+integrator state and is the only caller of the compiled march: the native runner
+(:func:`integrate`) and every FMU (``advance``) go through it.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..geometry import Hull, require
-from ..hydro import strip as S
-from ..hydro.laws import CM_LAWS, DMDX_METHODS, added_mass_coefficient, pile_up_factor, transom_factor
+from ..checks import require
+from ..constants import PITCH_LIMIT
+from ..geometry import Hull
+from ..hydro.laws import DMDX_METHODS, transom_factor
+from ..hydro.sections import section_law
+from ..options import ModelOptions
 from ..sea import WaveComponents
+from . import eom
 from . import integrators as I
-from .kernel import COLUMNS, N_COLS, OUT_SLOTS, VALIDITY, record, rhs
+from .layout import (HEAVE_PITCH, N_P, N_ST, N_WV, OUTPUT_COLUMNS, P_DMDX, P_FZ_EXT, P_G, P_IYY,
+                     P_MASS, P_MY_EXT, P_NU, P_NWAVE, P_PITCH_LIMIT, P_RAMP, P_RHO, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_CTR,
+                     S_DCTR, S_DEPTH, S_W, S_X, S_ZK, StateLayout, K_FH, O_QT, O_QZ, W_A, W_COSMU, W_K, W_OMEGA,
+                     W_PHASE)
 
-@dataclass
-class ModelOptions:
-    """Run options of the strip model.  Defaults are the seed's present model (ch. 3):
-    Payne's Cm (3.16), Keuning's C_Dc = 1.33 (3.31), a_bf = 0.5 (3.33), Garme's transom
-    correction on (3.9), continuous d(m_a V)/dx'."""
-    cm_law: str = "payne"
-    k_ar: float = 0.0            # Vorus' added-mass correction factor (law "vorus" only)
-    cdc: float = 1.33
-    abf: float = 0.5
-    transom: bool = True
-    dmdx: str = "continuous"
-    ramp_time: float = 0.0       # s; the runner sets a few encounter periods when waves are on
-    drag_lever: float | None = None  # m below the CG; default the VCG (line of action on the keel)
-    force_ext: float = 0.0       # N, + down
-    moment_ext: float = 0.0      # N m, bow-up +
-
-    def validated(self) -> "ModelOptions":
-        require(self.cm_law in CM_LAWS, "cm_law", self.cm_law, f"one of {sorted(CM_LAWS)}")
-        require(self.dmdx in DMDX_METHODS, "dmdx", self.dmdx, f"one of {sorted(DMDX_METHODS)}")
-        require(math.isfinite(self.cdc) and 0 <= self.cdc <= 3, "cdc", self.cdc, "in [0, 3]")
-        require(math.isfinite(self.abf) and 0 <= self.abf <= 1, "abf", self.abf, "in [0, 1]")
-        require(math.isfinite(self.k_ar) and 0 <= self.k_ar <= 1, "k_ar", self.k_ar, "in [0, 1]")
-        require(math.isfinite(self.ramp_time) and self.ramp_time >= 0, "ramp_time", self.ramp_time, ">= 0 s")
-        return self
-
-
-@dataclass
-class Model:
-    """A hull + sea + options packed for the compiled core."""
-    hull: Hull
-    ns: int
-    speed: float
-    waves: WaveComponents
-    options: ModelOptions = field(default_factory=ModelOptions)
-
-    def __post_init__(self):
-        require(math.isfinite(self.speed) and self.speed >= 0, "speed", self.speed, ">= 0 m/s")
-        self.options = self.options.validated()
-        h = self.hull
-        stn = h.stations(self.ns)
-        ns = self.ns
-        st = np.zeros((S.N_ST, ns))
-        st[S.S_X] = stn["x_prime"]
-        st[S.S_BETA] = stn["beta"]
-        st[S.S_TANB] = np.tan(stn["beta"])
-        st[S.S_COSB] = np.cos(stn["beta"])
-        st[S.S_SINB] = np.sin(stn["beta"])
-        st[S.S_BC] = stn["half_beam"]
-        st[S.S_A] = stn["half_beam"] * np.tan(stn["beta"])
-        st[S.S_ZK] = stn["keel_depth"]
-        law = CM_LAWS[self.options.cm_law]
-        st[S.S_CM] = [added_mass_coefficient(b, law, self.options.k_ar) for b in stn["beta"]]
-        st[S.S_CPU] = [pile_up_factor(b) for b in stn["beta"]]
-        st[S.S_W] = stn["weight"]
-        st[S.S_DEPTH] = stn["depth"]
-        self.st = st
-        self._set_transom_factor()
-        self.x = stn["x"]
-        self.p = np.zeros(S.N_P)
-        self.wv = np.zeros((S.N_WV, 1))
-        self.set_waves(self.waves)
-        self.refresh_parameters()
-        self.wk, self.o, self.Am, self.Bv = S.allocate_work(ns)
-        self.ydot = np.zeros(4)
-        self.m = (self.st, self.wv, self.p, self.wk, self.o, self.Am, self.Bv, self.ydot, OUT_SLOTS)
-
-    def _set_transom_factor(self):
-        st = self.st
-        if self.options.transom:
-            xr = st[S.S_X] - st[S.S_X, 0]
-            for i in range(self.ns):
-                st[S.S_CTR, i], st[S.S_DCTR, i] = transom_factor(xr[i], self.hull.beam, self.speed,
-                                                                 self.hull.water.gravity)
-        else:
-            st[S.S_CTR] = 1.0
-            st[S.S_DCTR] = 0.0
-
-    def refresh_parameters(self):
-        h, o, p = self.hull, self.options, self.p
-        p[S.P_MASS] = h.mass
-        p[S.P_IYY] = h.iyy
-        p[S.P_RHO] = h.water.density
-        p[S.P_G] = h.water.gravity
-        p[S.P_NU] = h.water.kinematic_viscosity
-        p[S.P_U0] = self.speed
-        p[S.P_CDC] = o.cdc
-        p[S.P_ABF] = o.abf
-        p[S.P_TRANSOM] = 1.0 if o.transom else 0.0
-        p[S.P_BM] = h.beam
-        p[S.P_XD] = h.vcg if o.drag_lever is None else o.drag_lever
-        p[S.P_RAMP] = o.ramp_time
-        p[S.P_DMDX] = DMDX_METHODS[o.dmdx]
-        p[S.P_XACC] = h.bow_accelerometer - h.lcg
-        p[S.P_FZ_EXT] = o.force_ext
-        p[S.P_MY_EXT] = o.moment_ext
-        p[S.P_NWAVE] = self.waves.n
-
-    def set_waves(self, waves: WaveComponents, capacity: int | None = None):
-        """Replace the wave components (in place when they fit the current capacity)."""
-        n = waves.n
-        cap = max(n, capacity or 0, self.wv.shape[1] if hasattr(self, "m") else 0)
-        if self.wv.shape[1] < cap:
-            self.wv = np.zeros((S.N_WV, cap))
-            if hasattr(self, "m"):
-                self.m = (self.st, self.wv) + self.m[2:]
-        self.wv[:] = 0.0
-        self.wv[S.W_A, :n] = waves.a
-        self.wv[S.W_OMEGA, :n] = waves.omega
-        self.wv[S.W_K, :n] = waves.k
-        self.wv[S.W_PHASE, :n] = waves.phase
-        self.wv[S.W_COSMU, :n] = np.cos(waves.heading)
-        self.waves = waves
-        self.p[S.P_NWAVE] = n
-
-    def with_options(self, **kw) -> "Model":
-        return Model(self.hull, self.ns, self.speed, self.waves, replace(self.options, **kw))
-
-    # --- Python-side evaluation (not the hot path) ---------------------------------------------
-    def derivatives(self, t: float, y) -> np.ndarray:
-        y = np.ascontiguousarray(y, dtype=float)
-        yd = np.zeros(4)
-        rhs(t, y, yd, self.m)
-        return yd
-
-    def outputs(self, t: float, y) -> dict[str, float]:
-        row = np.zeros(N_COLS)
-        record(t, np.ascontiguousarray(y, dtype=float), self.m, row)
-        return {name: float(row[1 + i]) for i, (name, _, _) in enumerate(COLUMNS)}
-
-    def prescribed_loads(self, t: float, y, zG_ddot: float, theta_ddot: float) -> dict[str, float]:
-        """Loads for a prescribed motion (no equation of motion solved): the outputs of
-        :meth:`outputs` plus the generalised forces Q_z (N, + down) and Q_theta (N m, bow-up +)."""
-        S.strip_prescribed(t, np.ascontiguousarray(y, dtype=float), float(zG_ddot), float(theta_ddot), self.st,
-                           self.wv, self.p, self.wk, self.o, self.Am, self.Bv)
-        o = self.o
-        out = {name: float(o[slot]) for (name, _, _), slot in zip(COLUMNS[6:], OUT_SLOTS)}
-        out.update({"Q_z": float(o[S.O_QZ]), "Q_theta": float(o[S.O_QT])})
-        return out
-
-    def sectional_loads(self, t: float, y, accelerations=None) -> np.ndarray:
-        """Sectional hydrodynamic force per unit length (N/m) at each station, seed Fig. 3.4;
-        the accelerations (zG_ddot, theta_ddot) are solved, or given for a prescribed motion."""
-        zdd, tdd = (0.0, 0.0) if accelerations is None else map(float, accelerations)
-        S.sectional_loads(t, np.ascontiguousarray(y, dtype=float), self.st, self.wv, self.p, self.wk,
-                          self.o, self.Am, self.Bv, self.ydot, accelerations is not None, zdd, tdd)
-        return self.wk[S.K_FH].copy()
-
-
-def failure_reason(status: int, code: int) -> str:
-    """Why a march stopped, in words (its status and the model's validity code)."""
-    return "a state variable became non-finite" if status == I.NOT_FINITE else VALIDITY.get(code, f"code {code}")
+__all__ = ["Model", "ModelOptions", "Marcher", "integrate", "SimulationInvalid", "failure_reason"]
 
 
 class SimulationInvalid(RuntimeError):
     """The run left the model's validity; the message says when and why."""
 
 
-def integrate(model: Model, y0, t0: float, dt: float, n_steps: int, *, method: str = "rk4",
-              tol: float = 0.0, rec_every: int = 1, state=None):
-    """March the model; returns (records [n_rec, N_COLS], final y, counter [substeps, rejections]).
+def failure_reason(status: int, code: int) -> str:
+    """Why a march stopped, in words (its status and the model's validity code)."""
+    return "a state variable became non-finite" if status == I.NOT_FINITE else eom.VALIDITY.get(code, f"code {code}")
 
-    ``state`` (hist, nhist, counter) carries the multistep history between calls (FMU use).
+
+@dataclass
+class Model:
+    """A hull + sea + options + DoFs packed for the compiled core."""
+    hull: Hull
+    ns: int
+    speed: float
+    waves: WaveComponents
+    options: ModelOptions = field(default_factory=ModelOptions)
+    dofs: tuple = HEAVE_PITCH
+
+    def __post_init__(self):
+        require(isinstance(self.speed, (int, float)) and math.isfinite(self.speed) and self.speed >= 0,
+                "speed", self.speed, ">= 0 m/s")
+        self.speed = float(self.speed)
+        self.options = self.options.validated()
+        self.layout = StateLayout(self.dofs)
+        self.dofs = self.layout.dofs
+        self.law = section_law(self.hull.section_law)
+        stn = self.hull.stations(self.ns)
+        self.x = stn["x"]
+        self._stations = stn
+        self.wv = np.zeros((N_WV, 1))
+        self.p = np.zeros(N_P)
+        self._pack()
+        self.set_waves(self.waves)
+
+    # --- packing -----------------------------------------------------------------------------
+    def _pack(self):
+        """Station data (through the section law), parameters, scratch: the compiled Body."""
+        stn = self._stations
+        st = np.zeros((N_ST, self.ns))
+        st[S_X] = stn["x_prime"]
+        st[S_ZK] = stn["keel_depth"]
+        st[S_BC] = stn["half_beam"]
+        st[S_W] = stn["weight"]
+        st[S_DEPTH] = stn["depth"]
+        law_params = self.law.pack(self.options, stn, st)
+        self.st = st
+        self._set_transom_factor()
+        h, o, p = self.hull, self.options, self.p
+        p[P_MASS] = h.mass
+        p[P_IYY] = h.iyy
+        p[P_RHO] = h.water.density
+        p[P_G] = h.water.gravity
+        p[P_NU] = h.water.kinematic_viscosity
+        p[P_U0] = self.speed
+        p[P_XD] = h.vcg if o.drag_lever is None else o.drag_lever
+        p[P_RAMP] = o.ramp_time
+        p[P_DMDX] = DMDX_METHODS[o.dmdx]
+        p[P_XACC] = h.bow_accelerometer - h.lcg
+        p[P_FZ_EXT] = o.force_ext
+        p[P_MY_EXT] = o.moment_ext
+        p[P_NWAVE] = self.waves.n
+        p[P_PITCH_LIMIT] = PITCH_LIMIT
+        self.m = eom.allocate(law_params, self.layout.kernel, st, self.wv, p)
+
+    def _set_transom_factor(self):
+        st = self.st
+        if self.options.transom_correction:
+            xr = st[S_X] - st[S_X, 0]
+            for i in range(self.ns):
+                st[S_CTR, i], st[S_DCTR, i] = transom_factor(xr[i], self.hull.beam, self.speed,
+                                                             self.hull.water.gravity)
+        else:
+            st[S_CTR] = 1.0
+            st[S_DCTR] = 0.0
+
+    @property
+    def wk(self):
+        return self.m.wk
+
+    # --- changing what the body sees ----------------------------------------------------------------
+    def update(self, **options) -> "Model":
+        """Change options (validated by the options table) and repack; returns self."""
+        self.options = self.options.replaced(**options)
+        self._pack()
+        return self
+
+    def set_waves(self, waves: WaveComponents, capacity: int | None = None):
+        """Replace the wave components (in place when they fit the current capacity)."""
+        n = waves.n
+        cap = max(n, capacity or 0, self.wv.shape[1])
+        if self.wv.shape[1] < cap:
+            self.wv = np.zeros((N_WV, cap))
+            self.m = self.m._replace(wv=self.wv)
+        wv = self.wv
+        wv[:] = 0.0
+        wv[W_A, :n] = waves.a
+        wv[W_OMEGA, :n] = waves.omega
+        wv[W_K, :n] = waves.k
+        wv[W_PHASE, :n] = waves.phase
+        wv[W_COSMU, :n] = np.cos(waves.heading)
+        self.waves = waves
+        self.p[P_NWAVE] = n
+
+    def set_external_load(self, force: float, moment: float):
+        """External vertical force (N, + down) and pitch moment (N m, bow-up +) on the body."""
+        self.p[P_FZ_EXT] = force
+        self.p[P_MY_EXT] = moment
+
+    def set_forward_motion(self, speed: float, xG: float, t: float):
+        """Forward speed from time t on, with the CG at earth x = xG at t (prescribed motion)."""
+        if speed != self.speed:
+            self.speed = float(speed)
+            self._set_transom_factor()
+            self.p[P_U0] = speed
+        self.p[P_XG0] = xG - speed * t
+
+    def with_options(self, **kw) -> "Model":
+        return Model(self.hull, self.ns, self.speed, self.waves, self.options.replaced(**kw), self.dofs)
+
+    # --- evaluation (Python side, not the hot path) ---------------------------------------------------
+    def _y(self, y):
+        y = np.ascontiguousarray(y, dtype=float)
+        require(y.shape == (2 * self.layout.n,), "state", y.tolist(), f"{2 * self.layout.n} values "
+                f"{self.layout.state_names}")
+        return y
+
+    def derivatives(self, t: float, y) -> np.ndarray:
+        yd = np.zeros(2 * self.layout.n)
+        eom.rhs(float(t), self._y(y), yd, self.m)
+        return yd
+
+    def _named(self, row) -> dict[str, float]:
+        return {name: float(row[1 + i]) for i, (name, _, _) in enumerate(self.layout.columns)}
+
+    def outputs(self, t: float, y) -> dict[str, float]:
+        """Every recorded quantity at (t, y), the accelerations from the equations of motion."""
+        row = np.zeros(self.layout.n_cols)
+        eom.record(float(t), self._y(y), self.m, row)
+        return self._named(row)
+
+    def prescribed_loads(self, t: float, y, *accelerations) -> dict[str, float]:
+        """Loads for a prescribed motion (no equation of motion solved): the recorded quantities
+        plus the generalised forces Q_z (N, + down) and Q_theta (N m, bow-up +)."""
+        row = np.zeros(self.layout.n_cols)
+        qdd = np.array(accelerations, dtype=float).ravel()
+        require(qdd.size == self.layout.n, "accelerations", qdd.tolist(), f"{self.layout.acceleration_names}")
+        eom.record_prescribed(float(t), self._y(y), qdd, self.m, row)
+        out = self._named(row)
+        out.update({"Q_z": float(self.m.o[O_QZ]), "Q_theta": float(self.m.o[O_QT])})
+        return out
+
+    def record_row(self, t: float, y, row):
+        """One record row (time, state, accelerations, outputs) at (t, y), accelerations solved."""
+        eom.record(float(t), y, self.m, row)
+
+    def prescribed_row(self, t: float, y, qdd, row):
+        """One record row for a prescribed motion (y and its accelerations qdd given)."""
+        eom.record_prescribed(float(t), y, qdd, self.m, row)
+
+    def generalised_forces(self) -> dict[str, float]:
+        """Q_z, Q_theta of the last evaluation."""
+        return {"Q_z": float(self.m.o[O_QZ]), "Q_theta": float(self.m.o[O_QT])}
+
+    def sectional_loads(self, t: float, y, accelerations=None) -> np.ndarray:
+        """Sectional hydrodynamic force per unit length (N/m) at each station, seed Fig. 3.4; the
+        accelerations are solved, or given (in DoF order) for a prescribed motion."""
+        qdd = np.zeros(self.layout.n) if accelerations is None else np.array(accelerations, dtype=float).ravel()
+        eom.sectional_loads(float(t), self._y(y), self.m, accelerations is not None, qdd)
+        return self.m.wk[K_FH].copy()
+
+
+class Marcher:
+    """One run of a model: the time, the state, the integrator and its carried state (multistep
+    history, counters).  ``march`` records into a caller's array; ``advance`` moves to a later
+    time by whole steps of dt and one shorter last step (FMU communication steps)."""
+
+    def __init__(self, model: Model, y0, *, t0: float = 0.0, dt: float = 0.002, method: str = "rk4",
+                 tol: float = 0.0):
+        require(method in I.METHODS, "integrator", method, f"one of {sorted(I.METHODS)}")
+        require(isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0, "dt", dt, "> 0 s")
+        self.model = model
+        self.y = np.array(y0, dtype=float)
+        require(self.y.shape == (2 * model.layout.n,), "initial state", self.y.tolist(),
+                f"{2 * model.layout.n} values {model.layout.state_names}")
+        self.t = float(t0)
+        self.dt = float(dt)
+        self.method = method
+        self.code = I.METHODS[method]
+        self.tol = float(tol)
+        self.hist, self.nhist, self.counter = I.new_integrator_state(self.y.size)
+        self._y_prev = np.zeros_like(self.y)
+
+    def march(self, n_steps: int, rec_every: int, rec, rec_first: bool = True):
+        """March n_steps of dt, recording every rec_every steps into rec; (status, done, code)."""
+        status, done, code = I.march(self.model.m, self.code, self.t, self.y, self.dt, int(n_steps), self.tol,
+                                     int(rec_every), rec, self.hist, self.nhist, self.counter, rec_first)
+        self.t = self.t + done * self.dt
+        return status, done, code
+
+    def advance(self, step: float, row2d) -> str:
+        """Advance by ``step`` (whole steps of dt, then one shorter step for the remainder, which
+        restarts a multistep history), the outputs at the new time recorded into row2d[0].  On
+        leaving the model's validity the state stays at the starting point (the multistep
+        history restarts from it) and the reason is returned; '' on success."""
+        t0 = self.t
+        self._y_prev[:] = self.y
+        n = int(step / self.dt + 1e-9)
+        rem = step - n * self.dt
+        last = rem <= 1e-12 * self.dt
+        status, _, code = I.march(self.model.m, self.code, t0, self.y, self.dt, n, self.tol, n if last else 0, row2d,
+                                  self.hist, self.nhist, self.counter, False)
+        if status == I.OK and not last:
+            self.nhist[0] = 0
+            status, _, code = I.march(self.model.m, self.code, t0 + n * self.dt, self.y, rem, 1, self.tol, 1, row2d,
+                                      self.hist, self.nhist, self.counter, False)
+        if status != I.OK:
+            self.y[:] = self._y_prev
+            self.nhist[0] = 0
+            return failure_reason(status, code)
+        self.t = t0 + step
+        return ""
+
+    def record(self, row):
+        """The outputs at the current (t, y) into row."""
+        eom.record(self.t, self.y, self.model.m, row)
+
+    @property
+    def steps_taken(self) -> int:
+        return int(self.counter[0])
+
+    def get_state(self) -> dict:
+        return {"t": self.t, "y": self.y.copy(), "hist": self.hist.copy(), "nhist": self.nhist.copy(),
+                "counter": self.counter.copy()}
+
+    def set_state(self, s: dict):
+        y = np.array(s["y"], dtype=float)
+        hist = np.array(s["hist"], dtype=float)
+        require(y.shape == self.y.shape and hist.shape == self.hist.shape, "FMU state", "shapes",
+                "a state of this model")
+        self.t = float(s["t"])
+        self.y = y
+        self.hist = hist
+        self.nhist = np.array(s["nhist"], dtype=np.int64).reshape(1)
+        self.counter = np.array(s["counter"], dtype=np.int64).reshape(2)
+
+
+def integrate(model: Model, y0, t0: float, dt: float, n_steps: int, *, method: str = "rk4",
+              tol: float = 0.0, rec_every: int = 1, marcher: Marcher | None = None):
+    """March the model; returns (records [n_rec, n_cols], final y, counter [substeps, rejections]).
+
+    ``marcher`` carries the integrator state between calls (chunked runs); when given, its own
+    time and state are used and y0, t0 are ignored.
     Raises SimulationInvalid with the time and reason when the run leaves the model's validity.
     """
-    require(method in I.METHODS, "integrator", method, f"one of {sorted(I.METHODS)}")
-    require(math.isfinite(dt) and dt > 0, "dt", dt, "> 0 s")
-    y = np.array(y0, dtype=float)
+    if marcher is None:
+        marcher = Marcher(model, y0, t0=t0, dt=dt, method=method, tol=tol)
+    t_start = marcher.t
     n_rec = (n_steps // rec_every + 1) if rec_every > 0 else 0
-    rec = np.zeros((max(n_rec, 1), N_COLS))
-    if state is None:
-        state = new_integrator_state()
-    hist, nhist, counter = state
-    status, done, code = I.march(model.m, I.METHODS[method], float(t0), y, float(dt), int(n_steps), float(tol),
-                                       int(rec_every), rec, hist, nhist, counter, True)
+    rec = np.zeros((max(n_rec, 1), model.layout.n_cols))
+    status, done, code = marcher.march(n_steps, rec_every, rec, True)
     if status != I.OK:
-        t_fail = t0 + done * dt
-        why = failure_reason(status, code)
-        err = SimulationInvalid(f"run stopped at t = {t_fail:.4f} s: {why}")
+        t_fail = t_start + done * marcher.dt
+        err = SimulationInvalid(f"run stopped at t = {t_fail:.4f} s: {failure_reason(status, code)}")
         err.records = rec[: (done // rec_every + 1) if rec_every > 0 else 0]
         err.t = t_fail
         raise err
-    return (rec[:n_rec] if rec_every > 0 else rec[:0]), y, counter
+    return (rec[:n_rec] if rec_every > 0 else rec[:0]), marcher.y.copy(), marcher.counter
 
 
-def new_integrator_state():
-    return np.zeros((4, 4)), np.zeros(1, dtype=np.int64), np.zeros(2, dtype=np.int64)
+COLUMNS = list(StateLayout(HEAVE_PITCH).columns)   # the heave-pitch record columns (after time)
+assert [c for c in COLUMNS[6:]] == list(OUTPUT_COLUMNS)

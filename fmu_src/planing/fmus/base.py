@@ -23,7 +23,8 @@ from pythonfmu.enums import Fmi2Status
 from pythonfmu.enums import Fmi2Variability as Var
 from pythonfmu.variables import Boolean, Integer, Real, String
 
-from ..geometry import DefinitionError
+from ..checks import DefinitionError
+from ..constants import G_STANDARD, KNOT
 
 NMAX_WAVES = 64  # wave components an FMU can carry (indexed scalars wave.a[1..64] ...)
 WAVE_FIELDS = (("a", "m", "amplitude"), ("omega", "rad/s", "circular frequency"),
@@ -33,8 +34,8 @@ WAVE_FIELDS = (("a", "m", "amplitude"), ("omega", "rad/s", "circular frequency")
 # unit -> (SI base-unit exponents, display units {name: factor}); displayValue = factor * value
 UNITS = {
     "m": ({"m": 1}, {}),
-    "m/s": ({"m": 1, "s": -1}, {"knot": 1.0 / 0.514444}),
-    "m/s2": ({"m": 1, "s": -2}, {"g": 1.0 / 9.80665}),
+    "m/s": ({"m": 1, "s": -1}, {"knot": 1.0 / KNOT}),
+    "m/s2": ({"m": 1, "s": -2}, {"g": 1.0 / G_STANDARD}),
     "rad": ({"rad": 1}, {"deg": 180.0 / math.pi}),
     "rad/s": ({"rad": 1, "s": -1}, {"deg/s": 180.0 / math.pi}),
     "rad/s2": ({"rad": 1, "s": -2}, {"deg/s2": 180.0 / math.pi}),

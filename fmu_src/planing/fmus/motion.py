@@ -16,9 +16,14 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicSpline, make_smoothing_spline
 
-from ..geometry import DefinitionError
+from ..checks import DefinitionError
+from ..constants import PITCH_LIMIT
+from ..dynamics.layout import HEAVE_PITCH_LAYOUT as LAYOUT
 from .base import PlaningSlave
-from .hull import MOTION
+
+# the motion.* outputs, named as the body FMUs' motion inputs: state, accelerations, forward speed
+MOTION = [(n, u) for n, u, _ in LAYOUT.columns[:3 * LAYOUT.n]] + [("xG_dot", "m/s")]
+UNIT = {"m": "m", "rad": "rad", "m/s": "m/s", "rad/s": "rad/s", "m/s^2": "m/s2", "rad/s^2": "rad/s2"}
 
 KINDS = {"steady", "constant_velocity", "constant_acceleration", "table"}
 
@@ -64,16 +69,17 @@ class PrescribedMotionSlave(PlaningSlave):
         P = self.param
         P("string", "kind", "kind", choices=KINDS, description="steady | constant_velocity | constant_acceleration | table")
         P("real", "zG0", "zG0", unit="m", description="initial CG position, z down")
-        P("real", "theta0", "theta0", unit="rad", lo=-0.6, hi=0.6, description="trim")
+        P("real", "theta0", "theta0", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT, description="trim")
         P("real", "zG_dot0", "zG_dot0", unit="m/s", description="initial vertical velocity, + down")
         P("real", "zG_ddot0", "zG_ddot0", unit="m/s2", description="vertical acceleration, + down")
         P("real", "xG_dot", "xG_dot", unit="m/s", lo=0.0, description="forward speed")
         P("string", "table_file", "table_file", description="CSV: time, zG, theta[, xG_dot] (kind = table)")
         P("real", "smoothing", "smoothing", lo=0.0, description="spline smoothing lambda; 0 = interpolate")
         self.values = np.zeros(len(MOTION))
-        for j, (name, unit, desc) in enumerate(MOTION):
-            self.declare("real", f"motion.{name}", "output", unit=unit, description=desc,
+        for j, (name, unit) in enumerate(MOTION):
+            self.declare("real", f"motion.{name}", "output", unit=UNIT.get(unit, unit), description=f"prescribed {name}",
                          getter=lambda j=j: float(self._motion()[j]))
+        self.at = {name: j for j, (name, _) in enumerate(MOTION)}
 
     def exit_initialization_mode(self):
         self.initialise(self._load_table)
@@ -96,25 +102,26 @@ class PrescribedMotionSlave(PlaningSlave):
     def _motion(self):
         t = self.time
         v = self.values
+        at = self.at
         if self.kind == "table" and self.splines is not None:
             tc = min(max(t, self.t_range[0]), self.t_range[1])
             inside = self.t_range[0] <= t <= self.t_range[1]
-            for j, k in ((0, "zG"), (1, "theta")):
+            for k in ("zG", "theta"):
                 s = self.splines[k]
-                v[j] = s(tc)
-                v[j + 2] = s.derivative(1)(tc) if inside else 0.0
-                v[j + 4] = s.derivative(2)(tc) if inside else 0.0
-            v[6] = np.interp(tc, self.t_table, self.speed_col) if self.speed_col is not None else self.xG_dot
+                v[at[k]] = s(tc)
+                v[at[k + "_dot"]] = s.derivative(1)(tc) if inside else 0.0
+                v[at[k + "_ddot"]] = s.derivative(2)(tc) if inside else 0.0
+            v[at["xG_dot"]] = np.interp(tc, self.t_table, self.speed_col) if self.speed_col is not None else self.xG_dot
             return v
         a = self.zG_ddot0 if self.kind == "constant_acceleration" else 0.0
         w = self.zG_dot0 if self.kind in ("constant_velocity", "constant_acceleration") else 0.0
-        v[0] = self.zG0 + w * t + 0.5 * a * t * t
-        v[1] = self.theta0
-        v[2] = w + a * t
-        v[3] = 0.0
-        v[4] = a
-        v[5] = 0.0
-        v[6] = self.xG_dot
+        v[at["zG"]] = self.zG0 + w * t + 0.5 * a * t * t
+        v[at["theta"]] = self.theta0
+        v[at["zG_dot"]] = w + a * t
+        v[at["theta_dot"]] = 0.0
+        v[at["zG_ddot"]] = a
+        v[at["theta_ddot"]] = 0.0
+        v[at["xG_dot"]] = self.xG_dot
         return v
 
     def do_step(self, current_time, step_size):

@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry import G_STANDARD, DefinitionError
-from ..hydro.strip import ramp
+from ..checks import DefinitionError
+from ..constants import G_STANDARD
+from ..hydro.kinematics import ramp
 from ..sea import SPECTRA, WaveComponents, regular_wave, spectrum_components, zarnick_ten_component
 from .base import NMAX_WAVES, WAVE_FIELDS, PlaningSlave
 

@@ -12,16 +12,14 @@ def native_case(p: dict) -> dict:
     """
     from ..dynamics.model import SimulationInvalid
     from ..scenario import load_scenario
-    from ..simulate import default_ramp, run, running_attitude
+    from ..simulate import run, running_attitude
 
     sc = load_scenario(p["scenario"])
     sea = dict(sc.table("sea"))
     if "seed" in p:
         sea["seed"] = int(p["seed"])
     sc.raw["sea"] = sea
-    model = sc.model(sc.waves())
-    model.options.ramp_time = default_ramp(model)
-    model.refresh_parameters()
+    model = sc.sea_model()
     att = running_attitude(model)
     t0 = _time.perf_counter()
     status, message = "ok", ""

@@ -21,7 +21,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..geometry import G_STANDARD, require
+from ..checks import require
+from ..constants import G_STANDARD
 from .sweep import run_sweep
 
 QUANTITIES = ("heave", "pitch", "a_cg", "a_bow")
@@ -43,7 +44,7 @@ def _warm_up():
     h = load_hull("FridsmaB")
     m = Model(h, 20, h.design_speed, regular_wave(0.01, wavelength=2.0))
     for method in ("pce", "pca", "rk4", "rkm", "rkf45"):
-        integrate(m, [-0.03, 0.07, 0.0, 0.0], 0.0, 0.002, 2, method=method, rec_every=1)
+        integrate(m, m.layout.state(zG=-0.03, theta=0.07), 0.0, 0.002, 2, method=method, rec_every=1)
     _WARM.append(True)
 
 
@@ -219,6 +220,7 @@ def integrator_study(results: dict, integrators, ns, dts, *, H, lam, t_steady, g
 def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None = None) -> dict:
     """Run the verification study of a ``kind = "verify"`` scenario into out/."""
     from ..fmus.build import build_all
+    from ..options import fmu_parameters
     from ..sea import encounter_frequency, pm_peak_frequency
 
     v = sc.table("verify")
@@ -244,7 +246,8 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
         H = 2 * float(waves.a[0])
         lam = 2 * math.pi / float(waves.k[0])
     we = encounter_frequency(waves.omega, sc.speed, waves.heading, g)
-    ramp = float(v.get("ramp_time", 3 * 2 * math.pi / float(np.min(we[we > 0]))))
+    ramp = float(v.get("ramp_time", sc.options.ramp_time if sc.ramp_given else
+                       3 * 2 * math.pi / float(np.min(we[we > 0]))))
     t_steady = float(v.get("steady_after", max(ramp + 5.0, 0.2 * duration)))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -254,8 +257,7 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
     base = {"fmu": sc.hull.name, "fmu_dir": str(fmu_dir), "speed": sc.speed, "ramp_time": ramp, "step": step,
             "duration": duration, "a": waves.a.tolist(), "omega": waves.omega.tolist(), "k": waves.k.tolist(),
             "phase": waves.phase.tolist(), "heading": waves.heading.tolist(),
-            "options": {"cm_law": sc.options.cm_law, "cdc": sc.options.cdc, "abf": sc.options.abf,
-                        "transom_correction": sc.options.transom, "dmdx": sc.options.dmdx}}
+            "options": {k: v for k, v in fmu_parameters(sc.options).items() if k != "ramp_time"}}
     cases = {case_key(n, d, grid.integrator): dict(base, ns=n, dt=d, integrator=grid.integrator)
              for n in grid.ns for d in grid.dt}
     integrators = v.get("integrators", [])

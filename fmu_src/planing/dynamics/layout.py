@@ -1,0 +1,204 @@
+"""The one place that defines every positional layout of the compiled core.
+
+Degrees of freedom by name.  A body declares its DoFs (``("heave", "pitch")`` today; ``"roll"``
+and ``"surge"`` are the next ones); the state vector, the record columns, the mass matrix and
+the generalised forces are laid out from those names here, and nowhere else:
+
+    y = [q_0 .. q_{n-1}, q_dot_0 .. q_dot_{n-1}]     q in the order of the body's DoFs
+
+The compiled kernel reads the DoF positions from a :data:`Dofs` namedtuple (numba accepts it):
+``y[dofs.heave]`` is zG, ``y[dofs.n + dofs.pitch]`` is theta_dot; a DoF the body does not have
+has position -1.  Python code and tests use :class:`StateLayout` (``layout.index("zG")``,
+``layout.column("a_bow")``) and never a bare number.
+
+The kernel's arrays (station data ``st``, wave components ``wv``, parameters ``p``, per-station
+work ``wk``, scalar outputs ``o``) are addressed by the named rows below.
+"""
+from __future__ import annotations
+
+from collections import namedtuple
+
+from ..checks import require
+
+# --- degrees of freedom ----------------------------------------------------------------------
+# name -> (coordinate, unit, rate unit, acceleration unit, description); order = state order
+DOF_COORDINATES = {
+    "heave": ("zG", "m", "m/s", "m/s^2", "CG vertical position, z down (earth)"),
+    "pitch": ("theta", "rad", "rad/s", "rad/s^2", "pitch (trim), bow-up +"),
+}
+DOF_ORDER = ("heave", "pitch")     # the canonical order of the DoFs that exist
+HEAVE_PITCH = ("heave", "pitch")
+
+Dofs = namedtuple("Dofs", ["n", "heave", "pitch"])
+
+
+class StateLayout:
+    """State and record layout of a body with the given DoFs (names from DOF_COORDINATES)."""
+
+    def __init__(self, dofs=HEAVE_PITCH):
+        dofs = tuple(dofs)
+        for d in dofs:
+            require(d in DOF_COORDINATES, "model.dofs", d, f"one of {list(DOF_ORDER)}")
+        require(len(set(dofs)) == len(dofs), "model.dofs", list(dofs), "distinct names")
+        require(set(dofs) == set(HEAVE_PITCH), "model.dofs", list(dofs),
+                f"{list(HEAVE_PITCH)} (the degrees of freedom this build of the model has)")
+        self.dofs = tuple(d for d in DOF_ORDER if d in dofs)
+        self.n = len(self.dofs)
+        coords = [DOF_COORDINATES[d] for d in self.dofs]
+        self.state_names = [c[0] for c in coords] + [c[0] + "_dot" for c in coords]
+        self.acceleration_names = [c[0] + "_ddot" for c in coords]
+        self.kernel = Dofs(self.n, *[self.dofs.index(d) if d in self.dofs else -1 for d in Dofs._fields[1:]])
+        cols = []
+        for c in coords:
+            cols.append((c[0], c[1], c[4]))
+        for c in coords:
+            cols.append((c[0] + "_dot", c[2], f"rate of {c[0]}"))
+        for c in coords:
+            cols.append((c[0] + "_ddot", c[3], f"acceleration of {c[0]}"))
+        self.columns = cols + list(OUTPUT_COLUMNS)   # after the time column
+        self._col = {name: 1 + i for i, (name, _, _) in enumerate(self.columns)}
+        self._col["time"] = 0
+
+    @property
+    def n_cols(self) -> int:
+        return 1 + len(self.columns)
+
+    def index(self, name: str) -> int:
+        """Position of a state variable (``zG``, ``theta_dot``, ...) in y."""
+        return self.state_names.index(name)
+
+    def dof(self, name: str) -> int:
+        """Position of a DoF (``heave``) among the body's DoFs (rows of the mass matrix)."""
+        return self.dofs.index(name)
+
+    def column(self, name: str) -> int:
+        """Column of a recorded quantity (``time``, ``zG``, ``a_bow``, ...) in a record row."""
+        return self._col[name]
+
+    def state(self, **values) -> list:
+        """A state vector from named values (missing ones 0): ``layout.state(zG=-0.03, theta=0.07)``."""
+        y = [0.0] * (2 * self.n)
+        for k, v in values.items():
+            y[self.index(k)] = float(v)
+        return y
+
+
+# --- station data rows (st) -------------------------------------------------------------------
+S_X = 0      # x' body coordinate (m, + forward of CG)
+S_TANB = 1   # tan(deadrise)
+S_COSB = 2
+S_SINB = 3
+S_BC = 4     # chine half-beam (m)
+S_A = 5      # chine height above keel along z' = bc tan(beta) (m)
+S_ZK = 6     # keel depth below CG along z' (m)
+S_CM = 7     # added-mass coefficient
+S_CPU = 8    # pile-up factor
+S_W = 9      # trapezoid weight (m)
+S_CTR = 10   # Garme's near-transom factor C_tr (1 when the correction is off); depends on U0 only
+S_DCTR = 11  # dC_tr/dx'
+S_DEPTH = 12  # deck height above the keel at the station (m): submergence beyond it is invalid
+N_ST = 13
+
+# --- wave component rows (wv) -----------------------------------------------------------------
+W_A = 0      # amplitude (m)
+W_OMEGA = 1  # circular frequency (rad/s)
+W_K = 2      # wave number (rad/m)
+W_PHASE = 3  # phase (rad)
+W_COSMU = 4  # cos(heading), heading 0 = head seas
+N_WV = 5
+
+# --- parameters (p) ---------------------------------------------------------------------------
+P_MASS = 0
+P_IYY = 1
+P_RHO = 2
+P_G = 3
+P_NU = 4
+P_U0 = 5        # forward speed (m/s)
+P_XG0 = 6       # earth x of the CG at t = 0 (m)
+P_XD = 7        # friction lever below the CG (m)
+P_RAMP = 8      # wave amplitude ramp duration (s); 0 = none
+P_DMDX = 9      # 0 continuous differentiation, 1 Zarnick's integration by parts
+P_XACC = 10     # x' of the bow accelerometer (m)
+P_FZ_EXT = 11   # external vertical force, + down (N)
+P_MY_EXT = 12   # external pitch moment, + bow-up (N m)
+P_NWAVE = 13    # number of active wave components
+P_PITCH_LIMIT = 14  # |theta| beyond which the run stops (rad)
+N_P = 15
+
+# --- per-station work rows (wk) ---------------------------------------------------------------
+K_H = 0        # submergence along z'
+K_HDOT = 1
+K_U = 2        # relative velocity along the keel
+K_V = 3        # relative velocity normal to the keel
+K_MA = 4       # added mass per length
+K_MADOT = 5
+K_Q = 6        # m_a V
+K_DQ = 7       # d(m_a V)/dx' (continuous method)
+K_DUDX = 8     # dU/dx'
+K_VDR = 9      # V_dot without the acceleration terms
+K_FCFD = 10    # cross-flow drag (normal)
+K_FB = 11      # buoyancy (vertical, up +)
+K_GIRTH = 12   # wetted girth
+K_FH = 13      # sectional hydrodynamic force (normal, out of the water +), filled on demand
+K_R = 14       # wave kinematics at the station: r, r_dot, ww, ww_dot, dww/dx
+K_RD = 15
+K_WW = 16
+K_WWD = 17
+K_DWDX = 18
+K_WMA = 19     # w C_tr m_a
+K_WFN = 20     # w C_tr f_n (normal force without its acceleration part)
+K_WFB = 21     # w C_tr f_b (buoyancy, upward)
+NDOF_MAX = 4   # room for surge, heave, pitch, roll
+K_J = 22                     # K_J + d: dV/dq_dot_d, the normal-velocity Jacobian of DoF d
+K_DJ = K_J + NDOF_MAX        # K_DJ + d: its x'-derivative
+K_JV = K_DJ + NDOF_MAX       # K_JV + d: d(vertical velocity of the keel-normal line at x')/dq_dot_d
+N_WK = K_JV + NDOF_MAX
+
+# --- scalar outputs (o) -----------------------------------------------------------------------
+O_FH = 0      # total hydrodynamic normal force (N, out of water +), with the added-mass part
+O_MH = 1      # its moment about the CG (N m, bow-up +)
+O_FCFD = 2
+O_MCFD = 3
+O_FB = 4      # buoyancy (vertical, up +)
+O_MB = 5
+O_D = 6       # friction drag along the keel (N)
+O_RES = 7     # horizontal resistance = towing force (N)
+O_LK = 8      # wetted keel length (m)
+O_SW = 9      # wetted surface (m^2)
+O_A11 = 10    # added-mass matrix terms (hydrodynamic part only): heave-heave, heave-pitch, pitch-pitch
+O_A12 = 11
+O_A22 = 12
+O_ACG = 13    # CG vertical acceleration, up + (g)
+O_ABOW = 14   # bow vertical acceleration, up + (g)
+O_ETA = 15    # wave elevation at the CG, up + (m)
+O_FH_REST = 16  # F_h without the added-mass (acceleration) part
+O_MH_REST = 17
+O_QZ = 18     # generalised hydro + hydrostatic + friction force, heave (N, + down)
+O_QT = 19     # the same, pitch (N m, bow-up +)
+O_AH = 20     # then the hydrodynamic mass matrix Ah (n x n, row-major) and the assembled right side
+              # B0 (n) of the body's n DoFs: o[O_AH + a n + b], o[O_AH + n n + a]
+N_O = 20      # slots before O_AH (o has N_O + n (n + 1) slots)
+
+# recorded outputs after the state and its accelerations: (name, unit, description, o slot)
+_OUTPUTS = [
+    ("a_cg", "g", "CG vertical acceleration, up +, in g", O_ACG),
+    ("a_bow", "g", "bow accelerometer vertical acceleration, up +, in g", O_ABOW),
+    ("F_h", "N", "hydrodynamic (added-mass momentum) force, normal to keel, out of water +", O_FH),
+    ("M_h", "N m", "hydrodynamic moment about the CG, bow-up +", O_MH),
+    ("F_cfd", "N", "cross-flow drag force, normal to keel, out of water +", O_FCFD),
+    ("M_cfd", "N m", "cross-flow drag moment, bow-up +", O_MCFD),
+    ("F_b", "N", "buoyancy, vertical, up +", O_FB),
+    ("M_b", "N m", "buoyancy moment, bow-up +", O_MB),
+    ("D", "N", "friction drag along the keel", O_D),
+    ("R", "N", "horizontal resistance (towing force)", O_RES),
+    ("L_k", "m", "wetted keel length", O_LK),
+    ("S_w", "m^2", "wetted surface", O_SW),
+    ("A_zz", "kg", "hydrodynamic added mass, heave-heave", O_A11),
+    ("A_zt", "kg m", "hydrodynamic added mass, heave-pitch", O_A12),
+    ("A_tt", "kg m^2", "hydrodynamic added inertia, pitch-pitch", O_A22),
+    ("eta_cg", "m", "wave elevation at the CG, up +", O_ETA),
+]
+OUTPUT_COLUMNS = tuple((n, u, d) for n, u, d, _ in _OUTPUTS)
+OUTPUT_SLOTS = tuple(s for *_, s in _OUTPUTS)
+
+HEAVE_PITCH_LAYOUT = StateLayout(HEAVE_PITCH)

@@ -1,0 +1,317 @@
+"""The base of every body FMU (hulls today; the fuselage next): one Model and one Marcher
+behind the FMI calls, with nothing of the physics or of the kernel's layouts here.
+
+mode ``free``: the FMU integrates the body's DoFs with its own internal step and integrator,
+sub-stepping inside each communication step (``Marcher.advance``: the integrator state,
+multistep history included, carries across steps, so results do not depend on the
+communication step).  mode ``prescribed``: the motion comes in as inputs (motion.*), the FMU
+returns the loads.
+
+Outputs are recorded by the march on its last sub-step, or computed lazily when read after
+new inputs were set, so outputs that depend directly on inputs (accelerations on F_ext, loads
+on the prescribed motion) are right.  A step that leaves the model's validity is refused
+(fmi2Discard, reason logged) and the state stays at the last good point.  State get/set and
+serialisation are deep copies.
+
+A subclass provides the body: ``make_model()`` (a :class:`planing.dynamics.model.Model`),
+``initial_state(model)`` (free mode) and ``forward_speed()``, and declares its parameters.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+from pythonfmu.enums import Fmi2Status
+
+from ..checks import DefinitionError
+from ..dynamics.layout import StateLayout
+from ..dynamics.model import Marcher, Model
+from ..options import MODEL_OPTIONS, NUMERICS
+from ..sea import WaveComponents
+from .base import NMAX_WAVES, WAVE_FIELDS, PlaningSlave
+
+N_SECTIONS = 9  # sectional-load output stations (a build option: planing.fmus.build --sections)
+
+SI_UNITS = {"m": "m", "rad": "rad", "m/s": "m/s", "rad/s": "rad/s", "m/s^2": "m/s2", "rad/s^2": "rad/s2",
+            "g": "m/s2", "N": "N", "N m": "N.m", "m^2": "m2", "kg": "kg", "kg m": "kg.m", "kg m^2": "kg.m2",
+            "s": "s", "": None}
+KIND = {"real": "real", "integer": "integer", "boolean": "boolean", "choice": "string"}
+
+
+class BodySlave(PlaningSlave):
+    """Strip-theory body (FMI 2.0 co-simulation): the shared stepping, outputs and state."""
+
+    dofs = ("heave", "pitch")
+    n_sections = N_SECTIONS
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.res = Path(self.resources) if self.resources else Path(".")
+        self.layout = StateLayout(self.dofs)
+        for o in MODEL_OPTIONS + NUMERICS:
+            setattr(self, o.fmu_name, o.default)
+        self.mode = "free"
+        # inputs
+        self.wave = np.zeros((len(WAVE_FIELDS), NMAX_WAVES))
+        self.wave_n = 0
+        self.F_ext = 0.0
+        self.M_ext = 0.0
+        lay = self.layout
+        self.motion_names = lay.state_names + lay.acceleration_names + ["xG_dot"]
+        self.motion = np.zeros(len(self.motion_names))
+        # run state
+        self.model: Model | None = None
+        self.marcher: Marcher | None = None
+        self.time = 0.0
+        self.xG = 0.0
+        self.row = np.zeros(lay.n_cols)
+        self._row2d = self.row[None, :]   # the march's one-row record buffer (a view of row)
+        self.sections = np.zeros(self.n_sections)
+        self._dirty = True            # outputs (row) must be recomputed before they are read
+        self._inputs_dirty = True     # inputs must be pushed into the model before the next step
+        self._waves_dirty = True
+        self._sections_dirty = True
+
+    # --- what a body subclass provides --------------------------------------------------------------
+    def make_model(self) -> Model:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def initial_state(self, model: Model):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def forward_speed(self) -> float:
+        """Forward speed in free mode (prescribed: the motion.xG_dot input)."""
+        raise NotImplementedError  # pragma: no cover
+
+    # --- declarations -------------------------------------------------------------------------------
+    def declare_options(self):
+        """The options table as FMU parameters (same names, bounds and choices as every path)."""
+        for o in NUMERICS + MODEL_OPTIONS:
+            choices = set(o.choices) if o.kind == "choice" else None
+            lo, hi = (o.lo, o.hi) if o.kind in ("real", "integer") else (None, None)
+            desc = f"{o.description} (seed {o.seed})" if o.seed else o.description
+            if choices:
+                desc += f"; one of {' | '.join(o.choices)}"
+            self.param(KIND[o.kind], o.fmu_name, o.fmu_name, unit=SI_UNITS.get(o.unit), lo=lo, hi=hi,
+                       lo_open=o.lo_open, hi_open=o.hi_open, choices=choices, description=desc)
+        self.param("string", "mode", "mode", choices={"free", "prescribed"},
+                   description="free (integrate the motion) | prescribed (motion.* inputs, loads out)")
+
+    def declare_inputs(self):
+        self.declare("integer", "wave.n", "input", getter=lambda: self.wave_n, setter=self._set_wave_n,
+                     lo=0, hi=NMAX_WAVES, description="number of active wave components")
+        for f, (name, unit, desc) in enumerate(WAVE_FIELDS):
+            for i in range(NMAX_WAVES):
+                self.declare("real", f"wave.{name}[{i + 1}]", "input", unit=unit, description=f"wave component {desc}",
+                             getter=lambda f=f, i=i: float(self.wave[f, i]),
+                             setter=lambda v, f=f, i=i: self._set_wave(f, i, v))
+        self.declare("real", "F_ext", "input", unit="N", getter=lambda: self.F_ext,
+                     setter=lambda v: self._set_input("F_ext", v), description="external vertical force, + down")
+        self.declare("real", "M_ext", "input", unit="N.m", getter=lambda: self.M_ext,
+                     setter=lambda v: self._set_input("M_ext", v), description="external pitch moment, bow-up +")
+        units = {n: SI_UNITS[u] for n, u, _ in self.layout.columns}
+        units["xG_dot"] = "m/s"
+        for j, name in enumerate(self.motion_names):
+            self.declare("real", f"motion.{name}", "input", unit=units[name], description=f"prescribed {name}",
+                         getter=lambda j=j: float(self.motion[j]), setter=lambda v, j=j: self._set_motion(j, v))
+
+    def declare_outputs(self, length: float, gravity: float):
+        self._fast_out = {}   # value reference -> (row index, scale) of the recorded outputs
+        lay = self.layout
+        for name, unit, desc in lay.columns:
+            scale = gravity if unit == "g" else 1.0
+            self.declare("real", name, "output", unit=SI_UNITS[unit], description=desc.replace(", in g", ""),
+                         getter=lambda i=lay.column(name), scale=scale: self._out(i) * scale)
+            self._fast_out[len(self.vars) - 1] = (lay.column(name), scale)
+        self.declare("real", "heave", "output", unit="m", getter=lambda: -self._out(lay.column("zG")),
+                     description="CG height above the calm-water plane")
+        self.declare("real", "steps_taken", "output",
+                     getter=lambda: float(self.marcher.steps_taken if self.marcher else 0),
+                     description="integrator steps taken so far (sub-steps of rkm/rkf45 with a tolerance)")
+        self.declare("real", "Q_z", "output", unit="N", getter=lambda: self._extra("Q_z"),
+                     description="generalised hydrodynamic+hydrostatic+friction force, heave, + down")
+        self.declare("real", "Q_theta", "output", unit="N.m", getter=lambda: self._extra("Q_theta"),
+                     description="generalised hydrodynamic+hydrostatic+friction moment, bow-up +")
+        self.section_x = (np.arange(self.n_sections) + 0.5) / self.n_sections * length
+        for k in range(self.n_sections):
+            self.declare("real", f"section.x[{k + 1}]", "parameter", unit="m", variability=None,
+                         getter=lambda k=k: float(self.section_x[k]), setter=lambda v, k=k: self._set_section_x(k, v),
+                         lo=0.0, hi=length, description="sectional-load station, m forward of the transom")
+        self._length = length
+        for k in range(self.n_sections):
+            self.declare("real", f"section.f[{k + 1}]", "output", unit="N/m",
+                         getter=lambda k=k: self._section(k), description="sectional hydrodynamic force per length")
+
+    # --- setters -----------------------------------------------------------------------------------
+    def _set_wave_n(self, v):
+        if self._check("wave.n", v, "integer", 0, NMAX_WAVES):
+            self.wave_n = int(v)
+            self._waves_dirty = self._dirty = self._inputs_dirty = True
+
+    def _set_wave(self, f, i, v):
+        name = f"wave.{WAVE_FIELDS[f][0]}[{i + 1}]"
+        if self._check(name, v, "real", 0.0 if f in (0, 1, 2) else None) and self.wave[f, i] != v:
+            self.wave[f, i] = v
+            self._waves_dirty = self._dirty = self._inputs_dirty = True
+
+    def _set_input(self, attr, v):
+        if self._check(attr, v, "real"):
+            setattr(self, attr, float(v))
+            self._dirty = self._inputs_dirty = True
+
+    def _set_motion(self, j, v):
+        name = self.motion_names[j]
+        if self._check(f"motion.{name}", v, "real", 0.0 if name == "xG_dot" else None):
+            self.motion[j] = v
+            self._dirty = self._inputs_dirty = True
+
+    def _set_section_x(self, k, v):
+        if self._check(f"section.x[{k + 1}]", v, "real", 0.0, self._length):
+            self.section_x[k] = v
+
+    # --- life cycle ----------------------------------------------------------------------------------
+    def exit_initialization_mode(self):
+        if not self.initialise(self._build):
+            self.model = None
+
+    def _build(self):
+        self.model = self.make_model()
+        self.model.set_waves(WaveComponents.calm(), capacity=NMAX_WAVES)
+        self._waves_dirty = self._inputs_dirty = self._dirty = True
+        self.marcher = None
+        if self.mode == "free":
+            self.marcher = Marcher(self.model, self.initial_state(self.model), t0=self.time, dt=self.dt,
+                                   method=self.integrator, tol=self.tolerance)
+
+    def _waves(self) -> WaveComponents:
+        n = self.wave_n
+        return WaveComponents(*(self.wave[f, :n] for f in range(len(WAVE_FIELDS))))
+
+    def _sync_inputs(self):
+        m = self.model
+        if self._waves_dirty:
+            m.set_waves(self._waves())
+            self._waves_dirty = False
+        m.set_external_load(self.F_ext, self.M_ext)
+        if self.mode == "prescribed":
+            m.set_forward_motion(float(self.motion[-1]), self.xG, self.time)
+        self._inputs_dirty = False
+
+    def do_step(self, current_time, step_size):
+        if self.fault or self.refused:
+            return self.discard(self.blocked())
+        if self.model is None:
+            return self.discard("do_step before exit_initialization_mode")
+        if not step_size > 0:
+            return self.discard(f"communication step {step_size!r} must be > 0")
+        if self._inputs_dirty:
+            self._sync_inputs()
+        t = self.time
+        if self.mode == "prescribed":
+            self.xG += float(self.motion[-1]) * step_size
+            self.time = t + step_size
+            self._dirty = self._inputs_dirty = True   # xG moved: the loads are recomputed when read
+            return True
+        why = self.marcher.advance(step_size, self._row2d)   # the outputs at t + h are recorded into row
+        if why:
+            return self.discard(f"t = {t:.6g} s + {step_size:.6g} s: {why}")
+        self.xG += self.forward_speed() * step_size
+        self.time = t + step_size
+        self._dirty = self._inputs_dirty
+        self._sections_dirty = True
+        return True
+
+    # --- outputs -----------------------------------------------------------------------------------------
+    def _prescribed_motion(self):
+        n2 = 2 * self.layout.n
+        return np.ascontiguousarray(self.motion[:n2]), np.ascontiguousarray(self.motion[n2:n2 + self.layout.n])
+
+    def _refresh(self):
+        if self.model is None:
+            return
+        self._sync_inputs()
+        if self.mode == "free":
+            self.model.record_row(self.time, self.marcher.y, self.row)
+        else:
+            y, qdd = self._prescribed_motion()
+            self.model.prescribed_row(self.time, y, qdd, self.row)
+        self._sections_dirty = True
+        self._dirty = False
+
+    def get_real(self, vrs):
+        """pythonfmu's get_real with a fast path for the recorded outputs (one row lookup each)."""
+        fast = self._fast_out
+        if all(vr in fast for vr in vrs):
+            if self._dirty:
+                self._refresh()
+            row = self.row
+            return [float(row[fast[vr][0]] * fast[vr][1]) for vr in vrs]
+        return super().get_real(vrs)
+
+    def _out(self, i):
+        if self._dirty:
+            self._refresh()
+        return float(self.row[i])
+
+    def _extra(self, name):
+        if self._dirty:
+            self._refresh()
+        return self.model.generalised_forces()[name] if self.model is not None else 0.0
+
+    def _section(self, k):
+        if self._dirty:
+            self._refresh()
+        if self.model is None:
+            return 0.0
+        if self._sections_dirty:
+            m = self.model
+            if self.mode == "free":
+                f = m.sectional_loads(self.time, self.marcher.y)
+            else:
+                y, qdd = self._prescribed_motion()
+                f = m.sectional_loads(self.time, y, qdd)
+            self.sections[:] = np.interp(self.section_x, m.x, f)
+            self._sections_dirty = False
+        return float(self.sections[k])
+
+    # --- state: deep copies, serialisable (rollback-capable masters) ------------------------------------------
+    def _get_fmu_state(self):
+        s = {"time": self.time, "xG": self.xG, "wave": self.wave.copy(), "wave_n": self.wave_n,
+             "motion": self.motion.copy(), "F_ext": self.F_ext, "M_ext": self.M_ext}
+        if self.marcher is not None:
+            s["marcher"] = self.marcher.get_state()
+        return s
+
+    def _set_fmu_state(self, state):
+        try:
+            self.time = float(state["time"])
+            self.xG = float(state["xG"])
+            wave = np.array(state["wave"], dtype=float)
+            motion = np.array(state["motion"], dtype=float)
+            if wave.shape != self.wave.shape or motion.shape != self.motion.shape:
+                raise DefinitionError("FMU state: wave or motion arrays of another FMU")
+            self.wave, self.motion = wave, motion
+            self.wave_n = int(state["wave_n"])
+            self.F_ext = float(state["F_ext"])
+            self.M_ext = float(state["M_ext"])
+            if self.marcher is not None and "marcher" in state:
+                self.marcher.set_state(state["marcher"])
+        except (KeyError, TypeError, ValueError) as e:
+            self.fault = f"a state that is not this FMU's was set: {e}"
+            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
+        self._waves_dirty = self._dirty = self._inputs_dirty = self._sections_dirty = True
+
+    @staticmethod
+    def _fmu_state_to_bytes(state):
+        def plain(v):
+            if isinstance(v, np.ndarray):
+                return v.tolist()
+            if isinstance(v, dict):
+                return {k: plain(x) for k, x in v.items()}
+            return v
+        return json.dumps(plain(state)).encode()
+
+    @staticmethod
+    def _fmu_state_from_bytes(data):
+        return json.loads(data.decode())

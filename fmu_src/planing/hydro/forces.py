@@ -1,0 +1,126 @@
+"""Stage 3 of the strip kernel: sectional forces.
+
+Each section's hydrodynamic force (normal to the keel, out of the water +) is the rate of
+change of its fluid momentum (seed 3.10, MODEL-NOTES 5)::
+
+    f_h = D/Dt(m_a V) = m_a V_dot + m_a_dot V - U d(m_a V)/dx'
+
+with V_dot = J . q_ddot + V_dot_rest (kinematics stage).  Here the section law is applied
+station by station, d(m_a V)/dx' is differentiated along the keel (the "continuous" method;
+Zarnick's integration by parts is in the assembly stage), and each station's force is split
+into its acceleration coefficient ``w C_tr m_a`` and the rest ``w C_tr f_n`` (f_n includes the
+cross-flow drag) and the buoyancy ``w C_tr f_b``, w the trapezoid weight, C_tr Garme's
+near-transom factor (seed 3.9).  Friction: ITTC-57 on the wetted girth (seed 3.34, B.19-B.20).
+"""
+from __future__ import annotations
+
+from numba import njit
+
+from ..dynamics.layout import (K_DQ, K_FB, K_FCFD, K_FH, K_GIRTH, K_H, K_J, K_HDOT, K_MA, K_MADOT, K_Q, K_U, K_V, K_VDR,
+                               K_WFB, K_WFN, K_WMA, P_G, P_NU, P_RHO, S_CTR, S_W, S_X)
+from .fast import FAST
+from .laws import ittc57_friction
+from .sections import section_state
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def apply_section_law(law, st, p, wk):
+    """The section law at every station: m_a, m_a_dot, cross-flow drag, buoyancy, girth, m_a V.
+    Returns the index of the foremost wet station (-1: none)."""
+    rho = p[P_RHO]
+    g = p[P_G]
+    i_fore = -1
+    for i in range(st.shape[1]):
+        wet, ma, madot, fcfd, fb, girth = section_state(law, st, i, wk[K_H, i], wk[K_HDOT, i], wk[K_V, i], rho, g)
+        if wet:
+            i_fore = i
+        wk[K_MA, i] = ma
+        wk[K_MADOT, i] = madot
+        wk[K_FCFD, i] = fcfd
+        wk[K_FB, i] = fb
+        wk[K_GIRTH, i] = girth
+        wk[K_Q, i] = ma * wk[K_V, i]
+    return i_fore
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def momentum_gradient(st, wk):
+    """d(m_a V)/dx' by second-order finite differences (central inside, one-sided at the ends)."""
+    ns = st.shape[1]
+    dx = st[S_X, 1] - st[S_X, 0]
+    for i in range(1, ns - 1):
+        wk[K_DQ, i] = (wk[K_Q, i + 1] - wk[K_Q, i - 1]) / (2.0 * dx)
+    wk[K_DQ, 0] = (-3.0 * wk[K_Q, 0] + 4.0 * wk[K_Q, 1] - wk[K_Q, 2]) / (2.0 * dx)
+    wk[K_DQ, ns - 1] = (3.0 * wk[K_Q, ns - 1] - 4.0 * wk[K_Q, ns - 2] + wk[K_Q, ns - 3]) / (2.0 * dx)
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def sectional_forces(st, wk, c, by_parts):
+    """Split each station's force into ``w C_tr m_a`` (wk[K_WMA]), ``w C_tr f_n`` (wk[K_WFN], the
+    normal force without its acceleration part, cross-flow drag included) and ``w C_tr f_b``
+    (wk[K_WFB]); with ``by_parts`` the ``-U d(m_a V)/dx'`` term is left to the assembly stage.
+
+    Returns the totals (F_h, M_h, F_cfd, M_cfd, F_b, M_b, S_w) without the acceleration part:
+    normal forces with their moments ``int f x'``, the vertical buoyancy with ``int f_b x' cos``,
+    the wetted surface ``int girth``.
+    """
+    Fh = 0.0
+    Mh = 0.0
+    Fcfd = 0.0
+    Mcfd = 0.0
+    Fb = 0.0
+    Mb = 0.0
+    Sw = 0.0
+    for i in range(st.shape[1]):
+        w = st[S_W, i] * st[S_CTR, i]
+        xp = st[S_X, i]
+        f = wk[K_MA, i] * wk[K_VDR, i] + wk[K_MADOT, i] * wk[K_V, i]
+        if not by_parts:
+            f -= wk[K_U, i] * wk[K_DQ, i]
+        fc = wk[K_FCFD, i]
+        fb = wk[K_FB, i]
+        wk[K_WMA, i] = w * wk[K_MA, i]
+        wk[K_WFN, i] = w * (f + fc)
+        wk[K_WFB, i] = w * fb
+        Fh += w * f
+        Mh += w * f * xp
+        Fcfd += w * fc
+        Mcfd += w * fc * xp
+        Fb += w * fb
+        Mb += w * fb * xp * c
+        Sw += st[S_W, i] * wk[K_GIRTH, i]
+    return Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def wetted_keel_length(st, wk, i_fore):
+    """Transom to the foremost zero crossing of h, interpolated linearly (0: a dry hull)."""
+    if i_fore < 0:
+        return 0.0
+    ns = st.shape[1]
+    Lk = st[S_X, i_fore] - st[S_X, 0]
+    if i_fore + 1 < ns:
+        h0 = wk[K_H, i_fore]
+        h1 = wk[K_H, i_fore + 1]
+        Lk += (st[S_X, 1] - st[S_X, 0]) * h0 / (h0 - h1) if h1 < h0 else 0.0
+    return Lk
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def friction(Uk, Lk, Sw, p):
+    """Friction drag along the keel (seed 3.34, A.20-A.22): ``D = 0.5 rho U|U| S_w C_F``, ITTC-57
+    C_F on Rn = |U| L_k / nu."""
+    Cf = ittc57_friction(abs(Uk) * Lk / p[P_NU])
+    return 0.5 * p[P_RHO] * Uk * abs(Uk) * Sw * Cf
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def sectional_load_distribution(st, wk, dofs, qdd):
+    """Fill wk[K_FH] with the sectional hydrodynamic force per length with its acceleration part
+    and C_tr (continuous d(m_a V)/dx'), for load-distribution plots (seed Figure 3.4)."""
+    for i in range(st.shape[1]):
+        vdot = wk[K_VDR, i]
+        for b in range(dofs.n):
+            vdot += wk[K_J + b, i] * qdd[b]
+        f = wk[K_MA, i] * vdot + wk[K_MADOT, i] * wk[K_V, i] - wk[K_U, i] * wk[K_DQ, i]
+        wk[K_FH, i] = st[S_CTR, i] * f

@@ -1,0 +1,171 @@
+"""Stage 1 of the strip kernel: wave and station kinematics.
+
+For every station: the keel submergence h along z' and its rate, the relative velocities U
+(along the keel) and V (normal to it), the part of V_dot without the accelerations, and the
+per-station Jacobian rows of the body's DoFs (``J = dV/dq_dot``, its x'-derivative, and
+``JV``, the vertical velocity of the keel-normal line per unit q_dot) that the assembly
+stage turns into the mass matrix and the generalised forces.
+
+Frames and signs (MODEL-NOTES 1): earth x forward, z DOWN; body x' along the keel to the
+bow, z' down normal to the keel, origin at the CG; theta > 0 bow-up.
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ..dynamics.layout import (K_DJ, K_DUDX, K_DWDX, K_H, K_HDOT, K_J, K_JV, K_R, K_RD, K_U, K_V, K_VDR, K_WW,
+                               K_WWD, P_NWAVE, P_RAMP, P_U0, P_XG0, S_X, S_ZK, W_A, W_COSMU, W_K, W_OMEGA,
+                               W_PHASE)
+from .fast import FAST
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def ramp(t, T):
+    """Smooth amplitude ramp 0 -> 1 over T seconds and its time derivative (raised cosine)."""
+    if T <= 0.0 or t >= T:
+        return 1.0, 0.0
+    if t <= 0.0:
+        return 0.0, 0.0
+    return 0.5 * (1.0 - math.cos(math.pi * t / T)), 0.5 * math.pi / T * math.sin(math.pi * t / T)
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def wave_at(x, t, xdot, wv, n, R, Rd):
+    """Wave kinematics at earth x on the centreline, following a point moving at x_dot.
+
+    Components ``r_i = a_i cos(phi_i)``, ``phi_i = k_i cos(mu_i) x + omega_i t + eps_i`` (z down:
+    a crest has r < 0; heading 0 travels towards -x, MODEL-NOTES 3).  With the ramp R(t):
+    r = R sum a cos(phi); ww = dr/dt|_x = -R sum a omega sin(phi);
+    r_dot and ww_dot are total derivatives following the point (phase rate k cos(mu) x_dot + omega,
+    seed 3.24-3.26 with the signs derived again), dww/dx = -R sum a omega k cos(mu) cos(phi).
+    Returns (r, r_dot, ww, ww_dot, dww_dx).
+    """
+    rd = 0.0
+    wwd = 0.0
+    dwdx = 0.0
+    rc = 0.0
+    wws = 0.0
+    for i in range(n):
+        a = wv[W_A, i]
+        om = wv[W_OMEGA, i]
+        kx = wv[W_K, i] * wv[W_COSMU, i]
+        ph = kx * x + om * t + wv[W_PHASE, i]
+        c = math.cos(ph)
+        s = math.sin(ph)
+        rate = kx * xdot + om
+        rc += a * c
+        rd -= a * rate * s
+        wws -= a * om * s
+        wwd -= a * om * rate * c
+        dwdx -= a * om * kx * c
+    r = R * rc
+    rd = R * rd + Rd * rc
+    ww = R * wws
+    wwd = R * wwd + Rd * wws
+    dwdx = R * dwdx
+    return r, rd, ww, wwd, dwdx
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def waves_along_keel(t, xe0, dxe, xed0, dxed, ns, wv, n, R, Rd, wk):
+    """The wave kinematics of :func:`wave_at` at every station at once.
+
+    The stations are equally spaced and the earth x of each section line,
+    ``x_e = xG - zG tan(theta) + x'/cos(theta)``, is linear in x' (so is its rate), so the phase
+    of a component advances by the same angle from station to station: cos and sin are carried
+    by rotation, two transcendental calls per component instead of two per station.
+    xe0, xed0: x_e and its rate at station 0; dxe, dxed: their increments per station.
+    Fills wk[K_R], wk[K_RD], wk[K_WW], wk[K_WWD], wk[K_DWDX].
+    """
+    for i in range(ns):
+        wk[K_R, i] = 0.0
+        wk[K_RD, i] = 0.0
+        wk[K_WW, i] = 0.0
+        wk[K_WWD, i] = 0.0
+        wk[K_DWDX, i] = 0.0
+    for j in range(n):
+        a = wv[W_A, j]
+        if a == 0.0:
+            continue
+        om = wv[W_OMEGA, j]
+        kx = wv[W_K, j] * wv[W_COSMU, j]
+        ph = kx * xe0 + om * t + wv[W_PHASE, j]
+        cph = math.cos(ph)
+        sph = math.sin(ph)
+        dph = kx * dxe
+        cd = math.cos(dph)
+        sd = math.sin(dph)
+        for i in range(ns):
+            rate = kx * (xed0 + i * dxed) + om
+            rc = a * cph
+            ws = -a * om * sph
+            wk[K_R, i] += R * rc
+            wk[K_RD, i] += -R * a * rate * sph + Rd * rc
+            wk[K_WW, i] += R * ws
+            wk[K_WWD, i] += -R * a * om * rate * cph + Rd * ws
+            wk[K_DWDX, i] += -R * a * om * kx * cph
+            c2 = cph * cd - sph * sd
+            sph = sph * cd + cph * sd
+            cph = c2
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def station_kinematics(t, y, dofs, st, wv, p, wk):
+    """Submergence, relative velocities and DoF Jacobian rows of every station at (t, y).
+
+    Submergence along z' (seed 3.21, MODEL-NOTES 2) and its rate at a fixed station (3.22):
+    ``h = z'_k + (zG - x' sin)/cos - r/cos``.  Relative velocities (seed 3.11-3.13 corrected,
+    MODEL-NOTES 4): ``U = xG_dot cos - (zG_dot - ww) sin``,
+    ``V = xG_dot sin + (zG_dot - ww) cos - theta_dot x'``, so that
+    ``V_dot = cos zG_ddot - x' theta_ddot + (theta_dot U - ww_dot cos)`` (towed: xG_ddot = 0).
+    Jacobians: heave ``J = cos(theta)``, pitch ``J = -x'``; ``JV`` (vertical velocity of the
+    keel-normal line at x'): heave 1, pitch ``-x' cos(theta)``.
+    """
+    ns = st.shape[1]
+    n = dofs.n
+    zG = y[dofs.heave]
+    th = y[dofs.pitch]
+    zGd = y[n + dofs.heave]
+    thd = y[n + dofs.pitch]
+    c = math.cos(th)
+    s = math.sin(th)
+    tn = s / c
+    U0 = p[P_U0]
+    xG = p[P_XG0] + U0 * t
+    xGd = U0
+    R, Rd = ramp(t, p[P_RAMP])
+    nw = int(p[P_NWAVE])
+    # earth x where each section line meets z = 0 (MODEL-NOTES 2) and its rate, linear in x':
+    # x_e = xG + x' cos - (zG - x' sin) tan,  dx_e/dt = xG_dot - x' sin th_dot - (zG_dot - x' cos th_dot) tan
+    #       - (zG - x' sin) th_dot / cos^2
+    x0 = st[S_X, 0]
+    dx = st[S_X, 1] - x0
+    xe0 = xG + x0 * c - (zG - x0 * s) * tn
+    xed0 = xGd - x0 * s * thd - (zGd - x0 * c * thd) * tn - (zG - x0 * s) * thd / (c * c)
+    dxe = dx * (c + s * tn)
+    dxed = dx * (-s * thd + c * thd * tn + s * thd / (c * c))
+    waves_along_keel(t, xe0, dxe, xed0, dxed, ns, wv, nw, R, Rd, wk)
+    jh = dofs.heave
+    jp = dofs.pitch
+    for i in range(ns):
+        xp = st[S_X, i]
+        r = wk[K_R, i]
+        rd = wk[K_RD, i]
+        ww = wk[K_WW, i]
+        wwd = wk[K_WWD, i]
+        dwdx = wk[K_DWDX, i]
+        wk[K_H, i] = st[S_ZK, i] + (zG - xp * s) / c - r / c
+        wk[K_HDOT, i] = (zGd - xp * c * thd) / c + (zG - xp * s) * s * thd / (c * c) - rd / c - r * s * thd / (c * c)
+        U = xGd * c - (zGd - ww) * s
+        wk[K_U, i] = U
+        wk[K_V, i] = xGd * s + (zGd - ww) * c - thd * xp
+        wk[K_DUDX, i] = s * dwdx / c          # dU/dx' = sin(theta) dww/dx * dx_e/dx', dx_e/dx' = 1/cos
+        wk[K_VDR, i] = thd * U - wwd * c      # V_dot minus (cos th zG_ddot - x' th_ddot)
+        wk[K_J + jh, i] = c
+        wk[K_DJ + jh, i] = 0.0
+        wk[K_JV + jh, i] = 1.0
+        wk[K_J + jp, i] = -xp
+        wk[K_DJ + jp, i] = -1.0
+        wk[K_JV + jp, i] = -xp * c
