@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import DefinitionError, require
+from .checks import require
 from .constants import G_STANDARD
 
 PM_ALPHA = 8.1e-3  # Phillips constant of the Pierson-Moskowitz spectrum (seed 4.6)
@@ -122,7 +122,21 @@ def jonswap(omega, hs, tp, gamma=3.3):
     return hs ** 2 * norm * shape(omega)
 
 
-SPECTRA = {"pierson_moskowitz": "PM", "bretschneider": "ITTC", "ittc": "ITTC", "jonswap": "JONSWAP"}
+def _pm(hs, tp, gamma, g):
+    return pm_peak_frequency(hs, g), lambda w: pierson_moskowitz(w, hs, g)
+
+
+def _ittc(hs, tp, gamma, g):
+    return 2 * math.pi / tp, lambda w: bretschneider(w, hs, tp)
+
+
+def _jonswap(hs, tp, gamma, g):
+    return 2 * math.pi / tp, lambda w: jonswap(w, hs, tp, gamma)
+
+
+# name -> (needs a peak period, builder (hs, tp, gamma, g) -> (omega_p, S(omega)))
+SPECTRA = {"pierson_moskowitz": (False, _pm), "bretschneider": (True, _ittc), "ittc": (True, _ittc),
+           "jonswap": (True, _jonswap)}
 
 
 def spectrum_components(spectrum: str, hs: float, *, tp: float | None = None, n: int = 50,
@@ -139,13 +153,10 @@ def spectrum_components(spectrum: str, hs: float, *, tp: float | None = None, n:
     require(math.isfinite(hs) and hs > 0, "sea.significant_height", hs, "> 0 m")
     require(isinstance(n, int) and 1 <= n <= 4096, "sea.components", n, "an integer in [1, 4096]")
     require(0.0 <= perturb < 1.0, "sea.perturbation", perturb, "in [0, 1)")
-    if spectrum == "pierson_moskowitz":
-        wp = pm_peak_frequency(hs, g)
-        S = lambda w: pierson_moskowitz(w, hs, g)  # noqa: E731
-    else:
+    needs_tp, build = SPECTRA[spectrum]
+    if needs_tp:
         require(tp is not None and math.isfinite(tp) and tp > 0, "sea.peak_period", tp, "> 0 s")
-        wp = 2 * math.pi / tp
-        S = (lambda w: bretschneider(w, hs, tp)) if SPECTRA[spectrum] == "ITTC" else (lambda w: jonswap(w, hs, tp, gamma))
+    wp, S = build(hs, tp, gamma, g)
     lo, hi = omega_range
     require(0 < lo < hi, "sea.omega_range", omega_range, "0 < low < high (multiples of omega_p)")
     rng = np.random.default_rng(seed)
@@ -203,19 +214,34 @@ def sea_from_dict(d: dict, *, speed: float, length: float, beam: float, g: float
     h13_over_beam, peak_period, components, seed, gamma, perturbation).
     """
     kind = d.get("kind", "calm")
-    head = math.radians(float(d.get("heading_deg", 0.0)))
-    if kind == "calm":
-        return WaveComponents.calm()
-    if kind == "regular":
-        H = float(d["height"]) if "height" in d else float(d.get("height_over_beam", 0.111)) * beam
-        lam = float(d["wavelength"]) if "wavelength" in d else float(d.get("wavelength_over_length", 3.0)) * length
-        return regular_wave(H, wavelength=lam, phase=math.radians(float(d.get("phase_deg", 0.0))), heading=head, g=g)
-    hs = float(d["significant_height"]) if "significant_height" in d else float(d.get("h13_over_beam", 0.444)) * beam
-    if kind == "zarnick10":
-        return zarnick_ten_component(hs, seed=int(d.get("seed", 0)), heading=head, g=g)
-    if kind == "spectrum":
-        return spectrum_components(d.get("spectrum", "pierson_moskowitz"), hs, tp=d.get("peak_period"),
-                                   n=int(d.get("components", 50)), seed=int(d.get("seed", 0)),
-                                   gamma=float(d.get("gamma", 3.3)), perturb=float(d.get("perturbation", 0.0)),
-                                   heading=head, g=g)
-    raise DefinitionError(f"sea.kind = {kind!r}: must be one of ['calm', 'regular', 'spectrum', 'zarnick10']")
+    require(kind in SEA_KINDS, "sea.kind", kind, f"one of {sorted(SEA_KINDS)}")
+    return SEA_KINDS[kind](d, math.radians(float(d.get("heading_deg", 0.0))), length, beam, g)
+
+
+def _calm_sea(d, head, length, beam, g):
+    return WaveComponents.calm()
+
+
+def _regular_sea(d, head, length, beam, g):
+    H = float(d["height"]) if "height" in d else float(d.get("height_over_beam", 0.111)) * beam
+    lam = float(d["wavelength"]) if "wavelength" in d else float(d.get("wavelength_over_length", 3.0)) * length
+    return regular_wave(H, wavelength=lam, phase=math.radians(float(d.get("phase_deg", 0.0))), heading=head, g=g)
+
+
+def _significant_height(d, beam):
+    return float(d["significant_height"]) if "significant_height" in d else float(d.get("h13_over_beam", 0.444)) * beam
+
+
+def _zarnick_sea(d, head, length, beam, g):
+    return zarnick_ten_component(_significant_height(d, beam), seed=int(d.get("seed", 0)), heading=head, g=g)
+
+
+def _spectrum_sea(d, head, length, beam, g):
+    return spectrum_components(d.get("spectrum", "pierson_moskowitz"), _significant_height(d, beam),
+                               tp=d.get("peak_period"), n=int(d.get("components", 50)), seed=int(d.get("seed", 0)),
+                               gamma=float(d.get("gamma", 3.3)), perturb=float(d.get("perturbation", 0.0)),
+                               heading=head, g=g)
+
+
+# [sea] kind -> builder (table, heading, hull length, beam, g) -> WaveComponents
+SEA_KINDS = {"calm": _calm_sea, "regular": _regular_sea, "zarnick10": _zarnick_sea, "spectrum": _spectrum_sea}

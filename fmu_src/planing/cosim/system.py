@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..checks import DefinitionError, require
+from ..checks import require
 
 ALGORITHMS = ("gauss_seidel", "jacobi")
 
@@ -53,12 +53,6 @@ class System:
     algorithm: str = "gauss_seidel"
     fmu_dir: Path = Path("build/fmus")
     record: list[str] = field(default_factory=list)
-
-    def component(self, name: str) -> Component:
-        for c in self.components:
-            if c.name == name:
-                return c
-        raise DefinitionError(f"cosim: no component named {name!r} (have {[c.name for c in self.components]})")
 
     def fmu_path(self, comp: Component) -> Path:
         p = Path(comp.fmu)

@@ -172,16 +172,21 @@ def build_one(name: str, script_text: str, extra: list[Path], dest: Path, *, han
     return Path(fmu)
 
 
+def build_body(toml: Path, dest: Path | str, *, sections: int = 9) -> Path:
+    """The FMU of one body file (its name is the file's stem)."""
+    name = Path(toml).stem
+    text = HULL_SCRIPT.format(name=name, sections=int(sections), doc=f"Planing hull {name} (strip theory)")
+    return build_one(name, text, [Path(toml)], Path(dest), handle_state=True)
+
+
 def build_all(dest: Path | str = "build/fmus", *, sections: int = 9, only: list[str] | None = None) -> list[Path]:
     dest = Path(dest)
     dest.mkdir(parents=True, exist_ok=True)
     out = []
     for toml in sorted(models_dir().glob("*.toml")):
-        name = toml.stem
-        if only and name not in only:
+        if only and toml.stem not in only:
             continue
-        text = HULL_SCRIPT.format(name=name, sections=int(sections), doc=f"Planing hull {name} (strip theory)")
-        out.append(build_one(name, text, [toml], dest, handle_state=True))
+        out.append(build_body(toml, dest, sections=sections))
     for name, (module, base, doc) in OTHERS.items():
         if only and name not in only:
             continue

@@ -48,18 +48,24 @@ def _warm_up():
     _WARM.append(True)
 
 
-def fmu_case(p: dict) -> dict:
-    """One run of the hull FMU in the fmpy master (a sweep case; runs in a worker process)."""
-    from ..cosim.master import CosimError, FmpyMaster
-    from ..cosim.system import system_from_dict
+def fmu_case_parameters(p: dict) -> dict:
+    """The hull FMU's parameters and wave inputs of a verification case."""
     from ..fmus.base import wave_inputs
-
-    _warm_up()
     params = {"Ns": int(p["ns"]), "dt": float(p["dt"]), "integrator": p["integrator"],
               "tolerance": float(p.get("tolerance", 0.0)), "ramp_time": float(p["ramp_time"]),
               "speed": float(p["speed"])}
     params.update(p.get("options", {}))
     params.update(wave_inputs(p["a"], p["omega"], p["k"], p["phase"], p["heading"]))
+    return params
+
+
+def fmu_case(p: dict) -> dict:
+    """One run of the hull FMU in the fmpy master (a sweep case; runs in a worker process)."""
+    from ..cosim.master import CosimError, FmpyMaster
+    from ..cosim.system import system_from_dict
+
+    _warm_up()
+    params = fmu_case_parameters(p)
     rec = ["hull.zG", "hull.theta", "hull.a_cg", "hull.a_bow", "hull.steps_taken"]
     sysm = system_from_dict({"step": p["step"], "stop_time": p["duration"], "fmu_dir": p["fmu_dir"], "record": rec,
                              "components": [{"name": "hull", "fmu": p["fmu"], "parameters": params}]})
@@ -217,18 +223,39 @@ def integrator_study(results: dict, integrators, ns, dts, *, H, lam, t_steady, g
     return ds
 
 
-def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None = None) -> dict:
-    """Run the verification study of a ``kind = "verify"`` scenario into out/."""
-    from ..fmus.build import build_all
-    from ..options import fmu_parameters
+@dataclass
+class Plan:
+    """What a verification study runs: the grid, the cases (FMU parameters) and the measures."""
+    grid: Grid
+    cases: dict
+    H: float
+    lam: float
+    t_steady: float
+    step: float
+    duration: float
+    target: float
+    integrators: list
+    integrator_ns: int
+    merson_tolerance: float
+    irregular: bool
+    g: float
+
+
+def plan(sc, fmu_dir: Path) -> Plan:
+    """The cases of a ``kind = "verify"`` scenario: every (Ns, dt) of the grid, the integrator
+    study and the variable-step Merson run, each a set of hull-FMU parameters (the options of
+    the scenario's [model] table mapped through the options table, planing.options)."""
+    from ..options import OPTIONS, fmu_parameters
     from ..sea import encounter_frequency, pm_peak_frequency
 
     v = sc.table("verify")
-    grid = Grid(list(v.get("ns", SEED_NS)), [float(d) for d in v.get("dt", SEED_DT)], v.get("integrator", "rk4"))
+    grid = Grid(list(v.get("ns", SEED_NS)), [float(d) for d in v.get("dt", SEED_DT)],
+                v.get("integrator", sc.integrator))
     for n in grid.ns:
-        require(isinstance(n, int) and 10 <= n <= 2000, "verify.ns", n, "integers in [10, 2000]")
+        OPTIONS["ns"].check(n, "verify")
     for d in grid.dt:
-        require(0 < d <= 0.05, "verify.dt", d, "in (0, 0.05] s")
+        OPTIONS["dt"].check(d, "verify")
+    OPTIONS["integrator"].check(grid.integrator, "verify")
     step = float(v.get("step", 0.01))
     for d in grid.dt:
         require(abs(step / d - round(step / d)) < 1e-9, "verify.dt", d, f"a divisor of the communication step {step} s")
@@ -249,14 +276,9 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
     ramp = float(v.get("ramp_time", sc.options.ramp_time if sc.ramp_given else
                        3 * 2 * math.pi / float(np.min(we[we > 0]))))
     t_steady = float(v.get("steady_after", max(ramp + 5.0, 0.2 * duration)))
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    fmu_dir = out / "fmus"
-    if not (fmu_dir / f"{sc.hull.name}.fmu").exists():
-        build_all(fmu_dir, only=[sc.hull.name])
     base = {"fmu": sc.hull.name, "fmu_dir": str(fmu_dir), "speed": sc.speed, "ramp_time": ramp, "step": step,
             "duration": duration, "a": waves.a.tolist(), "omega": waves.omega.tolist(), "k": waves.k.tolist(),
-            "phase": waves.phase.tolist(), "heading": waves.heading.tolist(),
+            "phase": waves.phase.tolist(), "heading": waves.heading.tolist(), "tolerance": sc.tolerance,
             "options": {k: v for k, v in fmu_parameters(sc.options).items() if k != "ramp_time"}}
     cases = {case_key(n, d, grid.integrator): dict(base, ns=n, dt=d, integrator=grid.integrator)
              for n in grid.ns for d in grid.dt}
@@ -270,6 +292,23 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
     mtol = float(v.get("merson_tolerance", 0.0))
     if mtol > 0:   # Zarnick's variable-step Merson: nominal step 0.01 s, halved until within tolerance
         cases[case_key(ins, 0.01, "rkm", mtol)] = dict(base, ns=ins, dt=0.01, integrator="rkm", tolerance=mtol)
+    return Plan(grid, cases, H, lam, t_steady, step, duration, target, list(integrators), ins, mtol, irregular, g)
+
+
+def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None = None) -> dict:
+    """Run the verification study of a ``kind = "verify"`` scenario into out/."""
+    from ..fmus.build import build_all
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    fmu_dir = out / "fmus"
+    pl = plan(sc, fmu_dir)
+    if not (fmu_dir / f"{sc.hull.name}.fmu").exists():
+        build_all(fmu_dir, only=[sc.hull.name])
+    grid, cases, H, lam, t_steady, g = pl.grid, pl.cases, pl.H, pl.lam, pl.t_steady, pl.g
+    step, duration, target, integrators, ins, mtol = (pl.step, pl.duration, pl.target, pl.integrators,
+                                                       pl.integrator_ns, pl.merson_tolerance)
+    irregular = pl.irregular
     t0 = _time.perf_counter()
     results = run_sweep(fmu_case, cases, out / "cases", scheduler=scheduler, workers=workers, desc="verify")
     wall = _time.perf_counter() - t0

@@ -1,0 +1,66 @@
+"""Test helpers: a thin FMU harness over fmpy's FMU2Slave (variables by name, captured log)
+and an in-process slave instance (the slave class itself, no FMU binary in between)."""
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+from planing.cosim.master import _logger_callbacks
+
+
+class Slave:
+    """A thin test harness over fmpy's FMU2Slave with variables by name and a captured log."""
+
+    _dirs = {}
+
+    def __init__(self, path, name="inst", **params):
+        self.md = read_model_description(str(path))
+        if path not in Slave._dirs:
+            Slave._dirs[path] = extract(str(path))
+        self.log = []
+        self.cb = _logger_callbacks(self.log)
+        self.s = FMU2Slave(guid=self.md.guid, unzipDirectory=Slave._dirs[path],
+                           modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.s.instantiate(callbacks=self.cb, loggingOn=True)
+        self.v = {v.name: v for v in self.md.modelVariables}
+        self.s.setupExperiment(startTime=0.0)
+        for k, val in params.items():
+            self.set(k, val)
+
+    def set(self, name, value):
+        v = self.v[name]
+        f = {"Real": self.s.setReal, "Integer": self.s.setInteger, "Boolean": self.s.setBoolean,
+             "String": self.s.setString}[v.type]
+        f([v.valueReference], [value])
+
+    def get(self, *names):
+        out = []
+        for n in names:
+            v = self.v[n]
+            f = {"Real": self.s.getReal, "Integer": self.s.getInteger}[v.type]
+            out.append(f([v.valueReference])[0])
+        return out if len(out) > 1 else out[0]
+
+    def init(self):
+        self.s.enterInitializationMode()
+        self.s.exitInitializationMode()
+        return self
+
+    def free(self):
+        self.s.terminate()
+        self.s.fmi2FreeInstance(self.s.component)
+
+
+def set_wave(sl, w):
+    sl.set("wave.n", w.n)
+    for i in range(w.n):
+        for f in ("a", "omega", "k", "phase", "heading"):
+            sl.set(f"wave.{f}[{i + 1}]", float(getattr(w, f)[i]))
+
+
+def python_slave(cls, resources, name="py", **params):
+    """An instance of a slave class as pythonfmu would make it, its parameters set by name
+    through the same setters the FMU's fmi2Set* calls reach."""
+    inst = cls(instance_name=name, resources=str(resources))
+    by_name = {v.name: v for v in inst.vars.values()}
+    for k, value in params.items():
+        by_name[k].setter(value)
+    return inst

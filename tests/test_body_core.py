@@ -1,0 +1,206 @@
+"""The body core's seams are real: every option reaches the kernel through every path (scenario
+file, FMU parameter, planing verify) with the same bounds; a section law registered here, in
+the test only, runs through the native runner and through an FMU; the layout is by name."""
+import hashlib
+import inspect
+import math
+from collections import namedtuple
+
+import numpy as np
+import pytest
+from numba import njit
+
+from planing.checks import DefinitionError
+from planing.dynamics import layout as L
+from planing.dynamics.integrators import METHODS
+from planing.dynamics.model import Model, ModelOptions
+from planing.fmus.hull import HullSlave
+from planing.geometry import hull_from_dict, models_dir
+from planing.hydro.laws import CM_LAWS, added_mass_coefficient
+from planing.hydro.sections import SectionLaw, register_section_law
+from planing.options import MODEL_OPTIONS, NUMERICS, OPTIONS
+from planing.scenario import scenario_from_dict
+from planing.sea import WaveComponents
+from planing.simulate import run
+from planing.verification.verify import fmu_case_parameters, plan
+
+from conftest import wedge_hull_dict
+from harness import Slave, python_slave
+
+# a non-default value of every option of the table
+NON_DEFAULT = {"cm_law": "vorus", "k_ar": 0.4, "cdc": 1.0, "abf": 0.3, "transom_correction": False,
+               "dmdx": "by_parts", "ramp_time": 2.5, "ns": 60, "dt": 0.001, "integrator": "rkf45",
+               "tolerance": 1e-6}
+
+
+def test_the_non_default_table_covers_every_option():
+    assert set(NON_DEFAULT) == set(OPTIONS)
+    for name, v in NON_DEFAULT.items():
+        assert v != OPTIONS[name].default and OPTIONS[name].check(v) == v
+
+
+def _kernel_sees(model: Model, marcher=None, numerics=None):
+    """The option values as the compiled kernel holds them."""
+    beta = math.radians(20.0)
+    cm = added_mass_coefficient(beta, CM_LAWS[NON_DEFAULT["cm_law"]], NON_DEFAULT["k_ar"])
+    assert model.m.st[L.S_CM, 0] == pytest.approx(cm, rel=1e-14)           # cm_law and k_ar
+    assert model.m.law.cdc == NON_DEFAULT["cdc"] and model.m.law.abf == NON_DEFAULT["abf"]
+    assert np.all(model.m.st[L.S_CTR] == 1.0)                               # no transom correction
+    assert model.m.p[L.P_DMDX] == 1.0                                       # by parts
+    assert model.m.p[L.P_RAMP] == NON_DEFAULT["ramp_time"]
+    assert model.m.st.shape[1] == NON_DEFAULT["ns"]
+    if marcher is not None:
+        numerics = {"dt": marcher.dt, "integrator": marcher.method, "tolerance": marcher.tol}
+    assert numerics == {k: NON_DEFAULT[k] for k in ("dt", "integrator", "tolerance")}
+
+
+def _scenario(kind="regular", extra=None):
+    d = {"scenario": {"kind": kind, "hull": "FridsmaB"}, "model": dict(NON_DEFAULT),
+         "sea": {"kind": "regular", "height_over_beam": 0.111, "wavelength_over_length": 3.0}}
+    d.update(extra or {})
+    return scenario_from_dict(d)
+
+
+def test_every_option_reaches_the_kernel_from_a_scenario_file():
+    sc = _scenario()
+    _kernel_sees(sc.sea_model(), numerics={"dt": sc.dt, "integrator": sc.integrator, "tolerance": sc.tolerance})
+
+
+class FridsmaBSlave(HullSlave):
+    hull_file = "FridsmaB.toml"
+
+
+def test_every_option_reaches_the_kernel_as_an_fmu_parameter():
+    params = {o.fmu_name: NON_DEFAULT[o.name] for o in MODEL_OPTIONS + NUMERICS}
+    s = python_slave(FridsmaBSlave, models_dir(), **params)
+    s.exit_initialization_mode()
+    assert not s.fault, s.fault
+    _kernel_sees(s.model, s.marcher)
+
+
+def test_every_option_reaches_the_kernel_through_planing_verify(tmp_path):
+    sc = _scenario("verify", {"verify": {"ns": [NON_DEFAULT["ns"]], "dt": [NON_DEFAULT["dt"]],
+                                         "integrator": NON_DEFAULT["integrator"], "duration": 2.0}})
+    cases = plan(sc, tmp_path).cases
+    assert len(cases) == 1
+    s = python_slave(FridsmaBSlave, models_dir(), **fmu_case_parameters(next(iter(cases.values()))))
+    s.exit_initialization_mode()
+    assert not s.fault, s.fault
+    _kernel_sees(s.model, s.marcher)
+
+
+BAD = {"cm_law": "magic", "k_ar": 1.5, "cdc": 3.0, "abf": -0.1, "transom_correction": 1, "dmdx": "diff",
+       "ramp_time": -1.0, "ns": 5, "dt": 0.0, "integrator": "euler", "tolerance": 1.0}
+
+
+@pytest.mark.parametrize("name", sorted(OPTIONS))
+def test_bounds_agree_in_every_path(name):
+    o = OPTIONS[name]
+    bad = BAD[name]
+    allowed = o.allowed()
+    with pytest.raises(DefinitionError, match=f"model.{name} = .*{_re(allowed)}"):
+        scenario_from_dict({"scenario": {"kind": "regular", "hull": "FridsmaB"}, "model": {name: bad}})
+    if o in MODEL_OPTIONS:
+        with pytest.raises(DefinitionError, match=f"{name} = .*{_re(allowed)}"):
+            ModelOptions(**{name: bad}).validated()
+    s = python_slave(FridsmaBSlave, models_dir())
+    by_name = {v.name: v for v in s.vars.values()}
+    if o.kind != "boolean":          # a boolean FMU parameter cannot hold a non-boolean
+        before = getattr(s, o.fmu_name)
+        by_name[o.fmu_name].setter(bad)
+        assert getattr(s, o.fmu_name) == before and o.fmu_name in s.refused
+
+
+def _re(text):
+    import re
+    return re.escape(text)
+
+
+def test_a_cosim_scenario_refuses_model_and_sea_tables():
+    base = {"scenario": {"kind": "cosim"},
+            "cosim": {"components": [{"name": "hull", "fmu": "FridsmaB"}], "stop_time": 1.0}}
+    for t in ("model", "sea"):
+        with pytest.raises(DefinitionError, match=rf"\[{t}\].*absent from a cosim scenario"):
+            scenario_from_dict(dict(base, **{t: {"cdc": 1.0} if t == "model" else {"kind": "calm"}}))
+
+
+def test_layout_by_name():
+    lay = L.StateLayout(("pitch", "heave"))      # the order is the canonical one whatever is given
+    assert lay.dofs == ("heave", "pitch")
+    assert lay.state_names == ["zG", "theta", "zG_dot", "theta_dot"]
+    assert lay.column("time") == 0 and lay.column("zG") == 1 and lay.column("a_bow") == 8
+    assert lay.state(theta=0.1) == [0.0, 0.1, 0.0, 0.0]
+    with pytest.raises(DefinitionError, match="model.dofs = 'yaw'"):
+        L.StateLayout(("heave", "yaw"))
+
+
+# --- a toy section law, registered here only (README: "Add a section law") --------------------------
+@njit(cache=False)
+def toy_plate(law, st, i, h, h_dot, V, rho, g):
+    """A flat plate wetted over the whole chine beam as soon as the keel is under water: constant
+    added mass Cm pi/2 rho b_c^2, no slamming, no drag, no buoyancy."""
+    if h <= 0.0:
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0
+    b = st[L.S_BC, i]
+    return True, law.cm * 0.5 * math.pi * rho * b * b, 0.0, 0.0, 0.0, 2.0 * b
+
+
+# the parameters' class name carries the law's source hash, so that a changed toy law is a new type
+# (numba's cache, keyed by the package sources, would otherwise keep a kernel of the old one)
+_TAG = hashlib.sha256(inspect.getsource(toy_plate.py_func).encode()).hexdigest()[:10]
+ToyPlate = namedtuple(f"ToyPlate_{_TAG}", ["cm"])
+register_section_law(SectionLaw("toy_plate", ToyPlate, toy_plate, lambda options, stations, st: ToyPlate(0.7),
+                                "a test-only flat plate"))
+
+
+def _toy_hull_dict():
+    d = wedge_hull_dict(20.0)
+    d["name"] = "ToyPlate"
+    d["geometry"]["section_law"] = "toy_plate"
+    d["water"]["kinematic_viscosity"] = 1e3   # Rn < 100: no friction (it would pitch the hull)
+    return d
+
+
+def _toml(d):
+    """A two-level dict as TOML (enough for a body file)."""
+    lines = [f"{k} = {v!r}".replace("'", '"') for k, v in d.items() if not isinstance(v, dict)]
+    for k, t in d.items():
+        if isinstance(t, dict):
+            lines.append(f"[{k}]")
+            lines += [f"{kk} = {vv!r}".replace("'", '"') for kk, vv in t.items()]
+    return "\n".join(lines) + "\n"
+
+
+def _toy_drop(model):
+    """Analytic: every station wet from the start, constant added mass, no other force: the hull
+    falls with zG_ddot = M g / (M + A_zz), A_zz = Cm pi/2 rho b_c^2 L."""
+    h = model.hull
+    A = 0.7 * 0.5 * math.pi * h.water.density * (0.5 * h.beam) ** 2 * h.length
+    return h.mass * h.water.gravity / (h.mass + A), A
+
+
+def test_a_toy_section_law_runs_natively_and_in_an_fmu(tmp_path):
+    hull = hull_from_dict(_toy_hull_dict())
+    model = Model(hull, 41, 1.0, WaveComponents.calm(), ModelOptions(transom_correction=False))
+    a, A = _toy_drop(model)
+    zG0 = 0.01 - hull.vcg               # keel 1 cm under water, at rest, level
+    y0 = model.layout.state(zG=zG0)
+    ds = run(model, 0.2, dt=0.002, y0=y0, record_dt=0.01)
+    t = ds.time.values
+    assert ds.A_zz.values == pytest.approx(A, rel=1e-12)
+    assert np.max(np.abs(ds.zG.values - (zG0 + 0.5 * a * t * t))) < 1e-12
+    assert np.max(np.abs(ds.theta.values)) < 1e-12
+    # the same body as an FMU (its file names the law; the law is this process's registration)
+    from planing.fmus.build import build_body
+    toml = tmp_path / "ToyPlate.toml"
+    toml.write_text(_toml(_toy_hull_dict()))
+    fmu = build_body(toml, tmp_path / "fmus")
+    sl = Slave(fmu, "toy", speed=1.0, transom_correction=False, Ns=41, dt=0.002, start_at_equilibrium=False,
+               zG0=zG0, theta0=0.0)
+    sl.init()
+    zs = [sl.get("zG")]
+    for k in range(20):
+        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+        zs.append(sl.get("zG"))
+    sl.free()
+    assert np.max(np.abs(np.array(zs) - ds.zG.values)) < 1e-12
