@@ -12,7 +12,6 @@ from numba import njit
 
 from planing.checks import DefinitionError
 from planing.dynamics import layout as L
-from planing.dynamics.integrators import METHODS
 from planing.dynamics.model import Model, ModelOptions
 from planing.fmus.hull import HullSlave
 from planing.geometry import hull_from_dict, models_dir
