@@ -17,7 +17,7 @@ from planing.fmus.hull import HullSlave
 from planing.geometry import hull_from_dict, models_dir
 from planing.hydro.laws import CM_LAWS, added_mass_coefficient
 from planing.hydro.sections import SectionLaw, register_section_law
-from planing.options import MODEL_OPTIONS, NUMERICS, OPTIONS
+from planing.options import MODEL_OPTIONS, OPTIONS
 from planing.scenario import scenario_from_dict
 from planing.sea import WaveComponents
 from planing.simulate import run
@@ -28,8 +28,14 @@ from harness import Slave, python_slave
 
 # a non-default value of every option of the table
 NON_DEFAULT = {"cm_law": "vorus", "k_ar": 0.4, "cdc": 1.0, "abf": 0.3, "transom_correction": False,
-               "dmdx": "by_parts", "ramp_time": 2.5, "ns": 60, "dt": 0.001, "integrator": "rkf45",
-               "tolerance": 1e-6}
+               "dmdx": "by_parts", "ramp_time": 2.5, "heel": 0.05, "roll_damping": "linear_quadratic",
+               "roll_damping_linear": 0.5, "roll_damping_quadratic": 0.1, "roll_added_inertia": "brown_klosinski",
+               "roll_pile_up": "each_side", "dofs": ("heave", "roll", "pitch"), "ns": 60, "dt": 0.001,
+               "integrator": "rkf45", "tolerance": 1e-6}
+SCENARIO_VALUES = {o.scenario_key: (math.degrees(NON_DEFAULT[o.name]) if o.degrees else
+                                    list(NON_DEFAULT[o.name]) if o.kind == "dofs" else NON_DEFAULT[o.name])
+                   for o in OPTIONS.values()}
+FMU_VALUES = {o.fmu_name: ("heave-roll-pitch" if o.kind == "dofs" else NON_DEFAULT[o.name]) for o in OPTIONS.values()}
 
 
 def test_the_non_default_table_covers_every_option():
@@ -47,14 +53,18 @@ def _kernel_sees(model: Model, marcher=None, numerics=None):
     assert np.all(model.m.st[L.S_CTR] == 1.0)                               # no transom correction
     assert model.m.p[L.P_DMDX] == 1.0                                       # by parts
     assert model.m.p[L.P_RAMP] == NON_DEFAULT["ramp_time"]
-    assert model.m.st.shape[1] == NON_DEFAULT["ns"]
+    assert model.ns == NON_DEFAULT["ns"] and model.m.st.shape[1] == 2 * NON_DEFAULT["ns"]   # port + starboard
+    assert model.m.dofs.roll >= 0 and model.dofs == NON_DEFAULT["dofs"]
+    assert model.m.p[L.P_HEEL] == pytest.approx(NON_DEFAULT["heel"], rel=1e-15)   # (via degrees in a scenario)
+    assert model.m.p[L.P_ROLL_DAMP] == 2 and model.m.p[L.P_ROLL_BL] == 0.5 and model.m.p[L.P_ROLL_BQ] == 0.1
+    assert model.m.p[L.P_ROLL_INERTIA] == 1.0 and model.m.law.larger_pile_up == 0.0
     if marcher is not None:
         numerics = {"dt": marcher.dt, "integrator": marcher.method, "tolerance": marcher.tol}
     assert numerics == {k: NON_DEFAULT[k] for k in ("dt", "integrator", "tolerance")}
 
 
 def _scenario(kind="regular", extra=None):
-    d = {"scenario": {"kind": kind, "hull": "FridsmaB"}, "model": dict(NON_DEFAULT),
+    d = {"scenario": {"kind": kind, "hull": "FridsmaB"}, "model": dict(SCENARIO_VALUES),
          "sea": {"kind": "regular", "height_over_beam": 0.111, "wavelength_over_length": 3.0}}
     d.update(extra or {})
     return scenario_from_dict(d)
@@ -70,8 +80,7 @@ class FridsmaBSlave(HullSlave):
 
 
 def test_every_option_reaches_the_kernel_as_an_fmu_parameter():
-    params = {o.fmu_name: NON_DEFAULT[o.name] for o in MODEL_OPTIONS + NUMERICS}
-    s = python_slave(FridsmaBSlave, models_dir(), **params)
+    s = python_slave(FridsmaBSlave, models_dir(), **FMU_VALUES)
     s.exit_initialization_mode()
     assert not s.fault, s.fault
     _kernel_sees(s.model, s.marcher)
@@ -82,14 +91,19 @@ def test_every_option_reaches_the_kernel_through_planing_verify(tmp_path):
                                          "integrator": NON_DEFAULT["integrator"], "duration": 2.0}})
     cases = plan(sc, tmp_path).cases
     assert len(cases) == 1
-    s = python_slave(FridsmaBSlave, models_dir(), **fmu_case_parameters(next(iter(cases.values()))))
+    p = fmu_case_parameters(next(iter(cases.values())))
+    for k, v in FMU_VALUES.items():   # (heel in a scenario file is in degrees: 1 ulp from the round trip)
+        assert p[k] == (pytest.approx(v, rel=1e-15) if isinstance(v, float) else v), k
+    s = python_slave(FridsmaBSlave, models_dir(), **p)
     s.exit_initialization_mode()
     assert not s.fault, s.fault
     _kernel_sees(s.model, s.marcher)
 
 
 BAD = {"cm_law": "magic", "k_ar": 1.5, "cdc": 3.0, "abf": -0.1, "transom_correction": 1, "dmdx": "diff",
-       "ramp_time": -1.0, "ns": 5, "dt": 0.0, "integrator": "euler", "tolerance": 1.0}
+       "ramp_time": -1.0, "heel": 45.0, "roll_damping": "lots", "roll_damping_linear": -1.0,
+       "roll_damping_quadratic": float("nan"), "roll_added_inertia": "guess", "roll_pile_up": "none",
+       "dofs": ["heave", "yaw"], "ns": 5, "dt": 0.0, "integrator": "euler", "tolerance": 1.0}
 
 
 @pytest.mark.parametrize("name", sorted(OPTIONS))
@@ -97,13 +111,17 @@ def test_bounds_agree_in_every_path(name):
     o = OPTIONS[name]
     bad = BAD[name]
     allowed = o.allowed()
-    with pytest.raises(DefinitionError, match=f"model.{name} = .*{_re(allowed)}"):
-        scenario_from_dict({"scenario": {"kind": "regular", "hull": "FridsmaB"}, "model": {name: bad}})
+    with pytest.raises(DefinitionError, match=f"model.{o.scenario_key} = .*{_re(allowed)}"):
+        scenario_from_dict({"scenario": {"kind": "regular", "hull": "FridsmaB"}, "model": {o.scenario_key: bad}})
     if o in MODEL_OPTIONS:
         with pytest.raises(DefinitionError, match=f"{name} = .*{_re(allowed)}"):
-            ModelOptions(**{name: bad}).validated()
+            ModelOptions(**{name: math.radians(bad) if o.degrees else bad}).validated()
     s = python_slave(FridsmaBSlave, models_dir())
     by_name = {v.name: v for v in s.vars.values()}
+    if o.degrees:
+        bad = math.radians(bad)      # an FMU takes SI: the angle in rad
+    if o.kind == "dofs":
+        bad = "heave-yaw"
     if o.kind != "boolean":          # a boolean FMU parameter cannot hold a non-boolean
         before = getattr(s, o.fmu_name)
         by_name[o.fmu_name].setter(bad)
@@ -128,6 +146,8 @@ def test_layout_by_name():
     assert lay.dofs == ("heave", "pitch")
     assert lay.state_names == ["zG", "theta", "zG_dot", "theta_dot"]
     assert lay.column("time") == 0 and lay.column("zG") == 1 and lay.column("a_bow") == 8
+    lay3 = L.StateLayout(("pitch", "roll", "heave"))
+    assert lay3.state_names == ["zG", "phi", "theta", "zG_dot", "phi_dot", "theta_dot"]
     assert lay.state(theta=0.1) == [0.0, 0.1, 0.0, 0.0]
     with pytest.raises(DefinitionError, match="model.dofs = 'yaw'"):
         L.StateLayout(("heave", "yaw"))
@@ -135,13 +155,13 @@ def test_layout_by_name():
 
 # --- a toy section law, registered here only (README: "Add a section law") --------------------------
 @njit(cache=False)
-def toy_plate(law, st, i, h, h_dot, V, rho, g):
+def toy_plate(law, st, i, h, h_dot, phi, phi_dot, rho, g):
     """A flat plate wetted over the whole chine beam as soon as the keel is under water: constant
-    added mass Cm pi/2 rho b_c^2, no slamming, no drag, no buoyancy."""
+    added mass Cm pi/2 rho b_c^2, no slamming, no drag, no buoyancy (and no half sections)."""
     if h <= 0.0:
-        return False, 0.0, 0.0, 0.0, 0.0, 0.0
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     b = st[L.S_BC, i]
-    return True, law.cm * 0.5 * math.pi * rho * b * b, 0.0, 0.0, 0.0, 2.0 * b
+    return True, law.cm * 0.5 * math.pi * rho * b * b, 0.0, 0.0, 0.0, 2.0 * b, 0.0, 0.0
 
 
 # the parameters' class name carries the law's source hash, so that a changed toy law is a new type

@@ -40,6 +40,7 @@ load_coefficient = {cd}   # C_Delta = Delta/(rho g B^3)
 lcg = {lcg_m:.6f}         # m forward of the transom
 vcg = {VCG}               # m above the keel
 pitch_gyradius = {kyy_m:.6f}  # m
+roll_gyradius = {kxx_m:.6f}   # m, 0.35 B: ASSUMED (not in the seed; a typical small-craft value), for roll runs
 
 [water]                   # fresh water, 15 C
 density = 999.1
@@ -85,7 +86,7 @@ def irregular(template_rows):
         txt = TEMPLATE.format(model=name, beta=float(r["beta_deg"]), cd="0.608", lcg=r["lcg_pct_L"],
                               kyy=r["kyy_pct_L"], vsl=r["v_over_sqrtL"], L=L, B=B, rise=0.5 * B, depth=0.75 * B,
                               VCG=VCG, lcg_m=L * (1 - float(r["lcg_pct_L"]) / 100),
-                              kyy_m=L * float(r["kyy_pct_L"]) / 100, acc=0.9 * L, V=V)
+                              kyy_m=L * float(r["kyy_pct_L"]) / 100, kxx_m=0.35 * B, acc=0.9 * L, V=V)
         txt = txt.replace(f'name = "Fridsma{name}"', f'name = "{name}"')
         txt = txt.replace(f"Fridsma (1969) model {name}", f"Seed Table 4.2 run {r['run']} ({r['symbol']})")
         txt = IRREGULAR_NOTE.format(run=r["run"], symbol=r["symbol"]) + "\n".join(txt.splitlines()[8:]) + "\n"
@@ -104,7 +105,7 @@ def main():
         txt = TEMPLATE.format(model=r["model"], beta=float(r["beta_deg"]), cd=r["C_Delta"], lcg=r["lcg_pct_L"],
                               kyy=r["kyy_pct_L"], vsl=r["v_over_sqrtL"], L=L, B=B, rise=0.5 * B, depth=0.75 * B, VCG=VCG,
                               lcg_m=L * (1 - float(r["lcg_pct_L"]) / 100), kyy_m=L * float(r["kyy_pct_L"]) / 100,
-                              acc=0.9 * L, V=V)
+                              kxx_m=0.35 * B, acc=0.9 * L, V=V)
         (ROOT / "models" / f"Fridsma{r['model']}.toml").write_text(txt)
         print("wrote", f"models/Fridsma{r['model']}.toml")
     irregular(rows)

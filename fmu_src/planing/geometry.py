@@ -51,6 +51,7 @@ class Hull:
     description: str = ""
     source_file: str = ""
     section_law: str = "wedge"                 # the section law by name (planing.hydro.sections)
+    roll_gyradius: float = float("nan")        # m (needed for a run with roll)
 
     @property
     def beam(self) -> float:
@@ -59,6 +60,10 @@ class Hull:
     @property
     def iyy(self) -> float:
         return self.mass * self.pitch_gyradius ** 2
+
+    @property
+    def ixx(self) -> float:
+        return self.mass * self.roll_gyradius ** 2
 
     def stations(self, ns: int) -> dict[str, np.ndarray]:
         """Sample the hull at ns equally spaced stations from the transom (x = 0) to the stem.
@@ -85,7 +90,8 @@ class Hull:
                     self.half_beam_table * s, self.keel_table * s, self.mass * s ** 3, self.lcg * s,
                     self.vcg * s, self.pitch_gyradius * s, self.water, self.bow_accelerometer * s,
                     None if self.design_speed is None else self.design_speed * math.sqrt(s),
-                    self.depth * s, self.description, self.source_file, self.section_law)
+                    self.depth * s, self.description, self.source_file, self.section_law,
+                    self.roll_gyradius * s)
 
 
 def _prismatic_table(g: dict, where: str):
@@ -157,6 +163,7 @@ def hull_from_dict(d: dict, source: str = "") -> Hull:
     lcg = finite_number(m, "lcg", "mass", lo=0.0, hi=L)
     vcg = finite_number(m, "vcg", "mass", lo=0.0)
     ryy = finite_number(m, "pitch_gyradius", "mass", lo=0.0)
+    rxx = finite_number(m, "roll_gyradius", "mass", lo=0.0) if "roll_gyradius" in m else float("nan")
     ins = d.get("instruments", {})
     acc = finite_number(ins, "bow_accelerometer", "instruments", default=0.9 * L, lo=0.0, hi=L,
                         lo_open=False, hi_open=False)
@@ -165,7 +172,7 @@ def hull_from_dict(d: dict, source: str = "") -> Hull:
     # hull depth (keel to deck at the transom): default twice the VCG, the CG at mid-depth
     depth = finite_number(g, "depth", "geometry", default=2.0 * vcg, lo=vcg)
     return Hull(d["name"], L, x, beta, hb, keel, mass, lcg, vcg, ryy, water, acc, speed, depth,
-                d.get("description", ""), source, law)
+                d.get("description", ""), source, law, rxx)
 
 
 def load_hull(path: str | Path) -> Hull:

@@ -13,6 +13,7 @@ from dataclasses import dataclass, fields, replace
 
 from .checks import DefinitionError
 from .dynamics.integrators import METHODS
+from .dynamics.layout import DOF_ORDER, DOF_SETS, StateLayout
 from .hydro.laws import CM_LAWS, DMDX_METHODS
 
 
@@ -30,28 +31,49 @@ class Option:
     hi_open: bool = False
     choices: tuple = ()
     fmu: str | None = None      # FMU parameter name, where it differs from name
+    degrees: bool = False       # an angle (rad inside): the scenario key is name + "_deg", in degrees
 
     @property
     def fmu_name(self) -> str:
         return self.fmu or self.name
+
+    @property
+    def scenario_key(self) -> str:
+        return self.name + "_deg" if self.degrees else self.name
 
     def allowed(self) -> str:
         if self.kind == "boolean":
             return "true or false"
         if self.kind == "choice":
             return f"one of {list(self.choices)}"
+        if self.kind == "dofs":
+            return f"a list of distinct DoF names holding heave and pitch, from {list(DOF_ORDER)}"
         what = "an integer" if self.kind == "integer" else "a finite number"
         b = []
+        f = math.degrees if self.degrees else float
         if self.lo is not None:
-            b.append(f"{'>' if self.lo_open else '>='} {self.lo:g}")
+            b.append(f"{'>' if self.lo_open else '>='} {f(self.lo):g}")
         if self.hi is not None:
-            b.append(f"{'<' if self.hi_open else '<='} {self.hi:g}")
-        return what + (" " + " and ".join(b) if b else "") + (f" {self.unit}" if self.unit else "")
+            b.append(f"{'<' if self.hi_open else '<='} {f(self.hi):g}")
+        unit = "deg" if self.degrees else self.unit
+        return what + (" " + " and ".join(b) if b else "") + (f" {unit}" if unit else "")
 
-    def check(self, value, where: str = ""):
-        """The value converted to the option's type, or DefinitionError naming the field."""
-        field_name = f"{where}.{self.name}" if where else self.name
+    def check(self, value, where: str = "", *, in_degrees: bool = False):
+        """The value converted to the option's type, or DefinitionError naming the field (an
+        angle given in degrees, ``in_degrees``, is checked and returned in radians)."""
+        field_name = f"{where}.{self.scenario_key if in_degrees else self.name}" if where else self.name
         ok = True
+        if self.kind == "dofs":
+            names = DOF_SETS.get(value, value) if isinstance(value, str) else value
+            if not (isinstance(names, (list, tuple)) and names and all(isinstance(x, str) for x in names)):
+                raise DefinitionError(f"{field_name} = {value!r}: must be {self.allowed()} "
+                                      f"(or one of {sorted(DOF_SETS)})")
+            try:
+                return StateLayout(names).dofs
+            except DefinitionError as e:
+                raise DefinitionError(f"{field_name} = {value!r}: must be {self.allowed()} ({e})") from None
+        if in_degrees and isinstance(value, (int, float)) and not isinstance(value, bool):
+            value = math.radians(value)
         if self.kind == "boolean":
             ok = isinstance(value, bool)
         elif self.kind == "choice":
@@ -72,7 +94,8 @@ class Option:
             if ok:
                 value = int(value) if self.kind == "integer" else float(value)
         if not ok:
-            raise DefinitionError(f"{field_name} = {value!r}: must be {self.allowed()}")
+            shown = math.degrees(value) if in_degrees and isinstance(value, float) else value
+            raise DefinitionError(f"{field_name} = {shown!r}: must be {self.allowed()}")
         return value
 
 
@@ -89,10 +112,25 @@ MODEL_OPTIONS = (
     Option("dmdx", "choice", "continuous", "d(m_a V)/dx' by differentiation along the keel or Zarnick's "
            "integration by parts", "B.11-B.13", choices=tuple(DMDX_METHODS)),
     Option("ramp_time", "real", 0.0, "wave amplitude ramp duration (raised cosine); 0 = none", "", unit="s", lo=0.0),
+    Option("heel", "real", 0.0, "heel, starboard down +: held fixed when roll is not a DoF, the initial roll "
+           "when it is", "5.4.1", unit="rad", lo=-math.radians(30.0), hi=math.radians(30.0), degrees=True),
+    Option("roll_damping", "choice", "brown_klosinski", "roll damping: Brown & Klosinski's empirical law, a "
+           "linear + quadratic pair, or none (the seed's model)", "2.12, 5.16",
+           choices=("brown_klosinski", "linear_quadratic", "none")),
+    Option("roll_damping_linear", "real", 0.0, "linear roll damping B1 (roll_damping = linear_quadratic): "
+           "M = -B1 phi_dot - B2 phi_dot |phi_dot|", "5.16", unit="N m s", lo=0.0),
+    Option("roll_damping_quadratic", "real", 0.0, "quadratic roll damping B2 (roll_damping = linear_quadratic)",
+           "5.16", unit="N m s^2", lo=0.0),
+    Option("roll_added_inertia", "choice", "strip", "roll added inertia: the half sections' own, or Brown & "
+           "Klosinski's empirical value instead", "2.11, 5.62", choices=("strip", "brown_klosinski")),
+    Option("roll_pile_up", "choice", "larger_deadrise", "pile-up of the half sections: both at the larger "
+           "effective deadrise (the seed's 5.25) or each at its own", "5.25-5.26",
+           choices=("larger_deadrise", "each_side")),
 )
 
 # numerics of a run (the scenario's [model] table, the FMU's parameters)
 NUMERICS = (
+    Option("dofs", "dofs", ("heave", "pitch"), "degrees of freedom: heave and pitch, and optionally roll", "3.1, 5.3"),
     Option("ns", "integer", 80, "number of sections Ns", "3.3 (Tables 3.3-3.8)", lo=10, hi=2000, fmu="Ns"),
     Option("dt", "real", 0.002, "time step of the integrator", "3.3 (Tables 3.3-3.8)", unit="s", lo=0.0, hi=0.05,
            lo_open=True),
@@ -115,6 +153,12 @@ class ModelOptions:
     transom_correction: bool = True
     dmdx: str = "continuous"
     ramp_time: float = 0.0
+    heel: float = 0.0
+    roll_damping: str = "brown_klosinski"
+    roll_damping_linear: float = 0.0
+    roll_damping_quadratic: float = 0.0
+    roll_added_inertia: str = "strip"
+    roll_pile_up: str = "larger_deadrise"
     drag_lever: float | None = None  # m below the CG; default the VCG (line of action on the keel)
     force_ext: float = 0.0           # N, + down
     moment_ext: float = 0.0          # N m, bow-up +
@@ -139,8 +183,15 @@ assert all(getattr(ModelOptions(), o.name) == o.default for o in MODEL_OPTIONS)
 def options_from_table(t: dict, where: str = "model") -> ModelOptions:
     """ModelOptions from a scenario's [model] table (keys of MODEL_OPTIONS; the rest is ignored
     here: the caller has refused unknown keys)."""
-    kw = {o.name: o.check(t[o.name], where) for o in MODEL_OPTIONS if o.name in t}
-    return ModelOptions(**kw).validated(where)
+    kw = {o.name: o.check(t[o.scenario_key], where, in_degrees=o.degrees) for o in MODEL_OPTIONS
+          if o.scenario_key in t}
+    return ModelOptions(**kw)
+
+
+def fmu_dofs(dofs) -> str:
+    """The FMU's ``dofs`` parameter value of a DoF tuple."""
+    names = StateLayout(dofs).dofs
+    return next(k for k, v in DOF_SETS.items() if v == names)
 
 
 def fmu_parameters(options: ModelOptions) -> dict:

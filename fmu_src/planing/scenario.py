@@ -19,6 +19,7 @@ Schema (every table optional except [scenario]; unknown keys are refused, naming
 """
 from __future__ import annotations
 
+import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,7 +33,7 @@ from .sea import WaveComponents, sea_from_dict
 
 ALLOWED = {
     "scenario": {"kind", "hull", "title", "description"},
-    "model": set(OPTIONS) | {"record_dt", "speed", "v_over_sqrtL"},
+    "model": {o.scenario_key for o in OPTIONS.values()} | {"record_dt", "speed", "v_over_sqrtL"},
     "sea": {"kind", "height", "height_over_beam", "wavelength", "wavelength_over_length", "phase_deg", "heading_deg",
             "significant_height", "h13_over_beam", "spectrum", "peak_period", "components", "seed", "gamma",
             "perturbation"},
@@ -60,10 +61,12 @@ class Scenario:
     speed: float
     options: ModelOptions
     ramp_given: bool = False     # [model] ramp_time given: used instead of the default ramp
+    dofs: tuple = ("heave", "pitch")
 
     def model(self, waves: WaveComponents | None = None, speed: float | None = None) -> Model:
         return Model(self.hull, self.ns, self.speed if speed is None else speed,
-                     waves if waves is not None else WaveComponents.calm(), ModelOptions(**vars(self.options)))
+                     waves if waves is not None else WaveComponents.calm(), ModelOptions(**vars(self.options)),
+                     self.dofs)
 
     def sea_model(self, waves: WaveComponents | None = None) -> Model:
         """A model in the scenario's sea (or the given waves), its wave ramp the scenario's
@@ -98,7 +101,7 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     hull = load_hull(hull_ref)
     m = d.get("model", {})
     num = {o.name: (o.check(m[o.name], "model") if o.name in m else o.default) for o in NUMERICS}
-    ns, dt, integ, tol = num["ns"], num["dt"], num["integrator"], num["tolerance"]
+    ns, dt, integ, tol, dofs = num["ns"], num["dt"], num["integrator"], num["tolerance"], num["dofs"]
     rdt = finite_number(m, "record_dt", "model", default=dt, lo=0.0)
     if "speed" in m:
         U = finite_number(m, "speed", "model", lo=0.0)
@@ -108,7 +111,10 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
         require(hull.design_speed is not None, "model.speed", None, "given (the hull file has no [condition] speed)")
         U = hull.design_speed
     opts = options_from_table(m, "model")
-    return Scenario(d, path, kind, hull, ns, dt, integ, tol, rdt, U, opts, "ramp_time" in m)
+    if "roll" in dofs:
+        require(math.isfinite(hull.roll_gyradius), "mass.roll_gyradius", hull.roll_gyradius,
+                f"given in the body file {hull.source_file or hull.name} for a run with roll")
+    return Scenario(d, path, kind, hull, ns, dt, integ, tol, rdt, U, opts, "ramp_time" in m, dofs)
 
 
 @dataclass

@@ -34,8 +34,10 @@ class Attitude:
     method: str        # "root" or "march"
 
     def state(self, model: Model) -> np.ndarray:
-        """The state vector of this attitude in the model's layout (rates zero)."""
-        return np.array(model.layout.state(zG=self.zG, theta=self.theta))
+        """The state vector of this attitude in the model's layout (rates zero; with roll free, the
+        options' heel as the initial roll angle)."""
+        extra = {"phi": model.options.heel} if model.layout.has_roll else {}
+        return np.array(model.layout.state(zG=self.zG, theta=self.theta, **extra))
 
 
 def _guess(model: Model, trim_deg: float, transom_draft: float) -> np.ndarray:
@@ -92,6 +94,10 @@ def running_attitude(model: Model, *, t_settle: float = 20.0, dt: float = 0.002)
                 "a converged planing equilibrium (residual < 1e-6 g, trim in (0, 20) deg, stem dry)")
         best = (sol.x, r, "march")
     x, r, how = best
+    why = calm.validity(1e6, y_of(x))
+    require(not why, "model.heel_deg" if calm.options.heel else "running attitude",
+            round(math.degrees(calm.options.heel), 6) if calm.options.heel else x.tolist(),
+            f"an attitude inside the model's validity (at the running attitude: {why})")
     out = calm.outputs(1e6, y_of(x))
     return Attitude(float(x[0]), float(x[1]), out["R"], out["L_k"], r, how)
 

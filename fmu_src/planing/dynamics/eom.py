@@ -20,20 +20,23 @@ import numpy as np
 from numba import njit
 
 from ..hydro.fast import FAST
-from ..hydro.forces import (apply_section_law, friction, momentum_gradient, sectional_forces,
+from ..hydro.forces import (along_keel_gradient, apply_section_law, friction, sectional_forces,
                             sectional_load_distribution, wetted_keel_length)
-from ..hydro.kinematics import station_kinematics, wave_at, ramp
-from .assembly import acceleration_force, assemble, by_parts_terms
-from .layout import (OUTPUT_SLOTS, K_H, N_O, N_WK, O_AH, O_A11, O_A12, O_A22, O_ABOW, O_ACG, O_D, O_ETA, O_FB, O_FCFD, O_FH,
-                     O_FH_REST, O_LK, O_MB, O_MCFD, O_MH, O_MH_REST, O_QT, O_QZ, O_RES, O_SW, P_DMDX, P_FZ_EXT,
-                     P_G, P_IYY, P_MASS, P_MY_EXT, P_NWAVE, P_PITCH_LIMIT, P_RAMP, P_U0, P_XACC, P_XD, P_XG0,
-                     S_DEPTH, S_X)
+from ..hydro.kinematics import heel_of, ramp, station_kinematics, wave_at
+from .assembly import acceleration_force, assemble, by_parts_terms, generalised_force
+from .layout import (K_DJ, K_DQ, K_H, K_J, K_Q, K_U, K_WMA, N_O, N_WK, O_A11, O_A12, O_A22, O_ABOW, O_ACG, O_AH,
+                     O_APP, O_D, O_DIRR, O_ETA, O_FB, O_FCFD, O_FH, O_FH_REST, O_LK, O_MB, O_MCFD, O_MH, O_MH_REST,
+                     O_MROLL, O_MROLL_REST, O_QT, O_QZ, O_RES, O_SW, OUTPUT_SLOTS, P_BEAM, P_DMDX, P_FZ_EXT, P_G,
+                     P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NWAVE, P_PITCH_LIMIT, P_RAMP, P_RHO,
+                     P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_SINB0, P_U0, P_XACC, P_XD,
+                     P_XG0, S_BC, S_CTR, S_DEPTH, S_SIDE, S_W, S_X)
 
-# The compiled body: section law parameters, DoF positions, station data, waves, parameters,
+# The compiled body: section law parameters, DoF positions, station data, waves (and the lateral
+# phase factors of oblique components at each strip, wl), parameters,
 # per-station work, scalar outputs (with the hydrodynamic mass matrix and the assembled right side
 # kept for the outputs), the n x n mass matrix and right side (solved in place), and the state
 # derivative scratch ydot.  Passed by value through every call of the march: keep it small.
-Body = namedtuple("Body", ["law", "dofs", "st", "wv", "p", "wk", "o", "Am", "Bv", "ydot"])
+Body = namedtuple("Body", ["law", "dofs", "st", "wv", "wl", "p", "wk", "o", "Am", "Bv", "ydot"])
 
 # the o-slots of the recorded outputs, after the state and its accelerations (a compile-time constant)
 OUT_SLOTS = np.array(OUTPUT_SLOTS, dtype=np.int64)
@@ -43,14 +46,15 @@ VALIDITY = {
     1: "pitch left the model's limit (|theta| > 34.4 deg): outside a planing hull's small-angle strip model",
     2: "water over the deck: a section is submerged deeper than the hull depth, beyond a planing model",
     3: "CG rose more than a hull length above the water: the hull was thrown clear",
+    4: "roll left the model's limit (the effective deadrise of a half section would vanish, or |phi| > 30 deg)",
 }
 
 
-def allocate(law, dofs, st, wv, p) -> Body:
+def allocate(law, dofs, st, wv, wl, p) -> Body:
     """Scratch for the kernel, allocated once outside the step loop."""
     n = dofs.n
     ns = st.shape[1]
-    return Body(law, dofs, st, wv, p, np.zeros((N_WK, ns)), np.zeros(N_O + n * (n + 1)), np.zeros((n, n)),
+    return Body(law, dofs, st, wv, wl, p, np.zeros((N_WK, ns)), np.zeros(N_O + n * (n + 1)), np.zeros((n, n)),
                 np.zeros(n), np.zeros(2 * n))
 
 
@@ -82,42 +86,104 @@ def _solve(A, b, n, out):
         out[c] = s / A[c, c]
 
 
+@njit(cache=True, fastmath=FAST)
+def roll_terms(dofs, jr, st, p, wk, Am, Bv, phi, phid, Lk, by_parts):
+    """The roll moment of the strips (the roll DoF's generalised force, or, for a fixed heel, the
+    spare roll rows'), the roll damping (seed 5.16's B_phi: Brown & Klosinski 1995, seed 2.12, or
+    a linear + quadratic pair) and the roll added inertia (the strips', or Brown & Klosinski's
+    2.11 instead).  Returns (roll moment without the acceleration part, the strips' roll added
+    inertia, its change); for a roll DoF, Bv and Am are completed in place.  Both Brown &
+    Klosinski formulas are dimensionally homogeneous, so they hold in SI as printed in imperial
+    units: B the chine beam, L the wetted keel length, beta the deadrise at the transom,
+    C_V = U/sqrt(g B)."""
+    nsides = int(p[P_NSIDE])
+    ns = int(p[P_NS])
+    g = p[P_G]
+    if dofs.roll >= 0:
+        roll_rest = Bv[jr]
+        a_rr = Am[jr, jr]
+    else:
+        roll_rest = generalised_force(jr, st, wk, nsides, ns)
+        if by_parts:     # f_n left out -U d(m_a V)/dx': the roll moment takes it continuously
+            for i in range(nsides * ns):
+                roll_rest += st[S_W, i] * st[S_CTR, i] * wk[K_J + jr, i] * wk[K_U, i] * wk[K_DQ, i]
+        a_rr = 0.0
+        for i in range(nsides * ns):
+            a_rr += wk[K_WMA, i] * wk[K_J + jr, i] * wk[K_J + jr, i]
+    B = p[P_BEAM]
+    mode = int(p[P_ROLL_DAMP])
+    U = p[P_U0]
+    if mode == 1:       # Brown & Klosinski (1995), seed 2.12
+        cv = U / math.sqrt(g * B)
+        b_phi = (p[P_RHO] * g * B * B * B * B * math.sqrt(B / g) * (1.0 - p[P_SINB0])
+                 * (0.134 * abs(math.sin(phi)) + 0.0290 * cv + 0.0199 * Lk / B))
+        roll_rest -= b_phi * phid
+    elif mode == 2:
+        roll_rest -= p[P_ROLL_BL] * phid + p[P_ROLL_BQ] * phid * abs(phid)
+    d_rr = 0.0
+    if p[P_ROLL_INERTIA] > 0.5 and dofs.roll >= 0:    # Brown & Klosinski's added inertia, seed 2.11
+        d_rr = 0.010237 * p[P_RHO] * B * B * B * B * B * (Lk / B) * (1.0 - p[P_SINB0]) - a_rr
+        Am[jr, jr] += d_rr
+    if dofs.roll >= 0:
+        Bv[jr] = roll_rest
+    return roll_rest, a_rr, d_rr
+
+
 @njit(cache=True, fastmath=FAST, inline="always")
 def body_forces(t, y, m):
     """Every stage at (t, y): kinematics -> section law -> sectional forces -> assembly -> the
-    rigid body.  Fills m.Am, m.Bv (A q_ddot = B), m.Ah, m.B0 and the acceleration-free outputs
-    in m.o."""
+    rigid body.  Fills m.Am, m.Bv (A q_ddot = B) and the acceleration-free outputs in m.o (with
+    the hydrodynamic mass matrix and right side as assembled)."""
     st, p, wk, o, dofs = m.st, m.p, m.wk, m.o, m.dofs
     n = dofs.n
+    nsides = int(p[P_NSIDE])
+    ns = int(p[P_NS])
     th = y[dofs.pitch]
     zGd = y[n + dofs.heave]
     c = math.cos(th)
     s = math.sin(th)
-    station_kinematics(t, y, dofs, st, m.wv, p, wk)
-    i_fore = apply_section_law(m.law, st, p, wk)
-    momentum_gradient(st, wk)
+    phi, phid = station_kinematics(t, y, dofs, st, m.wv, m.wl, p, wk)
+    jr = dofs.roll if dofs.roll >= 0 else n     # the roll rows: the DoF's, or a spare one (fixed heel)
+    i_fore0, i_fore1 = apply_section_law(m.law, jr, st, p, wk, phi, phid)
+    along_keel_gradient(st, wk, K_Q, K_DQ, nsides, ns)
     by_parts = p[P_DMDX] > 0.5
+    if by_parts and nsides == 2:
+        along_keel_gradient(st, wk, K_J + jr, K_DJ + jr, nsides, ns)
     Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw = sectional_forces(st, wk, c, by_parts)
     Am, Bv = m.Am, m.Bv
-    assemble(dofs, st, wk, Am, Bv)
+    assemble(dofs, st, wk, Am, Bv, nsides, ns)
     if by_parts:
-        bz, bm = by_parts_terms(dofs, st, wk, Bv)
+        bz, bm = by_parts_terms(dofs, st, wk, Bv, nsides, ns)
         Fh += bz
         Mh += bm
-    Lk = wetted_keel_length(st, wk, i_fore)
+    Lk = wetted_keel_length(st, wk, i_fore0, ns - 1)
+    if nsides == 2:
+        Lk = max(Lk, wetted_keel_length(st, wk, i_fore1, 2 * ns - 1))
     xGd = p[P_U0]
     D = friction(xGd * c - zGd * s, Lk, Sw, p)
+    # roll: the strips' moment, damping (seed 5.16's B_phi) and the added inertia in use
+    g = p[P_G]
+    roll_rest = 0.0
+    a_rr = 0.0
+    d_rr = 0.0
+    if nsides == 2:
+        roll_rest, a_rr, d_rr = roll_terms(dofs, jr, st, p, wk, Am, Bv, phi, phid, Lk, by_parts)
+    o[O_MROLL_REST] = roll_rest
+    o[O_APP] = a_rr + d_rr
+    o[O_DIRR] = d_rr
     for a_ in range(n):
         for b_ in range(n):
             o[O_AH + a_ * n + b_] = Am[a_, b_]
     # rigid-body mass, weight (down, at the CG), friction, external loads
-    g = p[P_G]
     jh = dofs.heave
     jp = dofs.pitch
     Am[jh, jh] += p[P_MASS]
     Am[jp, jp] += p[P_IYY]
     Bv[jh] += p[P_MASS] * g + D * s + p[P_FZ_EXT]
     Bv[jp] += -D * p[P_XD] + p[P_MY_EXT]
+    if dofs.roll >= 0:
+        Am[jr, jr] += p[P_IXX]
+        Bv[jr] += p[P_MX_EXT]
     for a_ in range(n):
         o[O_AH + n * n + a_] = Bv[a_]
     o[O_A11] = o[O_AH + jh * n + jh]
@@ -137,12 +203,13 @@ def body_forces(t, y, m):
 @njit(cache=True, fastmath=FAST, inline="always")
 def totals(t, y, qdd, m):
     """Complete the outputs for given accelerations qdd: hydrodynamic force and moment with the
-    added-mass part, resistance, CG and bow accelerations, generalised forces, the wave
-    elevation at the CG."""
+    added-mass part, resistance, CG and bow accelerations, generalised forces, the roll moment,
+    the wave elevation at the CG."""
     p, o, dofs = m.p, m.o, m.dofs
     n = dofs.n
     jh = dofs.heave
     jp = dofs.pitch
+    jr = dofs.roll if dofs.roll >= 0 else n
     th = y[jp]
     thd = y[n + jp]
     c = math.cos(th)
@@ -150,9 +217,10 @@ def totals(t, y, qdd, m):
     g = p[P_G]
     zdd = qdd[jh]
     tdd = qdd[jp]
-    fa, ma = acceleration_force(dofs, m.st, m.wk, qdd)
+    fa, ma, ra = acceleration_force(dofs, m.st, m.wk, qdd, jr)
     o[O_FH] = o[O_FH_REST] + fa
     o[O_MH] = o[O_MH_REST] + ma
+    o[O_MROLL] = o[O_MROLL_REST] - ra - (o[O_DIRR] * qdd[jr] if dofs.roll >= 0 else 0.0)
     o[O_RES] = o[O_D] * c + (o[O_FH] + o[O_FCFD]) * s
     xa = p[P_XACC]
     o[O_ACG] = -zdd / g
@@ -233,8 +301,14 @@ def valid(t, y, m):
     p, st, wk, dofs = m.p, m.st, m.wk, m.dofs
     if abs(y[dofs.pitch]) > p[P_PITCH_LIMIT]:
         return 1
+    phi, _ = heel_of(y, dofs, p)
+    if abs(phi) > p[P_ROLL_LIMIT]:
+        return 4
+    cphi = math.cos(phi)
+    sphi = math.sin(phi)
     for i in range(st.shape[1]):
-        if wk[K_H, i] > st[S_DEPTH, i]:
+        # the deck edge of the strip's side: depth cos(phi) - side b_c sin(phi) above the keel
+        if wk[K_H, i] > st[S_DEPTH, i] * cphi - st[S_SIDE, i] * st[S_BC, i] * sphi:
             return 2
     L = st[S_X, st.shape[1] - 1] - st[S_X, 0]
     if y[dofs.heave] < -L:

@@ -22,14 +22,19 @@ from ..checks import require
 
 # --- degrees of freedom ----------------------------------------------------------------------
 # name -> (coordinate, unit, rate unit, acceleration unit, description); order = state order
+# (roll: the right-hand rule about x' forward, so phi > 0 puts the STARBOARD side down; the seed's
+# chapter 5 states the opposite sign, port down.  Its port/starboard formulas are mirrored here.)
 DOF_COORDINATES = {
     "heave": ("zG", "m", "m/s", "m/s^2", "CG vertical position, z down (earth)"),
+    "roll": ("phi", "rad", "rad/s", "rad/s^2", "roll (heel), starboard down +"),
     "pitch": ("theta", "rad", "rad/s", "rad/s^2", "pitch (trim), bow-up +"),
 }
-DOF_ORDER = ("heave", "pitch")     # the canonical order of the DoFs that exist
+DOF_ORDER = ("heave", "roll", "pitch")     # the canonical order of the DoFs that exist
 HEAVE_PITCH = ("heave", "pitch")
+HEAVE_ROLL_PITCH = ("heave", "roll", "pitch")
+DOF_SETS = {"heave-pitch": HEAVE_PITCH, "heave-roll-pitch": HEAVE_ROLL_PITCH}   # FMU parameter values
 
-Dofs = namedtuple("Dofs", ["n", "heave", "pitch"])
+Dofs = namedtuple("Dofs", ["n", "heave", "pitch", "roll"])
 
 
 class StateLayout:
@@ -40,8 +45,8 @@ class StateLayout:
         for d in dofs:
             require(d in DOF_COORDINATES, "model.dofs", d, f"one of {list(DOF_ORDER)}")
         require(len(set(dofs)) == len(dofs), "model.dofs", list(dofs), "distinct names")
-        require(set(dofs) == set(HEAVE_PITCH), "model.dofs", list(dofs),
-                f"{list(HEAVE_PITCH)} (the degrees of freedom this build of the model has)")
+        require({"heave", "pitch"} <= set(dofs), "model.dofs", list(dofs),
+                "heave and pitch, and optionally roll (the body is towed: no surge yet)")
         self.dofs = tuple(d for d in DOF_ORDER if d in dofs)
         self.n = len(self.dofs)
         coords = [DOF_COORDINATES[d] for d in self.dofs]
@@ -56,6 +61,7 @@ class StateLayout:
         for c in coords:
             cols.append((c[0] + "_ddot", c[3], f"acceleration of {c[0]}"))
         self.columns = cols + list(OUTPUT_COLUMNS)   # after the time column
+        self.has_roll = "roll" in self.dofs
         self._col = {name: 1 + i for i, (name, _, _) in enumerate(self.columns)}
         self._col["time"] = 0
 
@@ -97,7 +103,12 @@ S_W = 9      # trapezoid weight (m)
 S_CTR = 10   # Garme's near-transom factor C_tr (1 when the correction is off); depends on U0 only
 S_DCTR = 11  # dC_tr/dx'
 S_DEPTH = 12  # deck height above the keel at the station (m): submergence beyond it is invalid
-N_ST = 13
+S_SIDE = 13  # strip side: 0 the whole section (upright), -1 port half, +1 starboard half
+S_SIDEW = 14  # the strip's share of its section's force: 1 (whole) or 1/2 (a half)
+S_YW = 15    # lateral (y') position where the strip meets the waves (m): 0 or -+ b_c / 2
+S_BETA = 16  # deadrise (rad)
+S_CMT = 17   # the wedge law's Cm table at this station's deadrise (the heeled Cm is S_CM + T(beta_i) - S_CMT)
+N_ST = 18
 
 # --- wave component rows (wv) -----------------------------------------------------------------
 W_A = 0      # amplitude (m)
@@ -123,7 +134,20 @@ P_FZ_EXT = 11   # external vertical force, + down (N)
 P_MY_EXT = 12   # external pitch moment, + bow-up (N m)
 P_NWAVE = 13    # number of active wave components
 P_PITCH_LIMIT = 14  # |theta| beyond which the run stops (rad)
-N_P = 15
+P_NS = 15       # stations per side
+P_NSIDE = 16    # sides: 1 (whole upright sections) or 2 (port and starboard halves)
+P_HEEL = 17     # the heel when roll is not a DoF (rad, fixed heel), starboard down +
+P_IXX = 18      # roll inertia of the body (kg m^2)
+P_MX_EXT = 19   # external roll moment, starboard down + (N m)
+P_ROLL_DAMP = 20    # roll damping: 0 none, 1 Brown & Klosinski (seed 2.12), 2 linear + quadratic
+P_ROLL_BL = 21      # linear roll damping (N m s)
+P_ROLL_BQ = 22      # quadratic roll damping (N m s^2)
+P_ROLL_INERTIA = 23  # roll added inertia: 0 the strips', 1 Brown & Klosinski's (seed 2.11) instead
+P_BEAM = 24     # chine beam (m)
+P_SINB0 = 25    # sin of the deadrise at the transom (Brown & Klosinski)
+P_ROLL_LIMIT = 26   # |phi| beyond which the run stops (rad)
+P_OBLIQUE = 27  # 1 when a wave component has a lateral wave number (oblique seas)
+N_P = 28
 
 # --- per-station work rows (wk) ---------------------------------------------------------------
 K_H = 0        # submergence along z'
@@ -148,8 +172,10 @@ K_DWDX = 18
 K_WMA = 19     # w C_tr m_a
 K_WFN = 20     # w C_tr f_n (normal force without its acceleration part)
 K_WFB = 21     # w C_tr f_b (buoyancy, upward)
-NDOF_MAX = 4   # room for surge, heave, pitch, roll
-K_J = 22                     # K_J + d: dV/dq_dot_d, the normal-velocity Jacobian of DoF d
+K_YH = 22      # lateral lever of the normal force (m, y' starboard +): Wagner's centre of pressure
+K_YB = 23      # lateral lever of the buoyancy from the keel (m, horizontal, starboard +)
+NDOF_MAX = 4   # room for surge, heave, pitch, roll (a roll row is kept for the roll moment of a fixed heel)
+K_J = 24                     # K_J + d: dV/dq_dot_d, the normal-velocity Jacobian of DoF d
 K_DJ = K_J + NDOF_MAX        # K_DJ + d: its x'-derivative
 K_JV = K_DJ + NDOF_MAX       # K_JV + d: d(vertical velocity of the keel-normal line at x')/dq_dot_d
 N_WK = K_JV + NDOF_MAX
@@ -175,9 +201,13 @@ O_FH_REST = 16  # F_h without the added-mass (acceleration) part
 O_MH_REST = 17
 O_QZ = 18     # generalised hydro + hydrostatic + friction force, heave (N, + down)
 O_QT = 19     # the same, pitch (N m, bow-up +)
-O_AH = 20     # then the hydrodynamic mass matrix Ah (n x n, row-major) and the assembled right side
+O_MROLL = 20  # the water's roll moment about the CG (hydrodynamic, drag, buoyancy, damping), starboard down +
+O_APP = 21    # hydrodynamic roll added inertia (kg m^2)
+O_MROLL_REST = 22   # O_MROLL without the added-mass (acceleration) part
+O_DIRR = 23   # the roll added inertia's change from the strips' (Brown & Klosinski instead), a DoF only
+O_AH = 24     # then the hydrodynamic mass matrix Ah (n x n, row-major) and the assembled right side
               # B0 (n) of the body's n DoFs: o[O_AH + a n + b], o[O_AH + n n + a]
-N_O = 20      # slots before O_AH (o has N_O + n (n + 1) slots)
+N_O = 24      # slots before O_AH (o has N_O + n (n + 1) slots)
 
 # recorded outputs after the state and its accelerations: (name, unit, description, o slot)
 _OUTPUTS = [
@@ -197,8 +227,12 @@ _OUTPUTS = [
     ("A_zt", "kg m", "hydrodynamic added mass, heave-pitch", O_A12),
     ("A_tt", "kg m^2", "hydrodynamic added inertia, pitch-pitch", O_A22),
     ("eta_cg", "m", "wave elevation at the CG, up +", O_ETA),
+    ("M_roll", "N m", "roll moment of the water about the CG (hydrodynamic, cross-flow drag, buoyancy, damping), "
+     "starboard down +", O_MROLL),
+    ("A_pp", "kg m^2", "hydrodynamic roll added inertia", O_APP),
 ]
 OUTPUT_COLUMNS = tuple((n, u, d) for n, u, d, _ in _OUTPUTS)
 OUTPUT_SLOTS = tuple(s for *_, s in _OUTPUTS)
 
 HEAVE_PITCH_LAYOUT = StateLayout(HEAVE_PITCH)
+HEAVE_ROLL_PITCH_LAYOUT = StateLayout(HEAVE_ROLL_PITCH)

@@ -24,10 +24,13 @@ from ..options import ModelOptions
 from ..sea import WaveComponents
 from . import eom
 from . import integrators as I
-from .layout import (HEAVE_PITCH, N_P, N_ST, N_WV, OUTPUT_COLUMNS, P_DMDX, P_FZ_EXT, P_G, P_IYY,
-                     P_MASS, P_MY_EXT, P_NU, P_NWAVE, P_PITCH_LIMIT, P_RAMP, P_RHO, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_CTR,
-                     S_DCTR, S_DEPTH, S_W, S_X, S_ZK, StateLayout, K_FH, O_QT, O_QZ, W_A, W_COSMU, W_K, W_OMEGA,
-                     W_PHASE)
+from .layout import (HEAVE_PITCH, K_FH, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_DMDX, P_FZ_EXT,
+                     P_G, P_HEEL, P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NU, P_NWAVE, P_OBLIQUE,
+                     P_PITCH_LIMIT, P_RAMP, P_RHO, P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT,
+                     P_SINB0, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_BETA, S_CTR, S_DCTR, S_DEPTH, S_SIDE, S_SIDEW, S_W,
+                     S_X, S_YW, S_ZK, StateLayout, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE)
+
+ROLL_DAMPING = {"none": 0, "brown_klosinski": 1, "linear_quadratic": 2}
 
 __all__ = ["Model", "ModelOptions", "Marcher", "integrate", "SimulationInvalid", "failure_reason"]
 
@@ -59,6 +62,9 @@ class Model:
         self.layout = StateLayout(self.dofs)
         self.dofs = self.layout.dofs
         self.law = section_law(self.hull.section_law)
+        if self.layout.has_roll:
+            require(math.isfinite(self.hull.roll_gyradius), "mass.roll_gyradius", self.hull.roll_gyradius,
+                    "given in the body file for a run with roll")
         stn = self.hull.stations(self.ns)
         self.x = stn["x"]
         self._stations = stn
@@ -67,15 +73,35 @@ class Model:
         self._pack()
         self.set_waves(self.waves)
 
+    @property
+    def nsides(self) -> int:
+        """Strips per section: 2 (port and starboard halves) for a heeled or rolling body, else 1."""
+        return 2 if (self.layout.has_roll or self.options.heel != 0.0) else 1
+
+    @property
+    def roll_limit(self) -> float:
+        """|phi| beyond which the half sections leave their validity (rad): 30 deg, or 1 deg short
+        of the smallest deadrise (the effective deadrise of the lower half would vanish)."""
+        return min(math.radians(30.0), float(self._stations["beta"].min()) - math.radians(1.0))
+
     # --- packing -----------------------------------------------------------------------------
     def _pack(self):
         """Station data (through the section law), parameters, scratch: the compiled Body."""
-        stn = self._stations
-        st = np.zeros((N_ST, self.ns))
+        k = self.nsides
+        require(abs(self.options.heel) <= self.roll_limit, "model.heel_deg", round(math.degrees(self.options.heel), 9),
+                f"within +-{math.degrees(self.roll_limit):.3g} deg (1 deg short of the smallest deadrise, "
+                "where the lower half section would turn flat)")
+        side = np.zeros(self.ns) if k == 1 else np.concatenate([-np.ones(self.ns), np.ones(self.ns)])
+        stn = {key: np.tile(v, k) for key, v in self._stations.items()}
+        st = np.zeros((N_ST, k * self.ns))
         st[S_X] = stn["x_prime"]
         st[S_ZK] = stn["keel_depth"]
         st[S_BC] = stn["half_beam"]
-        st[S_W] = stn["weight"]
+        st[S_BETA] = stn["beta"]
+        st[S_SIDE] = side
+        st[S_SIDEW] = 1.0 / k
+        st[S_W] = stn["weight"] / k
+        st[S_YW] = side * 0.5 * stn["half_beam"]
         st[S_DEPTH] = stn["depth"]
         law_params = self.law.pack(self.options, stn, st)
         self.st = st
@@ -95,13 +121,27 @@ class Model:
         p[P_MY_EXT] = o.moment_ext
         p[P_NWAVE] = self.waves.n
         p[P_PITCH_LIMIT] = PITCH_LIMIT
-        self.m = eom.allocate(law_params, self.layout.kernel, st, self.wv, p)
+        p[P_NS] = self.ns
+        p[P_NSIDE] = k
+        p[P_HEEL] = o.heel
+        p[P_IXX] = h.ixx if self.layout.has_roll else 0.0
+        p[P_ROLL_DAMP] = ROLL_DAMPING[o.roll_damping]
+        p[P_ROLL_BL] = o.roll_damping_linear
+        p[P_ROLL_BQ] = o.roll_damping_quadratic
+        p[P_ROLL_INERTIA] = 1.0 if o.roll_added_inertia == "brown_klosinski" else 0.0
+        p[P_BEAM] = h.beam
+        p[P_SINB0] = math.sin(float(self._stations["beta"][0]))
+        p[P_ROLL_LIMIT] = self.roll_limit
+        self.wl = np.zeros((2, self.wv.shape[1], k * self.ns))
+        self.m = eom.allocate(law_params, self.layout.kernel, st, self.wv, self.wl, p)
+        if hasattr(self, "waves") and self.p[P_NWAVE] == self.waves.n:
+            self.set_waves(self.waves)
 
     def _set_transom_factor(self):
         st = self.st
         if self.options.transom_correction:
             xr = st[S_X] - st[S_X, 0]
-            for i in range(self.ns):
+            for i in range(st.shape[1]):
                 st[S_CTR, i], st[S_DCTR, i] = transom_factor(xr[i], self.hull.beam, self.speed,
                                                              self.hull.water.gravity)
         else:
@@ -125,7 +165,8 @@ class Model:
         cap = max(n, capacity or 0, self.wv.shape[1])
         if self.wv.shape[1] < cap:
             self.wv = np.zeros((N_WV, cap))
-            self.m = self.m._replace(wv=self.wv)
+            self.wl = np.zeros((2, cap, self.st.shape[1]))
+            self.m = self.m._replace(wv=self.wv, wl=self.wl)
         wv = self.wv
         wv[:] = 0.0
         wv[W_A, :n] = waves.a
@@ -133,13 +174,21 @@ class Model:
         wv[W_K, :n] = waves.k
         wv[W_PHASE, :n] = waves.phase
         wv[W_COSMU, :n] = np.cos(waves.heading)
+        # oblique components: the phase k sin(mu) y' at each strip's lateral wave point (seed 5.7-5.8)
+        ky_y = np.outer(waves.k * np.sin(waves.heading), self.st[S_YW])
+        self.wl[:, n:] = 0.0
+        self.wl[0, :n] = np.cos(ky_y)
+        self.wl[1, :n] = np.sin(ky_y)
+        self.p[P_OBLIQUE] = 1.0 if np.any(ky_y != 0.0) else 0.0
         self.waves = waves
         self.p[P_NWAVE] = n
 
-    def set_external_load(self, force: float, moment: float):
-        """External vertical force (N, + down) and pitch moment (N m, bow-up +) on the body."""
+    def set_external_load(self, force: float, moment: float, roll_moment: float = 0.0):
+        """External vertical force (N, + down), pitch moment (N m, bow-up +) and roll moment
+        (N m, starboard down +) on the body."""
         self.p[P_FZ_EXT] = force
         self.p[P_MY_EXT] = moment
+        self.p[P_MX_EXT] = roll_moment
 
     def set_forward_motion(self, speed: float, xG: float, t: float):
         """Forward speed from time t on, with the CG at earth x = xG at t (prescribed motion)."""
@@ -166,6 +215,13 @@ class Model:
 
     def _named(self, row) -> dict[str, float]:
         return {name: float(row[1 + i]) for i, (name, _, _) in enumerate(self.layout.columns)}
+
+    def roll_state(self, t: float, y) -> dict[str, float]:
+        """phi, phi_dot of a state (the fixed heel when roll is not a DoF)."""
+        y = self._y(y)
+        if self.layout.has_roll:
+            return {"phi": float(y[self.layout.index("phi")]), "phi_dot": float(y[self.layout.index("phi_dot")])}
+        return {"phi": self.options.heel, "phi_dot": 0.0}
 
     def outputs(self, t: float, y) -> dict[str, float]:
         """Every recorded quantity at (t, y), the accelerations from the equations of motion."""
@@ -201,7 +257,20 @@ class Model:
         accelerations are solved, or given (in DoF order) for a prescribed motion."""
         qdd = np.zeros(self.layout.n) if accelerations is None else np.array(accelerations, dtype=float).ravel()
         eom.sectional_loads(float(t), self._y(y), self.m, accelerations is not None, qdd)
-        return self.m.wk[K_FH].copy()
+        return self.m.wk[K_FH].reshape(self.nsides, self.ns).sum(axis=0)
+
+    def sectional_loads_by_side(self, t: float, y, accelerations=None) -> np.ndarray:
+        """The sectional force per length of each strip side, shape (sides, Ns): (whole) or
+        (port, starboard) halves, each holding its share of the section's force."""
+        self.sectional_loads(t, y, accelerations)
+        return self.m.wk[K_FH].reshape(self.nsides, self.ns).copy()
+
+    def validity(self, t: float, y) -> str:
+        """'' when the state is inside the model's validity, else the reason (evaluates at y)."""
+        y = self._y(y)
+        self.derivatives(t, y)
+        code = eom.valid(float(t), y, self.m)
+        return eom.VALIDITY[code] if code else ""
 
 
 class Marcher:

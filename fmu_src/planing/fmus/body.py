@@ -25,7 +25,7 @@ import numpy as np
 from pythonfmu.enums import Fmi2Status
 
 from ..checks import DefinitionError
-from ..dynamics.layout import StateLayout
+from ..dynamics.layout import DOF_SETS, HEAVE_ROLL_PITCH_LAYOUT
 from ..dynamics.model import Marcher, Model
 from ..options import MODEL_OPTIONS, NUMERICS
 from ..sea import WaveComponents
@@ -40,33 +40,39 @@ KIND = {"real": "real", "integer": "integer", "boolean": "boolean", "choice": "s
 
 
 class BodySlave(PlaningSlave):
-    """Strip-theory body (FMI 2.0 co-simulation): the shared stepping, outputs and state."""
+    """Strip-theory body (FMI 2.0 co-simulation): the shared stepping, outputs and state.
 
-    dofs = ("heave", "pitch")
+    The variables are those of every DoF the body can have (heave, roll, pitch); the ``dofs``
+    parameter chooses the ones integrated.  A DoF that is not integrated reads its held value
+    (roll: the ``heel`` parameter) with zero rates."""
+
     n_sections = N_SECTIONS
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.res = Path(self.resources) if self.resources else Path(".")
-        self.layout = StateLayout(self.dofs)
+        self.layout = HEAVE_ROLL_PITCH_LAYOUT          # the variables: every DoF
         for o in MODEL_OPTIONS + NUMERICS:
             setattr(self, o.fmu_name, o.default)
+        self.dofs = "heave-pitch"
         self.mode = "free"
         # inputs
         self.wave = np.zeros((len(WAVE_FIELDS), NMAX_WAVES))
         self.wave_n = 0
         self.F_ext = 0.0
         self.M_ext = 0.0
+        self.M_roll_ext = 0.0
         lay = self.layout
         self.motion_names = lay.state_names + lay.acceleration_names + ["xG_dot"]
         self.motion = np.zeros(len(self.motion_names))
+        self.i_speed = self.motion_names.index("xG_dot")
         # run state
         self.model: Model | None = None
         self.marcher: Marcher | None = None
         self.time = 0.0
         self.xG = 0.0
-        self.row = np.zeros(lay.n_cols)
-        self._row2d = self.row[None, :]   # the march's one-row record buffer (a view of row)
+        self._set_row(lay)
+        self._held = {"phi": lambda: float(self.heel), "phi_dot": lambda: 0.0, "phi_ddot": lambda: 0.0}
         self.sections = np.zeros(self.n_sections)
         self._dirty = True            # outputs (row) must be recomputed before they are read
         self._inputs_dirty = True     # inputs must be pushed into the model before the next step
@@ -88,6 +94,10 @@ class BodySlave(PlaningSlave):
     def declare_options(self):
         """The options table as FMU parameters (same names, bounds and choices as every path)."""
         for o in NUMERICS + MODEL_OPTIONS:
+            if o.kind == "dofs":
+                self.param("string", "dofs", "dofs", choices=set(DOF_SETS),
+                           description=f"{o.description}: {' | '.join(DOF_SETS)}")
+                continue
             choices = set(o.choices) if o.kind == "choice" else None
             lo, hi = (o.lo, o.hi) if o.kind in ("real", "integer") else (None, None)
             desc = f"{o.description} (seed {o.seed})" if o.seed else o.description
@@ -110,6 +120,9 @@ class BodySlave(PlaningSlave):
                      setter=lambda v: self._set_input("F_ext", v), description="external vertical force, + down")
         self.declare("real", "M_ext", "input", unit="N.m", getter=lambda: self.M_ext,
                      setter=lambda v: self._set_input("M_ext", v), description="external pitch moment, bow-up +")
+        self.declare("real", "M_roll_ext", "input", unit="N.m", getter=lambda: self.M_roll_ext,
+                     setter=lambda v: self._set_input("M_roll_ext", v),
+                     description="external roll moment, starboard down + (roll integrated only)")
         units = {n: SI_UNITS[u] for n, u, _ in self.layout.columns}
         units["xG_dot"] = "m/s"
         for j, name in enumerate(self.motion_names):
@@ -117,14 +130,14 @@ class BodySlave(PlaningSlave):
                          getter=lambda j=j: float(self.motion[j]), setter=lambda v, j=j: self._set_motion(j, v))
 
     def declare_outputs(self, length: float, gravity: float):
-        self._fast_out = {}   # value reference -> (row index, scale) of the recorded outputs
+        self._fast_out = {}   # value reference -> (recorded name, scale)
         lay = self.layout
         for name, unit, desc in lay.columns:
             scale = gravity if unit == "g" else 1.0
             self.declare("real", name, "output", unit=SI_UNITS[unit], description=desc.replace(", in g", ""),
-                         getter=lambda i=lay.column(name), scale=scale: self._out(i) * scale)
-            self._fast_out[len(self.vars) - 1] = (lay.column(name), scale)
-        self.declare("real", "heave", "output", unit="m", getter=lambda: -self._out(lay.column("zG")),
+                         getter=lambda name=name, scale=scale: self._out(name) * scale)
+            self._fast_out[len(self.vars) - 1] = (name, scale)
+        self.declare("real", "heave", "output", unit="m", getter=lambda: -self._out("zG"),
                      description="CG height above the calm-water plane")
         self.declare("real", "steps_taken", "output",
                      getter=lambda: float(self.marcher.steps_taken if self.marcher else 0),
@@ -170,6 +183,13 @@ class BodySlave(PlaningSlave):
         if self._check(f"section.x[{k + 1}]", v, "real", 0.0, self._length):
             self.section_x[k] = v
 
+    def _set_row(self, layout):
+        """The record row of a layout, and where each recorded name sits in it (-1: held)."""
+        self.row = np.zeros(layout.n_cols)
+        self._row2d = self.row[None, :]   # the march's one-row record buffer (a view of row)
+        names = {n for n, _, _ in layout.columns}
+        self._col = {n: (layout.column(n) if n in names else -1) for n, _, _ in self.layout.columns}
+
     # --- life cycle ----------------------------------------------------------------------------------
     def exit_initialization_mode(self):
         if not self.initialise(self._build):
@@ -177,6 +197,7 @@ class BodySlave(PlaningSlave):
 
     def _build(self):
         self.model = self.make_model()
+        self._set_row(self.model.layout)
         self.model.set_waves(WaveComponents.calm(), capacity=NMAX_WAVES)
         self._waves_dirty = self._inputs_dirty = self._dirty = True
         self.marcher = None
@@ -193,9 +214,9 @@ class BodySlave(PlaningSlave):
         if self._waves_dirty:
             m.set_waves(self._waves())
             self._waves_dirty = False
-        m.set_external_load(self.F_ext, self.M_ext)
+        m.set_external_load(self.F_ext, self.M_ext, self.M_roll_ext)
         if self.mode == "prescribed":
-            m.set_forward_motion(float(self.motion[-1]), self.xG, self.time)
+            m.set_forward_motion(float(self.motion[self.i_speed]), self.xG, self.time)
         self._inputs_dirty = False
 
     def do_step(self, current_time, step_size):
@@ -209,7 +230,7 @@ class BodySlave(PlaningSlave):
             self._sync_inputs()
         t = self.time
         if self.mode == "prescribed":
-            self.xG += float(self.motion[-1]) * step_size
+            self.xG += float(self.motion[self.i_speed]) * step_size
             self.time = t + step_size
             self._dirty = self._inputs_dirty = True   # xG moved: the loads are recomputed when read
             return True
@@ -224,8 +245,10 @@ class BodySlave(PlaningSlave):
 
     # --- outputs -----------------------------------------------------------------------------------------
     def _prescribed_motion(self):
-        n2 = 2 * self.layout.n
-        return np.ascontiguousarray(self.motion[:n2]), np.ascontiguousarray(self.motion[n2:n2 + self.layout.n])
+        lay = self.model.layout
+        at = {n: j for j, n in enumerate(self.motion_names)}
+        return (np.array([self.motion[at[n]] for n in lay.state_names]),
+                np.array([self.motion[at[n]] for n in lay.acceleration_names]))
 
     def _refresh(self):
         if self.model is None:
@@ -243,16 +266,14 @@ class BodySlave(PlaningSlave):
         """pythonfmu's get_real with a fast path for the recorded outputs (one row lookup each)."""
         fast = self._fast_out
         if all(vr in fast for vr in vrs):
-            if self._dirty:
-                self._refresh()
-            row = self.row
-            return [float(row[fast[vr][0]] * fast[vr][1]) for vr in vrs]
+            return [self._out(fast[vr][0]) * fast[vr][1] for vr in vrs]
         return super().get_real(vrs)
 
-    def _out(self, i):
+    def _out(self, name):
         if self._dirty:
             self._refresh()
-        return float(self.row[i])
+        i = self._col[name]
+        return float(self.row[i]) if i >= 0 else self._held[name]()
 
     def _extra(self, name):
         if self._dirty:
@@ -278,7 +299,7 @@ class BodySlave(PlaningSlave):
     # --- state: deep copies, serialisable (rollback-capable masters) ------------------------------------------
     def _get_fmu_state(self):
         s = {"time": self.time, "xG": self.xG, "wave": self.wave.copy(), "wave_n": self.wave_n,
-             "motion": self.motion.copy(), "F_ext": self.F_ext, "M_ext": self.M_ext}
+             "motion": self.motion.copy(), "F_ext": self.F_ext, "M_ext": self.M_ext, "M_roll_ext": self.M_roll_ext}
         if self.marcher is not None:
             s["marcher"] = self.marcher.get_state()
         return s
@@ -295,6 +316,7 @@ class BodySlave(PlaningSlave):
             self.wave_n = int(state["wave_n"])
             self.F_ext = float(state["F_ext"])
             self.M_ext = float(state["M_ext"])
+            self.M_roll_ext = float(state.get("M_roll_ext", 0.0))
             if self.marcher is not None and "marcher" in state:
                 self.marcher.set_state(state["marcher"])
         except (KeyError, TypeError, ValueError) as e:

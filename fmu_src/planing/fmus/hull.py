@@ -8,6 +8,7 @@ from dataclasses import replace
 
 from ..checks import DefinitionError
 from ..constants import PITCH_LIMIT
+from ..dynamics.layout import DOF_SETS
 from ..dynamics.model import Model
 from ..geometry import load_hull
 from ..options import MODEL_OPTIONS, ModelOptions
@@ -17,7 +18,7 @@ from .body import BodySlave
 
 
 class HullSlave(BodySlave):
-    """Strip-theory planing hull, heave and pitch (FMI 2.0 co-simulation)."""
+    """Strip-theory planing hull, heave and pitch, optionally roll (FMI 2.0 co-simulation)."""
 
     hull_file = "hull.toml"          # resource file, set by each hull's subclass
 
@@ -33,7 +34,7 @@ class HullSlave(BodySlave):
         self.start_at_equilibrium = True
         self.zG0 = 0.0
         self.theta0 = math.radians(4.0)
-        self.motion[-1] = self.speed
+        self.motion[self.i_speed] = self.speed
         P = self.param
         P("real", "speed", "speed", unit="m/s", lo=0.0, description="forward speed (towed)")
         self.declare_options()
@@ -51,8 +52,8 @@ class HullSlave(BodySlave):
             raise DefinitionError(f"speed = {self.speed!r}: must be > 0 m/s in free mode")
         hull = replace(self.hull, water=replace(self.hull.water, density=self.rho, kinematic_viscosity=self.nu))
         opts = ModelOptions(**{o.name: getattr(self, o.fmu_name) for o in MODEL_OPTIONS})
-        speed = self.speed if self.mode == "free" else float(self.motion[-1])
-        return Model(hull, int(self.Ns), speed, WaveComponents.calm(), opts, self.dofs)
+        speed = self.speed if self.mode == "free" else float(self.motion[self.i_speed])
+        return Model(hull, int(self.Ns), speed, WaveComponents.calm(), opts, DOF_SETS[self.dofs])
 
     def initial_state(self, model: Model):
         if self.start_at_equilibrium:

@@ -14,44 +14,88 @@ near-transom factor (seed 3.9).  Friction: ITTC-57 on the wetted girth (seed 3.3
 """
 from __future__ import annotations
 
+import math
+
 from numba import njit
 
-from ..dynamics.layout import (K_DQ, K_FB, K_FCFD, K_FH, K_GIRTH, K_H, K_J, K_HDOT, K_MA, K_MADOT, K_Q, K_U, K_V, K_VDR,
-                               K_WFB, K_WFN, K_WMA, P_G, P_NU, P_RHO, S_CTR, S_W, S_X)
+from ..dynamics.layout import (K_DQ, K_FB, K_FCFD, K_FH, K_GIRTH, K_H, K_HDOT, K_J, K_JV, K_MA, K_MADOT, K_Q,
+                               K_U, K_V, K_VDR, K_WFB, K_WFN, K_WMA, K_YB, K_YH, P_G, P_NS, P_NSIDE, P_NU, P_RHO,
+                               S_CTR, S_SIDEW, S_W, S_X, S_ZK)
 from .fast import FAST
 from .laws import ittc57_friction
-from .sections import section_state
+from .sections import half_section_state, section_state
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def apply_section_law(law, st, p, wk):
-    """The section law at every station: m_a, m_a_dot, cross-flow drag, buoyancy, girth, m_a V.
-    Returns the index of the foremost wet station (-1: none)."""
+def apply_section_law(law, jr, st, p, wk, phi, phid):
+    """The section law at every strip: m_a, m_a_dot, cross-flow drag, buoyancy, girth, the
+    levers; then the strip's normal velocity gets its roll part ``phi_dot y'`` (y' the lever of
+    the normal force) and the roll rows of the Jacobians are filled (row jr: the roll DoF, or a
+    spare row for the roll moment of a fixed heel): ``J = y'``, ``JV`` = the horizontal position
+    of the buoyancy's centre from the CG, ``-z'_k sin(phi) + y_b``.  Finally m_a V and the drag
+    ``k_cfd V|V|``.  Returns the index of the foremost wet strip of each side (-1: none)."""
     rho = p[P_RHO]
     g = p[P_G]
-    i_fore = -1
-    for i in range(st.shape[1]):
-        wet, ma, madot, fcfd, fb, girth = section_state(law, st, i, wk[K_H, i], wk[K_HDOT, i], wk[K_V, i], rho, g)
+    ns = int(p[P_NS])
+    i_fore0 = -1
+    i_fore1 = -1
+    if int(p[P_NSIDE]) == 1:      # whole sections: the upright body
+        for i in range(st.shape[1]):
+            wet, ma, madot, kcfd, fb, girth, _, _ = section_state(law, st, i, wk[K_H, i], wk[K_HDOT, i], 0.0, 0.0,
+                                                                  rho, g)
+            if wet:
+                i_fore0 = i
+            V = wk[K_V, i]
+            wk[K_MA, i] = ma
+            wk[K_MADOT, i] = madot
+            wk[K_FCFD, i] = kcfd * V * abs(V)
+            wk[K_FB, i] = fb
+            wk[K_GIRTH, i] = girth
+            wk[K_Q, i] = ma * V
+        return i_fore0, i_fore1
+    sphi = math.sin(phi)
+    for i in range(2 * ns):         # port and starboard halves
+        wet, ma, madot, kcfd, fb, girth, yh, yb = half_section_state(law, st, i, wk[K_H, i], wk[K_HDOT, i], phi,
+                                                                     phid, rho, g)
         if wet:
-            i_fore = i
+            if i < ns:
+                i_fore0 = i
+            else:
+                i_fore1 = i
+        V = wk[K_V, i] + phid * yh
+        wk[K_V, i] = V
+        wk[K_J + jr, i] = yh
+        wk[K_JV + jr, i] = -st[S_ZK, i] * sphi + yb
+        wk[K_YH, i] = yh
+        wk[K_YB, i] = yb
         wk[K_MA, i] = ma
         wk[K_MADOT, i] = madot
-        wk[K_FCFD, i] = fcfd
+        wk[K_FCFD, i] = kcfd * V * abs(V)
         wk[K_FB, i] = fb
         wk[K_GIRTH, i] = girth
-        wk[K_Q, i] = ma * wk[K_V, i]
-    return i_fore
+        wk[K_Q, i] = ma * V
+    return i_fore0, i_fore1
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def momentum_gradient(st, wk):
-    """d(m_a V)/dx' by second-order finite differences (central inside, one-sided at the ends)."""
-    ns = st.shape[1]
+def along_keel_gradient(st, wk, src, dst, nsides, ns):
+    """d(wk[src])/dx' into wk[dst] by second-order finite differences (central inside, one-sided
+    at the ends), side by side."""
     dx = st[S_X, 1] - st[S_X, 0]
-    for i in range(1, ns - 1):
-        wk[K_DQ, i] = (wk[K_Q, i + 1] - wk[K_Q, i - 1]) / (2.0 * dx)
-    wk[K_DQ, 0] = (-3.0 * wk[K_Q, 0] + 4.0 * wk[K_Q, 1] - wk[K_Q, 2]) / (2.0 * dx)
-    wk[K_DQ, ns - 1] = (3.0 * wk[K_Q, ns - 1] - 4.0 * wk[K_Q, ns - 2] + wk[K_Q, ns - 3]) / (2.0 * dx)
+    if nsides == 1:
+        n_ = st.shape[1]
+        for i in range(1, n_ - 1):
+            wk[dst, i] = (wk[src, i + 1] - wk[src, i - 1]) / (2.0 * dx)
+        wk[dst, 0] = (-3.0 * wk[src, 0] + 4.0 * wk[src, 1] - wk[src, 2]) / (2.0 * dx)
+        wk[dst, n_ - 1] = (3.0 * wk[src, n_ - 1] - 4.0 * wk[src, n_ - 2] + wk[src, n_ - 3]) / (2.0 * dx)
+        return
+    for b in range(nsides):
+        o = b * ns
+        for i in range(o + 1, o + ns - 1):
+            wk[dst, i] = (wk[src, i + 1] - wk[src, i - 1]) / (2.0 * dx)
+        e = o + ns - 1
+        wk[dst, o] = (-3.0 * wk[src, o] + 4.0 * wk[src, o + 1] - wk[src, o + 2]) / (2.0 * dx)
+        wk[dst, e] = (3.0 * wk[src, e] - 4.0 * wk[src, e - 1] + wk[src, e - 2]) / (2.0 * dx)
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
@@ -93,13 +137,13 @@ def sectional_forces(st, wk, c, by_parts):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def wetted_keel_length(st, wk, i_fore):
-    """Transom to the foremost zero crossing of h, interpolated linearly (0: a dry hull)."""
+def wetted_keel_length(st, wk, i_fore, i_end):
+    """Transom to the foremost zero crossing of h of one side (its last strip i_end), interpolated
+    linearly (0: a dry side)."""
     if i_fore < 0:
         return 0.0
-    ns = st.shape[1]
     Lk = st[S_X, i_fore] - st[S_X, 0]
-    if i_fore + 1 < ns:
+    if i_fore < i_end:
         h0 = wk[K_H, i_fore]
         h1 = wk[K_H, i_fore + 1]
         Lk += (st[S_X, 1] - st[S_X, 0]) * h0 / (h0 - h1) if h1 < h0 else 0.0
@@ -117,10 +161,11 @@ def friction(Uk, Lk, Sw, p):
 @njit(cache=True, fastmath=FAST, inline="always")
 def sectional_load_distribution(st, wk, dofs, qdd):
     """Fill wk[K_FH] with the sectional hydrodynamic force per length with its acceleration part
-    and C_tr (continuous d(m_a V)/dx'), for load-distribution plots (seed Figure 3.4)."""
+    and C_tr (continuous d(m_a V)/dx'), for load-distribution plots (seed Figure 3.4); a half
+    strip holds its half (the section's force is the sum of its strips)."""
     for i in range(st.shape[1]):
         vdot = wk[K_VDR, i]
         for b in range(dofs.n):
             vdot += wk[K_J + b, i] * qdd[b]
         f = wk[K_MA, i] * vdot + wk[K_MADOT, i] * wk[K_V, i] - wk[K_U, i] * wk[K_DQ, i]
-        wk[K_FH, i] = st[S_CTR, i] * f
+        wk[K_FH, i] = st[S_SIDEW, i] * st[S_CTR, i] * f

@@ -16,8 +16,8 @@ import math
 from numba import njit
 
 from ..dynamics.layout import (K_DJ, K_DUDX, K_DWDX, K_H, K_HDOT, K_J, K_JV, K_R, K_RD, K_U, K_V, K_VDR, K_WW,
-                               K_WWD, P_NWAVE, P_RAMP, P_U0, P_XG0, S_X, S_ZK, W_A, W_COSMU, W_K, W_OMEGA,
-                               W_PHASE)
+                               K_WWD, P_HEEL, P_NS, P_NSIDE, P_NWAVE, P_OBLIQUE, P_RAMP, P_U0, P_XG0, S_X, S_ZK,
+                               W_A, W_COSMU, W_K, W_OMEGA, W_PHASE)
 from .fast import FAST
 
 
@@ -69,17 +69,20 @@ def wave_at(x, t, xdot, wv, n, R, Rd):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def waves_along_keel(t, xe0, dxe, xed0, dxed, ns, wv, n, R, Rd, wk):
-    """The wave kinematics of :func:`wave_at` at every station at once.
+def waves_along_keel(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique, wk):
+    """The wave kinematics of :func:`wave_at` at the ns strips i0 .. i0 + ns - 1 of one side.
 
     The stations are equally spaced and the earth x of each section line,
     ``x_e = xG - zG tan(theta) + x'/cos(theta)``, is linear in x' (so is its rate), so the phase
     of a component advances by the same angle from station to station: cos and sin are carried
     by rotation, two transcendental calls per component instead of two per station.
-    xe0, xed0: x_e and its rate at station 0; dxe, dxed: their increments per station.
-    Fills wk[K_R], wk[K_RD], wk[K_WW], wk[K_WWD], wk[K_DWDX].
+    xe0, xed0: x_e and its rate at the first station; dxe, dxed: their increments per station.
+    In oblique seas the phase also holds ``k sin(mu) y'`` at the strip's lateral wave point (seed
+    5.7-5.8), a constant of the body: its cos and sin are precomputed per component and strip in
+    ``wl`` (the rate of that phase, from the small lateral motion of the point, is neglected as in
+    the seed).  Fills wk[K_R], wk[K_RD], wk[K_WW], wk[K_WWD], wk[K_DWDX].
     """
-    for i in range(ns):
+    for i in range(i0, i0 + ns):
         wk[K_R, i] = 0.0
         wk[K_RD, i] = 0.0
         wk[K_WW, i] = 0.0
@@ -97,38 +100,75 @@ def waves_along_keel(t, xe0, dxe, xed0, dxed, ns, wv, n, R, Rd, wk):
         dph = kx * dxe
         cd = math.cos(dph)
         sd = math.sin(dph)
-        for i in range(ns):
-            rate = kx * (xed0 + i * dxed) + om
-            rc = a * cph
-            ws = -a * om * sph
-            wk[K_R, i] += R * rc
-            wk[K_RD, i] += -R * a * rate * sph + Rd * rc
-            wk[K_WW, i] += R * ws
-            wk[K_WWD, i] += -R * a * om * rate * cph + Rd * ws
-            wk[K_DWDX, i] += -R * a * om * kx * cph
-            c2 = cph * cd - sph * sd
-            sph = sph * cd + cph * sd
-            cph = c2
+        if oblique:
+            for k in range(ns):
+                i = i0 + k
+                rate = kx * (xed0 + k * dxed) + om
+                cl = wl[0, j, i]
+                sl = wl[1, j, i]
+                c_ = cph * cl - sph * sl
+                s_ = sph * cl + cph * sl
+                rc = a * c_
+                ws = -a * om * s_
+                wk[K_R, i] += R * rc
+                wk[K_RD, i] += -R * a * rate * s_ + Rd * rc
+                wk[K_WW, i] += R * ws
+                wk[K_WWD, i] += -R * a * om * rate * c_ + Rd * ws
+                wk[K_DWDX, i] += -R * a * om * kx * c_
+                c2 = cph * cd - sph * sd
+                sph = sph * cd + cph * sd
+                cph = c2
+        else:
+            for k in range(ns):
+                i = i0 + k
+                rate = kx * (xed0 + k * dxed) + om
+                rc = a * cph
+                ws = -a * om * sph
+                wk[K_R, i] += R * rc
+                wk[K_RD, i] += -R * a * rate * sph + Rd * rc
+                wk[K_WW, i] += R * ws
+                wk[K_WWD, i] += -R * a * om * rate * cph + Rd * ws
+                wk[K_DWDX, i] += -R * a * om * kx * cph
+                c2 = cph * cd - sph * sd
+                sph = sph * cd + cph * sd
+                cph = c2
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def station_kinematics(t, y, dofs, st, wv, p, wk):
-    """Submergence, relative velocities and DoF Jacobian rows of every station at (t, y).
+def heel_of(y, dofs, p):
+    """Roll angle and rate: the state's when roll is a DoF, else the fixed heel (rate 0)."""
+    if dofs.roll >= 0:
+        return y[dofs.roll], y[dofs.n + dofs.roll]
+    return p[P_HEEL], 0.0
 
-    Submergence along z' (seed 3.21, MODEL-NOTES 2) and its rate at a fixed station (3.22):
-    ``h = z'_k + (zG - x' sin)/cos - r/cos``.  Relative velocities (seed 3.11-3.13 corrected,
-    MODEL-NOTES 4): ``U = xG_dot cos - (zG_dot - ww) sin``,
-    ``V = xG_dot sin + (zG_dot - ww) cos - theta_dot x'``, so that
-    ``V_dot = cos zG_ddot - x' theta_ddot + (theta_dot U - ww_dot cos)`` (towed: xG_ddot = 0).
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
+    """Submergence, relative velocities and DoF Jacobian rows of every strip at (t, y).
+
+    A strip is a whole section (upright body) or the port or starboard half of one (a heeled or
+    rolling body, seed ch. 5); strips are laid out side by side: [port stations, starboard
+    stations] or [stations].
+    Submergence along z' (seed 3.21, 5.27-5.28, MODEL-NOTES 2) and its rate at a fixed station
+    (3.22, 5.29-5.30 with the keel term's z'_k restored):
+    ``h = z'_k cos(phi) + (zG - x' sin)/cos - r/cos``, r the wave at the strip's lateral point.
+    Relative velocities (seed 3.11-3.13 corrected, MODEL-NOTES 4): ``U = xG_dot cos - (zG_dot - ww) sin``,
+    ``V = xG_dot sin + (zG_dot - ww) cos - theta_dot x'`` (the roll part ``phi_dot y'`` is added by
+    the section-law stage, where the lever y' is known), so that
+    ``V_dot = cos zG_ddot - x' theta_ddot + y' phi_ddot + (theta_dot U - ww_dot cos)`` (towed).
     Jacobians: heave ``J = cos(theta)``, pitch ``J = -x'``; ``JV`` (vertical velocity of the
-    keel-normal line at x'): heave 1, pitch ``-x' cos(theta)``.
+    keel-normal line at x'): heave 1, pitch ``-x' cos(theta)``.  Returns (phi, phi_dot).
     """
-    ns = st.shape[1]
+    nsides = int(p[P_NSIDE])
+    ns = int(p[P_NS])
     n = dofs.n
     zG = y[dofs.heave]
     th = y[dofs.pitch]
     zGd = y[n + dofs.heave]
     thd = y[n + dofs.pitch]
+    phi, phid = heel_of(y, dofs, p)
+    cphi = math.cos(phi)
+    sphid = math.sin(phi) * phid
     c = math.cos(th)
     s = math.sin(th)
     tn = s / c
@@ -137,6 +177,7 @@ def station_kinematics(t, y, dofs, st, wv, p, wk):
     xGd = U0
     R, Rd = ramp(t, p[P_RAMP])
     nw = int(p[P_NWAVE])
+    oblique = p[P_OBLIQUE] > 0.5
     # earth x where each section line meets z = 0 (MODEL-NOTES 2) and its rate, linear in x':
     # x_e = xG + x' cos - (zG - x' sin) tan,  dx_e/dt = xG_dot - x' sin th_dot - (zG_dot - x' cos th_dot) tan
     #       - (zG - x' sin) th_dot / cos^2
@@ -146,26 +187,32 @@ def station_kinematics(t, y, dofs, st, wv, p, wk):
     xed0 = xGd - x0 * s * thd - (zGd - x0 * c * thd) * tn - (zG - x0 * s) * thd / (c * c)
     dxe = dx * (c + s * tn)
     dxed = dx * (-s * thd + c * thd * tn + s * thd / (c * c))
-    waves_along_keel(t, xe0, dxe, xed0, dxed, ns, wv, nw, R, Rd, wk)
+    if nsides == 1:
+        waves_along_keel(t, xe0, dxe, xed0, dxed, 0, st.shape[1], wv, wl, nw, R, Rd, oblique, wk)
+    else:
+        for b in range(nsides):
+            waves_along_keel(t, xe0, dxe, xed0, dxed, b * ns, ns, wv, wl, nw, R, Rd, oblique, wk)
     jh = dofs.heave
     jp = dofs.pitch
-    for i in range(ns):
+    for i in range(st.shape[1]):
         xp = st[S_X, i]
         r = wk[K_R, i]
         rd = wk[K_RD, i]
         ww = wk[K_WW, i]
         wwd = wk[K_WWD, i]
         dwdx = wk[K_DWDX, i]
-        wk[K_H, i] = st[S_ZK, i] + (zG - xp * s) / c - r / c
-        wk[K_HDOT, i] = (zGd - xp * c * thd) / c + (zG - xp * s) * s * thd / (c * c) - rd / c - r * s * thd / (c * c)
+        wk[K_H, i] = st[S_ZK, i] * cphi + (zG - xp * s) / c - r / c
+        wk[K_HDOT, i] = ((zGd - xp * c * thd) / c + (zG - xp * s) * s * thd / (c * c) - rd / c - r * s * thd / (c * c)
+                         - st[S_ZK, i] * sphid)
         U = xGd * c - (zGd - ww) * s
         wk[K_U, i] = U
         wk[K_V, i] = xGd * s + (zGd - ww) * c - thd * xp
         wk[K_DUDX, i] = s * dwdx / c          # dU/dx' = sin(theta) dww/dx * dx_e/dx', dx_e/dx' = 1/cos
-        wk[K_VDR, i] = thd * U - wwd * c      # V_dot minus (cos th zG_ddot - x' th_ddot)
+        wk[K_VDR, i] = thd * U - wwd * c      # V_dot minus (cos th zG_ddot - x' th_ddot + y' phi_ddot)
         wk[K_J + jh, i] = c
         wk[K_DJ + jh, i] = 0.0
         wk[K_JV + jh, i] = 1.0
         wk[K_J + jp, i] = -xp
         wk[K_DJ + jp, i] = -1.0
         wk[K_JV + jp, i] = -xp * c
+    return phi, phid

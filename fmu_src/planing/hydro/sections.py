@@ -1,10 +1,14 @@
 """Stage 2 of the strip kernel: section laws, registered by name.
 
-A section law turns a station's submergence and normal velocity into its 2D quantities:
-the added mass per length ``m_a``, its rate ``m_a_dot``, the cross-flow drag, the buoyancy
-and the wetted girth.  Every law has the same compiled signature::
+A section law turns a strip's submergence (and the body's heel) into its 2D quantities: the
+added mass per length ``m_a``, its rate ``m_a_dot``, the cross-flow drag coefficient ``k_cfd``
+(the drag is ``k_cfd V|V|``), the buoyancy ``f_b``, the wetted girth, and the lateral levers
+of the normal force ``y_h`` (body y', starboard +) and of the buoyancy ``y_b`` (horizontal,
+from the keel).  A strip is a whole section (``st[S_SIDE] = 0``) or the port (-1) or starboard
+(+1) half of one; a half returns the quantities of the whole symmetric section it stands for
+(the strip weight carries the 1/2).  Every law has the same compiled signature::
 
-    impl(law, st, i, h, h_dot, V, rho, g) -> (wet, m_a, m_a_dot, f_cfd, f_b, girth)
+    impl(law, st, i, h, h_dot, phi, phi_dot, rho, g) -> (wet, m_a, m_a_dot, k_cfd, f_b, girth, y_h, y_b)
 
 ``law`` is the law's parameters as a namedtuple of its own class; the numba type of that class
 selects the implementation when the kernel is compiled (:func:`section_state` is an overload
@@ -27,7 +31,7 @@ from numba import njit
 from numba.extending import overload
 
 from ..checks import require
-from ..dynamics.layout import S_A, S_BC, S_CM, S_COSB, S_CPU, S_SINB, S_TANB
+from ..dynamics.layout import S_A, S_BC, S_BETA, S_CM, S_CMT, S_COSB, S_CPU, S_SIDE, S_SINB, S_TANB
 from .fast import FAST
 from .laws import CM_LAWS, added_mass_coefficient, pile_up_factor
 
@@ -36,13 +40,15 @@ from .laws import CM_LAWS, added_mass_coefficient, pile_up_factor
 class SectionLaw:
     name: str
     params: type                 # a namedtuple class, unique to the law
-    impl: Callable               # compiled: (law, st, i, h, h_dot, V, rho, g) -> 6 floats/flags
+    impl: Callable               # compiled, a whole section: (law, st, i, h, h_dot, phi, phi_dot, rho, g) -> 8
     pack: Callable               # (options, stations, st) -> params instance; fills the rows it reads
     description: str = ""
+    half: Callable | None = None  # compiled, a half section (same signature); None: no heel or roll
 
 
 SECTION_LAWS: dict[str, SectionLaw] = {}
 _IMPLEMENTATIONS: dict[type, Callable] = {}
+_HALVES: dict[type, Callable] = {}
 
 
 def register_section_law(law: SectionLaw) -> SectionLaw:
@@ -52,6 +58,7 @@ def register_section_law(law: SectionLaw) -> SectionLaw:
             f"a namedtuple class of its own (already used by {taken})")
     SECTION_LAWS[law.name] = law
     _IMPLEMENTATIONS[law.params] = law.impl
+    _HALVES[law.params] = law.half if law.half is not None else _no_half
     return law
 
 
@@ -60,28 +67,96 @@ def section_law(name: str) -> SectionLaw:
     return SECTION_LAWS[name]
 
 
-def section_state(law, st, i, h, h_dot, V, rho, g):  # pragma: no cover - replaced in compiled code
-    """The registered law's quantities at station i; compiled callers dispatch on law's type."""
-    return _IMPLEMENTATIONS[type(law)](law, st, i, h, h_dot, V, rho, g)
+def section_state(law, st, i, h, h_dot, phi, phi_dot, rho, g):  # pragma: no cover - replaced when compiled
+    """The registered law's quantities at strip i; compiled callers dispatch on law's type."""
+    return _IMPLEMENTATIONS[type(law)](law, st, i, h, h_dot, phi, phi_dot, rho, g)
 
 
 @overload(section_state, jit_options={"cache": True, "fastmath": FAST}, inline="always")
-def _section_state(law, st, i, h, h_dot, V, rho, g):
+def _section_state(law, st, i, h, h_dot, phi, phi_dot, rho, g):
     impl = _IMPLEMENTATIONS.get(getattr(law, "instance_class", None))
     if impl is None:
         return None
 
-    def dispatch(law, st, i, h, h_dot, V, rho, g):
-        return impl(law, st, i, h, h_dot, V, rho, g)
+    def dispatch(law, st, i, h, h_dot, phi, phi_dot, rho, g):
+        return impl(law, st, i, h, h_dot, phi, phi_dot, rho, g)
     return dispatch
 
 
-# --- the wedge (Zarnick 1978 after Wagner and von Karman) ----------------------------------------
-WedgeSection = namedtuple("WedgeSection", ["cdc", "abf"])
+def half_section_state(law, st, i, h, h_dot, phi, phi_dot, rho, g):  # pragma: no cover - compiled
+    """The registered law's half-section quantities at strip i (heeled or rolling bodies)."""
+    return _HALVES[type(law)](law, st, i, h, h_dot, phi, phi_dot, rho, g)
+
+
+@overload(half_section_state, jit_options={"cache": True, "fastmath": FAST}, inline="always")
+def _half_section_state(law, st, i, h, h_dot, phi, phi_dot, rho, g):
+    impl = _HALVES.get(getattr(law, "instance_class", None))
+    if impl is None:
+        return None
+
+    def dispatch(law, st, i, h, h_dot, phi, phi_dot, rho, g):
+        return impl(law, st, i, h, h_dot, phi, phi_dot, rho, g)
+    return dispatch
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def wedge_section(law, st, i, h, h_dot, V, rho, g):
+def _no_half(law, st, i, h, h_dot, phi, phi_dot, rho, g):
+    """A law without half sections (a model refuses heel and roll for it before it runs)."""
+    return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+
+
+# --- Wagner's centre of pressure of a (half) wedge ------------------------------------------------------
+def wagner_centre_of_pressure(k):
+    """Centre of pressure of one half of a wedge entering at constant velocity, as a fraction of
+    the wetted half-width c (seed 5.36-5.39, derived again).
+
+    Wagner's pressure on the expanding plate, ``p/(rho V^2/2) = k/sqrt(1 - eta^2) - eta^2/(1 - eta^2)``
+    with ``eta = y/c`` and ``k = 2 c_dot/V = 2 Cpu/tan(beta)`` (the seed writes pi/beta: Wagner's
+    Cpu = pi/2 and tan beta ~ beta), is positive for ``eta < eta_0``,
+    ``sqrt(1 - eta_0^2) = s = (sqrt(k^2 + 4) - k)/2``.  Integrating over 0 .. eta_0:
+    ``y_cp/c = [k (1 - s) + eta_0^2/2 + ln(s)] / [k asin(eta_0) + eta_0 - atanh(eta_0)]``
+    (the seed's 5.36 with ``ln(1 - eta_0^2)/2 = ln s``).  -> 2/pi as k -> infinity (a flat plate),
+    -> 0 as k -> 0.  Vectorised over k (numpy)."""
+    k = np.asarray(k, dtype=float)
+    s_ = (np.sqrt(k * k + 4.0) - k) / 2.0
+    e0 = np.sqrt(np.clip(1.0 - s_ * s_, 0.0, 1.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        num = k * (1.0 - s_) + 0.5 * e0 * e0 + np.log(s_)
+        den = k * np.arcsin(e0) + e0 - np.arctanh(e0)
+        out = num / den
+    return np.where(k > 0, out, 0.0)
+
+
+# tabulated on u = k/(1 + k) in [0, 1] (the kernel interpolates linearly; the ends are the limits)
+N_CP = 4001
+_U = np.linspace(0.0, 1.0, N_CP)
+with np.errstate(divide="ignore"):
+    _K = _U[1:-1] / (1.0 - _U[1:-1])
+CP_TABLE = np.concatenate([[0.0], wagner_centre_of_pressure(_K), [2.0 / math.pi]])
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def centre_of_pressure(k):
+    """Table lookup of :func:`wagner_centre_of_pressure` (linear in u = k/(1+k))."""
+    u = k / (1.0 + k) * (N_CP - 1)
+    j = int(u)
+    if j >= N_CP - 1:
+        return CP_TABLE[N_CP - 1]
+    f = u - j
+    return CP_TABLE[j] + f * (CP_TABLE[j + 1] - CP_TABLE[j])
+
+
+# --- the wedge (Zarnick 1978 after Wagner and von Karman) ----------------------------------------
+# cdc, abf: cross-flow drag and buoyancy coefficients; larger_pile_up: 1 = the seed's 5.25 (both halves
+# take the pile-up of the larger effective deadrise), 0 = each half its own; cm_table: the Cm law on
+# N_CM points of beta in [0, pi/2) (the heeled halves' Cm and dCm/dbeta)
+WedgeSection = namedtuple("WedgeSection", ["cdc", "abf", "larger_pile_up", "cm_table"])
+N_CM = 2001
+CM_DBETA = 0.5 * math.pi / (N_CM - 1)
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def wedge_section(law, st, i, h, h_dot, phi, phi_dot, rho, g):
     """A wedge of deadrise beta entering the water, three zones along the hull (seed B.7, B.8,
     B.16, B.17, B.19; MODEL-NOTES 5):
 
@@ -92,9 +167,10 @@ def wedge_section(law, st, i, h, h_dot, V, rho, g):
     relative motion); buoyancy ``a_bf rho g A_sub`` with the geometric submerged area
     (``h^2/tan`` below the chine, ``a (2h - a)/tan`` above: switched on h vs a, continuous; the
     seed's B.17 switches on h Cpu); wetted girth ``2 b tan(beta)/sin(beta)``.
+    A half strip (heeled or rolling body) is :func:`half_wedge`.
     """
     if not (h > 0.0 and st[S_BC, i] > 0.0):
-        return False, 0.0, 0.0, 0.0, 0.0, 0.0
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     cpu = st[S_CPU, i]
     a = st[S_A, i]
     tb = st[S_TANB, i]
@@ -106,14 +182,98 @@ def wedge_section(law, st, i, h, h_dot, V, rho, g):
         b = a / tb
         madot = 0.0
     ma = st[S_CM, i] * 0.5 * math.pi * rho * b * b
-    fcfd = law.cdc * st[S_COSB, i] * rho * b * V * abs(V)
+    kcfd = law.cdc * st[S_COSB, i] * rho * b
     if h <= a:
         asub = h * h / tb
     else:
         asub = a * (2.0 * h - a) / tb
     fb = law.abf * rho * g * asub
     girth = 2.0 * b * tb / st[S_SINB, i]
-    return True, ma, madot, fcfd, fb, girth
+    return True, ma, madot, kcfd, fb, girth, 0.0, 0.0
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def half_wedge(law, st, i, h, h_dot, phi, phi_dot, rho, g):
+    """One half of a heeled section as half of a symmetric wedge of its effective deadrise
+    (seed 5.18-5.26, 5.40-5.45; signs mirrored to phi > 0 = starboard down):
+    ``beta_i = beta - psi``, psi = side * phi (the heel towards this side: the side going down
+    gets the flatter bottom).  The wedge of deadrise beta_i gives, as for a whole section,
+    ``c = Cpu h / tan(beta_i)`` (zone B) or the chine half-width ``b_c cos(beta_i)/cos(beta)``
+    (zone C; the chine stands ``b_c sin(beta_i)/cos(beta)`` above the keel), ``m_a = Cm(beta_i)
+    pi/2 rho c^2`` and ``m_a_dot = Cm pi rho c c_dot + dCm/dt pi/2 rho c^2``, c_dot carrying h_dot,
+    Cpu_dot and beta_i_dot = -psi_dot (seed 5.21-5.24; the seed drops the zone-C and Cm terms).
+    Pile-up: the seed's 5.25, ``Cpu = pi/2 - (beta + |phi|)(1 - 2/pi)`` for both halves, or
+    (larger_pile_up = 0) each half its own Payne Cpu(beta_i).  Cm(beta_i) = Cm(beta) + T(beta_i)
+    - T(beta), T the law's table, exact at zero heel.
+    Buoyancy: the exact area between the water line and this side of the heeled section, split at
+    the vertical through the keel (a right triangle below the chine, plus the trapezoid up to the
+    side wall, which leans by psi), doubled to the whole-section equivalent; its centroid from
+    the keel is the buoyancy lever y_b (seed 5.42-5.45 and the trapezoid centroid of 5.3.3).
+    Normal force lever: Wagner's centre of pressure of the half (seed 5.36-5.39,
+    :func:`wagner_centre_of_pressure`) times c, the lever the strip's roll velocity is taken at.
+    """
+    bc = st[S_BC, i]
+    if not (h > 0.0 and bc > 0.0):
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    side = st[S_SIDE, i]
+    psi = side * phi
+    psi_dot = side * phi_dot
+    # cos, sin of beta_i = beta - psi from those of beta and psi (no transcendental call per strip)
+    cp = math.cos(phi)          # cos(psi): loop-invariant, hoisted by the compiler
+    sp = side * math.sin(phi)   # sin(psi)
+    cb = st[S_COSB, i]
+    sb = st[S_SINB, i]
+    cbi = cb * cp + sb * sp
+    sbi = sb * cp - cb * sp
+    itb = cbi / sbi                         # 1/tan(beta_i)
+    isb2 = 1.0 + itb * itb                  # 1/sin(beta_i)^2
+    if law.larger_pile_up > 0.5:
+        cpu = st[S_CPU, i] - abs(phi) * (1.0 - 2.0 / math.pi)
+        cpud = -(1.0 - 2.0 / math.pi) * phi_dot * (1.0 if phi >= 0.0 else -1.0)
+    else:
+        cpu = st[S_CPU, i] + psi * (1.0 - 2.0 / math.pi)
+        cpud = psi_dot * (1.0 - 2.0 / math.pi)
+    tab = law.cm_table
+    u = (st[S_BETA, i] - psi) * (1.0 / CM_DBETA)
+    j = min(int(u), N_CM - 2)
+    dt_ = tab[j + 1] - tab[j]
+    cm = st[S_CM, i] + ((tab[j] + (u - j) * dt_) - st[S_CMT, i])
+    cmd = -dt_ * (1.0 / CM_DBETA) * psi_dot
+    bcc = bc / cb
+    a_i = bcc * sbi                         # chine height above the keel, heeled
+    cch = bcc * cbi                         # chine half-width, heeled
+    hc = h * cpu
+    if hc < a_i:                            # zone B
+        c = hc * itb
+        cd = (h_dot * cpu + h * cpud) * itb + hc * psi_dot * isb2
+    else:                                   # zone C
+        c = cch
+        cd = bcc * sbi * psi_dot
+    ma = cm * 0.5 * math.pi * rho * c * c
+    madot = cm * math.pi * rho * c * cd + cmd * 0.5 * math.pi * rho * c * c
+    kcfd = law.cdc * cbi * rho * c
+    if h <= a_i:
+        area = 0.5 * h * h * itb
+        yc = h * itb * (1.0 / 3.0)
+    else:
+        a1 = 0.5 * a_i * cch
+        w2 = cch + (h - a_i) * sp / cp
+        a2 = 0.5 * (cch + w2) * (h - a_i)
+        y2 = (cch * cch + cch * w2 + w2 * w2) / (3.0 * (cch + w2))
+        area = a1 + a2
+        yc = (a1 * cch * (1.0 / 3.0) + a2 * y2) / area
+    fb = law.abf * rho * g * 2.0 * area
+    girth = 2.0 * c / cbi
+    k = 2.0 * cpu * itb
+    yh = side * centre_of_pressure(k) * c
+    return True, ma, madot, kcfd, fb, girth, yh, side * yc
+
+
+def _table_at(table, b):
+    """The Cm table at b, with the kernel's own arithmetic (so that a zero heel gives Cm exactly)."""
+    u = b / CM_DBETA
+    j = min(int(u), N_CM - 2)
+    return table[j] + (u - j) * (table[j + 1] - table[j])
 
 
 def _pack_wedge(options, stations, st):
@@ -126,10 +286,14 @@ def _pack_wedge(options, stations, st):
     st[S_A] = stations["half_beam"] * np.tan(beta)
     st[S_CM] = [added_mass_coefficient(b, law, options.k_ar) for b in beta]
     st[S_CPU] = [pile_up_factor(b) for b in beta]
-    return WedgeSection(float(options.cdc), float(options.abf))
+    grid = np.arange(N_CM) * CM_DBETA
+    table = np.array([added_mass_coefficient(max(b, 1e-6), law, options.k_ar) for b in grid])
+    st[S_CMT] = [_table_at(table, b) for b in beta]
+    return WedgeSection(float(options.cdc), float(options.abf), 1.0 if options.roll_pile_up == "larger_deadrise"
+                        else 0.0, table)
 
 
 WEDGE = register_section_law(SectionLaw(
     "wedge", WedgeSection, wedge_section, _pack_wedge,
     "Wagner/von Karman wedge with Payne's pile-up, the options' Cm law, cross-flow drag and buoyancy "
-    "(Zarnick 1978; seed 3.10-3.33)"))
+    "(Zarnick 1978; seed 3.10-3.33); heeled halves after the seed's ch. 5", half_wedge))

@@ -53,7 +53,7 @@ def fmu_case_parameters(p: dict) -> dict:
     from ..fmus.base import wave_inputs
     params = {"Ns": int(p["ns"]), "dt": float(p["dt"]), "integrator": p["integrator"],
               "tolerance": float(p.get("tolerance", 0.0)), "ramp_time": float(p["ramp_time"]),
-              "speed": float(p["speed"])}
+              "speed": float(p["speed"]), "dofs": p.get("dofs", "heave-pitch")}
     params.update(p.get("options", {}))
     params.update(wave_inputs(p["a"], p["omega"], p["k"], p["phase"], p["heading"]))
     return params
@@ -245,7 +245,7 @@ def plan(sc, fmu_dir: Path) -> Plan:
     """The cases of a ``kind = "verify"`` scenario: every (Ns, dt) of the grid, the integrator
     study and the variable-step Merson run, each a set of hull-FMU parameters (the options of
     the scenario's [model] table mapped through the options table, planing.options)."""
-    from ..options import OPTIONS, fmu_parameters
+    from ..options import OPTIONS, fmu_dofs, fmu_parameters
     from ..sea import encounter_frequency, pm_peak_frequency
 
     v = sc.table("verify")
@@ -279,6 +279,7 @@ def plan(sc, fmu_dir: Path) -> Plan:
     base = {"fmu": sc.hull.name, "fmu_dir": str(fmu_dir), "speed": sc.speed, "ramp_time": ramp, "step": step,
             "duration": duration, "a": waves.a.tolist(), "omega": waves.omega.tolist(), "k": waves.k.tolist(),
             "phase": waves.phase.tolist(), "heading": waves.heading.tolist(), "tolerance": sc.tolerance,
+            "dofs": fmu_dofs(sc.dofs),
             "options": {k: v for k, v in fmu_parameters(sc.options).items() if k != "ramp_time"}}
     cases = {case_key(n, d, grid.integrator): dict(base, ns=n, dt=d, integrator=grid.integrator)
              for n in grid.ns for d in grid.dt}
