@@ -18,25 +18,51 @@ from planing.simulate import run
 T_END = 8.0
 
 
-def _system(fmus, algorithm="gauss_seidel", stop=T_END):
+OBLIQUE = math.radians(30.0)
+
+
+def _system(fmus, algorithm="gauss_seidel", stop=T_END, roll=False):
     h = load_hull("FridsmaB")
+    wave = {"height": 0.111 * h.beam, "wavelength": 3 * h.length}
+    hull = {"ramp_time": 1.5}
+    rec = ["hull.zG", "hull.theta", "hull.a_bow", "hull.F_h", "waves.eta_probe"]
+    if roll:    # heave, roll and pitch in a 30 deg oblique sea
+        wave["heading"] = OBLIQUE
+        hull["dofs"] = "heave-roll-pitch"
+        rec += ["hull.phi", "hull.M_roll"]
     return system_from_dict({
         "step": 0.01, "stop_time": stop, "algorithm": algorithm, "fmu_dir": str(fmus["FridsmaB"].parent),
-        "record": ["hull.zG", "hull.theta", "hull.a_bow", "hull.F_h", "waves.eta_probe"],
-        "components": [{"name": "waves", "fmu": "RegularWave",
-                        "parameters": {"height": 0.111 * h.beam, "wavelength": 3 * h.length}},
-                       {"name": "hull", "fmu": "FridsmaB", "parameters": {"ramp_time": 1.5}}],
+        "record": rec,
+        "components": [{"name": "waves", "fmu": "RegularWave", "parameters": wave},
+                       {"name": "hull", "fmu": "FridsmaB", "parameters": hull}],
         "connections": [{"from": "waves", "to": "hull", "variables": "wave.*"}]})
+
+
+def _three_paths(fmus, tmp, roll):
+    h = load_hull("FridsmaB")
+    w = regular_wave(0.111 * h.beam, wavelength=3 * h.length, heading=OBLIQUE if roll else 0.0)
+    dofs = ("heave", "roll", "pitch") if roll else ("heave", "pitch")
+    native = run(Model(h, 80, h.design_speed, w, ModelOptions(ramp_time=1.5), dofs), T_END, dt=0.002,
+                 record_dt=0.01)
+    fm = run_fmpy(_system(fmus, roll=roll))
+    lc = run_libcosim(_system(fmus, roll=roll), tmp)
+    return native, fm, lc
 
 
 @pytest.fixture(scope="module")
 def three_paths(fmus, tmp_path_factory):
-    h = load_hull("FridsmaB")
-    w = regular_wave(0.111 * h.beam, wavelength=3 * h.length)
-    native = run(Model(h, 80, h.design_speed, w, ModelOptions(ramp_time=1.5)), T_END, dt=0.002, record_dt=0.01)
-    fm = run_fmpy(_system(fmus))
-    lc = run_libcosim(_system(fmus), tmp_path_factory.mktemp("osp"))
-    return native, fm, lc
+    return _three_paths(fmus, tmp_path_factory.mktemp("osp"), False)
+
+
+def test_native_fmpy_and_libcosim_agree_with_roll_in_oblique_seas(fmus, tmp_path):
+    native, fm, lc = _three_paths(fmus, tmp_path, True)
+    assert np.max(np.abs(fm["hull.phi"].values - native.phi.values)) < 1e-12
+    assert np.max(np.abs(fm["hull.zG"].values - native.zG.values)) < 1e-12
+    assert np.max(np.abs(fm["hull.M_roll"].values - native.M_roll.values)) < 1e-9
+    sel = np.searchsorted(fm.time.values, lc.time.values)
+    for k, tol in (("hull.zG", 1e-9), ("hull.phi", 1e-8), ("hull.theta", 1e-8)):
+        assert np.max(np.abs(lc[k].values - fm[k].values[sel])) < tol, k
+    assert np.ptp(np.degrees(native.phi.values)) > 0.2      # it rolls
 
 
 def test_native_fmpy_and_libcosim_agree(three_paths):

@@ -212,3 +212,50 @@ def test_roll_needs_a_roll_gyradius():
     d = wedge_hull_dict()
     with pytest.raises(DefinitionError, match="mass.roll_gyradius"):
         Model(hull_from_dict(d), 40, 3.0, WaveComponents.calm(), ModelOptions(), HRP)
+
+
+def test_short_crested_directions_follow_the_cos_2s_spreading():
+    """Directions drawn for a short-crested sea: mean at the given heading, spread as the cos-2s
+    law's own second moment (computed by quadrature), seeded."""
+    from planing.sea import spectrum_components, spreading_headings
+    rng = np.random.default_rng(7)
+    s = 10.0
+    mu = spreading_headings(200_000, s, 0.3, rng)
+    th = np.linspace(-math.pi, math.pi, 20001)
+    d = np.cos(th / 2) ** (2 * s)
+    var = np.trapezoid(th ** 2 * d, th) / np.trapezoid(d, th)
+    assert np.mean(mu) == pytest.approx(0.3, abs=3e-3)
+    assert np.var(mu) == pytest.approx(var, rel=1e-2)
+    a = spectrum_components("jonswap", 0.1, tp=1.2, n=30, seed=4, heading=0.2, spreading_s=s)
+    b = spectrum_components("jonswap", 0.1, tp=1.2, n=30, seed=4, heading=0.2, spreading_s=s)
+    c = spectrum_components("jonswap", 0.1, tp=1.2, n=30, seed=4, heading=0.2)
+    assert np.array_equal(a.heading, b.heading) and np.ptp(a.heading) > 0.1
+    assert np.array_equal(a.phase, c.phase) and np.all(c.heading == 0.2)   # long-crested phases unchanged
+    with pytest.raises(DefinitionError, match="sea.spreading_s"):
+        spreading_headings(3, -1.0, 0.0, rng)
+
+
+def test_a_heading_without_an_encounter_period_is_refused():
+    from planing.analysis.response import regular_run
+    h = _fridsma_b()
+    with pytest.raises(DefinitionError, match="sea.heading_deg = 180.0"):
+        regular_run(lambda w: Model(h, 40, h.design_speed, w), wavelength=3 * h.length, height=0.02,
+                    heading=math.pi)
+
+
+def test_the_roll_decay_scenario_runs_end_to_end(tmp_path):
+    """kind = "run" in calm water: released at 5 deg, the Rosen-Garme hull's roll decays (the
+    strips' own roll damping at speed and Brown & Klosinski's); files and summary written."""
+    import json
+    from pathlib import Path
+    from planing.scenario import load_scenario
+    from planing.studies import run_scenario
+    root = Path(__file__).resolve().parents[1]
+    s = run_scenario(load_scenario(root / "scenarios" / "rosen_garme_roll_decay.toml"), tmp_path)
+    assert s["roll"]["max_deg"] == pytest.approx(5.0, abs=1e-9)
+    assert abs(s["roll"]["final_deg"]) < 0.01
+    assert json.loads((tmp_path / "summary.json").read_text())["roll"] == s["roll"]
+    for f in ("time_history.nc", "time_history.csv", "load_distribution.csv", "load_distribution.png"):
+        assert (tmp_path / f).exists(), f
+    header = (tmp_path / "load_distribution.csv").read_text().splitlines()[0]
+    assert "port" in header and "starboard" in header

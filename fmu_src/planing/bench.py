@@ -29,7 +29,7 @@ print(time.perf_counter() - t0)
 
 @njit(cache=True)
 def _eval_loop(rhs, m, y, n):
-    yd = np.zeros(4)
+    yd = np.zeros(y.size)
     acc = 0.0
     for i in range(n):
         rhs(0.001 * i, y, yd, m)
@@ -45,23 +45,29 @@ def _cold(cache_dir: str | None) -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def main(duration: float = 100.0) -> dict:
+def main(duration: float = 100.0, dofs: int = 2) -> dict:
+    """dofs 2: heave and pitch; 3: heave, roll and pitch (the same case, port and starboard half
+    sections, Fridsma B's roll gyradius as its file assumes)."""
     from .dynamics.eom import rhs
     from .dynamics.model import Model, ModelOptions, integrate
     from .geometry import load_hull
     from .sea import regular_wave
     from .simulate import running_attitude
 
-    res = {"case": "FridsmaB, lambda/L=3, H/B=0.111, Ns=80, dt=0.002 s, RK4", "simulated_s": duration}
-    with tempfile.TemporaryDirectory() as d:
-        res["cold_start_empty_cache_s"] = _cold(d)
-    res["cold_start_warm_cache_s"] = _cold(None)
+    names = ("heave", "roll", "pitch") if dofs == 3 else ("heave", "pitch")
+    res = {"case": f"FridsmaB, lambda/L=3, H/B=0.111, Ns=80, dt=0.002 s, RK4, DoFs {'-'.join(names)}",
+           "simulated_s": duration}
+    if dofs == 2:
+        with tempfile.TemporaryDirectory() as d:
+            res["cold_start_empty_cache_s"] = _cold(d)
+        res["cold_start_warm_cache_s"] = _cold(None)
 
     h = load_hull("FridsmaB")
-    m = Model(h, 80, h.design_speed, regular_wave(0.111 * h.beam, wavelength=3 * h.length), ModelOptions(ramp_time=2.0))
+    m = Model(h, 80, h.design_speed, regular_wave(0.111 * h.beam, wavelength=3 * h.length), ModelOptions(ramp_time=2.0),
+              names)
     y0 = running_attitude(m).state(m)
     integrate(m, y0, 0.0, 0.002, 10)  # warm
-    _eval_loop(rhs, m.m, y0.copy(), 10)
+    _eval_loop(rhs, m.m, y0.copy(), 10)   # (ydot of any size: the loop reads the first acceleration)
     n_eval = 200_000
     t0 = time.perf_counter()
     _eval_loop(rhs, m.m, y0.copy(), n_eval)

@@ -57,7 +57,7 @@ def _bench(args) -> int:
     if args.verify_grid:
         r = verify_grid_bench()
     else:
-        r = fmu_bench(duration=args.duration) if args.fmu else bench_main(duration=args.duration)
+        r = fmu_bench(duration=args.duration) if args.fmu else bench_main(duration=args.duration, dofs=args.dofs)
     print(json.dumps(r, indent=2))
     return 0
 
@@ -83,6 +83,7 @@ def main(argv=None) -> int:
     b.add_argument("--duration", type=float, default=100.0, help="simulated seconds (default 100)")
     b.add_argument("--fmu", action="store_true", help="the standard case through the hull FMU in fmpy")
     b.add_argument("--verify-grid", action="store_true", help="the full 5 x 5 verification grid of the standard case")
+    b.add_argument("--dofs", type=int, choices=(2, 3), default=2, help="2: heave-pitch; 3: heave-roll-pitch")
     b.set_defaults(func=_bench)
     args = ap.parse_args(argv)
     try:

@@ -42,16 +42,28 @@ def time_history(ds, path: Path, title: str = ""):
     _save(fig, path, title)
 
 
-def rao(ds, path: Path, title: str = ""):
-    lam = ds.wavelength_over_length.values
-    fig, ax = plt.subplots(2, 2, figsize=(9, 7), sharex=True)
+def rao(datasets, path: Path, title: str = ""):
+    """RAO panels over lambda/L, one curve per heading (a Dataset or a list of them); a roll panel
+    when the body rolls or is heeled."""
+    datasets = datasets if isinstance(datasets, (list, tuple)) else [datasets]
     specs = [("heave_rao", "heave / H"), ("pitch_rao", "pitch / (2 pi H / lambda)"),
              ("a_cg_peak_g", "CG acceleration peak (g)"), ("a_bow_peak_g", "bow acceleration peak (g)")]
-    for a, (k, lab) in zip(ax.flat, specs):
-        a.plot(lam, ds[k].values, "o-")
-        a.set_ylabel(lab)
-        a.grid(alpha=0.3)
-    for a in ax[1]:
+    if "roll_rao" in datasets[0]:
+        specs += [("roll_rao", "roll amplitude / wave slope"), ("roll_mean_deg", "mean roll (deg)")]
+    elif "M_roll_mean_Nm" in datasets[0]:
+        specs += [("M_roll_mean_Nm", "mean roll moment (N m) at the fixed heel")]
+    rows = (len(specs) + 1) // 2
+    fig, ax = plt.subplots(rows, 2, figsize=(9, 3.5 * rows), sharex=True)
+    for ds in datasets:
+        lam = ds.wavelength_over_length.values
+        lab = f"heading {ds.attrs.get('heading_deg', 0.0):g} deg"
+        for a, (k, ylab) in zip(ax.flat, specs):
+            a.plot(lam, ds[k].values, "o-", label=lab)
+            a.set_ylabel(ylab)
+            a.grid(alpha=0.3)
+    if len(datasets) > 1:
+        ax.flat[0].legend(fontsize=8)
+    for a in ax[-1]:
         a.set_xlabel("lambda / L")
     _save(fig, path, title)
 

@@ -36,15 +36,15 @@ ALLOWED = {
     "model": {o.scenario_key for o in OPTIONS.values()} | {"record_dt", "speed", "v_over_sqrtL"},
     "sea": {"kind", "height", "height_over_beam", "wavelength", "wavelength_over_length", "phase_deg", "heading_deg",
             "significant_height", "h13_over_beam", "spectrum", "peak_period", "components", "seed", "gamma",
-            "perturbation"},
-    "rao": {"wavelengths_over_length", "height_over_beam", "height", "periods", "settle_periods"},
+            "perturbation", "spreading_s"},
+    "rao": {"wavelengths_over_length", "height_over_beam", "height", "periods", "settle_periods", "headings_deg"},
     "calm": {"v_over_sqrtL", "speeds", "porpoising", "porpoising_duration"},
     "run": {"duration", "settle", "seeds"},
     "cosim": {"step", "stop_time", "algorithm", "fmu_dir", "record", "components", "connections", "master"},
     "verify": {"ns", "dt", "integrator", "step", "duration", "steady_after", "ramp_time", "target_rmse",
                "integrators", "integrator_ns", "merson_tolerance"},
 }
-KINDS = ("rao", "calm_sweep", "regular", "irregular", "cosim", "verify")
+KINDS = ("rao", "calm_sweep", "regular", "irregular", "run", "cosim", "verify")
 
 
 @dataclass

@@ -141,7 +141,8 @@ SPECTRA = {"pierson_moskowitz": (False, _pm), "bretschneider": (True, _ittc), "i
 
 def spectrum_components(spectrum: str, hs: float, *, tp: float | None = None, n: int = 50,
                         seed: int = 0, gamma: float = 3.3, omega_range=(0.5, 3.0),
-                        perturb: float = 0.0, heading: float = 0.0, g: float = G_STANDARD) -> WaveComponents:
+                        perturb: float = 0.0, heading: float = 0.0, g: float = G_STANDARD,
+                        spreading_s: float | None = None) -> WaveComponents:
     """Discretise a spectrum into n components of equal bandwidth over omega_range x omega_p.
 
     Amplitude from the energy in the bin, ``a_i = sqrt(2 int_bin S d omega)``; the end bins lump
@@ -168,7 +169,23 @@ def spectrum_components(spectrum: str, hs: float, *, tp: float | None = None, n:
     energy *= (hs / 4.0) ** 2 / energy.sum()
     omega = centres + perturb * dw * (rng.random(n) - 0.5)
     phase = rng.random(n) * 2 * math.pi
-    return WaveComponents(np.sqrt(2 * energy), omega, omega ** 2 / g, phase, np.full(n, heading))
+    mu = np.full(n, heading) if spreading_s is None else spreading_headings(n, spreading_s, heading, rng)
+    return WaveComponents(np.sqrt(2 * energy), omega, omega ** 2 / g, phase, mu)
+
+
+def spreading_headings(n: int, s: float, mean: float, rng) -> np.ndarray:
+    """n wave directions drawn from the cos-2s spreading function (Longuet-Higgins, Cartwright &
+    Smith 1963; Mitsuyasu et al. 1975), ``D(mu) ~ cos^(2s)((mu - mean)/2)`` on |mu - mean| < pi,
+    by inverting its cumulative distribution on a fine grid with the run's random generator (a
+    short-crested sea: one direction per frequency component).  Larger s is narrower: the
+    standard deviation is about sqrt(2/(s + 1)) rad for large s."""
+    require(isinstance(s, (int, float)) and not isinstance(s, bool) and math.isfinite(s) and 0 < s <= 1000,
+            "sea.spreading_s", s, "a number in (0, 1000] (larger: narrower spreading)")
+    th = np.linspace(-math.pi, math.pi, 8001)
+    d = np.cos(0.5 * th) ** (2.0 * s)
+    cdf = np.concatenate([[0.0], np.cumsum(0.5 * (d[1:] + d[:-1]) * np.diff(th))])
+    cdf /= cdf[-1]
+    return mean + np.interp(rng.random(n), cdf, th)
 
 
 def _band_energy(S, w0, w1, wp):
@@ -197,13 +214,17 @@ def zarnick_pm_amplitudes() -> tuple[np.ndarray, np.ndarray]:
     return r, W
 
 
-def zarnick_ten_component(hs: float, *, seed: int = 0, heading: float = 0.0, g: float = G_STANDARD) -> WaveComponents:
-    """Zarnick's ten-component PM sea for H1/3 = hs with seeded random phases in [0, 2 pi)."""
+def zarnick_ten_component(hs: float, *, seed: int = 0, heading: float = 0.0, g: float = G_STANDARD,
+                          spreading_s: float | None = None) -> WaveComponents:
+    """Zarnick's ten-component PM sea for H1/3 = hs with seeded random phases in [0, 2 pi)
+    (short-crested with spreading_s: a direction per component from the cos-2s spreading)."""
     require(math.isfinite(hs) and hs > 0, "sea.significant_height", hs, "> 0 m")
     r, W = zarnick_pm_amplitudes()
     om = W * pm_peak_frequency(hs, g)
     rng = np.random.default_rng(seed)
-    return WaveComponents(r * hs, om, om ** 2 / g, rng.random(10) * 2 * math.pi, np.full(10, heading))
+    phase = rng.random(10) * 2 * math.pi
+    mu = np.full(10, heading) if spreading_s is None else spreading_headings(10, spreading_s, heading, rng)
+    return WaveComponents(r * hs, om, om ** 2 / g, phase, mu)
 
 
 def sea_from_dict(d: dict, *, speed: float, length: float, beam: float, g: float = G_STANDARD) -> WaveComponents:
@@ -233,14 +254,15 @@ def _significant_height(d, beam):
 
 
 def _zarnick_sea(d, head, length, beam, g):
-    return zarnick_ten_component(_significant_height(d, beam), seed=int(d.get("seed", 0)), heading=head, g=g)
+    return zarnick_ten_component(_significant_height(d, beam), seed=int(d.get("seed", 0)), heading=head, g=g,
+                                 spreading_s=d.get("spreading_s"))
 
 
 def _spectrum_sea(d, head, length, beam, g):
     return spectrum_components(d.get("spectrum", "pierson_moskowitz"), _significant_height(d, beam),
                                tp=d.get("peak_period"), n=int(d.get("components", 50)), seed=int(d.get("seed", 0)),
                                gamma=float(d.get("gamma", 3.3)), perturb=float(d.get("perturbation", 0.0)),
-                               heading=head, g=g)
+                               heading=head, g=g, spreading_s=d.get("spreading_s"))
 
 
 # [sea] kind -> builder (table, heading, hull length, beam, g) -> WaveComponents

@@ -19,7 +19,6 @@ from .analysis.response import rao_dataset, rao_sweep, steady_response
 from .analysis.statistics import impact_peaks
 from .constants import speed_from_v_over_sqrtL, v_over_sqrtL
 from .scenario import Scenario
-from .sea import encounter_frequency
 from .simulate import run, running_attitude, write_dataset
 
 
@@ -49,24 +48,39 @@ def study_rao(sc: Scenario, out: Path) -> dict:
     lam = [float(x) for x in r.get("wavelengths_over_length", [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0])]
     H = float(r["height"]) if "height" in r else float(r.get("height_over_beam", 0.111)) * sc.hull.beam
     periods, settle = int(r.get("periods", 20)), int(r.get("settle_periods", 5))
-    if sc.path is not None:
-        calm = sc.model()
-        att = running_attitude(calm)
-        cases = {f"lam{x:07.4f}": {"scenario": str(sc.path), "lam": x, "height": H, "periods": periods,
-                                   "settle_periods": settle, "zG0": att.zG, "theta0": att.theta} for x in lam}
-        res = run_sweep(rao_case, cases, out / "cases", desc="RAO")
-        ds = rao_dataset(lam, [res[k] for k in cases], calm, H, att)
-    else:
-        ds = rao_sweep(lambda w: sc.model(w), wavelengths_over_L=lam, height=H, progress=_progress("RAO"),
-                       periods=periods, settle_periods=settle, dt=sc.dt, method=sc.integrator, record_dt=sc.dt)
-    write_dataset(ds, out / "rao")
-    plots.rao(ds, out / "rao.png", f"{sc.hull.name}  U = {sc.speed:.2f} m/s  H = {H * 1e3:.1f} mm")
+    headings = [float(x) for x in r.get("headings_deg", [float(sc.table("sea").get("heading_deg", 0.0))])]
+    calm = sc.model()
+    att = running_attitude(calm)
+    datasets = []
+    for hd in headings:
+        mu = math.radians(hd)
+        if sc.path is not None:
+            cases = {f"lam{x:07.4f}" + (f"_mu{hd:+07.2f}" if hd else ""): {
+                "scenario": str(sc.path), "lam": x, "height": H, "periods": periods, "settle_periods": settle,
+                "zG0": att.zG, "theta0": att.theta, "heading": mu} for x in lam}
+            res = run_sweep(rao_case, cases, out / "cases", desc=f"RAO {hd:g} deg")
+            ds = rao_dataset(lam, [res[k] for k in cases], calm, H, att)
+        else:
+            ds = rao_sweep(lambda w: sc.model(w), wavelengths_over_L=lam, height=H, progress=_progress("RAO"),
+                           periods=periods, settle_periods=settle, dt=sc.dt, method=sc.integrator,
+                           record_dt=sc.dt, heading=mu)
+        ds.attrs["heading_deg"] = hd
+        write_dataset(ds, out / ("rao" if len(headings) == 1 else f"rao_heading{hd:g}"))
+        datasets.append(ds)
+    plots.rao(datasets, out / "rao.png", f"{sc.hull.name}  U = {sc.speed:.2f} m/s  H = {H * 1e3:.1f} mm")
     s = _common(sc)
     s["wave_height_m"] = H
-    s["running_attitude"] = {"zG_m": ds.attrs["running_zG_m"], "trim_deg": ds.attrs["running_trim_deg"]}
-    s["rao"] = [{"wavelength_over_length": float(l), **{k: float(ds[k].values[i]) for k in
-                 ("heave_rao", "pitch_rao", "a_cg_peak_g", "a_bow_peak_g", "omega_e")}}
-                for i, l in enumerate(ds.wavelength_over_length.values)]
+    s["running_attitude"] = {"zG_m": att.zG, "trim_deg": math.degrees(att.theta)}
+    keys = ("heave_rao", "pitch_rao", "a_cg_peak_g", "a_bow_peak_g", "omega_e")
+    s["rao"] = [{"wavelength_over_length": float(l), "heading_deg": ds.attrs["heading_deg"],
+                 **{k: float(ds[k].values[i]) for k in keys}}
+                for ds in datasets for i, l in enumerate(ds.wavelength_over_length.values)]
+    roll_keys = [k for k in ("roll_rao", "roll_pp_deg", "roll_mean_deg", "M_roll_mean_Nm") if k in datasets[0]]
+    if roll_keys:
+        s["roll_rao" if "roll_rao" in roll_keys else "heel"] = [
+            {"wavelength_over_length": float(l), "heading_deg": ds.attrs["heading_deg"],
+             **{k: float(ds[k].values[i]) for k in roll_keys}}
+            for ds in datasets for i, l in enumerate(ds.wavelength_over_length.values)]
     return s
 
 
@@ -86,7 +100,10 @@ def study_calm(sc: Scenario, out: Path) -> dict:
     return s
 
 
-def _single(sc: Scenario, out: Path, regular: bool) -> dict:
+def _single(sc: Scenario, out: Path, mode: str) -> dict:
+    """One time-domain run: ``regular`` (with the steady response), ``irregular`` (with the
+    statistics) or ``run`` (any sea, calm water included: e.g. a roll decay)."""
+    regular = mode == "regular"
     waves = sc.waves()
     model = sc.sea_model(waves)
     att = running_attitude(model)
@@ -98,12 +115,19 @@ def _single(sc: Scenario, out: Path, regular: bool) -> dict:
     # sectional load distribution at a few instants of the last encounter period (seed Fig. 3.4)
     t_last = ds.time.values[-1]
     idx = [int(np.argmin(abs(ds.time.values - (t_last - f)))) for f in (0.3, 0.2, 0.1, 0.0)]
-    loads = [model.sectional_loads(float(ds.time.values[i]), [ds[k].values[i] for k in model.layout.state_names])
-             for i in idx]
+    sides = [model.sectional_loads_by_side(float(ds.time.values[i]), [ds[k].values[i] for k in
+                                           model.layout.state_names]) for i in idx]
     labels = [f"t = {ds.time.values[i]:.2f} s" for i in idx]
+    if model.nsides == 1:
+        loads = [f[0] for f in sides]
+        header = ",".join(f"f_h_N_per_m at {lab}" for lab in labels)
+    else:   # a heeled or rolling hull: port and starboard halves (each its share of the section's force)
+        loads = [f[k] for f in sides for k in (0, 1)]
+        labels = [f"{lab} {side}" for lab in labels for side in ("port", "starboard")]
+        header = ",".join(f"f_h_N_per_m at {lab}" for lab in labels)
     plots.load_distribution(model.x, loads, out / "load_distribution.png", "sectional hydrodynamic load", labels)
     np.savetxt(out / "load_distribution.csv", np.column_stack([model.x] + loads), delimiter=",", fmt="%.8g",
-               header="x_from_transom_m," + ",".join(f"f_h_N_per_m at {lab}" for lab in labels), comments="")
+               header="x_from_transom_m," + header, comments="")
     s = _common(sc)
     s["running_attitude"] = _attitude_summary(att)
     s["duration_s"] = dur
@@ -111,9 +135,16 @@ def _single(sc: Scenario, out: Path, regular: bool) -> dict:
     s["waves"] = {"components": waves.n, "significant_height_m": waves.significant_height(),
                   "ramp_time_s": model.options.ramp_time}
     settle = float(sc.table("run").get("settle", 3 * model.options.ramp_time if not regular else 0.0))
+    if "phi" in ds:
+        s["roll"] = {"max_deg": float(np.degrees(ds.phi.values.max())), "min_deg": float(np.degrees(ds.phi.values.min())),
+                     "final_deg": float(np.degrees(ds.phi.values[-1])),
+                     "M_roll_max_Nm": float(ds.M_roll.values.max()), "M_roll_min_Nm": float(ds.M_roll.values.min())}
+    if mode == "run":
+        return s
     if regular:
+        from .analysis.response import encounter_frequency_checked
         g = sc.hull.water.gravity
-        we = float(encounter_frequency(waves.omega[0], sc.speed, waves.heading[0], g))
+        we = encounter_frequency_checked(waves.omega[0], sc.speed, waves.heading[0], g)
         T = 2 * math.pi / we
         t0 = model.options.ramp_time + 5 * T
         lam = 2 * math.pi / waves.k[0]
@@ -217,8 +248,9 @@ def study_verify(sc, out: Path) -> dict:
 
 
 STUDIES = {"rao": study_rao, "calm_sweep": study_calm, "cosim": study_cosim, "verify": study_verify,
-           "regular": lambda sc, out: _single(sc, out, True),
-           "irregular": lambda sc, out: _single(sc, out, False)}
+           "regular": lambda sc, out: _single(sc, out, "regular"),
+           "irregular": lambda sc, out: _single(sc, out, "irregular"),
+           "run": lambda sc, out: _single(sc, out, "run")}
 
 
 def run_scenario(sc: Scenario, out: Path) -> dict:

@@ -104,6 +104,7 @@ class IrregularSeaSlave(WaveSlave):
         self.gamma = 3.3
         self.perturbation = 0.0
         self.heading = 0.0
+        self.spreading_s = 0.0
         self.param("string", "spectrum", "spectrum", choices=set(SPECTRA) | {"zarnick10"},
                    description="zarnick10 | pierson_moskowitz | bretschneider | ittc | jonswap")
         self.param("real", "significant_height", "significant_height", unit="m", lo=0.0, lo_open=True)
@@ -115,11 +116,15 @@ class IrregularSeaSlave(WaveSlave):
         self.param("real", "perturbation", "perturbation", lo=0.0, hi=1.0, hi_open=True,
                    description="frequency perturbation, fraction of a bin")
         self.param("real", "heading", "heading", unit="rad", description="heading, 0 = head seas")
+        self.param("real", "spreading_s", "spreading_s", lo=0.0, hi=1000.0,
+                   description="cos-2s directional spreading exponent s (0: long-crested); seeded directions")
         self.declare_outputs()
 
     def make_waves(self):
+        s = self.spreading_s if self.spreading_s > 0 else None
         if self.spectrum == "zarnick10":
-            return zarnick_ten_component(self.significant_height, seed=self.seed, heading=self.heading, g=self.gravity)
+            return zarnick_ten_component(self.significant_height, seed=self.seed, heading=self.heading, g=self.gravity,
+                                         spreading_s=s)
         return spectrum_components(self.spectrum, self.significant_height, tp=self.peak_period, n=int(self.components),
                                    seed=int(self.seed), gamma=self.gamma, perturb=self.perturbation,
-                                   heading=self.heading, g=self.gravity)
+                                   heading=self.heading, g=self.gravity, spreading_s=s)

@@ -44,5 +44,5 @@ def rao_case(p: dict) -> dict:
     att = Attitude(p["zG0"], p["theta0"], 0.0, 0.0, 0.0, "given")
     _, resp = regular_run(lambda w: sc.model(w), wavelength=p["lam"] * sc.hull.length, height=p["height"],
                           periods=p["periods"], settle_periods=p["settle_periods"], dt=sc.dt, method=sc.integrator,
-                          record_dt=sc.dt, attitude=att)
+                          record_dt=sc.dt, attitude=att, heading=float(p.get("heading", 0.0)))
     return {k: float(v) for k, v in resp.items()}
