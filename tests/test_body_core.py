@@ -155,7 +155,7 @@ def test_layout_by_name():
 
 # --- a toy section law, registered here only (README: "Add a section law") --------------------------
 @njit(cache=False)
-def toy_plate(law, st, i, h, h_dot, phi, phi_dot, rho, g):
+def toy_plate(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
     """A flat plate wetted over the whole chine beam as soon as the keel is under water: constant
     added mass Cm pi/2 rho b_c^2, no slamming, no drag, no buoyancy (and no half sections)."""
     if h <= 0.0:
@@ -168,7 +168,7 @@ def toy_plate(law, st, i, h, h_dot, phi, phi_dot, rho, g):
 # (numba's cache, keyed by the package sources, would otherwise keep a kernel of the old one)
 _TAG = hashlib.sha256(inspect.getsource(toy_plate.py_func).encode()).hexdigest()[:10]
 ToyPlate = namedtuple(f"ToyPlate_{_TAG}", ["cm"])
-register_section_law(SectionLaw("toy_plate", ToyPlate, toy_plate, lambda options, stations, st: ToyPlate(0.7),
+register_section_law(SectionLaw("toy_plate", ToyPlate, toy_plate, lambda options, stations, st: (ToyPlate(0.7), np.zeros(1)),
                                 "a test-only flat plate"))
 
 

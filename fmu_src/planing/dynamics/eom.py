@@ -31,12 +31,12 @@ from .layout import (K_DJ, K_DQ, K_H, K_J, K_Q, K_U, K_WMA, N_O, N_WK, O_A11, O_
                      P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_SINB0, P_U0, P_XACC, P_XD,
                      P_XG0, S_BC, S_CTR, S_DEPTH, S_SIDE, S_W, S_X)
 
-# The compiled body: section law parameters, DoF positions, station data, waves (and the lateral
+# The compiled body: section law parameters and its auxiliary array (tables), DoF positions, station data, waves (and the lateral
 # phase factors of oblique components at each strip, wl), parameters,
 # per-station work, scalar outputs (with the hydrodynamic mass matrix and the assembled right side
 # kept for the outputs), the n x n mass matrix and right side (solved in place), and the state
 # derivative scratch ydot.  Passed by value through every call of the march: keep it small.
-Body = namedtuple("Body", ["law", "dofs", "st", "wv", "wl", "p", "wk", "o", "Am", "Bv", "ydot"])
+Body = namedtuple("Body", ["law", "aux", "dofs", "st", "wv", "wl", "p", "wk", "o", "Am", "Bv", "ydot"])
 
 # the o-slots of the recorded outputs, after the state and its accelerations (a compile-time constant)
 OUT_SLOTS = np.array(OUTPUT_SLOTS, dtype=np.int64)
@@ -50,11 +50,11 @@ VALIDITY = {
 }
 
 
-def allocate(law, dofs, st, wv, wl, p) -> Body:
+def allocate(law, aux, dofs, st, wv, wl, p) -> Body:
     """Scratch for the kernel, allocated once outside the step loop."""
     n = dofs.n
     ns = st.shape[1]
-    return Body(law, dofs, st, wv, wl, p, np.zeros((N_WK, ns)), np.zeros(N_O + n * (n + 1)), np.zeros((n, n)),
+    return Body(law, aux, dofs, st, wv, wl, p, np.zeros((N_WK, ns)), np.zeros(N_O + n * (n + 1)), np.zeros((n, n)),
                 np.zeros(n), np.zeros(2 * n))
 
 
@@ -144,7 +144,7 @@ def body_forces(t, y, m):
     s = math.sin(th)
     phi, phid = station_kinematics(t, y, dofs, st, m.wv, m.wl, p, wk)
     jr = dofs.roll if dofs.roll >= 0 else n     # the roll rows: the DoF's, or a spare one (fixed heel)
-    i_fore0, i_fore1 = apply_section_law(m.law, jr, st, p, wk, phi, phid)
+    i_fore0, i_fore1 = apply_section_law(m.law, m.aux, jr, st, p, wk, phi, phid)
     along_keel_gradient(st, wk, K_Q, K_DQ, nsides, ns)
     by_parts = p[P_DMDX] > 0.5
     if by_parts and nsides == 2:

@@ -103,7 +103,7 @@ class Model:
         st[S_W] = stn["weight"] / k
         st[S_YW] = side * 0.5 * stn["half_beam"]
         st[S_DEPTH] = stn["depth"]
-        law_params = self.law.pack(self.options, stn, st)
+        law_params, law_aux = self.law.pack(self.options, stn, st)
         self.st = st
         self._set_transom_factor()
         h, o, p = self.hull, self.options, self.p
@@ -133,7 +133,8 @@ class Model:
         p[P_SINB0] = math.sin(float(self._stations["beta"][0]))
         p[P_ROLL_LIMIT] = self.roll_limit
         self.wl = np.zeros((2, self.wv.shape[1], k * self.ns))
-        self.m = eom.allocate(law_params, self.layout.kernel, st, self.wv, self.wl, p)
+        self.m = eom.allocate(law_params, np.ascontiguousarray(law_aux, dtype=float), self.layout.kernel, st,
+                              self.wv, self.wl, p)
         if hasattr(self, "waves") and self.p[P_NWAVE] == self.waves.n:
             self.set_waves(self.waves)
 

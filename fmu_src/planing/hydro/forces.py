@@ -27,7 +27,7 @@ from .sections import half_section_state, section_state
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def apply_section_law(law, jr, st, p, wk, phi, phid):
+def apply_section_law(law, aux, jr, st, p, wk, phi, phid):
     """The section law at every strip: m_a, m_a_dot, cross-flow drag, buoyancy, girth, the
     levers; then the strip's normal velocity gets its roll part ``phi_dot y'`` (y' the lever of
     the normal force) and the roll rows of the Jacobians are filled (row jr: the roll DoF, or a
@@ -41,7 +41,7 @@ def apply_section_law(law, jr, st, p, wk, phi, phid):
     i_fore1 = -1
     if int(p[P_NSIDE]) == 1:      # whole sections: the upright body
         for i in range(st.shape[1]):
-            wet, ma, madot, kcfd, fb, girth, _, _ = section_state(law, st, i, wk[K_H, i], wk[K_HDOT, i], 0.0, 0.0,
+            wet, ma, madot, kcfd, fb, girth, _, _ = section_state(law, aux, st, i, wk[K_H, i], wk[K_HDOT, i], 0.0, 0.0,
                                                                   rho, g)
             if wet:
                 i_fore0 = i
@@ -55,7 +55,7 @@ def apply_section_law(law, jr, st, p, wk, phi, phid):
         return i_fore0, i_fore1
     sphi = math.sin(phi)
     for i in range(2 * ns):         # port and starboard halves
-        wet, ma, madot, kcfd, fb, girth, yh, yb = half_section_state(law, st, i, wk[K_H, i], wk[K_HDOT, i], phi,
+        wet, ma, madot, kcfd, fb, girth, yh, yb = half_section_state(law, aux, st, i, wk[K_H, i], wk[K_HDOT, i], phi,
                                                                      phid, rho, g)
         if wet:
             if i < ns:

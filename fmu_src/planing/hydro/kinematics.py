@@ -187,14 +187,19 @@ def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
     xed0 = xGd - x0 * s * thd - (zGd - x0 * c * thd) * tn - (zG - x0 * s) * thd / (c * c)
     dxe = dx * (c + s * tn)
     dxed = dx * (-s * thd + c * thd * tn + s * thd / (c * c))
+    # the halves of a section see the same waves unless the sea is oblique: then the starboard
+    # strips are the port strips' copy (exact), else each side is computed
+    n_own = st.shape[1] if (nsides == 1 or oblique) else ns
     if nsides == 1:
         waves_along_keel(t, xe0, dxe, xed0, dxed, 0, st.shape[1], wv, wl, nw, R, Rd, oblique, wk)
-    else:
+    elif oblique:
         for b in range(nsides):
             waves_along_keel(t, xe0, dxe, xed0, dxed, b * ns, ns, wv, wl, nw, R, Rd, oblique, wk)
+    else:
+        waves_along_keel(t, xe0, dxe, xed0, dxed, 0, ns, wv, wl, nw, R, Rd, oblique, wk)
     jh = dofs.heave
     jp = dofs.pitch
-    for i in range(st.shape[1]):
+    for i in range(n_own):
         xp = st[S_X, i]
         r = wk[K_R, i]
         rd = wk[K_RD, i]
@@ -215,4 +220,9 @@ def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
         wk[K_J + jp, i] = -xp
         wk[K_DJ + jp, i] = -1.0
         wk[K_JV + jp, i] = -xp * c
+    if n_own < st.shape[1]:
+        for k in (K_R, K_RD, K_WW, K_WWD, K_DWDX, K_H, K_HDOT, K_U, K_V, K_DUDX, K_VDR, K_J + jh, K_DJ + jh,
+                  K_JV + jh, K_J + jp, K_DJ + jp, K_JV + jp):
+            for i in range(ns):
+                wk[k, ns + i] = wk[k, i]
     return phi, phid

@@ -8,7 +8,10 @@ from the keel).  A strip is a whole section (``st[S_SIDE] = 0``) or the port (-1
 (+1) half of one; a half returns the quantities of the whole symmetric section it stands for
 (the strip weight carries the 1/2).  Every law has the same compiled signature::
 
-    impl(law, st, i, h, h_dot, phi, phi_dot, rho, g) -> (wet, m_a, m_a_dot, k_cfd, f_b, girth, y_h, y_b)
+    impl(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g) -> (wet, m_a, m_a_dot, k_cfd, f_b, girth, y_h, y_b)
+
+``law`` holds scalars only; a law's tables go in ``aux``, a 1-D array of its own (a namedtuple
+field holding an array would be reference-counted at every call: measured, 3x slower).
 
 ``law`` is the law's parameters as a namedtuple of its own class; the numba type of that class
 selects the implementation when the kernel is compiled (:func:`section_state` is an overload
@@ -40,8 +43,8 @@ from .laws import CM_LAWS, added_mass_coefficient, pile_up_factor
 class SectionLaw:
     name: str
     params: type                 # a namedtuple class, unique to the law
-    impl: Callable               # compiled, a whole section: (law, st, i, h, h_dot, phi, phi_dot, rho, g) -> 8
-    pack: Callable               # (options, stations, st) -> params instance; fills the rows it reads
+    impl: Callable               # compiled, a whole section: (law, aux, st, i, h, h_dot, phi, phi_dot, rho, g) -> 8
+    pack: Callable               # (options, stations, st) -> (params, aux array); fills the rows it reads
     description: str = ""
     half: Callable | None = None  # compiled, a half section (same signature); None: no heel or roll
 
@@ -67,40 +70,40 @@ def section_law(name: str) -> SectionLaw:
     return SECTION_LAWS[name]
 
 
-def section_state(law, st, i, h, h_dot, phi, phi_dot, rho, g):  # pragma: no cover - replaced when compiled
+def section_state(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):  # pragma: no cover - replaced when compiled
     """The registered law's quantities at strip i; compiled callers dispatch on law's type."""
-    return _IMPLEMENTATIONS[type(law)](law, st, i, h, h_dot, phi, phi_dot, rho, g)
+    return _IMPLEMENTATIONS[type(law)](law, aux, st, i, h, h_dot, phi, phi_dot, rho, g)
 
 
 @overload(section_state, jit_options={"cache": True, "fastmath": FAST}, inline="always")
-def _section_state(law, st, i, h, h_dot, phi, phi_dot, rho, g):
+def _section_state(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
     impl = _IMPLEMENTATIONS.get(getattr(law, "instance_class", None))
     if impl is None:
         return None
 
-    def dispatch(law, st, i, h, h_dot, phi, phi_dot, rho, g):
-        return impl(law, st, i, h, h_dot, phi, phi_dot, rho, g)
+    def dispatch(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
+        return impl(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g)
     return dispatch
 
 
-def half_section_state(law, st, i, h, h_dot, phi, phi_dot, rho, g):  # pragma: no cover - compiled
+def half_section_state(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):  # pragma: no cover - compiled
     """The registered law's half-section quantities at strip i (heeled or rolling bodies)."""
-    return _HALVES[type(law)](law, st, i, h, h_dot, phi, phi_dot, rho, g)
+    return _HALVES[type(law)](law, aux, st, i, h, h_dot, phi, phi_dot, rho, g)
 
 
 @overload(half_section_state, jit_options={"cache": True, "fastmath": FAST}, inline="always")
-def _half_section_state(law, st, i, h, h_dot, phi, phi_dot, rho, g):
+def _half_section_state(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
     impl = _HALVES.get(getattr(law, "instance_class", None))
     if impl is None:
         return None
 
-    def dispatch(law, st, i, h, h_dot, phi, phi_dot, rho, g):
-        return impl(law, st, i, h, h_dot, phi, phi_dot, rho, g)
+    def dispatch(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
+        return impl(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g)
     return dispatch
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def _no_half(law, st, i, h, h_dot, phi, phi_dot, rho, g):
+def _no_half(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
     """A law without half sections (a model refuses heel and roll for it before it runs)."""
     return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
@@ -148,15 +151,15 @@ def centre_of_pressure(k):
 
 # --- the wedge (Zarnick 1978 after Wagner and von Karman) ----------------------------------------
 # cdc, abf: cross-flow drag and buoyancy coefficients; larger_pile_up: 1 = the seed's 5.25 (both halves
-# take the pile-up of the larger effective deadrise), 0 = each half its own; cm_table: the Cm law on
-# N_CM points of beta in [0, pi/2) (the heeled halves' Cm and dCm/dbeta)
-WedgeSection = namedtuple("WedgeSection", ["cdc", "abf", "larger_pile_up", "cm_table"])
+# take the pile-up of the larger effective deadrise), 0 = each half its own.  Its aux array: the Cm
+# law on N_CM points of beta in [0, pi/2) (the heeled halves' Cm and dCm/dbeta)
+WedgeSection = namedtuple("WedgeSection", ["cdc", "abf", "larger_pile_up"])
 N_CM = 2001
 CM_DBETA = 0.5 * math.pi / (N_CM - 1)
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def wedge_section(law, st, i, h, h_dot, phi, phi_dot, rho, g):
+def wedge_section(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
     """A wedge of deadrise beta entering the water, three zones along the hull (seed B.7, B.8,
     B.16, B.17, B.19; MODEL-NOTES 5):
 
@@ -193,7 +196,7 @@ def wedge_section(law, st, i, h, h_dot, phi, phi_dot, rho, g):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def half_wedge(law, st, i, h, h_dot, phi, phi_dot, rho, g):
+def half_wedge(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
     """One half of a heeled section as half of a symmetric wedge of its effective deadrise
     (seed 5.18-5.26, 5.40-5.45; signs mirrored to phi > 0 = starboard down):
     ``beta_i = beta - psi``, psi = side * phi (the heel towards this side: the side going down
@@ -233,7 +236,7 @@ def half_wedge(law, st, i, h, h_dot, phi, phi_dot, rho, g):
     else:
         cpu = st[S_CPU, i] + psi * (1.0 - 2.0 / math.pi)
         cpud = psi_dot * (1.0 - 2.0 / math.pi)
-    tab = law.cm_table
+    tab = aux
     u = (st[S_BETA, i] - psi) * (1.0 / CM_DBETA)
     j = min(int(u), N_CM - 2)
     dt_ = tab[j + 1] - tab[j]
@@ -290,7 +293,7 @@ def _pack_wedge(options, stations, st):
     table = np.array([added_mass_coefficient(max(b, 1e-6), law, options.k_ar) for b in grid])
     st[S_CMT] = [_table_at(table, b) for b in beta]
     return WedgeSection(float(options.cdc), float(options.abf), 1.0 if options.roll_pile_up == "larger_deadrise"
-                        else 0.0, table)
+                        else 0.0), table
 
 
 WEDGE = register_section_law(SectionLaw(
