@@ -80,7 +80,12 @@ def test_irregular_scenario(tmp_path):
     assert s["waves"]["components"] == 10
     assert s["waves"]["significant_height_m"] == pytest.approx(0.222 * sc.hull.beam, rel=1e-3)
     st = s["statistics"]
-    assert st["a_bow"]["peaks"] > 10 and st["a_bow"]["tenth_highest_g"] >= st["a_bow"]["significant_g"] >= st["a_bow"]["mean_peak_g"]
+    b = st["a_bow"]
+    assert b["impacts"] > 10 and b["impact_tenth_highest_g"] >= b["impact_significant_g"] >= b["impact_mean_g"]
+    # one impact per encounter at most twice over (30 s at the peak encounter period), far fewer than
+    # the local maxima of the sampled record
+    assert b["impacts"] <= 2 * 30.0 / b["encounter_period_s"] < b["all_maxima"]["peaks"]
+    assert b["impact_mean_g"] > b["all_maxima"]["mean_g"]
     assert (tmp_path / "time_history.csv").exists() and (tmp_path / "load_distribution.png").exists()
     lines = (tmp_path / "load_distribution.csv").read_text().splitlines()
     assert lines[0].startswith("x_from_transom_m") and len(lines) == sc.ns + 1

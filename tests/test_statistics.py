@@ -77,3 +77,38 @@ def test_savitsky_brown_by_hand():
     assert r["valid"], r["outside_range"]
     bad = savitsky_brown(mass=mass, length=L, beam=B, beta_deg=20, trim_deg=9, speed=U, h13=0.1 * B, rho=1000)
     assert not bad["valid"] and set(bad["outside_range"]) == {"trim_deg", "H13/b"}
+
+
+def _impact_record(seed=3, n=60, Te=0.5, dt=0.002, swell_mean=-0.4):
+    """A synthetic bow-acceleration record: n impacts (sharp pulses of known heights, one per
+    encounter cycle at a jittered spacing) between which the hull is in its flight and re-entry
+    phase (a wave-frequency swing about -0.4 g, as a planing bow's record), plus a fast wiggle
+    that makes hundreds of small local maxima (as a sampled strip-theory record has)."""
+    rng = np.random.default_rng(seed)
+    gaps = Te * (1.0 + 0.3 * (rng.random(n) - 0.5))
+    times = 1.0 + np.cumsum(gaps)
+    heights = 1.0 + 2.0 * rng.random(n)
+    t = np.arange(0.0, times[-1] + 1.0, dt)
+    a = swell_mean + 0.3 * np.sin(2 * np.pi * np.interp(t, np.concatenate([[0.0], times]), np.arange(n + 1)) - 1.0)
+    for tc, hgt in zip(times, heights):
+        a += hgt * np.exp(-0.5 * ((t - tc) / 0.006) ** 2)
+    a += 0.05 * np.sin(2 * np.pi * 40.0 * t)
+    return t, a, heights
+
+
+def test_one_impact_per_encounter():
+    from planing.analysis.statistics import all_positive_maxima, impact_statistics, impacts_per_encounter
+    t, a, heights = _impact_record()
+    pk = impacts_per_encounter(t, a, 0.5)
+    # every impact found once, none twice, at its height (the swell adds -0.4 + 0.3 sin(-1) there)
+    assert pk.size == len(heights)
+    assert np.max(np.abs(np.sort(pk) - np.sort(heights + (-0.4 + 0.3 * np.sin(-1.0))))) < 0.06
+    st = impact_statistics(pk)
+    assert st["impacts"] == pk.size and st["impact_tenth_highest"] >= st["impact_significant"] >= st["impact_mean"]
+    # on a swell about zero, every positive local maximum (each wiggle) is many more and a much lower
+    # mean: not the impacts; the impact count stays within one per half encounter period
+    t, a, heights = _impact_record(swell_mean=0.0)
+    pk = impacts_per_encounter(t, a, 0.5)
+    allm = all_positive_maxima(a)
+    assert len(heights) <= pk.size <= 2 * len(heights) + 2
+    assert allm.size > 10 * len(heights) and allm.mean() < 0.5 * np.mean(heights)

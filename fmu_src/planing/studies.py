@@ -16,7 +16,8 @@ from tqdm import tqdm
 from . import plots
 from .analysis.calm import calm_water_sweep
 from .analysis.response import rao_dataset, rao_sweep, steady_response
-from .analysis.statistics import impact_peaks
+from .analysis.statistics import (all_positive_maxima, impact_statistics, impacts_per_encounter,
+                                  peak_encounter_period)
 from .constants import speed_from_v_over_sqrtL, v_over_sqrtL
 from .scenario import Scenario
 from .simulate import run, running_attitude, write_dataset
@@ -152,12 +153,13 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
     else:
         t0 = max(settle, model.options.ramp_time)
         sel = ds.where(ds.time >= t0, drop=True)
-        s["statistics"] = peak_statistics(sel)
-        s["seed_statistics"] = irregular_study(sc, out, ds, t0, att)
+        Te = peak_encounter_period(waves, sc.speed, sc.hull.water.gravity)
+        s["statistics"] = peak_statistics(sel, Te)
+        s["seed_statistics"] = irregular_study(sc, out, ds, t0, att, Te)
     return s
 
 
-def irregular_study(sc, out: Path, ds, t0: float, att) -> dict:
+def irregular_study(sc, out: Path, ds, t0: float, att, Te: float) -> dict:
     """The seed's irregular-sea statistics (CLH fits of the motions, exponential fits of the
     impacts) for the run's seed and, in parallel, for every seed of [run] seeds; the
     seed-to-seed scatter; Savitsky & Brown (1976) beside them."""
@@ -166,7 +168,8 @@ def irregular_study(sc, out: Path, ds, t0: float, att) -> dict:
     from .verification.sweep import run_sweep
 
     B = sc.hull.beam
-    stats = {"seed " + str(sc.table("sea").get("seed", 0)): irregular_statistics(ds, beam=B, t_start=t0)}
+    stats = {"seed " + str(sc.table("sea").get("seed", 0)): irregular_statistics(ds, beam=B, t_start=t0,
+                                                                                 encounter_period=Te)}
     seeds = [int(x) for x in sc.table("run").get("seeds", [])]
     if seeds and sc.path is not None:
         dur = float(sc.table("run").get("duration", 300.0))
@@ -176,7 +179,8 @@ def irregular_study(sc, out: Path, ds, t0: float, att) -> dict:
             import xarray as xr
             d = xr.Dataset({k: ("time", r[k]) for k in ("zG", "theta", "a_cg", "a_bow")},
                            coords={"time": r["time"]})
-            stats[key.replace("seed", "seed ").lstrip()] = irregular_statistics(d, beam=B, t_start=t0)
+            stats[key.replace("seed", "seed ").lstrip()] = irregular_statistics(d, beam=B, t_start=t0,
+                                                                                encounter_period=Te)
     keys = [("heave_over_2B", "maxima", "p50"), ("heave_over_2B", "maxima", "p90"), ("pitch_deg", "maxima", "p50"),
             ("pitch_deg", "maxima", "p90"), ("a_cg_g", None, "mean"), ("a_cg_g", None, "p90"),
             ("a_bow_g", None, "mean"), ("a_bow_g", None, "p90"), ("a_bow_g", None, "significant"),
@@ -197,20 +201,26 @@ def irregular_study(sc, out: Path, ds, t0: float, att) -> dict:
     return {"per_seed": stats, "scatter": scatter, "savitsky_brown_1976": sb}
 
 
-def peak_statistics(ds) -> dict:
-    """Plain statistics of an irregular record: mean, std, extremes; acceleration peaks
-    (local maxima above 0) with their mean, significant (1/3) and 1/10-highest values."""
+def peak_statistics(ds, encounter_period: float) -> dict:
+    """Plain statistics of an irregular record: mean, std, extremes; the impact accelerations (one
+    peak per encounter, as Fridsma 1971 and Savitsky & Brown 1976 count them) with their count,
+    mean, median, 90 % value, significant and 1/10-highest values, in g; and, under
+    ``all_maxima``, the same of every positive local maximum (every wiggle: not the impacts)."""
     out = {}
     for k, scale in (("heave", 1.0), ("theta_deg", 1.0)):
         v = ds[k].values * scale
         out[k] = {"mean": float(v.mean()), "std": float(v.std()), "max": float(v.max()), "min": float(v.min())}
+    t = ds.time.values
     for k in ("a_cg", "a_bow"):
-        pk = np.sort(impact_peaks(ds[k].values))[::-1]
-        n = pk.size
-        out[k] = {"peaks": int(n), "mean_peak_g": float(pk.mean()) if n else 0.0,
-                  "significant_g": float(pk[: max(n // 3, 1)].mean()) if n else 0.0,
-                  "tenth_highest_g": float(pk[: max(n // 10, 1)].mean()) if n else 0.0,
-                  "max_g": float(pk[0]) if n else 0.0}
+        a = ds[k].values
+        st = {f"{x}_g" if x != "impacts" else x: v
+              for x, v in impact_statistics(impacts_per_encounter(t, a, encounter_period)).items()}
+        allm = impact_statistics(all_positive_maxima(a))
+        st["all_maxima"] = {"peaks": allm["impacts"], "mean_g": allm["impact_mean"],
+                            "significant_g": allm["impact_significant"],
+                            "tenth_highest_g": allm["impact_tenth_highest"], "max_g": allm["impact_max"]}
+        st["encounter_period_s"] = encounter_period
+        out[k] = st
     return out
 
 

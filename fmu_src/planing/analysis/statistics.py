@@ -15,7 +15,11 @@ through the origin and (X_mean, y_mean) on the X-y "probability paper"; its slop
 sqrt(m0).  The values with 50% and 90% probability of not being exceeded are that slope times
 y(0.5), y(0.9).
 
-Accelerations.  Impact peaks follow the exponential distribution (seed 4.14-4.15)
+Accelerations.  One impact peak per wave encounter (Fridsma 1971; Savitsky & Brown 1976: the
+average of the peak accelerations of the impacts, one per encounter), found by
+:func:`impacts_per_encounter`; every local maximum of the record (each wiggle of a sampled
+signal) is a different, much larger and lower set, kept as ``all_maxima``.
+Impact peaks follow the exponential distribution (seed 4.14-4.15)
 ``P(eta) = 1 - exp(-eta/eta_mean)``: the 50% and 90% values are eta_mean ln 2 and eta_mean ln 10,
 the significant (mean of the 1/3 highest) eta_mean (1 + ln 3) and the 1/10-highest
 eta_mean (1 + ln 10).
@@ -106,10 +110,51 @@ def motion_statistics(x: np.ndarray) -> dict:
             "minima": fit_clh(mean - mn)}
 
 
-def impact_peaks(a: np.ndarray) -> np.ndarray:
-    """Positive (upward) peaks of an acceleration record: local maxima above zero."""
+def all_positive_maxima(a: np.ndarray) -> np.ndarray:
+    """Every positive local maximum of an acceleration record (each wiggle counts: NOT the
+    impacts; see :func:`impacts_per_encounter`)."""
     mx, _ = extremes(a)
     return mx[mx > 0]
+
+
+def impacts_per_encounter(t: np.ndarray, a: np.ndarray, encounter_period: float, *,
+                          min_separation: float = 0.5) -> np.ndarray:
+    """One peak per impact, as Fridsma (1971) and Savitsky & Brown (1976) count them.
+
+    An impact is a positive (upward) acceleration peak that is the largest of the record within
+    ``min_separation`` encounter periods on either side (scipy.signal.find_peaks with that
+    distance): at most one per half encounter cycle, so the wiggles of a sampled record and the
+    secondary maxima of one impact do not count.  ``encounter_period``: of the regular wave, or
+    of the spectral peak in an irregular sea (:func:`peak_encounter_period`)."""
+    from scipy import signal
+    t = np.asarray(t, dtype=float)
+    a = np.asarray(a, dtype=float)
+    if t.size < 3 or not encounter_period > 0:
+        return np.zeros(0)
+    dt = float(np.median(np.diff(t)))
+    distance = max(1, int(round(min_separation * encounter_period / dt)))
+    idx, _ = signal.find_peaks(a, height=0.0, distance=distance)
+    return a[idx]
+
+
+def peak_encounter_period(waves, speed: float, g: float) -> float:
+    """Encounter period of the most energetic wave component (the spectral peak), s."""
+    j = int(np.argmax(waves.a))
+    we = abs(waves.omega[j] + waves.omega[j] ** 2 / g * speed * math.cos(waves.heading[j]))
+    return 2 * math.pi / we if we > 0 else float("nan")
+
+
+def impact_statistics(peaks: np.ndarray) -> dict:
+    """Count, mean, median, 90 % value, significant (1/3-highest) and 1/10-highest of impact peaks
+    (from the data), in the units of the record."""
+    p = np.sort(np.asarray(peaks, dtype=float))[::-1]
+    n = p.size
+    if n == 0:
+        return {"impacts": 0, "impact_mean": 0.0, "impact_p50": 0.0, "impact_p90": 0.0, "impact_significant": 0.0,
+                "impact_tenth_highest": 0.0, "impact_max": 0.0}
+    return {"impacts": int(n), "impact_mean": float(p.mean()), "impact_p50": float(np.quantile(p, 0.5)),
+            "impact_p90": float(np.quantile(p, 0.9)), "impact_significant": float(p[: max(n // 3, 1)].mean()),
+            "impact_tenth_highest": float(p[: max(n // 10, 1)].mean()), "impact_max": float(p[0])}
 
 
 def fit_exponential(peaks: np.ndarray) -> dict:
@@ -131,15 +176,20 @@ def fit_exponential(peaks: np.ndarray) -> dict:
             "max": float(p[0])}
 
 
-def irregular_statistics(ds, *, beam: float, t_start: float = 0.0) -> dict:
+def irregular_statistics(ds, *, beam: float, t_start: float = 0.0, encounter_period: float) -> dict:
     """The seed's irregular-sea statistics of a record: pitch in degrees, heave / (2 B)... as the
-    seed normalises them (heave divided by twice the beam), accelerations in g."""
+    seed normalises them (heave divided by twice the beam), accelerations in g: the exponential
+    fit of the impact peaks (one per encounter), and of every positive maximum (``all_maxima``)."""
     sel = ds.time.values >= t_start
     heave = -ds.zG.values[sel] / (2.0 * beam)
     pitch = np.degrees(ds.theta.values[sel])
     out = {"heave_over_2B": motion_statistics(heave), "pitch_deg": motion_statistics(pitch)}
+    t = ds.time.values[sel]
     for k in ("a_cg", "a_bow"):
-        out[f"{k}_g"] = fit_exponential(impact_peaks(ds[k].values[sel]))
+        a = ds[k].values[sel]
+        out[f"{k}_g"] = fit_exponential(impacts_per_encounter(t, a, encounter_period))
+        out[f"{k}_g"]["all_maxima"] = {x: v for x, v in fit_exponential(all_positive_maxima(a)).items()
+                                       if not x.startswith("paper_")}
     return out
 
 
