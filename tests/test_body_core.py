@@ -30,7 +30,7 @@ from harness import Slave, python_slave
 NON_DEFAULT = {"cm_law": "vorus", "k_ar": 0.4, "cdc": 1.0, "abf": 0.3, "transom_correction": False,
                "dmdx": "by_parts", "ramp_time": 2.5, "heel": 0.05, "roll_damping": "linear_quadratic",
                "roll_damping_linear": 0.5, "roll_damping_quadratic": 0.1, "roll_added_inertia": "brown_klosinski",
-               "roll_pile_up": "each_side", "dofs": ("heave", "roll", "pitch"), "ns": 60, "dt": 0.001,
+               "roll_pile_up": "each_side", "stop_on_deck_wetting": True, "dofs": ("heave", "roll", "pitch"), "ns": 60, "dt": 0.001,
                "integrator": "rkf45", "tolerance": 1e-6}
 SCENARIO_VALUES = {o.scenario_key: (math.degrees(NON_DEFAULT[o.name]) if o.degrees else
                                     list(NON_DEFAULT[o.name]) if o.kind == "dofs" else NON_DEFAULT[o.name])
@@ -58,6 +58,7 @@ def _kernel_sees(model: Model, marcher=None, numerics=None):
     assert model.m.p[L.P_HEEL] == pytest.approx(NON_DEFAULT["heel"], rel=1e-15)   # (via degrees in a scenario)
     assert model.m.p[L.P_ROLL_DAMP] == 2 and model.m.p[L.P_ROLL_BL] == 0.5 and model.m.p[L.P_ROLL_BQ] == 0.1
     assert model.m.p[L.P_ROLL_INERTIA] == 1.0 and model.m.law.larger_pile_up == 0.0
+    assert model.m.p[L.P_STOP_DECK] == 1.0
     if marcher is not None:
         numerics = {"dt": marcher.dt, "integrator": marcher.method, "tolerance": marcher.tol}
     assert numerics == {k: NON_DEFAULT[k] for k in ("dt", "integrator", "tolerance")}
@@ -103,7 +104,7 @@ def test_every_option_reaches_the_kernel_through_planing_verify(tmp_path):
 BAD = {"cm_law": "magic", "k_ar": 1.5, "cdc": 3.0, "abf": -0.1, "transom_correction": 1, "dmdx": "diff",
        "ramp_time": -1.0, "heel": 45.0, "roll_damping": "lots", "roll_damping_linear": -1.0,
        "roll_damping_quadratic": float("nan"), "roll_added_inertia": "guess", "roll_pile_up": "none",
-       "dofs": ["heave", "yaw"], "ns": 5, "dt": 0.0, "integrator": "euler", "tolerance": 1.0}
+       "dofs": ["heave", "yaw"], "stop_on_deck_wetting": "yes", "ns": 5, "dt": 0.0, "integrator": "euler", "tolerance": 1.0}
 
 
 @pytest.mark.parametrize("name", sorted(OPTIONS))

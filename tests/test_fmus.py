@@ -217,8 +217,8 @@ def test_leaving_the_validity_discards_the_step_with_the_reason(fmus):
     with pytest.raises(FMICallException) as e:
         for k in range(1000):
             sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
-    assert "Discard" in str(e.value) or "2" in str(e.value)
-    assert any("water over the deck" in m for _, _, m in sl.log), sl.log
+    assert e.value.status == 2                 # fmi2Discard
+    assert any("hull submerged" in m for _, _, m in sl.log), sl.log
     assert np.isfinite(sl.get("zG"))
     sl.free()
 

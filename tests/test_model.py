@@ -150,3 +150,21 @@ def test_bad_run_inputs_are_refused(fridsma_b):
     with pytest.raises(DefinitionError, match="integrator"):
         m = calm(fridsma_b)
         integrate(m, m.layout.state(theta=0.07), 0.0, 0.002, 10, method="euler")
+
+
+def test_deck_wetting_is_an_event_unless_asked_to_stop(fridsma_b):
+    """Water over the deck is recorded (count, first time, deepest, where) and the run goes on;
+    with stop_on_deck_wetting the run stops there with the reason."""
+    h = replace(fridsma_b, depth=0.075)            # a low freeboard: the transom deck dips in these waves
+    w = regular_wave(0.2 * h.beam, wavelength=3 * h.length)
+    att = running_attitude(calm(h))
+    ds = run(Model(h, 40, h.design_speed, w, ModelOptions(ramp_time=1.0)), 8.0, attitude=att, record_dt=0.01)
+    assert ds.time.values[-1] == pytest.approx(8.0)
+    ev = ds.attrs["deck_wetting_events"]
+    assert ev >= 2 and ds.attrs["deck_wetting_steps"] >= ev and ds.attrs["deck_wetting_deepest_m"] > 0
+    assert 0.0 < ds.attrs["deck_wetting_first_time_s"] <= ds.attrs["deck_wetting_deepest_time_s"] <= 8.0
+    assert 0.0 <= ds.attrs["deck_wetting_deepest_x_from_transom_m"] < h.length
+    m = Model(h, 40, h.design_speed, w, ModelOptions(ramp_time=1.0, stop_on_deck_wetting=True))
+    with pytest.raises(SimulationInvalid, match=r"t = .* s: water over the deck") as e:
+        run(m, 8.0, attitude=att, record_dt=0.01)
+    assert e.value.t == pytest.approx(ds.attrs["deck_wetting_first_time_s"], abs=1e-9)

@@ -123,6 +123,8 @@ MODEL_OPTIONS = (
            "5.16", unit="N m s^2", lo=0.0),
     Option("roll_added_inertia", "choice", "strip", "roll added inertia: the half sections' own, or Brown & "
            "Klosinski's empirical value instead", "2.11, 5.62", choices=("strip", "brown_klosinski")),
+    Option("stop_on_deck_wetting", "boolean", False, "stop the run when water passes over the deck; else record "
+           "the wettings (times, count, deepest) and go on with vertical-sided sections above the chine", ""),
     Option("roll_pile_up", "choice", "larger_deadrise", "pile-up of the half sections: both at the larger "
            "effective deadrise (the seed's 5.25) or each at its own", "5.25-5.26",
            choices=("larger_deadrise", "each_side")),
@@ -158,6 +160,7 @@ class ModelOptions:
     roll_damping_linear: float = 0.0
     roll_damping_quadratic: float = 0.0
     roll_added_inertia: str = "strip"
+    stop_on_deck_wetting: bool = False
     roll_pile_up: str = "larger_deadrise"
     drag_lever: float | None = None  # m below the CG; default the VCG (line of action on the keel)
     force_ext: float = 0.0           # N, + down

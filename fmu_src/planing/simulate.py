@@ -95,6 +95,8 @@ def running_attitude(model: Model, *, t_settle: float = 20.0, dt: float = 0.002)
         best = (sol.x, r, "march")
     x, r, how = best
     why = calm.validity(1e6, y_of(x))
+    if not why and calm.options.heel and calm.deck_submergence(1e6, y_of(x)) > 0:
+        why = "the heel puts a deck edge under water"
     require(not why, "model.heel_deg" if calm.options.heel else "running attitude",
             round(math.degrees(calm.options.heel), 6) if calm.options.heel else x.tolist(),
             f"an attitude inside the model's validity (at the running attitude: {why})")
@@ -153,7 +155,19 @@ def run(model: Model, t_end: float, *, dt: float = 0.002, method: str = "rk4", t
     ds = to_dataset(rec, model, method, dt, attitude)
     ds.attrs["substeps"] = int(counter[0])
     ds.attrs["rejected_steps"] = int(counter[1])
+    dw = marcher.deck_wetting()
+    ds.attrs["deck_wetting_events"] = dw["events"]
+    if dw["events"]:
+        ds.attrs.update({f"deck_wetting_{k}": v for k, v in dw.items() if k != "events"})
     return ds
+
+
+def deck_wetting_summary(ds) -> dict:
+    """The deck wettings a run recorded (planing.dynamics.model.Marcher.deck_wetting)."""
+    out = {"events": int(ds.attrs.get("deck_wetting_events", 0))}
+    out.update({k[len("deck_wetting_"):]: v for k, v in ds.attrs.items()
+                if k.startswith("deck_wetting_") and k != "deck_wetting_events"})
+    return out
 
 
 def to_dataset(rec: np.ndarray, model: Model, method: str, dt: float, attitude: Attitude | None) -> xr.Dataset:

@@ -20,7 +20,7 @@ from .analysis.statistics import (all_positive_maxima, impact_statistics, impact
                                   peak_encounter_period)
 from .constants import speed_from_v_over_sqrtL, v_over_sqrtL
 from .scenario import Scenario
-from .simulate import run, running_attitude, write_dataset
+from .simulate import deck_wetting_summary, run, running_attitude, write_dataset
 
 
 def _progress(desc):
@@ -133,6 +133,7 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
     s["running_attitude"] = _attitude_summary(att)
     s["duration_s"] = dur
     s["substeps"] = ds.attrs.get("substeps")
+    s["deck_wetting"] = deck_wetting_summary(ds)
     s["waves"] = {"components": waves.n, "significant_height_m": waves.significant_height(),
                   "ramp_time_s": model.options.ramp_time}
     settle = float(sc.table("run").get("settle", 3 * model.options.ramp_time if not regular else 0.0))

@@ -26,9 +26,10 @@ from ..hydro.kinematics import heel_of, ramp, station_kinematics, wave_at
 from .assembly import acceleration_force, assemble, by_parts_terms, generalised_force
 from .layout import (K_DJ, K_DQ, K_H, K_J, K_Q, K_U, K_WMA, N_O, N_WK, O_A11, O_A12, O_A22, O_ABOW, O_ACG, O_AH,
                      O_APP, O_D, O_DIRR, O_ETA, O_FB, O_FCFD, O_FH, O_FH_REST, O_LK, O_MB, O_MCFD, O_MH, O_MH_REST,
-                     O_MROLL, O_MROLL_REST, O_QT, O_QZ, O_RES, O_SW, OUTPUT_SLOTS, P_BEAM, P_DMDX, P_FZ_EXT, P_G,
+                     O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X, O_DECK_STEPS, O_DECK_WET, O_MROLL,
+                     O_MROLL_REST, O_QT, O_QZ, O_RES, O_SW, OUTPUT_SLOTS, P_BEAM, P_DMDX, P_FZ_EXT, P_G,
                      P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NWAVE, P_PITCH_LIMIT, P_RAMP, P_RHO,
-                     P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_SINB0, P_U0, P_XACC, P_XD,
+                     P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD,
                      P_XG0, S_BC, S_CTR, S_DEPTH, S_SIDE, S_W, S_X)
 
 # The compiled body: section law parameters and its auxiliary array (tables), DoF positions, station data, waves (and the lateral
@@ -44,8 +45,9 @@ OUT_SLOTS = np.array(OUTPUT_SLOTS, dtype=np.int64)
 # validity codes of the planing model
 VALIDITY = {
     1: "pitch left the model's limit (|theta| > 34.4 deg): outside a planing hull's small-angle strip model",
-    2: "water over the deck: a section is submerged deeper than the hull depth, beyond a planing model",
+    2: "water over the deck: a section is submerged deeper than the hull depth (stop_on_deck_wetting = true)",
     3: "CG rose more than a hull length above the water: the hull was thrown clear",
+    5: "hull submerged: the water stands more than a hull depth over a deck edge, far beyond a planing model",
     4: "roll left the model's limit (the effective deadrise of a half section would vanish, or |phi| > 30 deg)",
 }
 
@@ -295,6 +297,25 @@ def record_prescribed(t, y, qdd, m, row):
 
 
 @njit(cache=True, fastmath=FAST)
+def deck_excess(y, m):
+    """The deepest water over a deck edge (m) and its strip (-1: the deck is dry), from the
+    submergences of the last evaluation: the deck edge of a strip's side stands
+    ``depth cos(phi) - side b_c sin(phi)`` above its keel."""
+    p, st, wk = m.p, m.st, m.wk
+    phi, _ = heel_of(y, m.dofs, p)
+    cphi = math.cos(phi)
+    sphi = math.sin(phi)
+    e_max = 0.0
+    i_max = -1
+    for i in range(st.shape[1]):
+        e = wk[K_H, i] - (st[S_DEPTH, i] * cphi - st[S_SIDE, i] * st[S_BC, i] * sphi)
+        if e > e_max:
+            e_max = e
+            i_max = i
+    return e_max, i_max
+
+
+@njit(cache=True, fastmath=FAST)
 def valid(t, y, m):
     """Validity of the planing model after a step (the submergences are those of the step's
     last evaluation): 0 inside, else a code of VALIDITY."""
@@ -304,12 +325,25 @@ def valid(t, y, m):
     phi, _ = heel_of(y, dofs, p)
     if abs(phi) > p[P_ROLL_LIMIT]:
         return 4
-    cphi = math.cos(phi)
-    sphi = math.sin(phi)
-    for i in range(st.shape[1]):
-        # the deck edge of the strip's side: depth cos(phi) - side b_c sin(phi) above the keel
-        if wk[K_H, i] > st[S_DEPTH, i] * cphi - st[S_SIDE, i] * st[S_BC, i] * sphi:
+    e_max, i_max = deck_excess(y, m)
+    if i_max >= 0 and e_max > st[S_DEPTH, i_max]:
+        return 5
+    if i_max >= 0:
+        if p[P_STOP_DECK] > 0.5:
             return 2
+        o = m.o   # deck wetting as an event: the section force above the chine is a vertical-sided one
+        if o[O_DECK_EVENTS] == 0.0:
+            o[O_DECK_FIRST_T] = t
+        if o[O_DECK_WET] == 0.0:
+            o[O_DECK_EVENTS] += 1.0
+        o[O_DECK_STEPS] += 1.0
+        o[O_DECK_WET] = 1.0
+        if e_max > o[O_DECK_MAX]:
+            o[O_DECK_MAX] = e_max
+            o[O_DECK_MAX_T] = t
+            o[O_DECK_MAX_X] = st[S_X, i_max] - st[S_X, 0]
+    else:
+        m.o[O_DECK_WET] = 0.0
     L = st[S_X, st.shape[1] - 1] - st[S_X, 0]
     if y[dofs.heave] < -L:
         return 3

@@ -147,7 +147,8 @@ P_BEAM = 24     # chine beam (m)
 P_SINB0 = 25    # sin of the deadrise at the transom (Brown & Klosinski)
 P_ROLL_LIMIT = 26   # |phi| beyond which the run stops (rad)
 P_OBLIQUE = 27  # 1 when a wave component has a lateral wave number (oblique seas)
-N_P = 28
+P_STOP_DECK = 28  # 1: water over the deck stops the run; 0: it is recorded as an event and the run goes on
+N_P = 29
 
 # --- per-station work rows (wk) ---------------------------------------------------------------
 K_H = 0        # submergence along z'
@@ -205,9 +206,17 @@ O_MROLL = 20  # the water's roll moment about the CG (hydrodynamic, drag, buoyan
 O_APP = 21    # hydrodynamic roll added inertia (kg m^2)
 O_MROLL_REST = 22   # O_MROLL without the added-mass (acceleration) part
 O_DIRR = 23   # the roll added inertia's change from the strips' (Brown & Klosinski instead), a DoF only
-O_AH = 24     # then the hydrodynamic mass matrix Ah (n x n, row-major) and the assembled right side
+# deck wetting as an event (written by the validity check after each step, kept across steps):
+O_DECK_STEPS = 24    # steps that ended with water over the deck somewhere
+O_DECK_EVENTS = 25   # separate wettings (dry -> wet transitions)
+O_DECK_FIRST_T = 26  # time of the first (s)
+O_DECK_MAX = 27      # the deepest: water depth over the deck edge (m)
+O_DECK_MAX_T = 28    # its time (s)
+O_DECK_MAX_X = 29    # its station, m forward of the transom
+O_DECK_WET = 30      # 1 while the deck is wet (the last step's)
+O_AH = 31     # then the hydrodynamic mass matrix Ah (n x n, row-major) and the assembled right side
               # B0 (n) of the body's n DoFs: o[O_AH + a n + b], o[O_AH + n n + a]
-N_O = 24      # slots before O_AH (o has N_O + n (n + 1) slots)
+N_O = 31      # slots before O_AH (o has N_O + n (n + 1) slots)
 
 # recorded outputs after the state and its accelerations: (name, unit, description, o slot)
 _OUTPUTS = [

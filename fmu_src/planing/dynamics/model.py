@@ -24,10 +24,11 @@ from ..options import ModelOptions
 from ..sea import WaveComponents
 from . import eom
 from . import integrators as I
-from .layout import (HEAVE_PITCH, K_FH, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_DMDX, P_FZ_EXT,
+from .layout import (HEAVE_PITCH, K_FH, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
+                     O_DECK_STEPS, O_DECK_WET, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_DMDX, P_FZ_EXT,
                      P_G, P_HEEL, P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NU, P_NWAVE, P_OBLIQUE,
                      P_PITCH_LIMIT, P_RAMP, P_RHO, P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT,
-                     P_SINB0, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_BETA, S_CTR, S_DCTR, S_DEPTH, S_SIDE, S_SIDEW, S_W,
+                     P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_BETA, S_CTR, S_DCTR, S_DEPTH, S_SIDE, S_SIDEW, S_W,
                      S_X, S_YW, S_ZK, StateLayout, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE)
 
 ROLL_DAMPING = {"none": 0, "brown_klosinski": 1, "linear_quadratic": 2}
@@ -132,6 +133,7 @@ class Model:
         p[P_BEAM] = h.beam
         p[P_SINB0] = math.sin(float(self._stations["beta"][0]))
         p[P_ROLL_LIMIT] = self.roll_limit
+        p[P_STOP_DECK] = 1.0 if o.stop_on_deck_wetting else 0.0
         self.wl = np.zeros((2, self.wv.shape[1], k * self.ns))
         self.m = eom.allocate(law_params, np.ascontiguousarray(law_aux, dtype=float), self.layout.kernel, st,
                               self.wv, self.wl, p)
@@ -266,6 +268,12 @@ class Model:
         self.sectional_loads(t, y, accelerations)
         return self.m.wk[K_FH].reshape(self.nsides, self.ns).copy()
 
+    def deck_submergence(self, t: float, y) -> float:
+        """The deepest water over a deck edge at (t, y), m (0: the deck is dry)."""
+        y = self._y(y)
+        self.derivatives(t, y)
+        return float(eom.deck_excess(y, self.m)[0])
+
     def validity(self, t: float, y) -> str:
         """'' when the state is inside the model's validity, else the reason (evaluates at y)."""
         y = self._y(y)
@@ -294,6 +302,16 @@ class Marcher:
         self.tol = float(tol)
         self.hist, self.nhist, self.counter = I.new_integrator_state(self.y.size)
         self._y_prev = np.zeros_like(self.y)
+        model.m.o[O_DECK_STEPS:O_DECK_WET + 1] = 0.0     # a new run: no deck wetting yet
+
+    def deck_wetting(self) -> dict:
+        """The deck wettings of this run so far: count of separate wettings, steps wet, first time,
+        the deepest (water over the deck edge, m; its time and station from the transom)."""
+        o = self.model.m.o
+        return {"events": int(o[O_DECK_EVENTS]), "steps": int(o[O_DECK_STEPS]),
+                "first_time_s": float(o[O_DECK_FIRST_T]) if o[O_DECK_EVENTS] else None,
+                "deepest_m": float(o[O_DECK_MAX]), "deepest_time_s": float(o[O_DECK_MAX_T]) if o[O_DECK_EVENTS] else None,
+                "deepest_x_from_transom_m": float(o[O_DECK_MAX_X]) if o[O_DECK_EVENTS] else None}
 
     def march(self, n_steps: int, rec_every: int, rec, rec_first: bool = True):
         """March n_steps of dt, recording every rec_every steps into rec; (status, done, code)."""
