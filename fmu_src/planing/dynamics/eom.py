@@ -88,7 +88,7 @@ def _solve(A, b, n, out):
         out[c] = s / A[c, c]
 
 
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True, fastmath=FAST, inline="always")
 def roll_terms(dofs, jr, st, p, wk, Am, Bv, phi, phid, Lk, by_parts):
     """The roll moment of the strips (the roll DoF's generalised force, or, for a fixed heel, the
     spare roll rows'), the roll damping (seed 5.16's B_phi: Brown & Klosinski 1995, seed 2.12, or
