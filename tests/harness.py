@@ -31,6 +31,13 @@ class Slave:
              "String": self.s.setString}[v.type]
         f([v.valueReference], [value])
 
+    def get_any(self, name):
+        """Any variable's value (Real, Integer, Boolean or String) by name."""
+        v = self.v[name]
+        f = {"Real": self.s.getReal, "Integer": self.s.getInteger, "Boolean": self.s.getBoolean,
+             "String": self.s.getString}[v.type]
+        return f([v.valueReference])[0]
+
     def get(self, *names):
         out = []
         for n in names:

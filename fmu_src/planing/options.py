@@ -134,8 +134,7 @@ MODEL_OPTIONS = (
 NUMERICS = (
     Option("dofs", "dofs", ("heave", "pitch"), "degrees of freedom: heave and pitch, and optionally roll", "3.1, 5.3"),
     Option("ns", "integer", 80, "number of sections Ns", "3.3 (Tables 3.3-3.8)", lo=10, hi=2000, fmu="Ns"),
-    Option("dt", "real", 0.002, "time step of the integrator", "3.3 (Tables 3.3-3.8)", unit="s", lo=0.0, hi=0.05,
-           lo_open=True),
+    Option("dt", "real", 0.002, "time step of the integrator", "3.3 (Tables 3.3-3.8)", unit="s", lo=1e-6, hi=0.05),
     Option("integrator", "choice", "rk4", "time integrator", "B.8", choices=tuple(METHODS)),
     Option("tolerance", "real", 0.0, "rkm/rkf45 step halving tolerance; 0 = fixed step", "B.8.5", lo=0.0, hi=1.0,
            hi_open=True),

@@ -75,6 +75,7 @@ class PlaningSlave(Fmi2Slave):
         self.meta: dict[str, dict] = {}
         self.refused: dict[str, str] = {}   # variable -> message of a refused value still standing
         self.fault = ""                      # why initialisation failed ('' when it did not)
+        self.started = False                 # after exit_initialization_mode: fixed parameters are fixed
 
     # --- declarations ------------------------------------------------------------------------------
     def declare(self, kind, name, causality, *, getter, setter=None, start=None, unit=None, lo=None, hi=None,
@@ -103,6 +104,11 @@ class PlaningSlave(Fmi2Slave):
               description=""):
         """A parameter stored in self.<attr>, validated when set."""
         def setter(v, attr=attr, name=name):
+            if self.started and v != getattr(self, attr):
+                # a fixed parameter outside configuration / initialisation (FMI 2.0, 4.2.4): refused, not applied
+                self.log(f"{self.instance_name}: {name} = {v!r} refused: a fixed parameter cannot change after "
+                         f"initialisation (it stays {getattr(self, attr)!r})", Fmi2Status.error)
+                return
             if self._check(name, v, kind, lo, hi, lo_open, hi_open, choices):
                 setattr(self, attr, v)
         self.declare(kind, name, "parameter", getter=lambda attr=attr: getattr(self, attr), setter=setter,
@@ -135,15 +141,17 @@ class PlaningSlave(Fmi2Slave):
         """exit_initialization_mode of every slave: refuse to start with refused values, run
         build(), and record (and log) why when it cannot; True when the instance may step."""
         self.fault = ""
+        self.started = True
         if self.refused:
             self.fault = f"initialisation with refused values: {self.refused_inputs()}"
         else:
             try:
                 build()
-            except (DefinitionError, ValueError, OSError) as e:
+            except (DefinitionError, ValueError, OSError, ArithmeticError, RuntimeError) as e:
+                # (RuntimeError: a running attitude or start outside the model's validity)
                 self.fault = f"initialisation failed: {e}"
         if self.fault:
-            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
+            self.log(f"{self.instance_name}: {self.fault}; every step will be refused", Fmi2Status.error)
         return not self.fault
 
     def blocked(self) -> str:

@@ -19,6 +19,7 @@ A subclass provides the body: ``make_model()`` (a :class:`planing.dynamics.model
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +33,7 @@ from ..sea import WaveComponents
 from .base import NMAX_WAVES, WAVE_FIELDS, PlaningSlave
 
 N_SECTIONS = 9  # sectional-load output stations (a build option: planing.fmus.build --sections)
+MAX_SUBSTEPS = 1_000_000   # internal steps one communication step may hold (a longer one is refused)
 
 SI_UNITS = {"m": "m", "rad": "rad", "m/s": "m/s", "rad/s": "rad/s", "m/s^2": "m/s2", "rad/s^2": "rad/s2",
             "g": "m/s2", "N": "N", "N m": "N.m", "m^2": "m2", "kg": "kg", "kg m": "kg.m", "kg m^2": "kg.m2",
@@ -72,6 +74,7 @@ class BodySlave(PlaningSlave):
         self.time = 0.0
         self.xG = 0.0
         self._set_row(lay)
+        self._gen = {}
         self._held = {"phi": lambda: float(self.heel), "phi_dot": lambda: 0.0, "phi_ddot": lambda: 0.0}
         self.sections = np.zeros(self.n_sections)
         self._dirty = True            # outputs (row) must be recomputed before they are read
@@ -186,6 +189,7 @@ class BodySlave(PlaningSlave):
     def _set_row(self, layout):
         """The record row of a layout, and where each recorded name sits in it (-1: held)."""
         self.row = np.zeros(layout.n_cols)
+        self._row_new = np.zeros(layout.n_cols)
         self._row2d = self.row[None, :]   # the march's one-row record buffer (a view of row)
         names = {n for n, _, _ in layout.columns}
         self._col = {n: (layout.column(n) if n in names else -1) for n, _, _ in self.layout.columns}
@@ -224,8 +228,11 @@ class BodySlave(PlaningSlave):
             return self.discard(self.blocked())
         if self.model is None:
             return self.discard("do_step before exit_initialization_mode")
-        if not step_size > 0:
-            return self.discard(f"communication step {step_size!r} must be > 0")
+        if not (math.isfinite(step_size) and step_size > 0):
+            return self.discard(f"communication step {step_size!r} must be finite and > 0")
+        if step_size > MAX_SUBSTEPS * self.dt:
+            return self.discard(f"communication step {step_size!r} s holds more than {MAX_SUBSTEPS} internal steps "
+                                f"of dt = {self.dt!r} s: take shorter communication steps")
         if self._inputs_dirty:
             self._sync_inputs()
         t = self.time
@@ -254,11 +261,19 @@ class BodySlave(PlaningSlave):
         if self.model is None:
             return
         self._sync_inputs()
+        row = self._row_new
         if self.mode == "free":
-            self.model.record_row(self.time, self.marcher.y, self.row)
+            self.model.record_row(self.time, self.marcher.y, row)
         else:
             y, qdd = self._prescribed_motion()
-            self.model.prescribed_row(self.time, y, qdd, self.row)
+            self.model.prescribed_row(self.time, y, qdd, row)
+        gen = self.model.generalised_forces()
+        if np.all(np.isfinite(row)) and all(math.isfinite(v) for v in gen.values()):
+            self.row[:] = row
+            self._gen = gen
+        else:   # never NaN: the outputs stay at the last good point
+            self.log(f"{self.instance_name}: t = {self.time:.6g} s: the inputs give non-finite outputs; they stay "
+                     "at the last good point", Fmi2Status.warning)
         self._sections_dirty = True
         self._dirty = False
 
@@ -278,7 +293,7 @@ class BodySlave(PlaningSlave):
     def _extra(self, name):
         if self._dirty:
             self._refresh()
-        return self.model.generalised_forces()[name] if self.model is not None else 0.0
+        return self._gen.get(name, 0.0)
 
     def _section(self, k):
         if self._dirty:
@@ -292,7 +307,9 @@ class BodySlave(PlaningSlave):
             else:
                 y, qdd = self._prescribed_motion()
                 f = m.sectional_loads(self.time, y, qdd)
-            self.sections[:] = np.interp(self.section_x, m.x, f)
+            f = np.interp(self.section_x, m.x, f)
+            if np.all(np.isfinite(f)):       # else they stay at the last good point
+                self.sections[:] = f
             self._sections_dirty = False
         return float(self.sections[k])
 
@@ -305,6 +322,11 @@ class BodySlave(PlaningSlave):
         return s
 
     def _set_fmu_state(self, state):
+        if not isinstance(state, dict) or "__bad__" in state:
+            why = state.get("__bad__") if isinstance(state, dict) else "not a state"
+            self.fault = f"a state that is not this FMU's was set: {why}"
+            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
+            return
         try:
             self.time = float(state["time"])
             self.xG = float(state["xG"])
@@ -336,4 +358,7 @@ class BodySlave(PlaningSlave):
 
     @staticmethod
     def _fmu_state_from_bytes(data):
-        return json.loads(data.decode())
+        try:
+            return json.loads(bytes(data).decode())
+        except (ValueError, UnicodeDecodeError, TypeError):
+            return {"__bad__": "a serialised state that is not this FMU's (not its JSON)"}
