@@ -319,7 +319,7 @@ def deck_excess(y, m):
 def valid(t, y, m):
     """Validity of the planing model after a step (the submergences are those of the step's
     last evaluation): 0 inside, else a code of VALIDITY."""
-    p, st, wk, dofs = m.p, m.st, m.wk, m.dofs
+    p, st, dofs = m.p, m.st, m.dofs
     if abs(y[dofs.pitch]) > p[P_PITCH_LIMIT]:
         return 1
     phi, _ = heel_of(y, dofs, p)
