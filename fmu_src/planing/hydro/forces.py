@@ -39,7 +39,7 @@ def apply_section_law(law, aux, jr, st, p, wk, phi, phid):
     ns = int(p[P_NS])
     i_fore0 = -1
     i_fore1 = -1
-    if int(p[P_NSIDE]) == 1:      # whole sections: the upright body
+    if int(p[P_NSIDE]) == 1:      # whole sections, the upright body: its own loop (it vectorises)
         for i in range(st.shape[1]):
             wet, ma, madot, kcfd, fb, girth, _, _ = section_state(law, aux, st, i, wk[K_H, i], wk[K_HDOT, i], 0.0, 0.0,
                                                                   rho, g)

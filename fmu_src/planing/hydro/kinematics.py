@@ -100,6 +100,7 @@ def waves_along_keel(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique,
         dph = kx * dxe
         cd = math.cos(dph)
         sd = math.sin(dph)
+        # two copies of the loop on purpose: the head-sea one has no lateral factor to apply
         if oblique:
             for k in range(ns):
                 i = i0 + k

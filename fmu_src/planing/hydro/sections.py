@@ -91,6 +91,8 @@ def half_section_state(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):  # prag
     return _HALVES[type(law)](law, aux, st, i, h, h_dot, phi, phi_dot, rho, g)
 
 
+# (a second overload written out, not made by a factory: numba keys its cache on a function's qualified
+# name and line, which two closures of one factory would share)
 @overload(half_section_state, jit_options={"cache": True, "fastmath": FAST}, inline="always")
 def _half_section_state(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
     impl = _HALVES.get(getattr(law, "instance_class", None))
