@@ -6,9 +6,9 @@ source file changes, not when a function it calls (in another file) does, so a c
 by another version of this package could silently run old code.  The cache therefore lives in
 a directory keyed by a hash of this package's sources, outside the package (per user:
 ``$XDG_CACHE_HOME/planing/numba/<hash>``, default ``~/.cache``): a changed or different copy of
-the package (an FMU's bundled copy included) never reads another's cache, and an unpacked FMU
-whose folder is deleted after each run still finds its compiled code.  ``NUMBA_CACHE_DIR``, when
-set, is respected as it is.
+the package (an FMU's bundled copy included) never reads another's cache.  (numba also keys a
+cached function by its source file's path, so an FMU unpacked into a new temporary folder each
+run still compiles on its first step.)  ``NUMBA_CACHE_DIR``, when set, is respected as it is.
 """
 from __future__ import annotations
 
