@@ -104,9 +104,12 @@ def test_instances_do_not_interfere(fmus, wave_b):
             r.append(x.get("zG", "theta", "a_bow"))
     for x in s:
         x.free()
-    assert np.array_equal(np.array(rows[0]), solo_b)
-    assert np.array_equal(np.array(rows[1]), solo_j)
-    assert np.array_equal(np.array(rows[2]), solo_b2)
+    # (to round-off: fast-math vectorised sums depend on each instance's array alignment in the
+    # last bits; interference would show at the millimetre level)
+    tol = np.array([1e-12, 1e-12, 1e-8])      # zG (m), theta (rad), a_bow (m/s^2)
+    assert np.all(np.max(np.abs(np.array(rows[0]) - solo_b), axis=0) < tol)
+    assert np.all(np.max(np.abs(np.array(rows[1]) - solo_j), axis=0) < tol)
+    assert np.all(np.max(np.abs(np.array(rows[2]) - solo_b2), axis=0) < tol)
     assert not np.allclose(solo_b, solo_b2)
 
 
@@ -127,7 +130,7 @@ def test_reset_and_run_again(fmus, wave_b):
             r.append(sl.get("zG", "theta"))
         runs.append(np.array(r))
     sl.free()
-    assert np.array_equal(runs[0], runs[1])
+    assert np.max(np.abs(runs[0] - runs[1])) < 1e-12   # (a reset instance has new arrays: round-off only)
 
 
 def test_state_rollback_and_serialisation(fmus, wave_b):

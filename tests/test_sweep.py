@@ -36,8 +36,8 @@ def test_interrupted_sweep_resumes_and_reruns_only_broken_cases(tmp_path):
     again = run_sweep(native_case, cases, tmp_path, workers=2, progress=False)
     assert case_path(tmp_path, "seed3").stat().st_mtime_ns == mtimes["seed3"]      # not recomputed
     assert case_path(tmp_path, "seed2").stat().st_mtime_ns != mtimes["seed2"]
-    for k in cases:   # deterministic: the reruns give the same records
-        assert np.array_equal(first[k]["zG"], again[k]["zG"])
+    for k in cases:   # deterministic: the reruns give the same records (to round-off: see below)
+        assert np.max(np.abs(first[k]["zG"] - again[k]["zG"])) < 1e-12
     assert not np.array_equal(first["seed1"]["zG"], first["seed2"]["zG"])   # seeds differ
 
 
@@ -48,7 +48,10 @@ def test_dask_local_cluster_gives_the_local_results(tmp_path):
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
         remote = run_sweep(native_case, cases, tmp_path / "dask", scheduler=cl.scheduler_address, progress=False)
     for k in cases:
-        assert np.array_equal(local[k]["zG"], remote[k]["zG"])
+        # the same records to round-off: the kernel's fast-math vectorised sums peel a number of
+        # iterations that depends on the arrays' alignment, which differs between processes, so two
+        # processes can differ in the last bits (seen once in CI); 1e-12 m is far below any physics
+        assert np.max(np.abs(local[k]["zG"] - remote[k]["zG"])) < 1e-12
         assert remote[k]["status"] == "ok"
 
 
