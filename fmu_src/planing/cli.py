@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import json
 import sys
 from pathlib import Path
@@ -49,6 +50,8 @@ def _fmu(args) -> int:
 
 
 def _bench(args) -> int:
+    if not (math.isfinite(args.duration) and 0 < args.duration <= 1e4):
+        raise DefinitionError(f"bench --duration = {args.duration!r}: must be a number in (0, 1e4] s")
     from .bench import fmu_bench
     from .bench import main as bench_main
 

@@ -181,6 +181,14 @@ def build_body(toml: Path, dest: Path | str, *, sections: int = 9) -> Path:
 
 def build_all(dest: Path | str = "build/fmus", *, sections: int = 9, only: list[str] | None = None) -> list[Path]:
     dest = Path(dest)
+    known = sorted([p.stem for p in models_dir().glob("*.toml")] + list(OTHERS))
+    if not (isinstance(sections, int) and 1 <= sections <= 64):
+        from ..checks import DefinitionError
+        raise DefinitionError(f"fmu build --sections = {sections!r}: must be an integer in [1, 64]")
+    unknown = sorted(set(only or []) - set(known))
+    if unknown:
+        from ..checks import DefinitionError
+        raise DefinitionError(f"fmu build --only {unknown}: not FMUs of this project; known: {known}")
     dest.mkdir(parents=True, exist_ok=True)
     out = []
     for toml in sorted(models_dir().glob("*.toml")):

@@ -1,0 +1,45 @@
+"""Bad command-line input: exit 2 with the field named and no traceback; summaries that strict JSON
+parsers read (no NaN).  Table-driven."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# (command-line arguments, text the message must hold)
+BAD_COMMANDS = [
+    (["fmu", "build", "--only", "Nope"], "fmu build --only ['Nope']: not FMUs of this project"),
+    (["fmu", "build", "--sections", "-3"], "fmu build --sections = -3: must be an integer in [1, 64]"),
+    (["bench", "--duration", "nan"], "bench --duration = nan: must be a number in (0, 1e4] s"),
+    (["bench", "--duration", "-1"], "bench --duration = -1.0: must be a number in (0, 1e4] s"),
+]
+
+
+@pytest.mark.parametrize("args, text", BAD_COMMANDS)
+def test_bad_commands_exit_2_naming_the_field(tmp_path, args, text):
+    p = subprocess.run([sys.executable, "-m", "planing.cli", *args, *(["-o", str(tmp_path)] if args[0] == "fmu"
+                                                                       else [])],
+                       capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 2, p.stderr
+    assert text in p.stderr and "Traceback" not in p.stderr, p.stderr
+
+
+def _strict(text):
+    def refuse(c):
+        raise ValueError(f"not strict JSON: {c}")
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_a_summary_with_a_quantity_that_does_not_exist_is_strict_json(tmp_path):
+    """Fridsma B does not porpoise: its porpoising period does not exist and is written null."""
+    from planing.scenario import scenario_from_dict
+    from planing.studies import run_scenario
+    sc = scenario_from_dict({"scenario": {"kind": "calm_sweep", "hull": "FridsmaB"}, "model": {"ns": 40},
+                             "calm": {"speeds": [5.98], "porpoising_duration": 3.0}})
+    run_scenario(sc, tmp_path)
+    s = _strict((tmp_path / "summary.json").read_text())
+    row = s["calm_water"][0]
+    assert row["porpoising"] == 0.0 and row["porpoising_period_s"] is None
