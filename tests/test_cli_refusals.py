@@ -43,3 +43,39 @@ def test_a_summary_with_a_quantity_that_does_not_exist_is_strict_json(tmp_path):
     s = _strict((tmp_path / "summary.json").read_text())
     row = s["calm_water"][0]
     assert row["porpoising"] == 0.0 and row["porpoising_period_s"] is None
+
+
+# (scenario tables to merge into a valid regular scenario, the field the refusal must name)
+BAD_SCENARIOS = [
+    ({"run": {"duration": 1.0}}, "run.duration = 1.0"),
+    ({"run": {"duration": "x"}}, "run.duration = 'x': must be a number"),
+    ({"model": {"record_dt": 1e6}}, "model.record_dt = 1000000.0"),
+    ({"model": {"integrator": ["rk4"]}}, "model.integrator = ['rk4']"),
+    ({"sea": {"kind": "calm"}}, "sea.kind = 'calm'"),
+    ({"sea": {"kind": "regular", "heading_deg": 180.0}}, "sea.heading_deg = 180.0"),
+    ({"sea": {"kind": "regular", "seed": -1}}, "sea.seed = -1"),
+    ({"rao": {"periods": 0}}, "rao.periods = 0"),
+    ({"rao": {"periods": -1}}, "rao.periods = -1"),
+    ({"rao": {"wavelengths_over_length": []}}, "rao.wavelengths_over_length = []"),
+    ({"rao": {"wavelengths_over_length": [3.0, 3.0]}}, "distinct values"),
+    ({"rao": {"wavelengths_over_length": 3.0}}, "rao.wavelengths_over_length = 3.0"),
+    ({"rao": {"headings_deg": [0, "x"]}}, "rao.headings_deg"),
+    ({"calm": {"speeds": []}}, "calm.speeds = []"),
+    ({"calm": {"porpoising": "no"}}, "calm.porpoising = 'no'"),
+    ({"run": {"seeds": 5}}, "run.seeds = 5"),
+    ({"run": {"duration": 100.0, "settle": 200.0}}, "run.settle = 200.0"),
+]
+
+
+@pytest.mark.parametrize("extra, text", BAD_SCENARIOS)
+def test_bad_scenarios_are_refused_naming_the_field(tmp_path, extra, text):
+    from planing.checks import DefinitionError
+    from planing.scenario import scenario_from_dict
+    from planing.studies import run_scenario
+    d = {"scenario": {"kind": "regular", "hull": "FridsmaB"}, "model": {"ns": 40},
+         "sea": {"kind": "regular", "height_over_beam": 0.1, "wavelength_over_length": 3.0}}
+    for k, v in extra.items():
+        d[k] = dict(d.get(k, {}), **v)
+    with pytest.raises(DefinitionError, match=text.replace("[", r"\[").replace("]", r"\]").replace("(", r"\(")
+                       .replace(")", r"\)")):
+        run_scenario(scenario_from_dict(d), tmp_path)

@@ -114,7 +114,75 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     if "roll" in dofs:
         require(math.isfinite(hull.roll_gyradius), "mass.roll_gyradius", hull.roll_gyradius,
                 f"given in the body file {hull.source_file or hull.name} for a run with roll")
+    require(rdt >= dt * (1 - 1e-9) and rdt <= 1.0, "model.record_dt", rdt, f"in [dt = {dt:g} s, 1 s]")
+    _check_study_tables(d, kind)
     return Scenario(d, path, kind, hull, ns, dt, integ, tol, rdt, U, opts, "ramp_time" in m, dofs)
+
+
+def _number_list(t: dict, key: str, where: str, lo: float, hi: float, *, distinct: bool = True):
+    v = t[key]
+    name = f"{where}.{key}"
+    require(isinstance(v, list) and v, name, v, "a non-empty list of numbers")
+    for x in v:
+        require(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and lo <= x <= hi,
+                name, v, f"numbers in [{lo:g}, {hi:g}]")
+    if distinct:
+        require(len(set(v)) == len(v), name, v, "distinct values")
+
+
+def _integer(t: dict, key: str, where: str, lo: int, hi: int):
+    v = t[key]
+    require(isinstance(v, int) and not isinstance(v, bool) and lo <= v <= hi, f"{where}.{key}", v,
+            f"an integer in [{lo}, {hi}]")
+
+
+def _check_study_tables(d: dict, kind: str):
+    """Types and ranges of the study tables ([rao], [calm], [run], and the sea a study needs),
+    refused naming the field before anything runs."""
+    r = d.get("rao", {})
+    if "wavelengths_over_length" in r:
+        _number_list(r, "wavelengths_over_length", "rao", 0.1, 50.0)
+    if "headings_deg" in r:
+        _number_list(r, "headings_deg", "rao", -180.0, 180.0)
+    for key, lo, hi in (("periods", 1, 1000), ("settle_periods", 0, 1000)):
+        if key in r:
+            _integer(r, key, "rao", lo, hi)
+    for key in ("height_over_beam", "height"):
+        if key in r:
+            finite_number(r, key, "rao", lo=0.0)
+    c = d.get("calm", {})
+    for key, lo, hi in (("v_over_sqrtL", 0.1, 30.0), ("speeds", 1e-3, 200.0)):
+        if key in c:
+            _number_list(c, key, "calm", lo, hi)
+    if "porpoising" in c:
+        require(isinstance(c["porpoising"], bool), "calm.porpoising", c["porpoising"], "true or false")
+    if "porpoising_duration" in c:
+        finite_number(c, "porpoising_duration", "calm", lo=1.0, hi=3600.0, lo_open=False, hi_open=False)
+    run = d.get("run", {})
+    if "duration" in run:
+        finite_number(run, "duration", "run", lo=0.0, hi=1e5, hi_open=False)
+    if "settle" in run:
+        dur = float(run.get("duration", 300.0))
+        finite_number(run, "settle", "run", lo=0.0, lo_open=False, hi=dur)
+    if "seeds" in run:
+        v = run["seeds"]
+        require(isinstance(v, list) and all(isinstance(x, int) and not isinstance(x, bool) and 0 <= x < 2 ** 32
+                                            for x in v) and len(set(v)) == len(v),
+                "run.seeds", v, "a list of distinct integers in [0, 2^32)")
+    sea_kind = d.get("sea", {}).get("kind", "calm")
+    if kind == "regular":
+        require(sea_kind == "regular", "sea.kind", sea_kind, "\"regular\" for a regular run (kind = \"run\" takes any sea)")
+    if kind == "irregular":
+        require(sea_kind in ("zarnick10", "spectrum"), "sea.kind", sea_kind,
+                "\"zarnick10\" or \"spectrum\" for an irregular run")
+    if kind == "verify":
+        require(sea_kind != "calm", "sea.kind", sea_kind, "a regular or irregular sea for a verification study")
+    if "seed" in d.get("sea", {}):
+        v = d["sea"]["seed"]
+        require(isinstance(v, int) and not isinstance(v, bool) and 0 <= v < 2 ** 32, "sea.seed", v,
+                "an integer in [0, 2^32)")
+    if "components" in d.get("sea", {}):
+        _integer(d["sea"], "components", "sea", 1, 4096)
 
 
 @dataclass

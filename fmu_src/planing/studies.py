@@ -109,6 +109,7 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
     model = sc.sea_model(waves)
     att = running_attitude(model)
     dur = float(sc.table("run").get("duration", 100.0 if regular else 300.0))
+    _check_duration(sc, model, waves, dur, mode)
     ds = run(model, dur, dt=sc.dt, method=sc.integrator, tol=sc.tolerance, record_dt=sc.record_dt, attitude=att,
              progress=True)
     write_dataset(ds, out / "time_history")
@@ -158,6 +159,26 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
         s["statistics"] = peak_statistics(sel, Te)
         s["seed_statistics"] = irregular_study(sc, out, ds, t0, att, Te)
     return s
+
+
+def _check_duration(sc, model, waves, dur: float, mode: str):
+    """A regular run must hold its ramp, five settling encounter periods and at least two more; an
+    irregular one twenty peak encounter periods after its settling time.  Refused before running."""
+    from .analysis.response import encounter_frequency_checked
+    from .analysis.statistics import peak_encounter_period
+    from .checks import require
+    g = sc.hull.water.gravity
+    if mode == "regular":
+        T = 2 * math.pi / encounter_frequency_checked(waves.omega[0], sc.speed, waves.heading[0], g)
+        need = model.options.ramp_time + 7 * T
+    elif mode == "irregular":
+        Te = peak_encounter_period(waves, sc.speed, g)
+        settle = float(sc.table("run").get("settle", 3 * model.options.ramp_time))
+        need = max(settle, model.options.ramp_time) + 20 * Te
+    else:
+        return
+    require(dur >= need, "run.duration", dur, f">= {need:.4g} s for a {mode} run of this sea (the ramp and settling "
+            "time, then enough encounter periods for its statistics)")
 
 
 def irregular_study(sc, out: Path, ds, t0: float, att, Te: float) -> dict:
