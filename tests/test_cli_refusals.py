@@ -79,3 +79,43 @@ def test_bad_scenarios_are_refused_naming_the_field(tmp_path, extra, text):
     with pytest.raises(DefinitionError, match=text.replace("[", r"\[").replace("]", r"\]").replace("(", r"\(")
                        .replace(")", r"\)")):
         run_scenario(scenario_from_dict(d), tmp_path)
+
+
+def test_bad_files_are_refused_naming_them(tmp_path):
+    from planing.checks import DefinitionError
+    from planing.geometry import load_hull
+    from planing.scenario import load_scenario
+    (tmp_path / "bin.toml").write_bytes(b"\x00\xff\xfe\x00garbage")
+    (tmp_path / "utf16.toml").write_bytes('[scenario]\nkind = "rao"\n'.encode("utf-16"))
+    (tmp_path / "dir.toml").mkdir()
+    for f, text in (("bin.toml", "must be UTF-8 text"), ("utf16.toml", "must be UTF-8 text"),
+                    ("dir.toml", "must be a file"), ("none.toml", "not found")):
+        with pytest.raises(DefinitionError, match=text):
+            load_scenario(tmp_path / f)
+    hull = (ROOT / "models" / "FridsmaB.toml").read_text()
+    (tmp_path / "typo.toml").write_text(hull.replace("lcg = ", "lcgg = 0.9\nlcg = "))
+    with pytest.raises(DefinitionError, match=r"mass.lcgg = 0.9: must be a known key of \[mass\]"):
+        load_hull(tmp_path / "typo.toml")
+    (tmp_path / "table.toml").write_text(hull + "\n[engine]\npower = 1.0\n")
+    with pytest.raises(DefinitionError, match=r"engine = .*must be a known key or table"):
+        load_hull(tmp_path / "table.toml")
+
+
+def test_an_output_folder_that_is_a_file_is_refused(tmp_path):
+    f = tmp_path / "result.txt"
+    f.write_text("a user's file")
+    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(ROOT / "scenarios" / "fridsma_b_calm.toml"),
+                        "-o", str(f)], capture_output=True, text=True)
+    assert p.returncode == 2 and "must be a folder" in p.stderr and "Traceback" not in p.stderr, p.stderr
+    assert f.read_text() == "a user's file"          # nothing a user wrote is overwritten
+
+
+def test_a_record_too_large_for_memory_is_refused_before_it_is_allocated():
+    from planing.checks import DefinitionError
+    from planing.geometry import load_hull
+    from planing.dynamics.model import Model
+    from planing.sea import WaveComponents
+    from planing.simulate import run
+    h = load_hull("FridsmaB")
+    with pytest.raises(DefinitionError, match=r"run.duration = 1000000000.0: must be a run whose record fits in 2 GiB"):
+        run(Model(h, 40, h.design_speed, WaveComponents.calm()), 1e9, dt=0.002)

@@ -14,6 +14,40 @@ def require(ok: bool, field_name: str, value, allowed: str):
         raise DefinitionError(f"{field_name} = {value!r}: must be {allowed}")
 
 
+def read_toml(path, what: str) -> dict:
+    """A TOML file as a dict, or DefinitionError naming the file: missing, a directory, not UTF-8
+    text (binary, UTF-16), or not valid TOML."""
+    import tomllib
+    from pathlib import Path
+    p = Path(path)
+    if not p.exists():
+        raise DefinitionError(f"{what} {str(p)!r} not found")
+    if not p.is_file():
+        raise DefinitionError(f"{what} {str(p)!r}: must be a file (it is a directory or a device)")
+    try:
+        return tomllib.loads(p.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError:
+        raise DefinitionError(f"{what} {str(p)!r}: must be UTF-8 text (TOML); it is binary or another encoding") from None
+    except tomllib.TOMLDecodeError as e:
+        raise DefinitionError(f"{what} {str(p)!r}: not valid TOML: {e}") from None
+
+
+def refuse_unknown_keys(d: dict, allowed: dict, where: str = ""):
+    """Refuse a table or key that is not in ``allowed`` ({table: set of keys}, or None for a key of
+    the top level), naming it and listing the known ones."""
+    for k, v in d.items():
+        name = f"{where}{k}"
+        if isinstance(v, dict) and k in allowed and isinstance(allowed[k], (set, dict)):
+            sub = allowed[k]
+            if isinstance(sub, dict):
+                refuse_unknown_keys(v, sub, name + ".")
+            else:
+                for kk in v:
+                    require(kk in sub, f"{name}.{kk}", v[kk], f"a known key of [{name}]: {sorted(sub)}")
+        else:
+            require(k in allowed, name, v, f"a known key or table: {sorted(allowed)}")
+
+
 def finite_number(table: dict, key: str, where: str, *, default=None, lo=None, hi=None,
                   lo_open=True, hi_open=True):
     """Read table[key] as a finite float in (lo, hi) (bounds open unless told), naming the field."""

@@ -10,13 +10,22 @@ from pathlib import Path
 from .geometry import DefinitionError
 
 
+def _output_dir(args) -> Path:
+    """The output folder (-o, default out/<scenario name>): refused when it names a file."""
+    out = Path(args.output) if args.output else Path("out") / Path(args.scenario).stem
+    if out.exists() and not out.is_dir():
+        raise DefinitionError(f"-o {str(out)!r}: must be a folder (it names an existing file, which is not "
+                              "overwritten)")
+    return out
+
+
 def _run(args) -> int:
     from .dynamics.model import SimulationInvalid
     from .scenario import load_scenario
     from .studies import run_scenario
 
     sc = load_scenario(args.scenario)
-    out = Path(args.output) if args.output else Path("out") / Path(args.scenario).stem
+    out = _output_dir(args)
     from .cosim.master import CosimError
     try:
         summary = run_scenario(sc, out)
@@ -35,7 +44,7 @@ def _verify(args) -> int:
     sc = load_scenario(args.scenario)
     if sc.kind != "verify":
         raise DefinitionError(f"scenario.kind = {sc.kind!r}: planing verify needs kind = \"verify\"")
-    out = Path(args.output) if args.output else Path("out") / Path(args.scenario).stem
+    out = _output_dir(args)
     s = verify(sc, out, scheduler=args.scheduler, workers=args.workers)
     print(json.dumps({"recommendation": s["recommendation"], "grid_wall_s": s["grid_wall_s"]}, indent=1))
     print(f"results in {out}/ (summary.json, verification.nc, table_*.csv, error_pareto_*.png)")

@@ -15,13 +15,12 @@ Lengths in metres, angles in degrees in the file and radians inside.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .checks import DefinitionError, finite_number, require
+from .checks import DefinitionError, finite_number, read_toml, refuse_unknown_keys, require
 from .constants import G_STANDARD
 
 @dataclass(frozen=True)
@@ -133,8 +132,29 @@ def _stations_table(g: dict, where: str):
     return float(x[-1]), x, np.radians(b), hb, cols["keel_height"]
 
 
+# the keys a body file may hold (a typo is refused, naming it, as in scenario files)
+HULL_KEYS = {
+    "name": None, "description": None,
+    "geometry": {"kind", "length", "beam", "deadrise_deg", "bow_length", "bow_keel_rise", "depth", "section_law",
+                 "stations"},
+    "mass": {"mass", "load_coefficient", "lcg", "vcg", "pitch_gyradius", "roll_gyradius"},
+    "water": {"density", "kinematic_viscosity", "gravity"},
+    "instruments": {"bow_accelerometer"},
+    "condition": {"speed"},
+}
+
+
 def hull_from_dict(d: dict, source: str = "") -> Hull:
     """Validate a hull definition (the parsed TOML) and build a :class:`Hull`."""
+    refuse_unknown_keys({k: v for k, v in d.items() if k != "geometry"}, HULL_KEYS)
+    g0 = d.get("geometry")
+    if isinstance(g0, dict):
+        refuse_unknown_keys({k: v for k, v in g0.items() if k != "stations"}, {k: None for k in HULL_KEYS["geometry"]},
+                            "geometry.")
+        if isinstance(g0.get("stations"), dict):
+            for k in g0["stations"]:
+                require(k in ("x", "deadrise_deg", "chine_half_beam", "keel_height"), f"geometry.stations.{k}",
+                        g0["stations"][k], "a known key: ['chine_half_beam', 'deadrise_deg', 'keel_height', 'x']")
     require(isinstance(d.get("name"), str) and d["name"], "name", d.get("name"), "a non-empty string")
     g = d.get("geometry")
     require(isinstance(g, dict), "geometry", g, "a table")
@@ -178,12 +198,7 @@ def hull_from_dict(d: dict, source: str = "") -> Hull:
 def load_hull(path: str | Path) -> Hull:
     """Load a hull TOML file (a name in models/ or a path)."""
     p = resolve_model(path)
-    with open(p, "rb") as f:
-        try:
-            d = tomllib.load(f)
-        except tomllib.TOMLDecodeError as e:
-            raise DefinitionError(f"{p}: not valid TOML: {e}") from None
-    return hull_from_dict(d, str(p))
+    return hull_from_dict(read_toml(p, "body file"), str(p))
 
 
 def models_dir() -> Path:

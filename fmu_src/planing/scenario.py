@@ -20,11 +20,10 @@ Schema (every table optional except [scenario]; unknown keys are refused, naming
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from .checks import DefinitionError, finite_number, require
+from .checks import finite_number, read_toml, require
 from .constants import speed_from_v_over_sqrtL
 from .dynamics.model import Model
 from .geometry import Hull, load_hull
@@ -209,11 +208,4 @@ def cosim_scenario(d: dict, path: Path | None) -> CosimScenario:
 
 def load_scenario(path: str | Path) -> Scenario:
     p = Path(path)
-    if not p.exists():
-        raise DefinitionError(f"scenario file {str(p)!r} not found")
-    with open(p, "rb") as f:
-        try:
-            d = tomllib.load(f)
-        except tomllib.TOMLDecodeError as e:
-            raise DefinitionError(f"{p}: not valid TOML: {e}") from None
-    return scenario_from_dict(d, p)
+    return scenario_from_dict(read_toml(p, "scenario file"), p)

@@ -23,6 +23,9 @@ from .dynamics.model import Marcher, Model, SimulationInvalid, integrate
 from .sea import WaveComponents, encounter_frequency
 
 
+MAX_RECORD_BYTES = 2 * 2 ** 30   # the largest record a run may hold in memory (a longer one is refused)
+
+
 @dataclass
 class Attitude:
     """Calm-water running attitude at constant speed."""
@@ -126,6 +129,11 @@ def run(model: Model, t_end: float, *, dt: float = 0.002, method: str = "rk4", t
     require(math.isfinite(dt) and 0 < dt <= 0.05, "dt", dt, "in (0, 0.05] s")
     rec_every = max(1, int(round((record_dt or dt) / dt)))
     n = int(round(t_end / dt))
+    n_bytes = (n // rec_every + 1) * model.layout.n_cols * 8
+    require(n_bytes <= MAX_RECORD_BYTES, "run.duration", t_end,
+            f"a run whose record fits in {MAX_RECORD_BYTES / 2 ** 30:g} GiB ({n // rec_every + 1} rows of "
+            f"{model.layout.n_cols} columns at record_dt = {(record_dt or dt):g} s would take "
+            f"{n_bytes / 2 ** 30:.3g} GiB): shorten the run or raise model.record_dt")
     if y0 is None:
         attitude = attitude or running_attitude(model)
         y0 = attitude.state(model)
