@@ -219,13 +219,6 @@ class Model:
     def _named(self, row) -> dict[str, float]:
         return {name: float(row[1 + i]) for i, (name, _, _) in enumerate(self.layout.columns)}
 
-    def roll_state(self, t: float, y) -> dict[str, float]:
-        """phi, phi_dot of a state (the fixed heel when roll is not a DoF)."""
-        y = self._y(y)
-        if self.layout.has_roll:
-            return {"phi": float(y[self.layout.index("phi")]), "phi_dot": float(y[self.layout.index("phi_dot")])}
-        return {"phi": self.options.heel, "phi_dot": 0.0}
-
     def outputs(self, t: float, y) -> dict[str, float]:
         """Every recorded quantity at (t, y), the accelerations from the equations of motion."""
         row = np.zeros(self.layout.n_cols)
@@ -342,10 +335,6 @@ class Marcher:
             return failure_reason(status, code)
         self.t = t0 + step
         return ""
-
-    def record(self, row):
-        """The outputs at the current (t, y) into row."""
-        eom.record(self.t, self.y, self.model.m, row)
 
     @property
     def steps_taken(self) -> int:

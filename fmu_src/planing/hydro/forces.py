@@ -19,7 +19,7 @@ import math
 from numba import njit
 
 from ..dynamics.layout import (K_DQ, K_FB, K_FCFD, K_FH, K_GIRTH, K_H, K_HDOT, K_J, K_JV, K_MA, K_MADOT, K_Q,
-                               K_U, K_V, K_VDR, K_WFB, K_WFN, K_WMA, K_YB, K_YH, P_G, P_NS, P_NSIDE, P_NU, P_RHO,
+                               K_U, K_V, K_VDR, K_WFB, K_WFN, K_WMA, P_G, P_NS, P_NSIDE, P_NU, P_RHO,
                                S_CTR, S_SIDEW, S_W, S_X, S_ZK)
 from .fast import FAST
 from .laws import ittc57_friction
@@ -66,8 +66,6 @@ def apply_section_law(law, aux, jr, st, p, wk, phi, phid):
         wk[K_V, i] = V
         wk[K_J + jr, i] = yh
         wk[K_JV + jr, i] = -st[S_ZK, i] * sphi + yb
-        wk[K_YH, i] = yh
-        wk[K_YB, i] = yb
         wk[K_MA, i] = ma
         wk[K_MADOT, i] = madot
         wk[K_FCFD, i] = kcfd * V * abs(V)
