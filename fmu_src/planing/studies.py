@@ -72,16 +72,14 @@ def study_rao(sc: Scenario, out: Path) -> dict:
     s = _common(sc)
     s["wave_height_m"] = H
     s["running_attitude"] = {"zG_m": att.zG, "trim_deg": math.degrees(att.theta)}
-    keys = ("heave_rao", "pitch_rao", "a_cg_peak_g", "a_bow_peak_g", "omega_e")
-    s["rao"] = [{"wavelength_over_length": float(l), "heading_deg": ds.attrs["heading_deg"],
+    def rows(keys):   # one summary row per (heading, wavelength)
+        return [{"wavelength_over_length": float(l), "heading_deg": ds.attrs["heading_deg"],
                  **{k: float(ds[k].values[i]) for k in keys}}
                 for ds in datasets for i, l in enumerate(ds.wavelength_over_length.values)]
+    s["rao"] = rows(("heave_rao", "pitch_rao", "a_cg_peak_g", "a_bow_peak_g", "omega_e"))
     roll_keys = [k for k in ("roll_rao", "roll_pp_deg", "roll_mean_deg", "M_roll_mean_Nm") if k in datasets[0]]
     if roll_keys:
-        s["roll_rao" if "roll_rao" in roll_keys else "heel"] = [
-            {"wavelength_over_length": float(l), "heading_deg": ds.attrs["heading_deg"],
-             **{k: float(ds[k].values[i]) for k in roll_keys}}
-            for ds in datasets for i, l in enumerate(ds.wavelength_over_length.values)]
+        s["roll_rao" if "roll_rao" in roll_keys else "heel"] = rows(roll_keys)
     return s
 
 
@@ -122,11 +120,10 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
     labels = [f"t = {ds.time.values[i]:.2f} s" for i in idx]
     if model.nsides == 1:
         loads = [f[0] for f in sides]
-        header = ",".join(f"f_h_N_per_m at {lab}" for lab in labels)
     else:   # a heeled or rolling hull: port and starboard halves (each its share of the section's force)
         loads = [f[k] for f in sides for k in (0, 1)]
         labels = [f"{lab} {side}" for lab in labels for side in ("port", "starboard")]
-        header = ",".join(f"f_h_N_per_m at {lab}" for lab in labels)
+    header = ",".join(f"f_h_N_per_m at {lab}" for lab in labels)
     plots.load_distribution(model.x, loads, out / "load_distribution.png", "sectional hydrodynamic load", labels)
     np.savetxt(out / "load_distribution.csv", np.column_stack([model.x] + loads), delimiter=",", fmt="%.8g",
                header="x_from_transom_m," + header, comments="")
@@ -165,7 +162,6 @@ def _check_duration(sc, model, waves, dur: float, mode: str):
     """A regular run must hold its ramp, five settling encounter periods and at least two more; an
     irregular one twenty peak encounter periods after its settling time.  Refused before running."""
     from .analysis.response import encounter_frequency_checked
-    from .analysis.statistics import peak_encounter_period
     from .checks import require
     g = sc.hull.water.gravity
     if mode == "regular":

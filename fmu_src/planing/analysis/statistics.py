@@ -139,8 +139,9 @@ def impacts_per_encounter(t: np.ndarray, a: np.ndarray, encounter_period: float,
 
 def peak_encounter_period(waves, speed: float, g: float) -> float:
     """Encounter period of the most energetic wave component (the spectral peak), s."""
+    from ..sea import encounter_frequency
     j = int(np.argmax(waves.a))
-    we = abs(waves.omega[j] + waves.omega[j] ** 2 / g * speed * math.cos(waves.heading[j]))
+    we = abs(float(encounter_frequency(waves.omega[j], speed, waves.heading[j], g)))
     return 2 * math.pi / we if we > 0 else float("nan")
 
 

@@ -202,6 +202,9 @@ class BodySlave(PlaningSlave):
     def _build(self):
         self.model = self.make_model()
         self._set_row(self.model.layout)
+        at = {n: j for j, n in enumerate(self.motion_names)}
+        self._i_state = np.array([at[n] for n in self.model.layout.state_names])
+        self._i_acc = np.array([at[n] for n in self.model.layout.acceleration_names])
         self.model.set_waves(WaveComponents.calm(), capacity=NMAX_WAVES)
         self._waves_dirty = self._inputs_dirty = self._dirty = True
         self.marcher = None
@@ -252,10 +255,8 @@ class BodySlave(PlaningSlave):
 
     # --- outputs -----------------------------------------------------------------------------------------
     def _prescribed_motion(self):
-        lay = self.model.layout
-        at = {n: j for j, n in enumerate(self.motion_names)}
-        return (np.array([self.motion[at[n]] for n in lay.state_names]),
-                np.array([self.motion[at[n]] for n in lay.acceleration_names]))
+        """The motion inputs as the model's state and accelerations (indices set at _build)."""
+        return self.motion[self._i_state], self.motion[self._i_acc]
 
     def _refresh(self):
         if self.model is None:
