@@ -79,3 +79,17 @@ def test_step_halving_meets_the_tolerance(smooth_model, method):
     fine, _, c1 = _solve(smooth_model, method, 0.05, tol=1e-8)
     assert c1[0] > c0[0]                       # it did sub-divide
     assert np.max(np.abs(fine - ref)) < 0.05 * np.max(np.abs(coarse - ref))
+
+
+@pytest.mark.parametrize("method, tol", [("pce", 0.0), ("pca", 0.0), ("rk4", 0.0), ("rkm", 0.0), ("rkm", 1e-6),
+                                         ("rkf45", 0.0), ("rkf45", 1e-7)])
+def test_recording_does_not_change_the_march(smooth_model, method, tol):
+    """A record reuses its evaluation of f(t, y) as the next step's first stage: recording every
+    step, every 7th or never gives the same state bit for bit."""
+    dt = 0.005
+    n = int(round(T_END / dt))
+    finals = []
+    for every in (1, 7, 0):
+        _, y, _ = integrate(smooth_model, _y0(smooth_model), 0.0, dt, n, method=method, tol=tol, rec_every=every)
+        finals.append(y)
+    assert np.array_equal(finals[0], finals[1]) and np.array_equal(finals[0], finals[2])

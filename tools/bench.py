@@ -1,15 +1,9 @@
-"""Benchmark the standard case and print JSON (same as `planing bench`).
-    python tools/bench.py [--fmu | --verify-grid]
+"""Benchmark the standard case and print JSON: the same as `planing bench` (same flags).
+    python tools/bench.py [--dofs 2|3] [--fmu | --verify-grid] [--duration S]
 """
-import json
 import sys
 
-from planing.bench import fmu_bench, main, verify_grid_bench
+from planing.cli import main
 
 if __name__ == "__main__":
-    if "--fmu" in sys.argv:
-        print(json.dumps(fmu_bench(), indent=2))
-    elif "--verify-grid" in sys.argv:
-        print(json.dumps(verify_grid_bench(), indent=2))
-    else:
-        print(json.dumps(main(), indent=2))
+    sys.exit(main(["bench", *sys.argv[1:]]))

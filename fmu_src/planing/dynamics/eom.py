@@ -22,8 +22,8 @@ from numba import njit
 from ..hydro.fast import FAST
 from ..hydro.forces import (along_keel_gradient, apply_section_law, friction, sectional_forces,
                             sectional_load_distribution, wetted_keel_length)
-from ..hydro.kinematics import heel_of, ramp, station_kinematics, wave_at
-from .assembly import acceleration_force, assemble, by_parts_terms, generalised_force
+from ..hydro.kinematics import constant_jacobian_rows, heel_of, ramp, station_kinematics, wave_at
+from .assembly import acceleration_force, assemble, assemble_halves, by_parts_generalised, by_parts_totals
 from .layout import (K_DJ, K_DQ, K_H, K_J, K_Q, K_U, K_WMA, N_O, N_WK, O_A11, O_A12, O_A22, O_ABOW, O_ACG, O_AH,
                      O_APP, O_D, O_DIRR, O_ETA, O_FB, O_FCFD, O_FH, O_FH_REST, O_LK, O_MB, O_MCFD, O_MH, O_MH_REST,
                      O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X, O_DECK_STEPS, O_DECK_WET, O_MROLL,
@@ -56,8 +56,10 @@ def allocate(law, aux, dofs, st, wv, wl, p) -> Body:
     """Scratch for the kernel, allocated once outside the step loop."""
     n = dofs.n
     ns = st.shape[1]
-    return Body(law, aux, dofs, st, wv, wl, p, np.zeros((N_WK, ns)), np.zeros(N_O + n * (n + 1)), np.zeros((n, n)),
-                np.zeros(n), np.zeros(2 * n))
+    wk = np.zeros((N_WK, ns))
+    constant_jacobian_rows(dofs, st, wk)
+    return Body(law, aux, dofs, st, wv, wl, p, wk, np.zeros(N_O + n * (n + 1)), np.zeros((n, n)), np.zeros(n),
+                np.zeros(2 * n))
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
@@ -89,29 +91,16 @@ def _solve(A, b, n, out):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def roll_terms(dofs, jr, st, p, wk, Am, Bv, phi, phid, Lk, by_parts):
-    """The roll moment of the strips (the roll DoF's generalised force, or, for a fixed heel, the
-    spare roll rows'), the roll damping (seed 5.16's B_phi: Brown & Klosinski 1995, seed 2.12, or
-    a linear + quadratic pair) and the roll added inertia (the strips', or Brown & Klosinski's
-    2.11 instead).  Returns (roll moment without the acceleration part, the strips' roll added
-    inertia, its change); for a roll DoF, Bv and Am are completed in place.  Both Brown &
-    Klosinski formulas are dimensionally homogeneous, so they hold in SI as printed in imperial
-    units: B the chine beam, L the wetted keel length, beta the deadrise at the transom,
-    C_V = U/sqrt(g B)."""
-    nsides = int(p[P_NSIDE])
-    ns = int(p[P_NS])
+def roll_terms(dofs, jr, p, Am, Bv, phi, phid, Lk, roll_rest, a_rr):
+    """The roll damping (seed 5.16's B_phi: Brown & Klosinski 1995, seed 2.12, or a linear +
+    quadratic pair) added to the strips' roll moment ``roll_rest`` (the roll row's generalised
+    force, the DoF's or, for a fixed heel, the spare row's), and the roll added inertia (the
+    strips' a_rr, or Brown & Klosinski's 2.11 instead).  Returns (roll moment without the
+    acceleration part, the strips' roll added inertia, its change); for a roll DoF, Bv and Am are
+    completed in place.  Both Brown & Klosinski formulas are dimensionally homogeneous, so they
+    hold in SI as printed in imperial units: B the chine beam, L the wetted keel length, beta the
+    deadrise at the transom, C_V = U/sqrt(g B)."""
     g = p[P_G]
-    if dofs.roll >= 0:
-        roll_rest = Bv[jr]
-        a_rr = Am[jr, jr]
-    else:
-        roll_rest = generalised_force(jr, st, wk, nsides, ns)
-        if by_parts:     # f_n left out -U d(m_a V)/dx': the roll moment takes it continuously
-            for i in range(nsides * ns):
-                roll_rest += st[S_W, i] * st[S_CTR, i] * wk[K_J + jr, i] * wk[K_U, i] * wk[K_DQ, i]
-        a_rr = 0.0
-        for i in range(nsides * ns):
-            a_rr += wk[K_WMA, i] * wk[K_J + jr, i] * wk[K_J + jr, i]
     B = p[P_BEAM]
     mode = int(p[P_ROLL_DAMP])
     U = p[P_U0]
@@ -154,9 +143,33 @@ def body_forces(t, y, m):
         along_keel_gradient(st, wk, K_J + jr, K_DJ + jr, nsides, ns)
     Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw = sectional_forces(st, wk, c, by_parts)
     Am, Bv = m.Am, m.Bv
-    assemble(dofs, st, wk, Am, Bv, nsides, ns)
+    roll_rest = 0.0
+    a_rr = 0.0
+    if nsides == 1:
+        assemble(dofs, st, wk, Am, Bv)
+        if by_parts:
+            by_parts_generalised(dofs, st, wk, Bv)
+    else:     # heave, pitch and the roll row in one pass
+        jh = dofs.heave
+        jp = dofs.pitch
+        a00, a01, a02, a11, a12, a22, b0, b1, b2 = assemble_halves(jh, jp, jr, st, wk, ns, by_parts)
+        Am[jh, jh] = a00
+        Am[jh, jp] = a01
+        Am[jp, jh] = a01
+        Am[jp, jp] = a11
+        Bv[jh] = b0
+        Bv[jp] = b1
+        if dofs.roll >= 0:
+            Am[jh, jr] = a02
+            Am[jr, jh] = a02
+            Am[jp, jr] = a12
+            Am[jr, jp] = a12
+            Am[jr, jr] = a22
+            Bv[jr] = b2
+        roll_rest = b2
+        a_rr = a22
     if by_parts:
-        bz, bm = by_parts_terms(dofs, st, wk, Bv, nsides, ns)
+        bz, bm = by_parts_totals(st, wk, nsides, ns)
         Fh += bz
         Mh += bm
     Lk = wetted_keel_length(st, wk, i_fore0, ns - 1)
@@ -166,11 +179,9 @@ def body_forces(t, y, m):
     D = friction(xGd * c - zGd * s, Lk, Sw, p)
     # roll: the strips' moment, damping (seed 5.16's B_phi) and the added inertia in use
     g = p[P_G]
-    roll_rest = 0.0
-    a_rr = 0.0
     d_rr = 0.0
     if nsides == 2:
-        roll_rest, a_rr, d_rr = roll_terms(dofs, jr, st, p, wk, Am, Bv, phi, phid, Lk, by_parts)
+        roll_rest, a_rr, d_rr = roll_terms(dofs, jr, p, Am, Bv, phi, phid, Lk, roll_rest, a_rr)
     o[O_MROLL_REST] = roll_rest
     o[O_APP] = a_rr + d_rr
     o[O_DIRR] = d_rr

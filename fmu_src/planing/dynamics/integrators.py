@@ -44,15 +44,26 @@ INVALID = 2  # the model's own validity check (see the valid function's codes)
 
 
 @njit(cache=True, fastmath=FAST)
+def _first_stage(m, t, y, k1, k1_ready):
+    """k1 = f(t, y): the kernel's, or, with k1_ready, the one the record just made at (t, y)
+    (m.ydot; the same evaluation, so the march is unchanged bit for bit, one evaluation less)."""
+    if k1_ready:
+        for i in range(y.size):
+            k1[i] = m.ydot[i]
+    else:
+        rhs(t, y, k1, m)
+
+
+@njit(cache=True, fastmath=FAST)
 def _axpy(out, y, dt, k, c):
     for i in range(y.size):
         out[i] = y[i] + dt * c * k[i]
 
 
 @njit(cache=True, fastmath=FAST)
-def step_pce(m, t, y, dt, s):
+def step_pce(m, t, y, dt, s, k1_ready):
     k1, k2, yt = s[0], s[1], s[2]
-    rhs(t, y, k1, m)
+    _first_stage(m, t, y, k1, k1_ready)
     _axpy(yt, y, dt, k1, 1.0)
     rhs(t + dt, yt, k2, m)
     for i in range(y.size):
@@ -60,9 +71,9 @@ def step_pce(m, t, y, dt, s):
 
 
 @njit(cache=True, fastmath=FAST)
-def step_rk4(m, t, y, dt, s):
+def step_rk4(m, t, y, dt, s, k1_ready):
     k1, k2, k3, k4, yt = s[0], s[1], s[2], s[3], s[6]
-    rhs(t, y, k1, m)
+    _first_stage(m, t, y, k1, k1_ready)
     _axpy(yt, y, dt, k1, 0.5)
     rhs(t + 0.5 * dt, yt, k2, m)
     _axpy(yt, y, dt, k2, 0.5)
@@ -85,11 +96,11 @@ def _err_norm(e, y, tol):
 
 
 @njit(cache=True, fastmath=FAST)
-def try_rkm(m, t, y, dt, s, ynew, tol):
+def try_rkm(m, t, y, dt, s, ynew, tol, k1_ready):
     """One Merson step from (t, y) into ynew; returns the scaled error estimate."""
     k1, k2, k3, k4, k5, yt = s[0], s[1], s[2], s[3], s[4], s[6]
     h = dt
-    rhs(t, y, k1, m)
+    _first_stage(m, t, y, k1, k1_ready)
     for i in range(y.size):
         yt[i] = y[i] + h * k1[i] / 3.0
     rhs(t + h / 3.0, yt, k2, m)
@@ -109,11 +120,11 @@ def try_rkm(m, t, y, dt, s, ynew, tol):
 
 
 @njit(cache=True, fastmath=FAST)
-def try_rkf45(m, t, y, dt, s, ynew, tol):
+def try_rkf45(m, t, y, dt, s, ynew, tol, k1_ready):
     """One Fehlberg 4(5) step into ynew (5th-order solution); returns the scaled error."""
     k1, k2, k3, k4, k5, k6, yt = s[0], s[1], s[2], s[3], s[4], s[5], s[6]
     h = dt
-    rhs(t, y, k1, m)
+    _first_stage(m, t, y, k1, k1_ready)
     for i in range(y.size):
         yt[i] = y[i] + h * k1[i] / 4.0
     rhs(t + h / 4.0, yt, k2, m)
@@ -141,7 +152,7 @@ def try_rkf45(m, t, y, dt, s, ynew, tol):
 
 
 @njit(cache=True, fastmath=FAST)
-def step_embedded(m, t, y, dt, s, tol, which, counter):
+def step_embedded(m, t, y, dt, s, tol, which, counter, k1_ready):
     """Advance y by dt with an embedded method; with tol > 0 subdivide by halving (Zarnick).
 
     counter[0] accumulates the sub-steps taken, counter[1] the rejected attempts.
@@ -149,9 +160,9 @@ def step_embedded(m, t, y, dt, s, tol, which, counter):
     ynew = s[7]
     if tol <= 0.0:
         if which == RKM:
-            try_rkm(m, t, y, dt, s, ynew, tol)
+            try_rkm(m, t, y, dt, s, ynew, tol, k1_ready)
         else:
-            try_rkf45(m, t, y, dt, s, ynew, tol)
+            try_rkf45(m, t, y, dt, s, ynew, tol, k1_ready)
         for i in range(y.size):
             y[i] = ynew[i]
         counter[0] += 1
@@ -163,9 +174,10 @@ def step_embedded(m, t, y, dt, s, tol, which, counter):
         if t + h > t_end:
             h = t_end - t
         if which == RKM:
-            err = try_rkm(m, t, y, h, s, ynew, tol)
+            err = try_rkm(m, t, y, h, s, ynew, tol, k1_ready)
         else:
-            err = try_rkf45(m, t, y, h, s, ynew, tol)
+            err = try_rkf45(m, t, y, h, s, ynew, tol, k1_ready)
+        k1_ready = False
         if err <= 1.0 or h <= hmin:
             for i in range(y.size):
                 y[i] = ynew[i]
@@ -186,7 +198,7 @@ def step_pca(m, t, y, dt, s, hist, nhist):
         rhs(t, y, hist[0], m)
         nhist[0] = 1
     if nhist[0] < 4:
-        step_rk4(m, t, y, dt, s)
+        step_rk4(m, t, y, dt, s, False)
         for j in range(3, 0, -1):
             hist[j, :] = hist[j - 1, :]
         rhs(t + dt, y, hist[0], m)
@@ -204,19 +216,20 @@ def step_pca(m, t, y, dt, s, hist, nhist):
 
 
 @njit(cache=True, fastmath=FAST)
-def step(m, method, t, y, dt, s, tol, hist, nhist, counter):
-    """Advance (t, y) by one nominal step dt with the method code."""
+def step(m, method, t, y, dt, s, tol, hist, nhist, counter, k1_ready):
+    """Advance (t, y) by one nominal step dt with the method code (k1_ready: m.ydot holds f(t, y),
+    the record's evaluation)."""
     if method == PCE:
-        step_pce(m, t, y, dt, s)
+        step_pce(m, t, y, dt, s, k1_ready)
         counter[0] += 1
     elif method == PCA:
         step_pca(m, t, y, dt, s, hist, nhist)
         counter[0] += 1
     elif method == RK4:
-        step_rk4(m, t, y, dt, s)
+        step_rk4(m, t, y, dt, s, k1_ready)
         counter[0] += 1
     else:
-        step_embedded(m, t, y, dt, s, tol, method, counter)
+        step_embedded(m, t, y, dt, s, tol, method, counter, k1_ready)
 
 
 @njit(cache=True, fastmath=FAST)
@@ -233,11 +246,14 @@ def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, count
     s = np.zeros((8, ny))
     t = t0
     irec = 0
+    k1_ready = False      # m.ydot holds f(t, y): a record was just made at (t, y)
     if rec_every > 0 and rec_first:
         record(t, y, m, rec[irec])
         irec += 1
+        k1_ready = True
     for n in range(n_steps):
-        step(m, method, t, y, dt, s, tol, hist, nhist, counter)
+        step(m, method, t, y, dt, s, tol, hist, nhist, counter, k1_ready)
+        k1_ready = False
         t = t0 + (n + 1) * dt
         for i in range(ny):
             if not math.isfinite(y[i]):
@@ -248,6 +264,7 @@ def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, count
         if rec_every > 0 and (n + 1) % rec_every == 0 and irec < rec.shape[0]:
             record(t, y, m, rec[irec])
             irec += 1
+            k1_ready = True
     return OK, n_steps, 0
 
 

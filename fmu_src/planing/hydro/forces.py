@@ -20,10 +20,10 @@ from numba import njit
 
 from ..dynamics.layout import (K_DQ, K_FB, K_FCFD, K_FH, K_GIRTH, K_H, K_HDOT, K_J, K_JV, K_MA, K_MADOT, K_Q,
                                K_U, K_V, K_VDR, K_WFB, K_WFN, K_WMA, P_G, P_NS, P_NSIDE, P_NU, P_RHO,
-                               S_CTR, S_SIDEW, S_W, S_X, S_ZK)
+                               S_BETA, S_CTR, S_SIDEW, S_W, S_X, S_ZK)
 from .fast import FAST
 from .laws import ittc57_friction
-from .sections import half_section_state, section_state
+from .sections import half_section_state, heel_state, section_state
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
@@ -54,9 +54,13 @@ def apply_section_law(law, aux, jr, st, p, wk, phi, phid):
             wk[K_Q, i] = ma * V
         return i_fore0, i_fore1
     sphi = math.sin(phi)
+    J_r, JV_r = wk[K_J + jr], wk[K_JV + jr]    # (1-D views: a run-time row index in the loop is slow)
+    heel = heel_state(law, aux, st, 0, phi, phid)
     for i in range(2 * ns):         # port and starboard halves
-        wet, ma, madot, kcfd, fb, girth, yh, yb = half_section_state(law, aux, st, i, wk[K_H, i], wk[K_HDOT, i], phi,
-                                                                     phid, rho, g)
+        if i > 0 and (i == ns or st[S_BETA, i] != st[S_BETA, i - 1]):   # a new side or deadrise
+            heel = heel_state(law, aux, st, i, phi, phid)
+        wet, ma, madot, kcfd, fb, girth, yh, yb = half_section_state(law, aux, st, i, heel, wk[K_H, i], wk[K_HDOT, i],
+                                                                     rho, g)
         if wet:
             if i < ns:
                 i_fore0 = i
@@ -64,8 +68,8 @@ def apply_section_law(law, aux, jr, st, p, wk, phi, phid):
                 i_fore1 = i
         V = wk[K_V, i] + phid * yh
         wk[K_V, i] = V
-        wk[K_J + jr, i] = yh
-        wk[K_JV + jr, i] = -st[S_ZK, i] * sphi + yb
+        J_r[i] = yh
+        JV_r[i] = -st[S_ZK, i] * sphi + yb
         wk[K_MA, i] = ma
         wk[K_MADOT, i] = madot
         wk[K_FCFD, i] = kcfd * V * abs(V)
@@ -78,22 +82,23 @@ def apply_section_law(law, aux, jr, st, p, wk, phi, phid):
 @njit(cache=True, fastmath=FAST, inline="always")
 def along_keel_gradient(st, wk, src, dst, nsides, ns):
     """d(wk[src])/dx' into wk[dst] by second-order finite differences (central inside, one-sided
-    at the ends), side by side."""
-    dx = st[S_X, 1] - st[S_X, 0]
+    at the ends), side by side (nsides 1 or 2)."""
+    h2 = 0.5 / (st[S_X, 1] - st[S_X, 0])     # 1/(2 dx)
     if nsides == 1:
         n_ = st.shape[1]
         for i in range(1, n_ - 1):
-            wk[dst, i] = (wk[src, i + 1] - wk[src, i - 1]) / (2.0 * dx)
-        wk[dst, 0] = (-3.0 * wk[src, 0] + 4.0 * wk[src, 1] - wk[src, 2]) / (2.0 * dx)
-        wk[dst, n_ - 1] = (3.0 * wk[src, n_ - 1] - 4.0 * wk[src, n_ - 2] + wk[src, n_ - 3]) / (2.0 * dx)
+            wk[dst, i] = (wk[src, i + 1] - wk[src, i - 1]) * h2
+        wk[dst, 0] = (-3.0 * wk[src, 0] + 4.0 * wk[src, 1] - wk[src, 2]) * h2
+        wk[dst, n_ - 1] = (3.0 * wk[src, n_ - 1] - 4.0 * wk[src, n_ - 2] + wk[src, n_ - 3]) * h2
         return
+    f, d = wk[src], wk[dst]     # 1-D views (src, dst are run-time rows)
     for b in range(nsides):
         o = b * ns
         for i in range(o + 1, o + ns - 1):
-            wk[dst, i] = (wk[src, i + 1] - wk[src, i - 1]) / (2.0 * dx)
+            d[i] = (f[i + 1] - f[i - 1]) * h2
         e = o + ns - 1
-        wk[dst, o] = (-3.0 * wk[src, o] + 4.0 * wk[src, o + 1] - wk[src, o + 2]) / (2.0 * dx)
-        wk[dst, e] = (3.0 * wk[src, e] - 4.0 * wk[src, e - 1] + wk[src, e - 2]) / (2.0 * dx)
+        d[o] = (-3.0 * f[o] + 4.0 * f[o + 1] - f[o + 2]) * h2
+        d[e] = (3.0 * f[e] - 4.0 * f[e - 1] + f[e - 2]) * h2
 
 
 @njit(cache=True, fastmath=FAST, inline="always")

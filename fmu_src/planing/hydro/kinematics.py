@@ -158,7 +158,8 @@ def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
     the section-law stage, where the lever y' is known), so that
     ``V_dot = cos zG_ddot - x' theta_ddot + y' phi_ddot + (theta_dot U - ww_dot cos)`` (towed).
     Jacobians: heave ``J = cos(theta)``, pitch ``J = -x'``; ``JV`` (vertical velocity of the
-    keel-normal line at x'): heave 1, pitch ``-x' cos(theta)``.  Returns (phi, phi_dot).
+    keel-normal line at x'): heave 1, pitch ``-x' cos(theta)``; the constant ones (and the
+    x'-derivatives) are :func:`constant_jacobian_rows`'.  Returns (phi, phi_dot).
     """
     nsides = int(p[P_NSIDE])
     ns = int(p[P_NS])
@@ -198,8 +199,12 @@ def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
             waves_along_keel(t, xe0, dxe, xed0, dxed, b * ns, ns, wv, wl, nw, R, Rd, oblique, wk)
     else:
         waves_along_keel(t, xe0, dxe, xed0, dxed, 0, ns, wv, wl, nw, R, Rd, oblique, wk)
-    jh = dofs.heave
-    jp = dofs.pitch
+    # the DoFs' Jacobian rows that change, as 1-D views (a run-time row index inside the loop is
+    # slow, measured); the constant ones are written once by constant_jacobian_rows
+    Jh = wk[K_J + dofs.heave]
+    JVp = wk[K_JV + dofs.pitch]
+    ic = 1.0 / c          # (the divisions out of the loop: a division per use costs a third of it)
+    ic2 = ic * ic
     for i in range(n_own):
         xp = st[S_X, i]
         r = wk[K_R, i]
@@ -207,23 +212,32 @@ def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
         ww = wk[K_WW, i]
         wwd = wk[K_WWD, i]
         dwdx = wk[K_DWDX, i]
-        wk[K_H, i] = st[S_ZK, i] * cphi + (zG - xp * s) / c - r / c
-        wk[K_HDOT, i] = ((zGd - xp * c * thd) / c + (zG - xp * s) * s * thd / (c * c) - rd / c - r * s * thd / (c * c)
+        wk[K_H, i] = st[S_ZK, i] * cphi + ((zG - xp * s) - r) * ic
+        wk[K_HDOT, i] = (((zGd - xp * c * thd) - rd) * ic + ((zG - xp * s) - r) * s * thd * ic2
                          - st[S_ZK, i] * sphid)
         U = xGd * c - (zGd - ww) * s
         wk[K_U, i] = U
         wk[K_V, i] = xGd * s + (zGd - ww) * c - thd * xp
-        wk[K_DUDX, i] = s * dwdx / c          # dU/dx' = sin(theta) dww/dx * dx_e/dx', dx_e/dx' = 1/cos
+        wk[K_DUDX, i] = dwdx * tn             # dU/dx' = sin(theta) dww/dx * dx_e/dx', dx_e/dx' = 1/cos
         wk[K_VDR, i] = thd * U - wwd * c      # V_dot minus (cos th zG_ddot - x' th_ddot + y' phi_ddot)
-        wk[K_J + jh, i] = c
-        wk[K_DJ + jh, i] = 0.0
-        wk[K_JV + jh, i] = 1.0
-        wk[K_J + jp, i] = -xp
-        wk[K_DJ + jp, i] = -1.0
-        wk[K_JV + jp, i] = -xp * c
+        Jh[i] = c
+        JVp[i] = -xp * c
     if n_own < st.shape[1]:
-        for k in (K_R, K_RD, K_WW, K_WWD, K_DWDX, K_H, K_HDOT, K_U, K_V, K_DUDX, K_VDR, K_J + jh, K_DJ + jh,
-                  K_JV + jh, K_J + jp, K_DJ + jp, K_JV + jp):
+        for k in (K_H, K_HDOT, K_U, K_V, K_DUDX, K_VDR):    # (the wave rows are the stage's own scratch)
+            row = wk[k]
             for i in range(ns):
-                wk[k, ns + i] = wk[k, i]
+                row[ns + i] = row[i]
+        for row in (Jh, JVp):
+            for i in range(ns):
+                row[ns + i] = row[i]
     return phi, phid
+
+
+def constant_jacobian_rows(dofs, st, wk) -> None:
+    """The Jacobian rows of :func:`station_kinematics` that do not change with the state, written
+    once when the body is packed: heave ``dJ/dx' = 0``, ``JV = 1``; pitch ``J = -x'``,
+    ``dJ/dx' = -1``."""
+    wk[K_DJ + dofs.heave] = 0.0
+    wk[K_JV + dofs.heave] = 1.0
+    wk[K_J + dofs.pitch] = -st[S_X]
+    wk[K_DJ + dofs.pitch] = -1.0

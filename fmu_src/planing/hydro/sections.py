@@ -46,12 +46,18 @@ class SectionLaw:
     impl: Callable               # compiled, a whole section: (law, aux, st, i, h, h_dot, phi, phi_dot, rho, g) -> 8
     pack: Callable               # (options, stations, st) -> (params, aux array); fills the rows it reads
     description: str = ""
-    half: Callable | None = None  # compiled, a half section (same signature); None: no heel or roll
+    # a half section (heel or roll), two compiled functions; None: no heel or roll.
+    #   heel(law, aux, st, i, phi, phi_dot) -> its heel quantities (a tuple), which may depend on the
+    #     strip only through its side and S_BETA (the kernel reuses them along a run of equal deadrise)
+    #   half(law, aux, st, i, heel, h, h_dot, rho, g) -> (wet, m_a, m_a_dot, k_cfd, f_b, girth, y_h, y_b)
+    half: Callable | None = None
+    heel: Callable | None = None
 
 
 SECTION_LAWS: dict[str, SectionLaw] = {}
 _IMPLEMENTATIONS: dict[type, Callable] = {}
 _HALVES: dict[type, Callable] = {}
+_HEELS: dict[type, Callable] = {}
 
 
 def register_section_law(law: SectionLaw) -> SectionLaw:
@@ -61,7 +67,10 @@ def register_section_law(law: SectionLaw) -> SectionLaw:
             f"a namedtuple class of its own (already used by {taken})")
     SECTION_LAWS[law.name] = law
     _IMPLEMENTATIONS[law.params] = law.impl
+    require((law.half is None) == (law.heel is None), f"section law {law.name!r} half and heel", "one of them",
+            "both or neither")
     _HALVES[law.params] = law.half if law.half is not None else _no_half
+    _HEELS[law.params] = law.heel if law.heel is not None else _no_heel
     return law
 
 
@@ -86,27 +95,48 @@ def _section_state(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
     return dispatch
 
 
-def half_section_state(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):  # pragma: no cover - compiled
-    """The registered law's half-section quantities at strip i (heeled or rolling bodies)."""
-    return _HALVES[type(law)](law, aux, st, i, h, h_dot, phi, phi_dot, rho, g)
+def heel_state(law, aux, st, i, phi, phi_dot):  # pragma: no cover - compiled
+    """The registered law's heel quantities of strip i (heeled or rolling bodies)."""
+    return _HEELS[type(law)](law, aux, st, i, phi, phi_dot)
 
 
-# (a second overload written out, not made by a factory: numba keys its cache on a function's qualified
+# (the overloads written out, not made by a factory: numba keys its cache on a function's qualified
 # name and line, which two closures of one factory would share)
+@overload(heel_state, jit_options={"cache": True, "fastmath": FAST}, inline="always")
+def _heel_state(law, aux, st, i, phi, phi_dot):
+    impl = _HEELS.get(getattr(law, "instance_class", None))
+    if impl is None:
+        return None
+
+    def dispatch(law, aux, st, i, phi, phi_dot):
+        return impl(law, aux, st, i, phi, phi_dot)
+    return dispatch
+
+
+def half_section_state(law, aux, st, i, heel, h, h_dot, rho, g):  # pragma: no cover - compiled
+    """The registered law's half-section quantities at strip i, given its heel quantities."""
+    return _HALVES[type(law)](law, aux, st, i, heel, h, h_dot, rho, g)
+
+
 @overload(half_section_state, jit_options={"cache": True, "fastmath": FAST}, inline="always")
-def _half_section_state(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
+def _half_section_state(law, aux, st, i, heel, h, h_dot, rho, g):
     impl = _HALVES.get(getattr(law, "instance_class", None))
     if impl is None:
         return None
 
-    def dispatch(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
-        return impl(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g)
+    def dispatch(law, aux, st, i, heel, h, h_dot, rho, g):
+        return impl(law, aux, st, i, heel, h, h_dot, rho, g)
     return dispatch
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def _no_half(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
+def _no_heel(law, aux, st, i, phi, phi_dot):
     """A law without half sections (a model refuses heel and roll for it before it runs)."""
+    return 0.0
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def _no_half(law, aux, st, i, heel, h, h_dot, rho, g):
     return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 
@@ -144,11 +174,8 @@ CP_TABLE = np.concatenate([[0.0], wagner_centre_of_pressure(_K), [2.0 / math.pi]
 def centre_of_pressure(k):
     """Table lookup of :func:`wagner_centre_of_pressure` (linear in u = k/(1+k))."""
     u = k / (1.0 + k) * (N_CP - 1)
-    j = int(u)
-    if j >= N_CP - 1:
-        return CP_TABLE[N_CP - 1]
-    f = u - j
-    return CP_TABLE[j] + f * (CP_TABLE[j + 1] - CP_TABLE[j])
+    j = min(int(u), N_CP - 2)
+    return CP_TABLE[j] + (u - j) * (CP_TABLE[j + 1] - CP_TABLE[j])
 
 
 # --- the wedge (Zarnick 1978 after Wagner and von Karman) ----------------------------------------
@@ -198,80 +225,82 @@ def wedge_section(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def half_wedge(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
-    """One half of a heeled section as half of a symmetric wedge of its effective deadrise
-    (seed 5.18-5.26, 5.40-5.45; signs mirrored to phi > 0 = starboard down):
-    ``beta_i = beta - psi``, psi = side * phi (the heel towards this side: the side going down
-    gets the flatter bottom).  The wedge of deadrise beta_i gives, as for a whole section,
-    ``c = Cpu h / tan(beta_i)`` (zone B) or the chine half-width ``b_c cos(beta_i)/cos(beta)``
-    (zone C; the chine stands ``b_c sin(beta_i)/cos(beta)`` above the keel), ``m_a = Cm(beta_i)
-    pi/2 rho c^2`` and ``m_a_dot = Cm pi rho c c_dot + dCm/dt pi/2 rho c^2``, c_dot carrying h_dot,
-    Cpu_dot and beta_i_dot = -psi_dot (seed 5.21-5.24; the seed drops the zone-C and Cm terms).
-    Pile-up: the seed's 5.25, ``Cpu = pi/2 - (beta + |phi|)(1 - 2/pi)`` for both halves, or
-    (larger_pile_up = 0) each half its own Payne Cpu(beta_i).  Cm(beta_i) = Cm(beta) + T(beta_i)
-    - T(beta), T the law's table, exact at zero heel.
-    Buoyancy: the exact area between the water line and this side of the heeled section, split at
-    the vertical through the keel (a right triangle below the chine, plus the trapezoid up to the
-    side wall, which leans by psi), doubled to the whole-section equivalent; its centroid from
-    the keel is the buoyancy lever y_b (seed 5.42-5.45 and the trapezoid centroid of 5.3.3).
-    Normal force lever: Wagner's centre of pressure of the half (seed 5.36-5.39,
-    :func:`wagner_centre_of_pressure`) times c, the lever the strip's roll velocity is taken at.
-    """
-    bc = st[S_BC, i]
-    if not (h > 0.0 and bc > 0.0):
-        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+def half_wedge_heel(law, aux, st, i, phi, phi_dot):
+    """The heel quantities of a half wedge (:func:`half_wedge`), which depend on the strip only
+    through its side and deadrise: the effective deadrise ``beta_i = beta - psi``, psi = side * phi
+    (the heel towards this side: the side going down gets the flatter bottom), its cos and sin
+    from those of beta and psi (no transcendental call per strip), Cm(beta_i) = Cm(beta) +
+    T(beta_i) - T(beta) (T the law's table in ``aux``, exact at zero heel) and its rate, the
+    pile-up (the seed's 5.25, ``Cpu = pi/2 - (beta + |phi|)(1 - 2/pi)`` for both halves, or, with
+    larger_pile_up = 0, each half its own Payne Cpu(beta_i)) and its rate, and Wagner's centre of
+    pressure of the half as a fraction of c (:func:`wagner_centre_of_pressure`, k = 2 Cpu/tan beta_i)."""
     side = st[S_SIDE, i]
     psi = side * phi
     psi_dot = side * phi_dot
-    # cos, sin of beta_i = beta - psi from those of beta and psi (no transcendental call per strip)
-    cp = math.cos(phi)          # cos(psi): loop-invariant, hoisted by the compiler
+    cp = math.cos(phi)          # cos(psi)
     sp = side * math.sin(phi)   # sin(psi)
     cb = st[S_COSB, i]
     sb = st[S_SINB, i]
     cbi = cb * cp + sb * sp
     sbi = sb * cp - cb * sp
     itb = cbi / sbi                         # 1/tan(beta_i)
-    isb2 = 1.0 + itb * itb                  # 1/sin(beta_i)^2
-    if law.larger_pile_up > 0.5:
-        cpu = st[S_CPU, i] - abs(phi) * (1.0 - 2.0 / math.pi)
-        cpud = -(1.0 - 2.0 / math.pi) * phi_dot * (1.0 if phi >= 0.0 else -1.0)
-    else:
-        cpu = st[S_CPU, i] + psi * (1.0 - 2.0 / math.pi)
-        cpud = psi_dot * (1.0 - 2.0 / math.pi)
+    lp = law.larger_pile_up     # 1 or 0 (written branch-free: the kernel inlines this twice)
+    sgn = math.copysign(1.0, phi)
+    cpu = st[S_CPU, i] + (1.0 - 2.0 / math.pi) * (psi - lp * (phi * sgn + psi))
+    cpud = (1.0 - 2.0 / math.pi) * (psi_dot - lp * (phi_dot * sgn + psi_dot))
     tab = aux
     u = (st[S_BETA, i] - psi) * (1.0 / CM_DBETA)
     j = min(int(u), N_CM - 2)
     dt_ = tab[j + 1] - tab[j]
     cm = st[S_CM, i] + ((tab[j] + (u - j) * dt_) - st[S_CMT, i])
     cmd = -dt_ * (1.0 / CM_DBETA) * psi_dot
-    bcc = bc / cb
-    a_i = bcc * sbi                         # chine height above the keel, heeled
-    cch = bcc * cbi                         # chine half-width, heeled
+    return (side, psi_dot, cm, cmd, cpu, cpud, itb, 1.0 + itb * itb, sbi / cb, cbi / cb, cbi, 2.0 / cbi, sp / cp,
+            side * centre_of_pressure(2.0 * cpu * itb))
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def half_wedge(law, aux, st, i, heel, h, h_dot, rho, g):
+    """One half of a heeled section as half of a symmetric wedge of its effective deadrise
+    beta_i (seed 5.18-5.26, 5.40-5.45; signs mirrored to phi > 0 = starboard down; ``heel`` the
+    strip's :func:`half_wedge_heel`).  The wedge of deadrise beta_i gives, as for a whole section,
+    ``c = Cpu h / tan(beta_i)`` (zone B) or the chine half-width ``b_c cos(beta_i)/cos(beta)``
+    (zone C; the chine stands ``b_c sin(beta_i)/cos(beta)`` above the keel), ``m_a = Cm(beta_i)
+    pi/2 rho c^2`` and ``m_a_dot = Cm pi rho c c_dot + dCm/dt pi/2 rho c^2``, c_dot carrying h_dot,
+    Cpu_dot and beta_i_dot = -psi_dot (seed 5.21-5.24; the seed drops the zone-C and Cm terms).
+    Buoyancy: the exact area between the water line and this side of the heeled section, split at
+    the vertical through the keel (a right triangle below the chine, plus the trapezoid up to the
+    side wall, which leans by psi), doubled to the whole-section equivalent; its centroid from
+    the keel is the buoyancy lever y_b (seed 5.42-5.45 and the trapezoid centroid of 5.3.3).
+    Normal force lever: Wagner's centre of pressure of the half (seed 5.36-5.39) times c, the
+    lever the strip's roll velocity is taken at.
+    """
+    bc = st[S_BC, i]
+    if not (h > 0.0 and bc > 0.0):
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    side, psi_dot, cm, cmd, cpu, cpud, itb, isb2, r_a, r_c, cbi, g_c, tpsi, fcp = heel
+    a_i = bc * r_a                          # chine height above the keel, heeled
+    cch = bc * r_c                          # chine half-width, heeled
     hc = h * cpu
     if hc < a_i:                            # zone B
         c = hc * itb
         cd = (h_dot * cpu + h * cpud) * itb + hc * psi_dot * isb2
     else:                                   # zone C
         c = cch
-        cd = bcc * sbi * psi_dot
+        cd = a_i * psi_dot
     ma = cm * 0.5 * math.pi * rho * c * c
     madot = cm * math.pi * rho * c * cd + cmd * 0.5 * math.pi * rho * c * c
     kcfd = law.cdc * cbi * rho * c
     if h <= a_i:
         area = 0.5 * h * h * itb
         yc = h * itb * (1.0 / 3.0)
-    else:
-        a1 = 0.5 * a_i * cch
-        w2 = cch + (h - a_i) * sp / cp
-        a2 = 0.5 * (cch + w2) * (h - a_i)
-        y2 = (cch * cch + cch * w2 + w2 * w2) / (3.0 * (cch + w2))
-        area = a1 + a2
-        yc = (a1 * cch * (1.0 / 3.0) + a2 * y2) / area
+    else:      # the triangle below the chine and the trapezoid above it (its moment, (cch + w2) cancelled)
+        dh = h - a_i
+        w2 = cch + dh * tpsi
+        area = 0.5 * a_i * cch + 0.5 * (cch + w2) * dh
+        yc = (a_i * cch * cch + dh * (cch * cch + cch * w2 + w2 * w2)) * (1.0 / 6.0) / area
     fb = law.abf * rho * g * 2.0 * area
-    girth = 2.0 * c / cbi
-    k = 2.0 * cpu * itb
-    yh = side * centre_of_pressure(k) * c
-    return True, ma, madot, kcfd, fb, girth, yh, side * yc
+    girth = g_c * c             # 2 c / cos(beta_i)
+    return True, ma, madot, kcfd, fb, girth, fcp * c, side * yc
 
 
 def _table_at(table, b):
@@ -301,4 +330,4 @@ def _pack_wedge(options, stations, st):
 WEDGE = register_section_law(SectionLaw(
     "wedge", WedgeSection, wedge_section, _pack_wedge,
     "Wagner/von Karman wedge with Payne's pile-up, the options' Cm law, cross-flow drag and buoyancy "
-    "(Zarnick 1978; seed 3.10-3.33); heeled halves after the seed's ch. 5", half_wedge))
+    "(Zarnick 1978; seed 3.10-3.33); heeled halves after the seed's ch. 5", half_wedge, half_wedge_heel))
