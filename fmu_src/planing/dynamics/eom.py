@@ -24,13 +24,13 @@ from ..hydro.forces import (along_keel_gradient, apply_section_law, friction, se
                             sectional_load_distribution, wetted_keel_length)
 from ..hydro.kinematics import constant_jacobian_rows, heel_of, ramp, station_kinematics, wave_at
 from .assembly import acceleration_force, assemble, assemble_halves, by_parts_generalised, by_parts_totals
-from .layout import (K_DJ, K_DQ, K_H, K_J, K_Q, K_U, K_WMA, N_O, N_WK, O_A11, O_A12, O_A22, O_ABOW, O_ACG, O_AH,
+from .layout import (K_DJ, K_DQ, K_H, K_J, K_Q, N_O, N_WK, O_A11, O_A12, O_A22, O_ABOW, O_ACG, O_AH,
                      O_APP, O_D, O_DIRR, O_ETA, O_FB, O_FCFD, O_FH, O_FH_REST, O_LK, O_MB, O_MCFD, O_MH, O_MH_REST,
                      O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X, O_DECK_STEPS, O_DECK_WET, O_MROLL,
                      O_MROLL_REST, O_QT, O_QZ, O_RES, O_SW, OUTPUT_SLOTS, P_BEAM, P_DMDX, P_FZ_EXT, P_G,
                      P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NWAVE, P_PITCH_LIMIT, P_RAMP, P_RHO,
                      P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD,
-                     P_XG0, S_BC, S_CTR, S_DEPTH, S_SIDE, S_W, S_X)
+                     P_XG0, S_BC, S_DEPTH, S_SIDE, S_X)
 
 # The compiled body: section law parameters and its auxiliary array (tables), DoF positions, station data, waves (and the lateral
 # phase factors of oblique components at each strip, wl), parameters,
