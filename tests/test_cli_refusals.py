@@ -15,6 +15,11 @@ BAD_COMMANDS = [
     (["fmu", "build", "--sections", "-3"], "fmu build --sections = -3: must be an integer in [1, 64]"),
     (["bench", "--duration", "nan"], "bench --duration = nan: must be a number in (0, 1e4] s"),
     (["bench", "--duration", "-1"], "bench --duration = -1.0: must be a number in (0, 1e4] s"),
+    (["verify", str(ROOT / "scenarios" / "verify_fridsma_b_regular.toml"), "--workers", "0"],
+     "--workers 0: must be an integer in [1, 256]"),
+    (["verify", str(ROOT / "scenarios" / "verify_fridsma_b_regular.toml"), "--scheduler", "localhost"],
+     "--scheduler 'localhost': must be a Dask scheduler address, tcp://host:port"),
+    (["verify", str(ROOT / "scenarios" / "fridsma_b_rao.toml")], "planing verify needs kind = \"verify\""),
 ]
 
 
@@ -64,7 +69,117 @@ BAD_SCENARIOS = [
     ({"calm": {"porpoising": "no"}}, "calm.porpoising = 'no'"),
     ({"run": {"seeds": 5}}, "run.seeds = 5"),
     ({"run": {"duration": 100.0, "settle": 200.0}}, "run.settle = 200.0"),
+    ({"scenario": {"title": 5}}, "scenario.title = 5: must be a text"),
+    ({"scenario": {"hull": "x" * 300}}, "parts are at most 255 characters"),
+    ({"sea": {"height_over_beam": "x"}}, "sea.height_over_beam = 'x': must be a number"),
+    ({"sea": {"height_over_beam": -0.1}}, "sea.height_over_beam = -0.1: must be > 0.0"),
+    ({"sea": {"height_over_beam": 3.0}}, "sea.height_over_beam = 3.0: must be a wave of steepness"),
+    ({"sea": {"height": "x"}}, "sea.height = 'x': must be a number"),
+    ({"sea": {"wavelength_over_length": 0.0}}, "sea.wavelength_over_length = 0.0: must be > 0.0"),
+    ({"sea": {"phase_deg": "x"}}, "sea.phase_deg = 'x': must be a number"),
+    ({"sea": {"heading_deg": "x"}}, "sea.heading_deg = 'x': must be a number"),
+    ({"sea": {"heading_deg": 400.0}}, "sea.heading_deg = 400.0: must be <= 180.0"),
+    ({"model": {"speed": "x"}}, "model.speed = 'x': must be a number"),
+    ({"model": {"heel_deg": 40.0}}, "model.heel_deg = 40.0"),
+    ({"model": {"dofs": ["heave", "yaw"]}}, "model.dofs = ['heave', 'yaw']"),
 ]
+
+
+# (the [sea] of an irregular JONSWAP run, merged, the field the refusal must name)
+BAD_IRREGULAR_SEAS = [
+    ({"gamma": 0.0}, "sea.gamma = 0.0: must be >= 1.0"),
+    ({"gamma": -1.0}, "sea.gamma = -1.0: must be >= 1.0"),
+    ({"gamma": "x"}, "sea.gamma = 'x': must be a number"),
+    ({"gamma": 50.0}, "sea.gamma = 50.0: must be <= 10.0"),
+    ({"peak_period": "x"}, "sea.peak_period = 'x': must be a number"),
+    ({"peak_period": -1.0}, "sea.peak_period = -1.0: must be > 0.0"),
+    ({"significant_height": "x"}, "sea.significant_height = 'x': must be a number"),
+    ({"significant_height": 0.0}, "sea.significant_height = 0.0: must be > 0.0"),
+    ({"perturbation": 5.0}, "sea.perturbation = 5.0: must be < 1.0"),
+    ({"components": 2.5}, "sea.components = 2.5: must be an integer in [1, 4096]"),
+    ({"spectrum": "nope"}, "sea.spectrum = 'nope'"),
+    ({"spreading_s": -1.0}, "sea.spreading_s = -1.0"),
+]
+
+
+@pytest.mark.parametrize("extra, text", BAD_IRREGULAR_SEAS)
+def test_bad_irregular_seas_are_refused_naming_the_field(tmp_path, extra, text):
+    from planing.checks import DefinitionError
+    from planing.scenario import scenario_from_dict
+    from planing.studies import run_scenario
+    d = {"scenario": {"kind": "irregular", "hull": "RosenGarme"}, "model": {"ns": 40},
+         "sea": {"kind": "spectrum", "spectrum": "jonswap", "significant_height": 0.05, "peak_period": 1.2,
+                 "components": 16, "seed": 7, **extra}, "run": {"duration": 60.0}}
+    with pytest.raises(DefinitionError, match=_pattern(text)):
+        run_scenario(scenario_from_dict(d), tmp_path)
+
+
+# (the [verify] of a verification scenario, merged, the field the refusal must name): refused when the
+# scenario is read, before an FMU is built or a case runs
+BAD_VERIFY = [
+    ({"integrator": "euler"}, "verify.integrator = 'euler'"),
+    ({"ns": 20}, "verify.ns = 20: must be a non-empty list"),
+    ({"ns": []}, "verify.ns = []: must be a non-empty list"),
+    ({"ns": ["a"]}, "verify.ns = 'a'"),
+    ({"ns": [40, 40]}, "verify.ns = [40, 40]: must be distinct values"),
+    ({"dt": [-0.01, 0.002]}, "verify.dt = -0.01"),
+    ({"duration": 0.0}, "verify.duration = 0.0: must be > 0.0"),
+    ({"duration": "x"}, "verify.duration = 'x': must be a number"),
+    ({"steady_after": 200.0}, "verify.steady_after = 200.0: must be < 100.0"),
+    ({"ramp_time": -1.0}, "verify.ramp_time = -1.0"),
+    ({"step": 0.0}, "verify.step = 0.0"),
+    ({"integrators": ["rk4", "euler"]}, "verify.integrators = ['rk4', 'euler']"),
+    ({"integrator_ns": 0}, "verify.integrator_ns = 0"),
+    ({"target_rmse": -1.0}, "verify.target_rmse = -1.0: must be > 0.0"),
+    ({"merson_tolerance": "x"}, "verify.merson_tolerance = 'x': must be a number"),
+    ({"nss": [1]}, "verify.nss = [1]: must be a known key of [verify]"),
+]
+
+
+@pytest.mark.parametrize("extra, text", BAD_VERIFY)
+def test_bad_verification_tables_are_refused_before_anything_runs(extra, text):
+    from planing.checks import DefinitionError
+    from planing.scenario import load_scenario, scenario_from_dict
+    d = load_scenario(ROOT / "scenarios" / "verify_fridsma_b_regular.toml").raw
+    d = dict(d, verify=dict(d["verify"], **extra))
+    with pytest.raises(DefinitionError, match=_pattern(text)):
+        scenario_from_dict(d)
+
+
+def test_a_verification_study_of_a_calm_sea_is_refused():
+    from planing.checks import DefinitionError
+    from planing.scenario import load_scenario, scenario_from_dict
+    d = load_scenario(ROOT / "scenarios" / "verify_fridsma_b_regular.toml").raw
+    with pytest.raises(DefinitionError, match="sea.kind = 'calm': must be a regular or irregular sea"):
+        scenario_from_dict(dict(d, sea={"kind": "calm"}))
+
+
+# (the [cosim] table of the co-simulation scenario, merged, the field the refusal must name)
+BAD_COSIM = [
+    ({"step": 1000.0}, "cosim.step = 1000.0: must be <= cosim.stop_time = 20.0 s"),
+    ({"step": -1.0}, "cosim.step = -1.0: must be a number > 0 s"),
+    ({"step": True}, "cosim.step = True: must be a number > 0 s"),
+    ({"stop_time": "x"}, "cosim.stop_time = 'x': must be a number > 0 s"),
+    ({"step": 1e-6, "stop_time": 1e3}, "cosim.stop_time = 1000.0: must be at most 1e+07 communication steps"),
+    ({"master": "matlab"}, "cosim.master = 'matlab'"),
+    ({"algorithm": "newton"}, "cosim.algorithm = 'newton'"),
+    ({"connections": [{"from": "waves", "to": "nobody", "variables": "wave.*"}]}, "cosim.connections[0]"),
+    ({"nonsense": 1}, "cosim.nonsense = 1: must be a known key of [cosim]"),
+]
+
+
+@pytest.mark.parametrize("extra, text", BAD_COSIM)
+def test_bad_cosimulation_tables_are_refused_naming_the_field(extra, text):
+    from planing.checks import DefinitionError
+    from planing.scenario import load_scenario, scenario_from_dict
+    d = load_scenario(ROOT / "scenarios" / "cosim_fridsma_b_regular.toml").raw
+    with pytest.raises(DefinitionError, match=_pattern(text)):
+        scenario_from_dict(dict(d, cosim=dict(d["cosim"], **extra)))
+
+
+def _pattern(text):
+    import re
+    return re.escape(text)
 
 
 @pytest.mark.parametrize("extra, text", BAD_SCENARIOS)
@@ -76,8 +191,7 @@ def test_bad_scenarios_are_refused_naming_the_field(tmp_path, extra, text):
          "sea": {"kind": "regular", "height_over_beam": 0.1, "wavelength_over_length": 3.0}}
     for k, v in extra.items():
         d[k] = dict(d.get(k, {}), **v)
-    with pytest.raises(DefinitionError, match=text.replace("[", r"\[").replace("]", r"\]").replace("(", r"\(")
-                       .replace(")", r"\)")):
+    with pytest.raises(DefinitionError, match=_pattern(text)):
         run_scenario(scenario_from_dict(d), tmp_path)
 
 

@@ -202,13 +202,14 @@ def test_a_corrected_input_lifts_the_refusal(fmus, wave_b):
     sl.free()
 
 
-def test_master_reports_a_refused_parameter(fmus):
-    from planing.cosim.master import CosimError, run_fmpy
+def test_master_reports_a_refused_parameter_as_bad_input(fmus):
+    from planing.checks import DefinitionError
+    from planing.cosim.master import run_fmpy
     from planing.cosim.system import system_from_dict
     sysm = system_from_dict({"step": 0.01, "stop_time": 0.05, "fmu_dir": str(fmus["FridsmaB"].parent),
                              "components": [{"name": "hull", "fmu": "FridsmaB", "parameters": {"Ns": 3}}],
                              "record": ["hull.zG"]})
-    with pytest.raises(CosimError, match=r"Ns = 3 refused: must be >= 10"):
+    with pytest.raises(DefinitionError, match=r"Ns = 3 refused: must be >= 10"):
         run_fmpy(sysm)
 
 

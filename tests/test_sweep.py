@@ -65,3 +65,61 @@ def test_a_changed_case_is_rerun(tmp_path):
     r = run_sweep(native_case, cases, tmp_path, workers=1, progress=False)
     assert case_path(tmp_path, "seed1").stat().st_mtime_ns != t          # changed: recomputed
     assert r["seed1"]["time"][-1] == pytest.approx(1.5)
+
+
+def test_a_case_file_edited_by_hand_is_rerun(tmp_path):
+    """The stored checksum covers the content: a well-formed file with other numbers is not trusted."""
+    p = tmp_path / "c.npz"
+    save_case(p, {"x": np.arange(3.0), "status": "ok"}, "fp")
+    with np.load(p) as z:
+        arrays = {k: z[k] for k in z.files}
+    arrays["x"] = arrays["x"] + 1.0                          # edited, marker and fingerprint kept
+    np.savez(p, **arrays)
+    assert load_case(p, "fp") is None
+    save_case(p, {"x": np.arange(3.0), "status": "ok"}, "fp")
+    assert load_case(p, "fp")["status"] == "ok"
+
+
+def test_pool_workers_exit_when_their_master_is_killed(tmp_path):
+    """A killed master leaves no worker behind (each waits on its master's process sentinel)."""
+    import select
+    import signal
+    import subprocess
+    import sys
+    tests = Path(__file__).resolve().parent
+    fifo = tmp_path / "pids"
+    os.mkfifo(fifo)
+    fd = os.open(fifo, os.O_RDWR)          # read end that never sees EOF; the workers write their pids
+    master = subprocess.Popen([sys.executable, "-c", (
+        f"import sys; sys.path.insert(0, {str(tests)!r})\n"
+        "from sweep_cases import hang_case\n"
+        "from planing.verification.sweep import run_sweep\n"
+        f"run_sweep(hang_case, {{f'c{{i}}': {{'fifo': {str(fifo)!r}, 'i': i}} for i in range(6)}},\n"
+        f"          {str(tmp_path / 'store')!r}, workers=2, progress=False)\n")])
+    text = ""
+    while text.count("\n") < 2:
+        ready, _, _ = select.select([fd], [], [], 120.0)
+        assert ready, "the workers did not start"
+        text += os.read(fd, 4096).decode()
+    os.close(fd)
+    pids = [int(x) for x in text.split()]
+    master.send_signal(signal.SIGKILL)
+    master.wait()
+    for pid in pids:
+        fd = os.pidfd_open(pid)
+        try:
+            ready, _, _ = select.select([fd], [], [], 20.0)      # readable when the process has exited
+        finally:
+            os.close(fd)
+        assert ready, f"worker {pid} still runs after its master was killed"
+
+
+def test_an_unreachable_scheduler_is_reported_quickly(tmp_path):
+    from planing.checks import DefinitionError
+    from planing.verification.sweep import SCHEDULER_TIMEOUT_S
+    pytest.importorskip("distributed")
+    import time
+    t0 = time.monotonic()
+    with pytest.raises(DefinitionError, match=r"--scheduler 'tcp://127.0.0.1:1': no Dask scheduler answered"):
+        run_sweep(native_case, _cases(1, 1.0), tmp_path, scheduler="tcp://127.0.0.1:1", progress=False)
+    assert time.monotonic() - t0 < SCHEDULER_TIMEOUT_S + 10.0

@@ -44,6 +44,10 @@ def _verify(args) -> int:
     sc = load_scenario(args.scenario)
     if sc.kind != "verify":
         raise DefinitionError(f"scenario.kind = {sc.kind!r}: planing verify needs kind = \"verify\"")
+    if args.workers is not None and not 1 <= args.workers <= 256:
+        raise DefinitionError(f"--workers {args.workers}: must be an integer in [1, 256]")
+    if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
+        raise DefinitionError(f"--scheduler {args.scheduler!r}: must be a Dask scheduler address, tcp://host:port")
     out = _output_dir(args)
     s = verify(sc, out, scheduler=args.scheduler, workers=args.workers)
     print(json.dumps({"recommendation": s["recommendation"], "grid_wall_s": s["grid_wall_s"]}, indent=1))

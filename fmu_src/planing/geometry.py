@@ -205,13 +205,24 @@ def models_dir() -> Path:
     return Path(__file__).resolve().parents[2] / "models"
 
 
+def path_exists(p: Path) -> bool:
+    """p exists (False for a name the file system cannot hold: too long, a NUL in it)."""
+    try:
+        return p.exists()
+    except (OSError, ValueError):
+        return False
+
+
 def resolve_model(name: str | Path) -> Path:
     p = Path(name)
+    if not all(len(part) <= 255 for part in p.parts):
+        raise DefinitionError(f"hull {str(name)[:60]!r}...: must be a model name or path whose parts are at most "
+                              "255 characters")
     if p.suffix != ".toml":
         p = models_dir() / f"{name}.toml"
-    elif not p.exists() and (models_dir() / p.name).exists():
+    elif not path_exists(p) and path_exists(models_dir() / p.name):
         p = models_dir() / p.name
-    if not p.exists():
+    if not path_exists(p):
         known = sorted(q.stem for q in models_dir().glob("*.toml"))
         raise DefinitionError(f"hull {str(name)!r} not found; known models: {known}")
     return p

@@ -26,7 +26,7 @@ from pathlib import Path
 from .checks import finite_number, read_toml, require
 from .constants import speed_from_v_over_sqrtL
 from .dynamics.model import Model
-from .geometry import Hull, load_hull
+from .geometry import Hull, load_hull, path_exists
 from .options import NUMERICS, OPTIONS, ModelOptions, options_from_table
 from .sea import WaveComponents, sea_from_dict
 
@@ -91,11 +91,15 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     sc = d.get("scenario", {})
     kind = sc.get("kind")
     require(kind in KINDS, "scenario.kind", kind, f"one of {list(KINDS)}")
+    for key in ("title", "description"):
+        if key in sc:
+            require(isinstance(sc[key], str) and len(sc[key]) <= 2000, f"scenario.{key}", sc[key],
+                    "a text of at most 2000 characters")
     if kind == "cosim":
         return cosim_scenario(d, path)
     hull_ref = sc.get("hull")
     require(isinstance(hull_ref, str) and hull_ref, "scenario.hull", hull_ref, "a model name or a path")
-    if path is not None and not Path(hull_ref).is_absolute() and (path.parent / hull_ref).exists():
+    if path is not None and not Path(hull_ref).is_absolute() and path_exists(path.parent / hull_ref):
         hull_ref = str(path.parent / hull_ref)
     hull = load_hull(hull_ref)
     m = d.get("model", {})
@@ -176,12 +180,47 @@ def _check_study_tables(d: dict, kind: str):
                 "\"zarnick10\" or \"spectrum\" for an irregular run")
     if kind == "verify":
         require(sea_kind != "calm", "sea.kind", sea_kind, "a regular or irregular sea for a verification study")
+    if "verify" in d:
+        _check_verify_table(d["verify"])
     if "seed" in d.get("sea", {}):
         v = d["sea"]["seed"]
         require(isinstance(v, int) and not isinstance(v, bool) and 0 <= v < 2 ** 32, "sea.seed", v,
                 "an integer in [0, 2^32)")
     if "components" in d.get("sea", {}):
         _integer(d["sea"], "components", "sea", 1, 4096)
+
+
+def _check_verify_table(v: dict):
+    """Types and ranges of [verify], before anything is built or run: the grid lists (distinct, each
+    value inside the options' bounds), the integrators by name, the times in order
+    (0 <= ramp_time, steady_after < duration; step <= duration)."""
+    from .dynamics.integrators import METHODS
+    for key, opt in (("ns", "ns"), ("dt", "dt")):
+        if key in v:
+            x = v[key]
+            require(isinstance(x, list) and x, f"verify.{key}", x, f"a non-empty list ({OPTIONS[opt].allowed()})")
+            for e in x:
+                OPTIONS[opt].check(e, "verify")
+            require(len(set(x)) == len(x), f"verify.{key}", x, "distinct values")
+    if "integrator" in v:
+        OPTIONS["integrator"].check(v["integrator"], "verify")
+    if "integrators" in v:
+        x = v["integrators"]
+        require(isinstance(x, list) and all(isinstance(e, str) and e in METHODS for e in x) and len(set(x)) == len(x),
+                "verify.integrators", x, f"a list of distinct integrators of {sorted(METHODS)}")
+    if "integrator_ns" in v:
+        x, o = v["integrator_ns"], OPTIONS["ns"]
+        require(isinstance(x, int) and not isinstance(x, bool) and o.lo <= x <= o.hi, "verify.integrator_ns", x,
+                o.allowed())
+    duration = finite_number(v, "duration", "verify", default=100.0, lo=0.0, hi=1e4, hi_open=False)
+    finite_number(v, "step", "verify", default=0.01, lo=0.0, hi=min(duration, 1.0), hi_open=False)
+    for key in ("steady_after", "ramp_time"):
+        if key in v:
+            finite_number(v, key, "verify", lo=0.0, lo_open=False, hi=duration)
+    if "target_rmse" in v:
+        finite_number(v, "target_rmse", "verify", lo=0.0)
+    if "merson_tolerance" in v:
+        finite_number(v, "merson_tolerance", "verify", lo=0.0, lo_open=False, hi=1.0)
 
 
 @dataclass

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import require
+from .checks import finite_number, require
 from .constants import G_STANDARD
 
 PM_ALPHA = 8.1e-3  # Phillips constant of the Pierson-Moskowitz spectrum (seed 4.6)
@@ -236,7 +236,29 @@ def sea_from_dict(d: dict, *, speed: float, length: float, beam: float, g: float
     """
     kind = d.get("kind", "calm")
     require(kind in SEA_KINDS, "sea.kind", kind, f"one of {sorted(SEA_KINDS)}")
+    _check_sea_numbers(d)
     return SEA_KINDS[kind](d, math.radians(float(d.get("heading_deg", 0.0))), length, beam, g)
+
+
+MAX_STEEPNESS = 0.142   # the limiting steepness of a deep-water wave (Michell 1893)
+
+# [sea] numbers: key -> (lo, hi, lo_open, hi_open)
+_SEA_NUMBERS = {
+    "height": (0.0, 100.0, True, False), "height_over_beam": (0.0, 100.0, True, False),
+    "wavelength": (0.0, 1e5, True, False), "wavelength_over_length": (0.0, 1e4, True, False),
+    "significant_height": (0.0, 100.0, True, False), "h13_over_beam": (0.0, 100.0, True, False),
+    "peak_period": (0.0, 100.0, True, False), "phase_deg": (-360.0, 360.0, False, False),
+    "heading_deg": (-180.0, 180.0, False, False),
+    # JONSWAP peak enhancement: 1 (Pierson-Moskowitz) to 7 in the literature (DNV-RP-C205 3.5.5); 10 allowed
+    "gamma": (1.0, 10.0, False, False), "perturbation": (0.0, 1.0, False, True),
+}
+
+
+def _check_sea_numbers(d: dict):
+    """Every number of [sea] a number in its range, named (before anything is built from it)."""
+    for key, (lo, hi, lo_open, hi_open) in _SEA_NUMBERS.items():
+        if key in d:
+            finite_number(d, key, "sea", lo=lo, hi=hi, lo_open=lo_open, hi_open=hi_open)
 
 
 def _calm_sea(d, head, length, beam, g):
@@ -246,6 +268,11 @@ def _calm_sea(d, head, length, beam, g):
 def _regular_sea(d, head, length, beam, g):
     H = float(d["height"]) if "height" in d else float(d.get("height_over_beam", 0.111)) * beam
     lam = float(d["wavelength"]) if "wavelength" in d else float(d.get("wavelength_over_length", 3.0)) * length
+    # a deep-water wave breaks beyond H/lambda = 0.142 (Michell 1893): no wave of that steepness exists
+    require(H / lam <= MAX_STEEPNESS, "sea.height" if "height" in d else "sea.height_over_beam",
+            d.get("height", d.get("height_over_beam", 0.111)),
+            f"a wave of steepness H/lambda <= {MAX_STEEPNESS} (Michell's limit; here H = {H:.4g} m, "
+            f"lambda = {lam:.4g} m)")
     return regular_wave(H, wavelength=lam, phase=math.radians(float(d.get("phase_deg", 0.0))), heading=head, g=g)
 
 

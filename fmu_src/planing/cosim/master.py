@@ -84,10 +84,10 @@ def _set(inst: Instance, name: str, value):
         else:
             s.setString(vr, [str(value)])
     except Exception as e:  # fmpy raises FMICallException on fmi2Error
-        raise CosimError(f"{inst.name}.{name} = {value!r} refused: {_last(inst) or e}") from None
+        raise DefinitionError(f"{inst.name}.{name} = {value!r} refused: {_last(inst) or e}") from None
     errors = [m for st, _, m in inst.log[n_log:] if st >= 3]   # our FMUs log a refusal (see fmus.base)
-    if errors:
-        raise CosimError(errors[-1])
+    if errors:    # a parameter the FMU refuses is bad input (exit 2), not a run that failed
+        raise DefinitionError(errors[-1])
 
 
 def _last(inst: Instance) -> str:

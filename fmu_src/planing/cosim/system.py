@@ -28,6 +28,7 @@ from pathlib import Path
 from ..checks import require
 
 ALGORITHMS = ("gauss_seidel", "jacobi")
+MAX_COMMUNICATION_STEPS = 10_000_000   # stop_time / step: the records are kept in memory
 
 
 @dataclass
@@ -83,7 +84,11 @@ def system_from_dict(d: dict, base: Path | None = None) -> System:
     step = d.get("step", 0.01)
     stop = d.get("stop_time", 10.0)
     for name, v in (("cosim.step", step), ("cosim.stop_time", stop)):
-        require(isinstance(v, (int, float)) and math.isfinite(v) and v > 0, name, v, "a number > 0 s")
+        require(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0, name, v,
+                "a number > 0 s")
+    require(step <= stop, "cosim.step", step, f"<= cosim.stop_time = {stop} s (at least one communication step)")
+    require(stop / step <= MAX_COMMUNICATION_STEPS, "cosim.stop_time", stop,
+            f"at most {MAX_COMMUNICATION_STEPS:.0e} communication steps of {step} s (the record is kept in memory)")
     alg = d.get("algorithm", "gauss_seidel")
     require(alg in ALGORITHMS, "cosim.algorithm", alg, f"one of {list(ALGORITHMS)}")
     comps = []

@@ -6,11 +6,13 @@ file ``store/<key>.npz``, written atomically (a temporary file in the same direc
 ``os.replace``), with a completion marker and the fingerprint of what it was computed from; an
 interrupted sweep resumes by loading the cases whose files are complete and current and
 computing the rest; a corrupt or partial file is detected (it does not load, or lacks the
-marker) and rerun, and so is a case whose parameters or scenario file changed.
+marker) and rerun, and so is a case whose parameters or scenario file changed, or whose
+content no longer matches the checksum stored with it (a file edited by hand).
 
 Cases run on a local process pool by default (processes: every FMU call holds the GIL) or on a
 Dask cluster when a scheduler address is given (``tcp://host:port``; ``dask.distributed``).
-The workers write the case files themselves, so what finished is kept even if the master dies.
+The workers write the case files themselves, so what finished is kept even if the master dies;
+local workers exit when their master dies (they watch its process sentinel).
 """
 from __future__ import annotations
 
@@ -20,14 +22,37 @@ import multiprocessing as mp
 import os
 import sys
 import tempfile
+import threading
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from multiprocessing.connection import wait
 from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
+from ..checks import DefinitionError
+
 MARKER = "__complete__"
 FINGERPRINT = "__fingerprint__"
+CHECKSUM = "__checksum__"
+RESERVED = (MARKER, FINGERPRINT, CHECKSUM)
+SCHEDULER_TIMEOUT_S = 5.0   # a Dask scheduler that does not answer within this is reported, not waited for
+
+
+class SchedulerUnreachable(DefinitionError):
+    """The Dask scheduler named by --scheduler did not answer (bad input: exit 2, the flag named)."""
+
+
+def checksum(arrays: dict) -> str:
+    """sha256 over the result's arrays (names, dtypes, shapes, bytes), in name order."""
+    h = hashlib.sha256()
+    for k in sorted(arrays):
+        a = np.ascontiguousarray(arrays[k])
+        h.update(k.encode())
+        h.update(str(a.dtype).encode())
+        h.update(str(a.shape).encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
 
 
 def fingerprint(params: dict) -> str:
@@ -45,21 +70,18 @@ def case_path(store: Path, key: str) -> Path:
 
 
 def load_case(path: Path, expect: str | None = None) -> dict | None:
-    """The stored result, or None when the file is missing, partial, corrupt, or (with
-    ``expect``) computed from other parameters."""
+    """The stored result, or None when the file is missing, partial, corrupt, edited (its content
+    does not match its checksum), or (with ``expect``) computed from other parameters."""
     try:
         with np.load(path, allow_pickle=False) as z:
-            if MARKER not in z.files or int(z[MARKER]) != 1:
+            if MARKER not in z.files or int(z[MARKER]) != 1 or CHECKSUM not in z.files:
                 return None
             if expect is not None and (FINGERPRINT not in z.files or str(z[FINGERPRINT]) != expect):
                 return None
-            out = {}
-            for k in z.files:
-                if k in (MARKER, FINGERPRINT):
-                    continue
-                v = z[k]
-                out[k] = v.item() if v.ndim == 0 else v
-            return out
+            arrays = {k: z[k] for k in z.files if k not in RESERVED}
+            if checksum(arrays) != str(z[CHECKSUM]):
+                return None
+            return {k: (v.item() if v.ndim == 0 else v) for k, v in arrays.items()}
     except Exception:  # noqa: BLE001 - any unreadable file is a case to rerun
         return None
 
@@ -72,6 +94,7 @@ def save_case(path: Path, result: dict, fp: str | None = None):
     os.close(fd)
     try:
         arrays = {k: np.asarray(v) for k, v in result.items()}
+        arrays[CHECKSUM] = np.asarray(checksum(arrays))
         arrays[MARKER] = np.asarray(1)
         if fp is not None:
             arrays[FINGERPRINT] = np.asarray(fp)
@@ -83,6 +106,19 @@ def save_case(path: Path, result: dict, fp: str | None = None):
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
+
+
+def _exit_with_parent():
+    """Pool-worker initialiser: a thread that waits on the master's process sentinel and ends
+    this worker when the master dies (else a killed master leaves its workers running cases)."""
+    parent = mp.parent_process()
+    if parent is None:
+        return
+
+    def watch():
+        wait([parent.sentinel])
+        os._exit(1)
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
 def _run_and_store(fn, key, params, store):
@@ -109,7 +145,12 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
     try:
         if todo and scheduler:
             from distributed import Client, as_completed as dask_completed
-            with Client(scheduler) as client:
+            try:
+                client = Client(scheduler, timeout=SCHEDULER_TIMEOUT_S)
+            except (OSError, TimeoutError) as e:
+                raise SchedulerUnreachable(f"--scheduler {scheduler!r}: no Dask scheduler answered there within "
+                                           f"{SCHEDULER_TIMEOUT_S:g} s ({type(e).__name__})") from None
+            with client:
                 futs = [client.submit(_run_and_store, fn, k, p, str(store), key=f"planing-{store.name}-{k}", pure=False)
                         for k, p in todo.items()]
                 for f in dask_completed(futs):
@@ -124,7 +165,8 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
                     results[k] = load_case(case_path(store, k))
                     bar.update(1)
             else:
-                with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn")) as ex:
+                with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"),
+                                         initializer=_exit_with_parent) as ex:
                     futs = {ex.submit(_run_and_store, fn, k, p, store): k for k, p in todo.items()}
                     for f in as_completed(futs):
                         k = f.result()
