@@ -233,3 +233,65 @@ def test_a_record_too_large_for_memory_is_refused_before_it_is_allocated():
     h = load_hull("FridsmaB")
     with pytest.raises(DefinitionError, match=r"run.duration = 1000000000.0: must be a run whose record fits in 2 GiB"):
         run(Model(h, 40, h.design_speed, WaveComponents.calm()), 1e9, dt=0.002)
+
+
+# (a body-file change: (file, dotted key, value), the field the refusal must name)
+BAD_HULLS = [
+    (("FridsmaB", "water", 5), "water = 5: must be a table"),
+    (("FridsmaB", "mass", 5), "mass = 5: must be a table"),
+    (("FridsmaB", "water.density", "x"), "water.density = 'x': must be a number"),
+    (("FridsmaB", "water.density", -1.0), "water.density = -1.0: must be > 0.0"),
+    (("FridsmaB", "water.kinematic_viscosity", 0.0), "water.kinematic_viscosity = 0.0: must be > 0.0"),
+    (("FridsmaB", "geometry.length", "x"), "geometry.length = 'x': must be a number"),
+    (("FridsmaB", "geometry.beam", -1.0), "geometry.beam = -1.0: must be > 0.0"),
+    (("FridsmaB", "geometry.deadrise_deg", 90.0), "geometry.deadrise_deg = 90.0: must be < 60.0"),
+    (("FridsmaB", "geometry.bow_length", 5.0), "geometry.bow_length = 5.0: must be < length"),
+    (("FridsmaB", "geometry.kind", "nope"), "geometry.kind = 'nope'"),
+    (("FridsmaB", "geometry.depth", 0.0), "geometry.depth = 0.0"),
+    (("FridsmaB", "geometry.section_law", "nope"), "geometry.section_law = 'nope'"),
+    (("FridsmaB", "mass.load_coefficient", "x"), "mass.load_coefficient = 'x': must be a number"),
+    (("FridsmaB", "mass.lcg", 5.0), "mass.lcg = 5.0"),
+    (("FridsmaB", "mass.pitch_gyradius", 0.0), "mass.pitch_gyradius = 0.0: must be > 0.0"),
+    (("FridsmaB", "mass.roll_gyradius", -1.0), "mass.roll_gyradius = -1.0: must be > 0.0"),
+    (("FridsmaB", "name", 5), "name = 5: must be a non-empty string"),
+    (("FridsmaB", "instruments.bow_accelerometer", 50.0), "instruments.bow_accelerometer = 50.0"),
+    (("FridsmaB", "condition.speed", "x"), "condition.speed = 'x': must be a number"),
+    (("RosenGarme", "geometry.stations", 5), "geometry.stations = 5: must be a table"),
+    (("RosenGarme", "geometry.stations.x", ["a"] * 8), "geometry.stations.x = ['a'"),
+    (("RosenGarme", "geometry.stations.deadrise_deg", [22.0, "b"] * 4), "geometry.stations.deadrise_deg"),
+    (("RosenGarme", "geometry.stations.x", [0.0]), "geometry.stations.x = [0.0]: must be a list of 2 to"),
+    (("RosenGarme", "geometry.stations.keel_height", 1.0), "geometry.stations.keel_height = 1.0"),
+    (("RosenGarme", "geometry.stations.x", [0.0, 0.63, 0.42, 0.735, 0.84, 0.945, 1.0, 1.05]), "strictly increasing"),
+    (("RosenGarme", "geometry.stations.chine_half_beam", [0.1] * 7), "must be lists of equal length"),
+    (("RosenGarme", "geometry.stations.deadrise_deg", [-5.0] * 8), "geometry.stations.deadrise_deg"),
+]
+
+
+@pytest.mark.parametrize("change, text", BAD_HULLS)
+def test_bad_body_files_are_refused_naming_the_field(change, text):
+    import copy
+    import tomllib
+    from planing.checks import DefinitionError
+    from planing.geometry import hull_from_dict
+    name, key, value = change
+    d = copy.deepcopy(tomllib.loads((ROOT / "models" / f"{name}.toml").read_text()))
+    *path, last = key.split(".")
+    t = d
+    for p in path:
+        t = t[p]
+    t[last] = value
+    with pytest.raises(DefinitionError, match=_pattern(text)):
+        hull_from_dict(d, f"{name}.toml")
+
+
+def test_a_speed_without_a_planing_equilibrium_is_named():
+    """The failed equilibrium search names the speed (not 'running attitude', not a run time)."""
+    from planing.checks import DefinitionError
+    from planing.dynamics.model import Model
+    from planing.geometry import load_hull
+    from planing.sea import WaveComponents
+    from planing.simulate import running_attitude
+    h = load_hull("FridsmaB")
+    with pytest.raises(DefinitionError, match=r"speed = 0.05 m/s \(V/sqrt\(L\) = 0.0\d+\): must be a speed at which "
+                                              r"the hull planes"):
+        running_attitude(Model(h, 20, 0.05, WaveComponents.calm()), t_settle=2.0)

@@ -113,3 +113,17 @@ def test_a_corrupted_serialised_state_is_refused(fmus, wave_b, blob):
         assert _logged(sl, "a state that is not this FMU's")
         assert _step_discarded(sl, 0.0, 0.01)
     sl.free()
+
+
+@pytest.mark.parametrize("start, reason", [({"Ns": 0}, "Ns = 0 refused: must be >= 10"),
+                                           ({"speed": 1e300}, "refused"), ({"speed": 100.0}, "initialisation")])
+def test_fmpy_simulate_fmu_with_a_bad_start_value_stops_with_the_reason(fmus, start, reason):
+    """fmpy stops at the first discarded step: no row past t = 0, no NaN, the reason in the log (pythonfmu
+    forwards messages to the host's logger when the host turns logging on)."""
+    import fmpy
+    log = []
+    r = fmpy.simulate_fmu(str(fmus["FridsmaB"]), stop_time=0.05, output_interval=0.01, start_values=start,
+                          output=["zG", "a_cg"], debug_logging=True,
+                          logger=lambda c, i, status, cat, msg: log.append((status, msg.decode())))
+    assert np.all(r["time"] == 0.0) and np.all(np.isfinite(r["zG"])) and np.all(np.isfinite(r["a_cg"]))
+    assert any(status >= 2 and reason in m for status, m in log), log

@@ -46,6 +46,7 @@ def refuse_unknown_keys(d: dict, allowed: dict, where: str = ""):
                     require(kk in sub, f"{name}.{kk}", v[kk], f"a known key of [{name}]: {sorted(sub)}")
         else:
             require(k in allowed, name, v, f"a known key or table: {sorted(allowed)}")
+            require(not isinstance(allowed[k], (set, dict)), name, v, "a table")
 
 
 def finite_number(table: dict, key: str, where: str, *, default=None, lo=None, hi=None,

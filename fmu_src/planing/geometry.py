@@ -115,7 +115,9 @@ def _stations_table(g: dict, where: str):
     cols = {}
     for key in ("x", "deadrise_deg", "chine_half_beam", "keel_height"):
         v = t.get(key)
-        require(isinstance(v, list) and len(v) >= 2, f"{where}.stations.{key}", v, "a list of >= 2 numbers")
+        require(isinstance(v, list) and len(v) >= 2 and len(v) <= 10_000 and all(
+            isinstance(e, (int, float)) and not isinstance(e, bool) for e in v), f"{where}.stations.{key}", v,
+            "a list of 2 to 10000 numbers")
         a = np.asarray(v, dtype=float)
         require(bool(np.all(np.isfinite(a))), f"{where}.stations.{key}", v, "finite numbers")
         cols[key] = a

@@ -17,7 +17,8 @@ import xarray as xr
 from scipy import optimize
 from tqdm import tqdm
 
-from .checks import require
+from .checks import DefinitionError, require
+from .constants import v_over_sqrtL
 from .dynamics.layout import S_ZK
 from .dynamics.model import Marcher, Model, SimulationInvalid, integrate
 from .sea import WaveComponents, encounter_frequency
@@ -88,13 +89,20 @@ def running_attitude(model: Model, *, t_settle: float = 20.0, dt: float = 0.002)
                 break
         if best:
             break
+    speed = f"speed = {calm.speed:.6g} m/s (V/sqrt(L) = {v_over_sqrtL(calm.speed, L):.3g})"
     if best is None:
         v = _guess(calm, 4.0, 0.3 * calm.hull.beam)
-        rec, y, _ = integrate(calm, y_of(v), 0.0, dt, int(t_settle / dt), method="rk4", rec_every=0)
+        try:
+            rec, y, _ = integrate(calm, y_of(v), 0.0, dt, int(t_settle / dt), method="rk4", rec_every=0)
+        except SimulationInvalid as e:
+            raise DefinitionError(f"{speed}: must be a speed at which the hull planes: no planing equilibrium was "
+                                  f"found (the settling march from rest left the model's validity: {e})") from None
         sol = optimize.root(residual, [y[lay.index("zG")], y[lay.index("theta")]], method="hybr", tol=1e-12)
         r = float(np.max(np.abs(residual(sol.x))))
-        require(r < 1e-6 and planing_attitude(sol.x), "running attitude", (r, sol.x.tolist()),
-                "a converged planing equilibrium (residual < 1e-6 g, trim in (0, 20) deg, stem dry)")
+        if not (r < 1e-6 and planing_attitude(sol.x)):
+            raise DefinitionError(f"{speed}: must be a speed at which the hull planes: no converged planing "
+                                  f"equilibrium (residual < 1e-6 g, trim in (0, 20) deg, stem dry); the best found "
+                                  f"has residual {r:.3g} g at trim {math.degrees(sol.x[1]):.3g} deg")
         best = (sol.x, r, "march")
     x, r, how = best
     why = calm.validity(1e6, y_of(x))
