@@ -27,7 +27,7 @@ from conftest import wedge_hull_dict
 from harness import Slave, python_slave
 
 # a non-default value of every option of the table
-NON_DEFAULT = {"cm_law": "vorus", "k_ar": 0.4, "cdc": 1.0, "abf": 0.3, "transom_correction": False,
+NON_DEFAULT = {"cm_law": "vorus", "k_ar": 0.4, "cdc": 1.0, "abf": 0.3, "transom_correction": False, "transom_terms": "all",
                "dmdx": "by_parts", "ramp_time": 2.5, "heel": 0.05, "roll_damping": "linear_quadratic",
                "roll_damping_linear": 0.5, "roll_damping_quadratic": 0.1, "roll_added_inertia": "brown_klosinski",
                "roll_pile_up": "each_side", "stop_on_deck_wetting": True, "dofs": ("heave", "roll", "pitch"), "ns": 60, "dt": 0.001,
@@ -101,7 +101,8 @@ def test_every_option_reaches_the_kernel_through_planing_verify(tmp_path):
     _kernel_sees(s.model, s.marcher)
 
 
-BAD = {"cm_law": "magic", "k_ar": 1.5, "cdc": 3.0, "abf": -0.1, "transom_correction": 1, "dmdx": "diff",
+BAD = {"cm_law": "magic", "k_ar": 1.5, "cdc": 3.0, "abf": -0.1, "transom_correction": 1, "transom_terms": "some",
+       "dmdx": "diff",
        "ramp_time": -1.0, "heel": 45.0, "roll_damping": "lots", "roll_damping_linear": -1.0,
        "roll_damping_quadratic": float("nan"), "roll_added_inertia": "guess", "roll_pile_up": "none",
        "dofs": ["heave", "yaw"], "stop_on_deck_wetting": "yes", "ns": 5, "dt": 0.0, "integrator": "euler", "tolerance": 1.0}

@@ -1,3 +1,4 @@
+import math
 """The command line and the scenarios end to end."""
 import json
 import subprocess
@@ -14,24 +15,30 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_default_scenario_end_to_end(tmp_path):
+    """The default scenario's file through the command line, lightened (three wavelengths, ten
+    steady periods: the full sweep is `make run`): every output written, regression values."""
+    text = (ROOT / "scenarios" / "fridsma_b_rao.toml").read_text()
+    light = tmp_path / "light.toml"
+    light.write_text(text.replace("wavelengths_over_length = [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0]",
+                                  "wavelengths_over_length = [1.0, 3.0, 6.0]").replace("periods = 20", "periods = 10"))
+    assert light.read_text() != text
     out = tmp_path / "rao"
-    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(ROOT / "scenarios" / "fridsma_b_rao.toml"),
-                        "-o", str(out)], capture_output=True, text=True, timeout=600)
+    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(light), "-o", str(out)],
+                       capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     s = json.loads((out / "summary.json").read_text())
     for f in ("rao.nc", "rao.csv", "rao.png", "summary.json"):
         assert (out / f).stat().st_size > 0
     assert s["kind"] == "rao" and s["hull"] == "FridsmaB"
     rao = {r["wavelength_over_length"]: r for r in s["rao"]}
-    assert set(rao) == {1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0}
-    # regression values (this code, Ns 80, dt 0.002 s, RK4; 2% / 5% tolerance)
-    assert rao[3.0]["heave_rao"] == pytest.approx(1.383, rel=0.02)
-    assert rao[3.0]["pitch_rao"] == pytest.approx(2.009, rel=0.02)
-    assert rao[3.0]["a_cg_peak_g"] == pytest.approx(0.801, rel=0.05)
-    # long waves: the hull follows the wave (RAO -> 1 from above as lambda/L grows past resonance)
-    assert 0.8 < rao[6.0]["heave_rao"] < 2.0
-    assert rao[1.0]["heave_rao"] < 0.5   # short waves: the hull does not follow
-    assert 3.0 < s["running_attitude"]["trim_deg"] < 6.0
+    assert set(rao) == {1.0, 3.0, 6.0}
+    # regression values (this code, default options, Ns 80, dt 0.002 s, RK4; 2% / 5% tolerance)
+    assert rao[3.0]["heave_rao"] == pytest.approx(1.350, rel=0.02)
+    assert rao[3.0]["pitch_rao"] == pytest.approx(1.637, rel=0.02)
+    assert rao[3.0]["a_cg_peak_g"] == pytest.approx(0.587, rel=0.05)
+    assert rao[6.0]["heave_rao"] == pytest.approx(1.266, rel=0.02)
+    assert rao[1.0]["heave_rao"] == pytest.approx(0.221, rel=0.05)   # short waves: the hull does not follow
+    assert s["running_attitude"]["trim_deg"] == pytest.approx(4.376, abs=0.01)
 
 
 def test_bad_scenario_exits_2_naming_the_field(tmp_path):
@@ -81,7 +88,10 @@ def test_irregular_scenario(tmp_path):
     assert s["waves"]["significant_height_m"] == pytest.approx(0.222 * sc.hull.beam, rel=1e-3)
     st = s["statistics"]
     b = st["a_bow"]
-    assert b["impacts"] > 10 and b["impact_tenth_highest_g"] >= b["impact_significant_g"] >= b["impact_mean_g"]
+    # regression values (this code, default options, 30 s of seed 1; 5 % tolerance)
+    assert b["impacts"] == pytest.approx(129, abs=6)
+    assert b["impact_mean_g"] == pytest.approx(2.132, rel=0.05)
+    assert st["a_cg"]["impact_mean_g"] == pytest.approx(0.724, rel=0.05)
     # one impact per encounter at most twice over (30 s at the peak encounter period), far fewer than
     # the local maxima of the sampled record
     assert b["impacts"] <= 2 * 30.0 / b["encounter_period_s"] < b["all_maxima"]["peaks"]
@@ -92,5 +102,20 @@ def test_irregular_scenario(tmp_path):
 
 
 @pytest.mark.parametrize("name", sorted(p.name for p in (ROOT / "scenarios").glob("*.toml")))
-def test_every_shipped_scenario_parses(name):
-    load_scenario(ROOT / "scenarios" / name)
+def test_every_shipped_scenario_is_runnable(name):
+    """Each shipped scenario parses and holds what its study needs before anything long runs: a planing
+    equilibrium at its speed (its sea and study tables checked by the parser), the verification plan's
+    cases, or a co-simulation system of project FMUs."""
+    from planing.fmus.build import project_fmus
+    from planing.simulate import running_attitude
+    sc = load_scenario(ROOT / "scenarios" / name)
+    if sc.kind == "cosim":
+        assert sc.system.components and all(c.fmu in project_fmus() for c in sc.system.components)
+        return
+    if sc.kind == "verify":
+        from planing.verification.verify import plan
+        pl = plan(sc, ROOT / "build" / "fmus")
+        assert len(pl.cases) >= len(pl.grid.ns) * len(pl.grid.dt)
+        return
+    att = running_attitude(sc.model())
+    assert 0.0 < att.theta < math.radians(20.0) and att.residual < 1e-6

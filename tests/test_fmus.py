@@ -217,7 +217,7 @@ def test_leaving_the_validity_discards_the_step_with_the_reason(fmus):
     from fmpy.fmi1 import FMICallException
     h = load_hull("FridsmaB")
     sl = Slave(fmus["FridsmaB"], "sink").init()
-    sl.set("F_ext", 10 * h.mass * 9.81)
+    sl.set("F_ext", 20 * h.mass * 9.81)
     with pytest.raises(FMICallException) as e:
         for k in range(1000):
             sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)

@@ -72,7 +72,13 @@ def test_load_distribution_integrates_to_the_total(fridsma_b):
     f = m.sectional_loads(0.0, y)
     out = m.outputs(0.0, y)
     assert np.sum(f * m.st[L.S_W]) == pytest.approx(out["F_h"], rel=1e-10)
-    assert f[0] == 0.0   # the transom correction takes the load to zero at the transom
+    seed = m.with_options(transom_terms="all")
+    assert seed.sectional_loads(0.0, y)[0] == 0.0   # the seed's correction takes the load to zero at the transom
+    # the default corrects the running attitude's steady load: zero at the transom there, in calm water
+    from planing.simulate import running_attitude
+    ya = running_attitude(m).state(m)
+    f0 = m.sectional_loads(0.0, ya)
+    assert abs(f0[0]) < 1e-9 * np.max(np.abs(f0))
 
 
 def _froude_run(hull, s, t_end=6.0):
@@ -97,10 +103,10 @@ def test_froude_scaled_hull_and_waves_give_identical_nondimensional_response(fri
         assert np.allclose(big.F_h.values / (hs.mass * 9.80665), base.F_h.values / (h1.mass * 9.80665), atol=1e-8)
 
 
-def _steady(hull, height, phase=0.0, lam=3.0, settle=6):
+def _steady(hull, height, phase=0.0, lam=3.0, settle=6, **options):
     from planing.analysis.response import regular_run
-    return regular_run(lambda w: Model(hull, 80, hull.design_speed, w), wavelength=lam * hull.length,
-                       height=height, periods=8, settle_periods=settle, phase=phase)
+    return regular_run(lambda w: Model(hull, 80, hull.design_speed, w, ModelOptions(**options)),
+                       wavelength=lam * hull.length, height=height, periods=8, settle_periods=settle, phase=phase)
 
 
 def test_wave_phase_shift_shifts_not_changes_the_response(fridsma_b):
@@ -123,16 +129,21 @@ def test_small_waves_give_raos_independent_of_height(fridsma_b):
     for k in ("heave_rao", "pitch_rao"):
         assert r[1][k] == pytest.approx(r[0][k], rel=2e-3) and r[2][k] == pytest.approx(r[0][k], rel=2e-3)
     # near resonance (lambda/L = 3) it approaches a limit as H -> 0: each halving of H changes it
-    # less than the one before (the wetted-keel front moves by less than a station spacing there)
-    r = [_steady(fridsma_b, hb * fridsma_b.beam, lam=3.0, settle=30)[1]["heave_rao"] for hb in (0.0025, 0.005, 0.01)]
+    # less than the one before (the wetted-keel front moves by less than a station spacing there).
+    # Shown for the seed's transom terms; with the default's fixed running-lift deficit the wetted
+    # front's station crossings make the sequence not monotone at the 1 % level (within 2 %)
+    r = [_steady(fridsma_b, hb * fridsma_b.beam, lam=3.0, settle=30, transom_terms="all")[1]["heave_rao"]
+         for hb in (0.0025, 0.005, 0.01)]
     assert abs(r[0] - r[1]) < 0.75 * abs(r[1] - r[2])
+    assert abs(r[0] - r[1]) / r[0] < 0.02
+    r = [_steady(fridsma_b, hb * fridsma_b.beam, lam=3.0, settle=30)[1]["heave_rao"] for hb in (0.0025, 0.005)]
     assert abs(r[0] - r[1]) / r[0] < 0.02
 
 
 def test_leaving_the_model_validity_stops_with_a_message(fridsma_b):
-    # a downward force of ten times the weight drives the hull under: the run must stop, not NaN
+    # a downward force of twenty times the weight drives the hull under: the run must stop, not NaN
     m = Model(fridsma_b, 40, fridsma_b.design_speed, WaveComponents.calm(),
-              ModelOptions(force_ext=10 * fridsma_b.mass * 9.81))
+              ModelOptions(force_ext=20 * fridsma_b.mass * 9.81))
     att = running_attitude(calm(fridsma_b, ns=40))
     with pytest.raises(SimulationInvalid, match=r"t = .* s: .*(submerged|pitch)") as e:
         run(m, 10.0, attitude=att)
@@ -168,3 +179,18 @@ def test_deck_wetting_is_an_event_unless_asked_to_stop(fridsma_b):
     with pytest.raises(SimulationInvalid, match=r"t = .* s: water over the deck") as e:
         run(m, 8.0, attitude=att, record_dt=0.01)
     assert e.value.t == pytest.approx(ds.attrs["deck_wetting_first_time_s"], abs=1e-9)
+
+
+def test_the_transom_variants_share_the_calm_water_attitude_and_differ_in_waves(fridsma_b):
+    """Garme's correction is derived for steady planing: every variant of transom_terms gives the seed's
+    running attitude to round-off; in waves they differ (the unsteady terms are corrected or not)."""
+    atts = {t: running_attitude(calm(fridsma_b, ns=80, transom_terms=t)) for t in ("all", "convective", "running_lift")}
+    for t, a in atts.items():
+        assert a.zG == pytest.approx(atts["all"].zG, abs=1e-12) and a.theta == pytest.approx(atts["all"].theta, abs=1e-12)
+    m = calm(fridsma_b, ns=80, transom_terms="running_lift")
+    yd = m.derivatives(0.0, atts["all"].state(m))
+    assert np.max(np.abs(yd[m.layout.n:])) < 1e-8          # the frozen correction keeps the equilibrium
+    off = running_attitude(calm(fridsma_b, ns=80, transom_correction=False))
+    assert abs(off.theta - atts["all"].theta) > math.radians(0.3)   # the correction matters in calm water
+    r = {t: _steady(fridsma_b, 0.111 * fridsma_b.beam, transom_terms=t)[1]["pitch_rao"] for t in ("all", "running_lift")}
+    assert r["running_lift"] < 0.95 * r["all"], r

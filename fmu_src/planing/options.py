@@ -107,8 +107,14 @@ MODEL_OPTIONS = (
     Option("cdc", "real", 1.33, "cross-flow drag coefficient C_Dc (Keuning 1.33, Zarnick 1.0)", "3.31",
            lo=0.0, hi=3.0, hi_open=True),
     Option("abf", "real", 0.5, "buoyancy coefficient a_bf", "3.33", lo=0.0, hi=1.0),
-    Option("transom_correction", "boolean", True, "Garme's near-transom correction C_tr on every sectional term",
+    Option("transom_correction", "boolean", True, "Garme's near-transom correction C_tr (on the terms transom_terms names)",
            "3.9"),
+    Option("transom_terms", "choice", "running_lift", "what Garme's C_tr corrects: all = every sectional term at every "
+           "instant (the seed's 3.9); convective = the terms of a steady lift (-U d(m_a V)/dx', cross-flow drag, "
+           "buoyancy), not d(m_a V)/dt; running_lift = the steady lift of the calm-water running attitude "
+           "only, a fixed deficit (C_tr - 1) f_0(x') carried with the hull (Garme's argument: the steady "
+           "pressure at a dry transom); the wave-induced forces uncorrected",
+           "3.9", choices=("all", "convective", "running_lift")),
     Option("dmdx", "choice", "continuous", "d(m_a V)/dx' by differentiation along the keel or Zarnick's "
            "integration by parts", "B.11-B.13", choices=tuple(DMDX_METHODS)),
     Option("ramp_time", "real", 0.0, "wave amplitude ramp duration (raised cosine); 0 = none", "", unit="s", lo=0.0),
@@ -152,6 +158,7 @@ class ModelOptions:
     cdc: float = 1.33
     abf: float = 0.5
     transom_correction: bool = True
+    transom_terms: str = "running_lift"
     dmdx: str = "continuous"
     ramp_time: float = 0.0
     heel: float = 0.0

@@ -60,7 +60,10 @@ def running_attitude(model: Model, *, t_settle: float = 20.0, dt: float = 0.002)
     still has a steady solution), a calm-water march settles the hull first and the root is
     polished from there.  The model's waves are ignored (a calm copy is solved).
     """
-    calm = Model(model.hull, model.ns, model.speed, WaveComponents.calm(), model.options, model.dofs)
+    # (transom_terms running_lift is the all-terms correction frozen at this attitude: solved as all)
+    opts = model.options.replaced(transom_terms="all") if model.options.transom_terms == "running_lift" else \
+        model.options
+    calm = Model(model.hull, model.ns, model.speed, WaveComponents.calm(), opts, model.dofs)
     g = calm.hull.water.gravity
     L = calm.hull.length
     lay = calm.layout

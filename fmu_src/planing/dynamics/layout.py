@@ -108,7 +108,11 @@ S_SIDEW = 14  # the strip's share of its section's force: 1 (whole) or 1/2 (a ha
 S_YW = 15    # lateral (y') position where the strip meets the waves (m): 0 or -+ b_c / 2
 S_BETA = 16  # deadrise (rad)
 S_CMT = 17   # the wedge law's Cm table at this station's deadrise (the heeled Cm is S_CM + T(beta_i) - S_CMT)
-N_ST = 18
+S_CTRU = 18  # C_tr on the unsteady terms d(m_a V)/dt = m_a V_dot + m_a_dot V: S_CTR ("all") or 1
+S_DFN = 19   # transom_terms "running_lift": Garme's correction of the running attitude's normal force (N/m)
+S_DFB = 20   # ... of its buoyancy (N/m, up +)
+S_DFC = 21   # ... of its cross-flow drag (N/m, normal); 0 otherwise
+N_ST = 22
 
 # --- wave component rows (wv) -----------------------------------------------------------------
 W_A = 0      # amplitude (m)

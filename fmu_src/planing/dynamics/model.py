@@ -24,11 +24,11 @@ from ..options import ModelOptions
 from ..sea import WaveComponents
 from . import eom
 from . import integrators as I
-from .layout import (HEAVE_PITCH, K_FH, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
+from .layout import (HEAVE_PITCH, K_DQ, K_FB, K_FCFD, K_FH, K_MA, K_MADOT, K_U, K_V, K_VDR, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
                      O_DECK_STEPS, O_DECK_WET, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_DMDX, P_FZ_EXT,
                      P_G, P_HEEL, P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NU, P_NWAVE, P_OBLIQUE,
                      P_PITCH_LIMIT, P_RAMP, P_RHO, P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT,
-                     P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_BETA, S_CTR, S_DCTR, S_DEPTH, S_SIDE, S_SIDEW, S_W,
+                     P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_BETA, S_CTR, S_CTRU, S_DCTR, S_DFB, S_DFC, S_DFN, S_DEPTH, S_SIDE, S_SIDEW, S_W,
                      S_X, S_YW, S_ZK, StateLayout, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE)
 
 ROLL_DAMPING = {"none": 0, "brown_klosinski": 1, "linear_quadratic": 2}
@@ -150,6 +150,37 @@ class Model:
         else:
             st[S_CTR] = 1.0
             st[S_DCTR] = 0.0
+        terms = self.options.transom_terms
+        st[S_CTRU] = 1.0 if terms == "convective" else st[S_CTR]
+        st[S_DFN] = 0.0
+        st[S_DFC] = 0.0
+        st[S_DFB] = 0.0
+        if terms == "running_lift" and self.options.transom_correction and np.any(st[S_CTR] < 1.0):
+            self._freeze_running_lift()
+
+    def _freeze_running_lift(self):
+        """transom_terms = running_lift: Garme's correction as the fixed deficit of the calm-water
+        running attitude's sectional forces, ``(C_tr - 1) f_0(x')`` (normal) and ``(C_tr - 1) f_b0``
+        (buoyancy), carried with the hull; every other term uncorrected.  At the running attitude
+        in calm water the forces are those of transom_terms = all (the same equilibrium, continuous
+        d(m_a V)/dx').  The attitude is the hull's own at this speed: without external loads, and
+        upright when roll is free (a fixed heel is kept)."""
+        from ..sea import WaveComponents
+        from ..simulate import running_attitude
+        o = self.options.replaced(transom_terms="all", force_ext=0.0, moment_ext=0.0)
+        if self.layout.has_roll:
+            o = o.replaced(heel=0.0)
+        calm = Model(self.hull, self.ns, self.speed, WaveComponents.calm(), o, self.dofs)
+        y = running_attitude(calm).state(calm)
+        calm.derivatives(1e6, y)
+        wk, cst, st = calm.wk, calm.st, self.st
+        f0 = wk[K_MA] * wk[K_VDR] + wk[K_MADOT] * wk[K_V] - wk[K_U] * wk[K_DQ]
+        st[S_DFN] = (cst[S_CTR] - 1.0) * f0
+        st[S_DFC] = (cst[S_CTR] - 1.0) * wk[K_FCFD]
+        st[S_DFB] = (cst[S_CTR] - 1.0) * wk[K_FB]
+        st[S_CTR] = 1.0
+        st[S_DCTR] = 0.0
+        st[S_CTRU] = 1.0
 
     @property
     def wk(self):

@@ -179,9 +179,14 @@ def build_body(toml: Path, dest: Path | str, *, sections: int = 9) -> Path:
     return build_one(name, text, [Path(toml)], Path(dest), handle_state=True)
 
 
+def project_fmus() -> list[str]:
+    """The names of the FMUs this project builds: one per body file, and the others."""
+    return sorted([p.stem for p in models_dir().glob("*.toml")] + list(OTHERS))
+
+
 def build_all(dest: Path | str = "build/fmus", *, sections: int = 9, only: list[str] | None = None) -> list[Path]:
     dest = Path(dest)
-    known = sorted([p.stem for p in models_dir().glob("*.toml")] + list(OTHERS))
+    known = project_fmus()
     if not (isinstance(sections, int) and 1 <= sections <= 64):
         from ..checks import DefinitionError
         raise DefinitionError(f"fmu build --sections = {sections!r}: must be an integer in [1, 64]")

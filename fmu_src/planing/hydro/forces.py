@@ -20,7 +20,7 @@ from numba import njit
 
 from ..dynamics.layout import (K_DQ, K_FB, K_FCFD, K_FH, K_GIRTH, K_H, K_HDOT, K_J, K_JV, K_MA, K_MADOT, K_Q,
                                K_U, K_V, K_VDR, K_WFB, K_WFN, K_WMA, P_G, P_NS, P_NSIDE, P_NU, P_RHO,
-                               S_BETA, S_CTR, S_SIDEW, S_W, S_X, S_ZK)
+                               S_BETA, S_CTR, S_CTRU, S_DFB, S_DFC, S_DFN, S_SIDEW, S_W, S_X, S_ZK)
 from .fast import FAST
 from .laws import ittc57_friction
 from .sections import half_section_state, heel_state, section_state
@@ -120,21 +120,23 @@ def sectional_forces(st, wk, c, by_parts):
     Sw = 0.0
     for i in range(st.shape[1]):
         w = st[S_W, i] * st[S_CTR, i]
+        wu = st[S_W, i] * st[S_CTRU, i]      # the unsteady terms' weight (transom_terms)
         xp = st[S_X, i]
-        f = wk[K_MA, i] * wk[K_VDR, i] + wk[K_MADOT, i] * wk[K_V, i]
+        f = wu * (wk[K_MA, i] * wk[K_VDR, i] + wk[K_MADOT, i] * wk[K_V, i])
         if not by_parts:
-            f -= wk[K_U, i] * wk[K_DQ, i]
-        fc = wk[K_FCFD, i]
-        fb = wk[K_FB, i]
-        wk[K_WMA, i] = w * wk[K_MA, i]
-        wk[K_WFN, i] = w * (f + fc)
-        wk[K_WFB, i] = w * fb
-        Fh += w * f
-        Mh += w * f * xp
-        Fcfd += w * fc
-        Mcfd += w * fc * xp
-        Fb += w * fb
-        Mb += w * fb * xp * c
+            f -= w * wk[K_U, i] * wk[K_DQ, i]
+        f += st[S_W, i] * st[S_DFN, i]       # transom_terms running_lift (0 otherwise)
+        fc = w * wk[K_FCFD, i] + st[S_W, i] * st[S_DFC, i]
+        wb = w * wk[K_FB, i] + st[S_W, i] * st[S_DFB, i]
+        wk[K_WMA, i] = wu * wk[K_MA, i]
+        wk[K_WFN, i] = f + fc
+        wk[K_WFB, i] = wb
+        Fh += f
+        Mh += f * xp
+        Fcfd += fc
+        Mcfd += fc * xp
+        Fb += wb
+        Mb += wb * xp * c
         Sw += st[S_W, i] * wk[K_GIRTH, i]
     return Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw
 
@@ -170,5 +172,6 @@ def sectional_load_distribution(st, wk, dofs, qdd):
         vdot = wk[K_VDR, i]
         for b in range(dofs.n):
             vdot += wk[K_J + b, i] * qdd[b]
-        f = wk[K_MA, i] * vdot + wk[K_MADOT, i] * wk[K_V, i] - wk[K_U, i] * wk[K_DQ, i]
-        wk[K_FH, i] = st[S_SIDEW, i] * st[S_CTR, i] * f
+        f = (st[S_CTRU, i] * (wk[K_MA, i] * vdot + wk[K_MADOT, i] * wk[K_V, i])
+             - st[S_CTR, i] * wk[K_U, i] * wk[K_DQ, i] + st[S_DFN, i])
+        wk[K_FH, i] = st[S_SIDEW, i] * f
