@@ -9,6 +9,12 @@ normalised extreme y = X/sqrt(m0) (seed 4.11-4.13):
     P(y) = Phi(y/eps) - sqrt(1-eps^2) exp(-y^2/2) Phi(y sqrt(1-eps^2)/eps)      (its integral)
     eps = sqrt(1 - (1 - 2 r)^2),  r = proportion of negative maxima (positive minima)
 
+Which maxima: every local maximum (and minimum) of the motion record counts, negative maxima
+included.  That is the set the CLH distribution describes (the maxima of a Gaussian process, eps
+measuring the proportion of negative ones), the set Fridsma (1971) and the seed fit; heave and
+pitch are smooth (the hull's inertia filters them), so the sampled record's extrema are the
+process's.  (Accelerations are the opposite case: see below.)
+
 The fit follows the seed: sort the extremes, group them in 15 bins, take the cumulative
 probability at each bin's upper edge, the theoretical y at that probability, and draw the line
 through the origin and (X_mean, y_mean) on the X-y "probability paper"; its slope is the fitted
