@@ -29,7 +29,7 @@ from .layout import (K_DJ, K_DQ, K_H, K_J, K_Q, N_O, N_WK, O_A11, O_A12, O_A22, 
                      O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X, O_DECK_STEPS, O_DECK_WET, O_MROLL,
                      O_MROLL_REST, O_QT, O_QZ, O_RES, O_SW, OUTPUT_SLOTS, P_BEAM, P_DMDX, P_FZ_EXT, P_G,
                      P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NWAVE, P_PITCH_LIMIT, P_RAMP, P_RHO,
-                     P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD,
+                     P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_RUNNING_LIFT, P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD,
                      P_XG0, S_BC, S_DEPTH, S_SIDE, S_X)
 
 # The compiled body: section law parameters and its auxiliary array (tables), DoF positions, station data, waves (and the lateral
@@ -141,7 +141,7 @@ def body_forces(t, y, m):
     by_parts = p[P_DMDX] > 0.5
     if by_parts and nsides == 2:
         along_keel_gradient(st, wk, K_J + jr, K_DJ + jr, nsides, ns)
-    Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw = sectional_forces(st, wk, c, by_parts)
+    Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw = sectional_forces(st, wk, c, by_parts, p[P_RUNNING_LIFT] > 0.5)
     Am, Bv = m.Am, m.Bv
     roll_rest = 0.0
     a_rr = 0.0

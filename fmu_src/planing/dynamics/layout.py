@@ -152,7 +152,8 @@ P_SINB0 = 25    # sin of the deadrise at the transom (Brown & Klosinski)
 P_ROLL_LIMIT = 26   # |phi| beyond which the run stops (rad)
 P_OBLIQUE = 27  # 1 when a wave component has a lateral wave number (oblique seas)
 P_STOP_DECK = 28  # 1: water over the deck stops the run; 0: it is recorded as an event and the run goes on
-N_P = 29
+P_RUNNING_LIFT = 29  # 1: transom_terms running_lift (the st rows S_DFN, S_DFC, S_DFB hold the deficit)
+N_P = 30
 
 # --- per-station work rows (wk) ---------------------------------------------------------------
 K_H = 0        # submergence along z'

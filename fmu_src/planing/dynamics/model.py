@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..checks import require
+from ..checks import DefinitionError, require
 from ..constants import PITCH_LIMIT
 from ..geometry import Hull
 from ..hydro.laws import DMDX_METHODS, transom_factor
@@ -27,7 +27,7 @@ from . import integrators as I
 from .layout import (HEAVE_PITCH, K_DQ, K_FB, K_FCFD, K_FH, K_MA, K_MADOT, K_U, K_V, K_VDR, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
                      O_DECK_STEPS, O_DECK_WET, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_DMDX, P_FZ_EXT,
                      P_G, P_HEEL, P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NU, P_NWAVE, P_OBLIQUE,
-                     P_PITCH_LIMIT, P_RAMP, P_RHO, P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT,
+                     P_PITCH_LIMIT, P_RAMP, P_RHO, P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_RUNNING_LIFT,
                      P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_BETA, S_CTR, S_CTRU, S_DCTR, S_DFB, S_DFC, S_DFN, S_DEPTH, S_SIDE, S_SIDEW, S_W,
                      S_X, S_YW, S_ZK, StateLayout, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE)
 
@@ -155,6 +155,7 @@ class Model:
         st[S_DFN] = 0.0
         st[S_DFC] = 0.0
         st[S_DFB] = 0.0
+        self.p[P_RUNNING_LIFT] = 0.0
         if terms == "running_lift" and self.options.transom_correction and np.any(st[S_CTR] < 1.0):
             self._freeze_running_lift()
 
@@ -171,7 +172,11 @@ class Model:
         if self.layout.has_roll:
             o = o.replaced(heel=0.0)
         calm = Model(self.hull, self.ns, self.speed, WaveComponents.calm(), o, self.dofs)
-        y = running_attitude(calm).state(calm)
+        try:
+            y = running_attitude(calm).state(calm)
+        except DefinitionError as e:
+            raise DefinitionError(f"model.transom_terms = 'running_lift' needs the hull's planing equilibrium at this "
+                                  f"speed ({e}); choose transom_terms = 'all' or 'convective' here") from None
         calm.derivatives(1e6, y)
         wk, cst, st = calm.wk, calm.st, self.st
         f0 = wk[K_MA] * wk[K_VDR] + wk[K_MADOT] * wk[K_V] - wk[K_U] * wk[K_DQ]
@@ -181,6 +186,7 @@ class Model:
         st[S_CTR] = 1.0
         st[S_DCTR] = 0.0
         st[S_CTRU] = 1.0
+        self.p[P_RUNNING_LIFT] = 1.0
 
     @property
     def wk(self):

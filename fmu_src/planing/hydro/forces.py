@@ -102,7 +102,7 @@ def along_keel_gradient(st, wk, src, dst, nsides, ns):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def sectional_forces(st, wk, c, by_parts):
+def sectional_forces(st, wk, c, by_parts, running_lift):
     """Split each station's force into ``w C_tr m_a`` (wk[K_WMA]), ``w C_tr f_n`` (wk[K_WFN], the
     normal force without its acceleration part, cross-flow drag included) and ``w C_tr f_b``
     (wk[K_WFB]); with ``by_parts`` the ``-U d(m_a V)/dx'`` term is left to the assembly stage.
@@ -118,19 +118,23 @@ def sectional_forces(st, wk, c, by_parts):
     Fb = 0.0
     Mb = 0.0
     Sw = 0.0
+    if running_lift:     # C_tr = 1 on every term, the running attitude's deficit added (two loops: each lighter)
+        for i in range(st.shape[1]):
+            w = st[S_W, i]
+            f, fc, wb = _strip_forces(st, wk, i, w, w, w * st[S_DFN, i], w * st[S_DFC, i], w * st[S_DFB, i], by_parts)
+            xp = st[S_X, i]
+            Fh += f
+            Mh += f * xp
+            Fcfd += fc
+            Mcfd += fc * xp
+            Fb += wb
+            Mb += wb * xp * c
+            Sw += w * wk[K_GIRTH, i]
+        return Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw
     for i in range(st.shape[1]):
-        w = st[S_W, i] * st[S_CTR, i]
-        wu = st[S_W, i] * st[S_CTRU, i]      # the unsteady terms' weight (transom_terms)
+        f, fc, wb = _strip_forces(st, wk, i, st[S_W, i] * st[S_CTR, i], st[S_W, i] * st[S_CTRU, i], 0.0, 0.0, 0.0,
+                                  by_parts)
         xp = st[S_X, i]
-        f = wu * (wk[K_MA, i] * wk[K_VDR, i] + wk[K_MADOT, i] * wk[K_V, i])
-        if not by_parts:
-            f -= w * wk[K_U, i] * wk[K_DQ, i]
-        f += st[S_W, i] * st[S_DFN, i]       # transom_terms running_lift (0 otherwise)
-        fc = w * wk[K_FCFD, i] + st[S_W, i] * st[S_DFC, i]
-        wb = w * wk[K_FB, i] + st[S_W, i] * st[S_DFB, i]
-        wk[K_WMA, i] = wu * wk[K_MA, i]
-        wk[K_WFN, i] = f + fc
-        wk[K_WFB, i] = wb
         Fh += f
         Mh += f * xp
         Fcfd += fc
@@ -139,6 +143,22 @@ def sectional_forces(st, wk, c, by_parts):
         Mb += wb * xp * c
         Sw += st[S_W, i] * wk[K_GIRTH, i]
     return Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def _strip_forces(st, wk, i, w, wu, dfn, dfc, dfb, by_parts):
+    """One strip of :func:`sectional_forces`: w weighs the steady terms (C_tr w_trapezoid), wu the
+    unsteady d(m_a V)/dt ones, dfn, dfc, dfb the running-lift deficit (weighted).  Stores the
+    strip's w C_tr m_a, f_n and f_b; returns (f without drag, drag, buoyancy)."""
+    f = wu * (wk[K_MA, i] * wk[K_VDR, i] + wk[K_MADOT, i] * wk[K_V, i]) + dfn
+    if not by_parts:
+        f -= w * wk[K_U, i] * wk[K_DQ, i]
+    fc = w * wk[K_FCFD, i] + dfc
+    wb = w * wk[K_FB, i] + dfb
+    wk[K_WMA, i] = wu * wk[K_MA, i]
+    wk[K_WFN, i] = f + fc
+    wk[K_WFB, i] = wb
+    return f, fc, wb
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
