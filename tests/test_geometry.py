@@ -1,5 +1,6 @@
 """Hull definitions: every model file loads; bad definitions are refused naming the field."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -112,3 +113,25 @@ def test_ns_below_ten_is_refused(fridsma_b):
 def test_unknown_model_lists_the_known_ones():
     with pytest.raises(DefinitionError, match="FridsmaB"):
         load_hull("NoSuchHull")
+
+
+def test_the_fridsma_model_files_match_seed_table_3_10():
+    """The shipped Fridsma body files against seed Table 3.10 (data/regular_wave_configs_table_3_10.csv):
+    design speed, VCG, LCG, pitch gyradius, displacement volume.  Model A's LCG follows Fridsma's own
+    59 % L aft of the stem (Table 2.1, the development data's model): 0.469 m from the transom, where
+    Table 3.10 lists 0.44 m, the value of model B (a difference of 2.5 % L, stated in models/README.md)."""
+    import pandas as pd
+    from planing.constants import v_over_sqrtL
+    t = pd.read_csv(Path(__file__).resolve().parents[1] / "data" / "regular_wave_configs_table_3_10.csv", comment="#")
+    for r in t.itertuples():
+        h = load_hull(f"Fridsma{r.model}")
+        assert v_over_sqrtL(h.design_speed, h.length) == pytest.approx(r.v_over_sqrtL, rel=1e-6)
+        assert float(np.degrees(h.beta_table[0])) == pytest.approx(r.beta_deg)
+        assert h.vcg == pytest.approx(0.06)
+        assert h.mass / h.water.density == pytest.approx(0.0074, rel=0.03)
+        assert h.pitch_gyradius == pytest.approx(r.kyy_m, rel=0.02)
+        if r.model == "A":
+            assert h.lcg == pytest.approx(0.41 * h.length, abs=1e-4) and h.lcg - r.lcg_m_from_transom == pytest.approx(
+                0.029, abs=0.002)
+        else:
+            assert h.lcg == pytest.approx(r.lcg_m_from_transom, abs=0.01)
