@@ -170,8 +170,30 @@ def toy_plate(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
 # (numba's cache, keyed by the package sources, would otherwise keep a kernel of the old one)
 _TAG = hashlib.sha256(inspect.getsource(toy_plate.py_func).encode()).hexdigest()[:10]
 ToyPlate = namedtuple(f"ToyPlate_{_TAG}", ["cm"])
-register_section_law(SectionLaw("toy_plate", ToyPlate, toy_plate, lambda options, stations, st: (ToyPlate(0.7), np.zeros(1)),
-                                "a test-only flat plate"))
+def _pack_toy(options, stations, st):
+    return ToyPlate(0.7), np.zeros(1)
+
+
+register_section_law(SectionLaw("toy_plate", ToyPlate, toy_plate, _pack_toy, "a test-only flat plate"))
+
+
+def _register_in_the_fmus_copy():
+    """The toy law in the package copy the FMUs of this build import (planing_<hash>), loaded here
+    from the sources when no FMU has loaded it yet: the FMUs this process runs then know the law."""
+    import importlib
+    import importlib.util
+    import sys
+    from planing.fmus.build import PACKAGE, bundled_name
+    name = bundled_name()
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, PACKAGE / "__init__.py",
+                                                      submodule_search_locations=[str(PACKAGE)])
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        spec.loader.exec_module(mod)
+    sec = importlib.import_module(name + ".hydro.sections")
+    if "toy_plate" not in sec.SECTION_LAWS:
+        sec.register_section_law(sec.SectionLaw("toy_plate", ToyPlate, toy_plate, _pack_toy, "a test-only flat plate"))
 
 
 def _toy_hull_dict():
@@ -211,7 +233,9 @@ def test_a_toy_section_law_runs_natively_and_in_an_fmu(tmp_path):
     assert ds.A_zz.values == pytest.approx(A, rel=1e-12)
     assert np.max(np.abs(ds.zG.values - (zG0 + 0.5 * a * t * t))) < 1e-12
     assert np.max(np.abs(ds.theta.values)) < 1e-12
-    # the same body as an FMU (its file names the law; the law is this process's registration)
+    # the same body as an FMU (its file names the law): the FMU runs its own copy of the package, so
+    # the law is registered in that copy's registry
+    _register_in_the_fmus_copy()
     from planing.fmus.build import build_body
     toml = tmp_path / "ToyPlate.toml"
     toml.write_text(_toml(_toy_hull_dict()))

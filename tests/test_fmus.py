@@ -266,7 +266,7 @@ def test_prescribed_motion_fmu(fmus, tmp_path):
     t = np.linspace(0, 3, 301)
     f = tmp_path / "motion.csv"
     f.write_text("time,zG,theta\n" + "\n".join(f"{a},{0.1 * math.sin(2 * a)},0.05" for a in t))
-    sl = Slave(fmus["PrescribedMotion"], "tab", kind="table", table_file=str(f)).init()
+    sl = Slave(fmus["PrescribedMotion"], "tab", kind="table", table_file=str(f), xG_dot=0.0).init()
     sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1.3)
     assert sl.get("motion.zG") == pytest.approx(0.1 * math.sin(2.6), abs=1e-8)
     assert sl.get("motion.zG_dot") == pytest.approx(0.2 * math.cos(2.6), abs=1e-5)
@@ -292,4 +292,20 @@ def test_hull_in_prescribed_mode_returns_the_loads_of_the_core(fmus):
     # outputs follow new inputs without a step (direct feed-through): F_h gains A_zz/cos * dz''
     sl.set("motion.zG_ddot", 3.0)
     assert sl.get("F_h") - ref["F_h"] == pytest.approx(ref["A_zz"] / math.cos(0.07) * 2.0, rel=1e-10)
+    sl.free()
+
+
+@pytest.mark.parametrize("params", [{"kind": "constant_velocity", "zG_dot0": 1.0}, {"kind": "steady"}])
+def test_prescribed_motion_refuses_to_start_without_a_forward_speed(fmus, params):
+    """No silent zero speed: wiring motion.* into a hull without setting xG_dot would tow it at rest."""
+    from fmpy.fmi1 import FMICallException
+    sl = Slave(fmus["PrescribedMotion"], "nospeed", **params)
+    sl.init()
+    assert any(st >= 3 and "xG_dot is not set: the forward speed is required" in m for st, _, m in sl.log), sl.log
+    with pytest.raises(FMICallException):
+        sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    sl.free()
+    sl = Slave(fmus["PrescribedMotion"], "drop", xG_dot=0.0, **params).init()    # 0: a vertical drop, on purpose
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    assert sl.get("motion.xG_dot") == 0.0
     sl.free()

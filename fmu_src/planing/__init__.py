@@ -5,15 +5,18 @@ The compiled core is cached by numba.  numba invalidates a cached function only 
 source file changes, not when a function it calls (in another file) does, so a cache written
 by another version of this package could silently run old code.  The cache therefore lives in
 a directory keyed by a hash of this package's sources, outside the package (per user:
-``$XDG_CACHE_HOME/planing/numba/<hash>``, default ``~/.cache``): a changed or different copy of
-the package (an FMU's bundled copy included) never reads another's cache.  (numba also keys a
-cached function by its source file's path, so an FMU unpacked into a new temporary folder each
-run still compiles on its first step.)  ``NUMBA_CACHE_DIR``, when set, is respected as it is.
+``$XDG_CACHE_HOME/planing/numba/<hash>/<package name>``, default ``~/.cache``): a changed or
+different copy of the package (an FMU's bundled copy included) never reads another's cache.  A
+cache locator of this package's own (:func:`_register_cache_locator`) keys each cached function
+by its path inside the package and the sources' hash, not by where the package lies, so an FMU
+unpacked into a new temporary folder finds the cache its first run wrote.  ``NUMBA_CACHE_DIR``,
+when set, is used as the base instead.
 """
 from __future__ import annotations
 
 import hashlib
 import os
+import sys
 from pathlib import Path
 
 
@@ -26,12 +29,65 @@ def _source_hash() -> str:
     return h.hexdigest()[:16]
 
 
+SOURCE_HASH = _source_hash()   # of this copy's sources: names a bundled copy, keys the compiled cache
+
+
 def numba_cache_dir() -> Path:
     """Where the compiled core of this copy of the package is cached."""
     if os.environ.get("NUMBA_CACHE_DIR"):
-        return Path(os.environ["NUMBA_CACHE_DIR"])
+        return Path(os.environ["NUMBA_CACHE_DIR"]) / SOURCE_HASH / __name__
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    return base / "planing" / "numba" / _source_hash()
+    return base / "planing" / "numba" / SOURCE_HASH / __name__
+
+
+def _register_cache_locator(cache: Path) -> bool:
+    """A numba cache locator for the functions of this package's files: the cache path is the
+    file's directory inside the package under ``cache``, the freshness stamp the sources' hash.
+    (numba's own locators key by the absolute path and the file's mtime.)  Uses numba's locator
+    hook (``CacheImpl._locator_classes``, private): where it is missing, numba's default applies
+    and a fresh unpack of an FMU compiles again."""
+    try:
+        from numba.core import caching
+        base, registry = caching._CacheLocator, caching.CacheImpl._locator_classes
+    except (ImportError, AttributeError):
+        return False
+    root = Path(__file__).resolve().parent
+
+    class PackageCacheLocator(base):
+        def __init__(self, py_func, rel: Path):
+            self._lineno = py_func.__code__.co_firstlineno
+            self._path = str(cache / rel.parent)
+
+        def get_cache_path(self):
+            return self._path
+
+        def get_source_stamp(self):
+            return SOURCE_HASH
+
+        def get_disambiguator(self):
+            return str(self._lineno)
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            # this copy's folder, and the folders an FMU's loader pointed it at since (a new unpack)
+            rel = None
+            for r in [root, *(Path(p) for p in getattr(sys.modules.get(__name__), "__path__", []))]:
+                try:
+                    rel = Path(py_file).resolve().relative_to(r.resolve())
+                    break
+                except (ValueError, OSError):
+                    continue
+            if rel is None:
+                return None
+            self = cls(py_func, rel)
+            try:
+                self.ensure_cache_path()
+            except OSError:
+                return None
+            return self
+
+    registry.insert(0, PackageCacheLocator)
+    return True
 
 
 def _configure_numba_cache():
@@ -40,8 +96,7 @@ def _configure_numba_cache():
         d.mkdir(parents=True, exist_ok=True)
     except OSError:   # no writable home: numba falls back to its own locations
         return
-    import numba
-    numba.config.CACHE_DIR = str(d)
+    _register_cache_locator(d)
 
 
 _configure_numba_cache()

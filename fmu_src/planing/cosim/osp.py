@@ -126,17 +126,10 @@ def export_ssd(system: System, out_dir: Path) -> Path:
 
 
 def run_libcosim(system: System, work_dir: Path) -> xr.Dataset:
-    """Export the system as OspSystemStructure.xml in work_dir and run it in libcosim.
-
-    libcosim runs in a fresh process: a process in which another host (fmpy) has already run
-    pythonfmu FMUs crashes inside libcosim when it loads them again (seen with libcosimpy
-    0.0.6), and a separate process is how an OSP user runs a system anyway.
-    """
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
-
-    with ProcessPoolExecutor(max_workers=1, mp_context=mp.get_context("spawn")) as ex:
-        ds, error = ex.submit(_run_libcosim, system, Path(work_dir)).result()
+    """Export the system as OspSystemStructure.xml in work_dir and run it in libcosim, in this
+    process (each FMU imports its own bundled copy of the package, so a process in which fmpy has
+    run the same FMUs runs them again in libcosim: tested)."""
+    ds, error = _run_libcosim(system, Path(work_dir))
     if error:
         err = CosimError(error)
         err.dataset = ds

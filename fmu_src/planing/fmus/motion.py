@@ -10,6 +10,8 @@ time, zG, theta [, xG_dot] (SI, radians), differentiated smoothly through a cubi
 """
 from __future__ import annotations
 
+import math
+
 import csv
 from pathlib import Path
 
@@ -20,6 +22,8 @@ from ..checks import DefinitionError
 from ..constants import PITCH_LIMIT
 from ..dynamics.layout import HEAVE_PITCH_LAYOUT as LAYOUT
 from .base import PlaningSlave
+
+SPEED_NOT_SET = -1.0   # xG_dot's start value: "not given", refused at initialisation
 
 # the motion.* outputs, named as the body FMUs' motion inputs: state, accelerations, forward speed
 MOTION = [(n, u) for n, u, _ in LAYOUT.columns[:3 * LAYOUT.n]] + [("xG_dot", "m/s")]
@@ -61,7 +65,7 @@ class PrescribedMotionSlave(PlaningSlave):
         self.theta0 = 0.0
         self.zG_dot0 = 0.0
         self.zG_ddot0 = 0.0
-        self.xG_dot = 0.0
+        self.xG_dot = SPEED_NOT_SET
         self.table_file = ""
         self.smoothing = 0.0
         self.time = 0.0
@@ -72,7 +76,9 @@ class PrescribedMotionSlave(PlaningSlave):
         P("real", "theta0", "theta0", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT, description="trim")
         P("real", "zG_dot0", "zG_dot0", unit="m/s", description="initial vertical velocity, + down")
         P("real", "zG_ddot0", "zG_ddot0", unit="m/s2", description="vertical acceleration, + down")
-        P("real", "xG_dot", "xG_dot", unit="m/s", lo=0.0, description="forward speed")
+        P("real", "xG_dot", "xG_dot", unit="m/s", description="forward speed, required (>= 0 m/s; 0 for a vertical "
+          "drop): the start value -1 refuses initialisation, so that a wiring that forgets it does not run the "
+          "body at rest (kind = table with an xG_dot column: not needed)")
         P("string", "table_file", "table_file", description="CSV: time, zG, theta[, xG_dot] (kind = table)")
         P("real", "smoothing", "smoothing", lo=0.0, description="spline smoothing lambda; 0 = interpolate")
         self.values = np.zeros(len(MOTION))
@@ -86,6 +92,7 @@ class PrescribedMotionSlave(PlaningSlave):
 
     def _load_table(self):
         if self.kind != "table":
+            self._check_speed()
             return
         p = Path(self.table_file)
         if not p.is_absolute() and not p.exists() and self.resources:
@@ -98,6 +105,15 @@ class PrescribedMotionSlave(PlaningSlave):
         self.t_range = (t[0], t[-1])
         self.speed_col = cols.get("xG_dot")
         self.t_table = t
+        if self.speed_col is None:
+            self._check_speed()
+
+    def _check_speed(self):
+        if self.xG_dot == SPEED_NOT_SET:
+            raise DefinitionError("xG_dot is not set: the forward speed is required (m/s >= 0; 0 for a vertical "
+                                  "drop); PrescribedMotion does not assume rest")
+        if not (math.isfinite(self.xG_dot) and self.xG_dot >= 0.0):
+            raise DefinitionError(f"xG_dot = {self.xG_dot!r}: must be a finite speed >= 0 m/s")
 
     def _motion(self):
         t = self.time

@@ -1,0 +1,83 @@
+"""The FMUs as a host receives them: several different FMUs in one process, in a Python without
+this project installed, each running its own bundled copy of the package (issue: FMUs that drop into
+any FMI host)."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+from planing.dynamics.model import Model
+from planing.geometry import load_hull
+from planing.sea import WaveComponents
+from planing.simulate import running_attitude
+
+# runs in a fresh interpreter in which `import planing` fails
+HOST = r"""
+import json, sys
+sys.modules["planing"] = None                     # the project is not installed here
+import fmpy
+d, names, libcosim = sys.argv[1], sys.argv[2].split(","), sys.argv[3] == "1"
+out = []
+for name in names:
+    r = fmpy.simulate_fmu(f"{d}/{name}.fmu", stop_time=0.05, output_interval=0.01,
+                          start_values={"xG_dot": 4.0} if name == "PrescribedMotion" else {})
+    col = "zG" if "zG" in r.dtype.names else r.dtype.names[1]
+    out.append([name, col, float(r[col][0]), len(r)])
+if libcosim:
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    log_output_level(CosimLogLevel.WARNING)
+    ex = CosimExecution.from_step_size(step_size=int(0.01 * 1e9))
+    i = ex.add_local_slave(CosimLocalSlave(fmu_path=f"{d}/{names[-1]}.fmu", instance_name="hull"))
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    vr = {(v.name.decode() if isinstance(v.name, bytes) else v.name): v.reference for v in ex.slave_variables(i)}
+    assert ex.step(5)
+    out.append([names[-1] + "@libcosim", "zG", obs.last_real_values(i, [vr["zG"]])[0], 5])
+print("RESULT " + json.dumps(out))
+"""
+
+
+def _host(fmus, names, libcosim=False):
+    p = subprocess.run([sys.executable, "-c", HOST, str(fmus["FridsmaB"].parent), ",".join(names),
+                        "1" if libcosim else "0"], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return json.loads(next(x for x in p.stdout.splitlines() if x.startswith("RESULT "))[len("RESULT "):])
+
+
+def _rest_zG(name):
+    h = load_hull(name)
+    return running_attitude(Model(h, 80, h.design_speed, WaveComponents.calm())).zG
+
+
+@pytest.mark.parametrize("names", [("RegularWave", "FridsmaB"), ("PrescribedMotion", "IrregularSea"),
+                                   ("FridsmaB", "FridsmaC"), ("FridsmaC", "RosenGarme", "FridsmaB")])
+def test_different_fmus_in_one_process_without_the_project_installed(fmus, names):
+    out = _host(fmus, names)
+    assert [o[0] for o in out] == list(names) and all(o[3] == 6 for o in out)
+    for name, col, v, _ in out:
+        if col == "zG":      # each hull its own: the running attitude of its own file
+            assert v == pytest.approx(_rest_zG(name), abs=1e-9), name
+
+
+def test_fmpy_then_libcosim_in_one_process(fmus):
+    out = _host(fmus, ("FridsmaC", "FridsmaB"), libcosim=True)
+    assert out[0][2] == pytest.approx(_rest_zG("FridsmaC"), abs=1e-9)
+    assert out[1][2] == pytest.approx(_rest_zG("FridsmaB"), abs=1e-9)
+    assert abs(out[2][2] - _rest_zG("FridsmaB")) < 1e-3     # libcosim, 0.05 s into the calm run of B
+
+
+def test_the_fmus_bundle_their_own_copy_under_a_name_of_the_build(fmus):
+    import zipfile
+    from planing.fmus.build import bundled_name
+    name = bundled_name()
+    assert name.startswith("planing_") and len(name) == len("planing_") + 16
+    with zipfile.ZipFile(fmus["FridsmaB"]) as z:
+        script = z.read("resources/FridsmaB.py").decode()
+        assert f"resources/vendor/{name}/fmus/hull.py" in z.namelist()
+    assert f"from {name}.fmus.hull import HullSlave" in script
+    import re
+    assert not re.search(r"\b(from|import) planing\b(?!_)", script)      # never an installed planing
