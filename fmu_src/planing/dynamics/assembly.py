@@ -61,6 +61,12 @@ def _strip_terms(i, wma_, wfn_, wfb_, J0, J1, J2, V0, V1, V2, D0, D1, D2, U_, Q_
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
+def _add9(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4], a[5] + b[5], a[6] + b[6], a[7] + b[7],
+            a[8] + b[8])
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
 def assemble_halves(r0, r1, r2, st, wk, ns, by_parts):
     """:func:`assemble` (and, with ``by_parts``, the generalised-force part of Zarnick's by-parts,
     :func:`by_parts_generalised`) for a body of port and starboard half strips, on three Jacobian
@@ -77,31 +83,15 @@ def assemble_halves(r0, r1, r2, st, wk, ns, by_parts):
     U_, Q_, DU_ = wk[K_U], wk[K_Q], wk[K_DUDX]
     W_, CTR_, DCTR_ = st[S_W], st[S_CTR], st[S_DCTR]
     bp = 1.0 if by_parts else 0.0
-    p0 = p1 = p2 = p3 = p4 = p5 = p6 = p7 = p8 = 0.0
-    s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = s8 = 0.0
+    port = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    stbd = port
     for k in range(ns):
-        t0, t1, t2, t3, t4, t5, t6, t7, t8 = _strip_terms(k, wma_, wfn_, wfb_, J0, J1, J2, V0, V1, V2, D0, D1, D2, U_, Q_, DU_,
-                                                         W_, CTR_, DCTR_, bp)
-        p0 += t0
-        p1 += t1
-        p2 += t2
-        p3 += t3
-        p4 += t4
-        p5 += t5
-        p6 += t6
-        p7 += t7
-        p8 += t8
-        t0, t1, t2, t3, t4, t5, t6, t7, t8 = _strip_terms(ns + k, wma_, wfn_, wfb_, J0, J1, J2, V0, V1, V2, D0, D1, D2, U_,
-                                                         Q_, DU_, W_, CTR_, DCTR_, bp)
-        s0 += t0
-        s1 += t1
-        s2 += t2
-        s3 += t3
-        s4 += t4
-        s5 += t5
-        s6 += t6
-        s7 += t7
-        s8 += t8
+        port = _add9(port, _strip_terms(k, wma_, wfn_, wfb_, J0, J1, J2, V0, V1, V2, D0, D1, D2, U_, Q_, DU_,
+                                        W_, CTR_, DCTR_, bp))
+        stbd = _add9(stbd, _strip_terms(ns + k, wma_, wfn_, wfb_, J0, J1, J2, V0, V1, V2, D0, D1, D2, U_, Q_, DU_,
+                                        W_, CTR_, DCTR_, bp))
+    p0, p1, p2, p3, p4, p5, p6, p7, p8 = port
+    s0, s1, s2, s3, s4, s5, s6, s7, s8 = stbd
     if by_parts:
         e = ns - 1
         p6 -= _by_parts_ends(st, wk, 0, e, r0)

@@ -111,38 +111,24 @@ def sectional_forces(st, wk, c, by_parts, running_lift):
     normal forces with their moments ``int f x'``, the vertical buoyancy with ``int f_b x' cos``,
     the wetted surface ``int girth``.
     """
-    Fh = 0.0
-    Mh = 0.0
-    Fcfd = 0.0
-    Mcfd = 0.0
-    Fb = 0.0
-    Mb = 0.0
-    Sw = 0.0
+    tot = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if running_lift:     # C_tr = 1 on every term, the running attitude's deficit added (two loops: each lighter)
         for i in range(st.shape[1]):
             w = st[S_W, i]
             f, fc, wb = _strip_forces(st, wk, i, w, w, w * st[S_DFN, i], w * st[S_DFC, i], w * st[S_DFB, i], by_parts)
-            xp = st[S_X, i]
-            Fh += f
-            Mh += f * xp
-            Fcfd += fc
-            Mcfd += fc * xp
-            Fb += wb
-            Mb += wb * xp * c
-            Sw += w * wk[K_GIRTH, i]
-        return Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw
+            tot = _add_strip(tot, f, fc, wb, st[S_X, i], c, w * wk[K_GIRTH, i])
+        return tot
     for i in range(st.shape[1]):
         f, fc, wb = _strip_forces(st, wk, i, st[S_W, i] * st[S_CTR, i], st[S_W, i] * st[S_CTRU, i], 0.0, 0.0, 0.0,
                                   by_parts)
-        xp = st[S_X, i]
-        Fh += f
-        Mh += f * xp
-        Fcfd += fc
-        Mcfd += fc * xp
-        Fb += wb
-        Mb += wb * xp * c
-        Sw += st[S_W, i] * wk[K_GIRTH, i]
-    return Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw
+        tot = _add_strip(tot, f, fc, wb, st[S_X, i], c, st[S_W, i] * wk[K_GIRTH, i])
+    return tot
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def _add_strip(tot, f, fc, wb, xp, c, sw):
+    """The totals (F_h, M_h, F_cfd, M_cfd, F_b, M_b, S_w) with one strip added."""
+    return (tot[0] + f, tot[1] + f * xp, tot[2] + fc, tot[3] + fc * xp, tot[4] + wb, tot[5] + wb * xp * c, tot[6] + sw)
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
