@@ -125,6 +125,55 @@ def _instantiate(script: Path, name: str, resources: Path):
         sys.modules.pop(spec.name, None)
 
 
+# A shim the FMU binary needs: its constructor makes libpython's symbols global before the embedded
+# interpreter starts.  A host dlopens an FMU with RTLD_LOCAL, so the libpython it brings in would be
+# local to it, and every extension module the interpreter loads later (hashlib's, numpy's), which
+# resolves Py* symbols in the global scope, would fail to load.
+PYGLOBAL_C = r"""
+#include <dlfcn.h>
+__attribute__((constructor)) static void planing_libpython_global(void) {
+    dlopen(LIBPYTHON, RTLD_NOW | RTLD_GLOBAL | RTLD_NOLOAD);
+}
+"""
+PYGLOBAL = "libplaning_pyglobal.so"
+
+
+def _libpython():
+    """(soname, directory) of this Python's shared libpython, or None."""
+    import sysconfig
+    lib = sysconfig.get_config_var("INSTSONAME") or sysconfig.get_config_var("LDLIBRARY")
+    libdir = sysconfig.get_config_var("LIBDIR")
+    if sys.platform.startswith("linux") and lib and ".so" in lib and libdir and (Path(libdir) / lib).exists():
+        return lib, libdir
+    return None
+
+
+def link_libpython(so: bytes) -> tuple[bytes, bytes | None]:
+    """The Linux binary of an FMU made loadable by a host that is not Python (a C program, Dymola,
+    the libcosim command line): pythonfmu's leaves the ~40 Py* symbols it uses undefined.  The
+    binary gets libpython (this Python's, found through its RUNPATH, this Python's LIBDIR, or the
+    host's library path) and the shim :data:`PYGLOBAL_C` (next to it, RUNPATH $ORIGIN) as needed
+    libraries; the host's embedded interpreter finds its packages through PYTHONPATH (README:
+    host requirements).  Returns (binary, shim); unchanged, shim None, where this Python has no
+    shared libpython or patchelf or a C compiler is missing."""
+    import subprocess
+    lp = _libpython()
+    patchelf = shutil.which("patchelf") or str(Path(sys.executable).parent / "patchelf")
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if lp is None or not Path(patchelf).exists() or cc is None:
+        return so, None
+    lib, libdir = lp
+    with tempfile.TemporaryDirectory() as d:
+        src, shim, f = Path(d) / "pyglobal.c", Path(d) / PYGLOBAL, Path(d) / "binary.so"
+        src.write_text(PYGLOBAL_C)
+        subprocess.run([cc, "-shared", "-fPIC", "-O2", f'-DLIBPYTHON="{lib}"', "-o", str(shim), str(src), "-ldl"],
+                       check=True, capture_output=True)
+        f.write_bytes(so)
+        subprocess.run([patchelf, "--add-needed", lib, "--add-needed", PYGLOBAL, "--add-rpath", f"$ORIGIN:{libdir}",
+                        str(f)], check=True, capture_output=True)
+        return f.read_bytes(), shim.read_bytes()
+
+
 def postprocess(fmu: Path, meta: dict[str, dict]):
     """Add units, display units, ranges and InitialUnknowns to the FMU's modelDescription.xml."""
     with zipfile.ZipFile(fmu) as z:
@@ -170,6 +219,10 @@ def postprocess(fmu: Path, meta: dict[str, dict]):
             ET.SubElement(iu, "Unknown", index=str(i))
     ET.indent(root)
     entries["modelDescription.xml"] = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+    for n in [n for n in entries if n.startswith("binaries/linux64/") and n.endswith(".so") and PYGLOBAL not in n]:
+        entries[n], shim = link_libpython(entries[n])
+        if shim is not None:
+            entries[f"binaries/linux64/{PYGLOBAL}"] = shim
     tmp = fmu.with_suffix(".fmu.tmp")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
         for n, data in entries.items():
