@@ -45,13 +45,7 @@ def apply_section_law(law, aux, jr, st, p, wk, phi, phid):
                                                                   rho, g)
             if wet:
                 i_fore0 = i
-            V = wk[K_V, i]
-            wk[K_MA, i] = ma
-            wk[K_MADOT, i] = madot
-            wk[K_FCFD, i] = kcfd * V * abs(V)
-            wk[K_FB, i] = fb
-            wk[K_GIRTH, i] = girth
-            wk[K_Q, i] = ma * V
+            _store_strip(wk, i, wk[K_V, i], ma, madot, kcfd, fb, girth)
         return i_fore0, i_fore1
     sphi = math.sin(phi)
     J_r, JV_r = wk[K_J + jr], wk[K_JV + jr]    # (1-D views: a run-time row index in the loop is slow)
@@ -70,13 +64,19 @@ def apply_section_law(law, aux, jr, st, p, wk, phi, phid):
         wk[K_V, i] = V
         J_r[i] = yh
         JV_r[i] = -st[S_ZK, i] * sphi + yb
-        wk[K_MA, i] = ma
-        wk[K_MADOT, i] = madot
-        wk[K_FCFD, i] = kcfd * V * abs(V)
-        wk[K_FB, i] = fb
-        wk[K_GIRTH, i] = girth
-        wk[K_Q, i] = ma * V
+        _store_strip(wk, i, V, ma, madot, kcfd, fb, girth)
     return i_fore0, i_fore1
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def _store_strip(wk, i, V, ma, madot, kcfd, fb, girth):
+    """A strip's section-law quantities into the work rows, with the drag k_cfd V|V| and m_a V."""
+    wk[K_MA, i] = ma
+    wk[K_MADOT, i] = madot
+    wk[K_FCFD, i] = kcfd * V * abs(V)
+    wk[K_FB, i] = fb
+    wk[K_GIRTH, i] = girth
+    wk[K_Q, i] = ma * V
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
