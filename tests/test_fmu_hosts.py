@@ -37,7 +37,11 @@ if libcosim:
     vr = {(v.name.decode() if isinstance(v.name, bytes) else v.name): v.reference for v in ex.slave_variables(i)}
     assert ex.step(5)
     out.append([names[-1] + "@libcosim", "zG", obs.last_real_values(i, [vr["zG"]])[0], 5])
-print("RESULT " + json.dumps(out))
+print("RESULT " + json.dumps(out), flush=True)
+# (the results are out; a process that ran pythonfmu FMUs in fmpy and libcosim can abort in its teardown,
+# after the last FMU is freed: a known, open problem, README; this host ends without that teardown)
+import os
+os._exit(0)
 """
 
 
