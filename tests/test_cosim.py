@@ -146,3 +146,26 @@ def test_cosim_scenario_end_to_end(tmp_path, fmus):
     for name in ("time_history_fmpy.nc", "time_history_libcosim.csv", "osp/OspSystemStructure.xml",
                  "osp/SystemStructure.ssd", "time_history_fmpy.png"):
         assert (tmp_path / "out" / name).exists(), name
+
+
+def test_a_stale_project_fmu_is_rebuilt_and_a_foreign_one_left_alone(fmus, tmp_path):
+    """fmu_dir holding a FridsmaB.fmu built from other sources of this project (its bundled copy has
+    another hash) gets it rebuilt; a RegularWave.fmu that is not a build of this project stays as it is."""
+    import zipfile
+    from planing.cosim.master import ensure_fmus
+    from planing.fmus.build import bundled_name, built_from
+    stale = tmp_path / "FridsmaB.fmu"
+    with zipfile.ZipFile(fmus["FridsmaB"]) as src, zipfile.ZipFile(stale, "w") as dst:
+        for n in src.namelist():
+            dst.writestr(n.replace(bundled_name(), "planing_0000000000000000"), src.read(n))
+    foreign = tmp_path / "RegularWave.fmu"
+    with zipfile.ZipFile(foreign, "w") as z:
+        z.writestr("modelDescription.xml", "<fmiModelDescription/>")
+    before = foreign.read_bytes()
+    assert built_from(stale) == "other sources" and built_from(foreign) == "elsewhere"
+    assert built_from(fmus["FridsmaB"]) == "these sources"
+    sysm = system_from_dict({"step": 0.01, "stop_time": 0.02, "fmu_dir": str(tmp_path),
+                             "components": [{"name": "hull", "fmu": "FridsmaB"}, {"name": "w", "fmu": "RegularWave"}]})
+    ensure_fmus(sysm)
+    assert built_from(stale) == "these sources"
+    assert foreign.read_bytes() == before       # not this project's build: used as it is

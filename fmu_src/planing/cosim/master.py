@@ -9,6 +9,8 @@ run with the FMU's own logged reason.
 """
 from __future__ import annotations
 
+import sys
+
 import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,15 +32,22 @@ class CosimError(RuntimeError):
 
 
 def ensure_fmus(system: System):
-    """Build the project's FMUs the system names but fmu_dir does not hold yet."""
-    from ..fmus.build import OTHERS, build_all
+    """Build the project's FMUs the system names but fmu_dir does not hold yet, and build again
+    those fmu_dir holds from other sources of this project (a stale build: its bundled package
+    is not this one's).  An FMU that is not a build of this project is used as it is."""
+    from ..fmus.build import OTHERS, build_all, built_from
     from ..geometry import models_dir
     known = {p.stem for p in models_dir().glob("*.toml")} | set(OTHERS)
     missing = [c.fmu for c in system.components if not Path(c.fmu).suffix and not system.fmu_path(c).exists()]
     bad = [m for m in missing if m not in known]
     require(not bad, "cosim.components.fmu", bad, f"FMUs in {system.fmu_dir} or project FMUs {sorted(known)}")
-    if missing:
-        build_all(system.fmu_dir, only=missing)
+    stale = [c.fmu for c in system.components if c.fmu in known and c.fmu not in missing
+             and built_from(system.fmu_path(c)) == "other sources"]
+    if stale:
+        print(f"planing: rebuilding {stale} in {system.fmu_dir}: built from other sources of this project",
+              file=sys.stderr)
+    if missing or stale:
+        build_all(system.fmu_dir, only=sorted(set(missing) | set(stale)))
 
 
 def _extract(path: Path) -> str:

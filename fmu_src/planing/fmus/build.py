@@ -104,6 +104,20 @@ def bundled_name() -> str:
     return f"planing_{SOURCE_HASH}"
 
 
+def built_from(fmu: Path) -> str:
+    """"these sources" (the FMU bundles this package's copy), "other sources" (another build of this
+    project: a bundled planing_<hash> of other sources) or "elsewhere" (not a build of this project)."""
+    try:
+        with zipfile.ZipFile(fmu) as z:
+            names = {n.split("/")[2] for n in z.namelist() if n.startswith("resources/vendor/planing")
+                     and n.count("/") >= 3}
+    except (OSError, zipfile.BadZipFile):
+        return "elsewhere"
+    if bundled_name() in names:
+        return "these sources"
+    return "other sources" if names else "elsewhere"
+
+
 def _vendor(dest: Path):
     shutil.copytree(PACKAGE, dest / "vendor" / bundled_name(),
                     ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "*.nbi", "*.nbc"))
