@@ -106,6 +106,9 @@ def sectional_forces(st, wk, c, by_parts, running_lift):
     """Split each station's force into ``w C_tr m_a`` (wk[K_WMA]), ``w C_tr f_n`` (wk[K_WFN], the
     normal force without its acceleration part, cross-flow drag included) and ``w C_tr f_b``
     (wk[K_WFB]); with ``by_parts`` the ``-U d(m_a V)/dx'`` term is left to the assembly stage.
+    C_tr is on the terms transom_terms names (st[S_CTR] on the steady ones, st[S_CTRU] on
+    d(m_a V)/dt); with ``running_lift`` C_tr is 1 and the running attitude's deficit
+    (st[S_DFN], st[S_DFC], st[S_DFB]) is added instead.
 
     Returns the totals (F_h, M_h, F_cfd, M_cfd, F_b, M_b, S_w) without the acceleration part:
     normal forces with their moments ``int f x'``, the vertical buoyancy with ``int f_b x' cos``,

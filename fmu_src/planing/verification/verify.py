@@ -245,17 +245,12 @@ def plan(sc, fmu_dir: Path) -> Plan:
     """The cases of a ``kind = "verify"`` scenario: every (Ns, dt) of the grid, the integrator
     study and the variable-step Merson run, each a set of hull-FMU parameters (the options of
     the scenario's [model] table mapped through the options table, planing.options)."""
-    from ..options import OPTIONS, fmu_dofs, fmu_parameters
+    from ..options import fmu_dofs, fmu_parameters
     from ..sea import encounter_frequency, pm_peak_frequency
 
-    v = sc.table("verify")
+    v = sc.table("verify")      # its types and ranges were checked when the scenario was read
     grid = Grid(list(v.get("ns", SEED_NS)), [float(d) for d in v.get("dt", SEED_DT)],
                 v.get("integrator", sc.integrator))
-    for n in grid.ns:
-        OPTIONS["ns"].check(n, "verify")
-    for d in grid.dt:
-        OPTIONS["dt"].check(d, "verify")
-    OPTIONS["integrator"].check(grid.integrator, "verify")
     step = float(v.get("step", 0.01))
     for d in grid.dt:
         require(abs(step / d - round(step / d)) < 1e-9, "verify.dt", d, f"a divisor of the communication step {step} s")
