@@ -9,6 +9,14 @@ Two kinds of hull:
     Deadrise stays constant.  This is how the Fridsma models are defined (see models/README.md).
 ``stations``   a variable-deadrise hull given as a table of x (m forward of the transom),
     deadrise, chine half-beam and keel height (m above the transom keel), interpolated linearly.
+``fuselage``   an aircraft fuselage (seed ch. 6): a station table of x (m aft of the nose, the
+    aircraft's fuselage stations), section radius (the vertical semi-axis), optional half-breadth
+    (the horizontal semi-axis: elliptic sections; default the radius) and bottom height (m above
+    the body's lowest line), interpolated linearly; the section law ``circle`` by default.  Inside,
+    x runs forward from the tail as for a hull (the tail plays the transom).  Optional
+    ``tail_separation_level`` (0-4, the seed's Figures 6.17-6.18): the flow leaves the tapering
+    tail at level/4 of the way from the tail end to the end of the constant-section body, and the
+    strips start there (the separation line acts as a transom); 0 keeps the whole tail wetted.
 
 Lengths in metres, angles in degrees in the file and radians inside.
 """
@@ -51,6 +59,13 @@ class Hull:
     source_file: str = ""
     section_law: str = "wedge"                 # the section law by name (planing.hydro.sections)
     roll_gyradius: float = float("nan")        # m (needed for a run with roll)
+    radius_table: np.ndarray | None = None     # a fuselage's section radius (vertical semi-axis, m)
+    strips_from: float = 0.0                   # m forward of the aft end where the strips begin (tail separation)
+    kind: str = "hull"                         # "hull" or "fuselage"
+
+    @property
+    def is_fuselage(self) -> bool:
+        return self.kind == "fuselage"
 
     @property
     def beam(self) -> float:
@@ -72,7 +87,7 @@ class Hull:
         keel), weight (trapezoid, m).
         """
         require(isinstance(ns, (int, np.integer)) and ns >= 10, "Ns", ns, "an integer >= 10")
-        x = np.linspace(0.0, self.length, int(ns))
+        x = np.linspace(self.strips_from, self.length, int(ns))
         beta = np.interp(x, self.x_table, self.beta_table)
         bc = np.interp(x, self.x_table, self.half_beam_table)
         keel = np.interp(x, self.x_table, self.keel_table)
@@ -80,8 +95,12 @@ class Hull:
         w = np.full(ns, x[1] - x[0])
         w[0] *= 0.5
         w[-1] *= 0.5
-        return {"x": x, "x_prime": x - self.lcg, "beta": beta, "half_beam": bc,
-                "keel_depth": zk, "depth": self.depth - keel, "weight": w}
+        out = {"x": x, "x_prime": x - self.lcg, "beta": beta, "half_beam": bc,
+               "keel_depth": zk, "depth": self.depth - keel, "weight": w}
+        if self.radius_table is not None:     # a fuselage: the section's height is its diameter
+            out["radius"] = np.interp(x, self.x_table, self.radius_table)
+            out["depth"] = 2.0 * out["radius"]
+        return out
 
     def scaled(self, s: float) -> "Hull":
         """Geometrically similar hull at scale s (Froude similitude: mass x s^3)."""
@@ -90,7 +109,8 @@ class Hull:
                     self.vcg * s, self.pitch_gyradius * s, self.water, self.bow_accelerometer * s,
                     None if self.design_speed is None else self.design_speed * math.sqrt(s),
                     self.depth * s, self.description, self.source_file, self.section_law,
-                    self.roll_gyradius * s)
+                    self.roll_gyradius * s, None if self.radius_table is None else self.radius_table * s,
+                    self.strips_from * s, self.kind)
 
 
 def _prismatic_table(g: dict, where: str):
@@ -134,11 +154,57 @@ def _stations_table(g: dict, where: str):
     return float(x[-1]), x, np.radians(b), hb, cols["keel_height"]
 
 
+FUSELAGE_STATION_KEYS = ("x", "radius", "half_breadth", "bottom_height")
+TAIL_LEVELS = 4
+
+
+def _fuselage_table(g: dict, where: str):
+    """A fuselage's station table (x aft of the nose) turned into the hull convention (x forward of
+    the tail end): (L, x, beta, half-breadth, bottom height, radius, strips_from)."""
+    t = g.get("stations")
+    require(isinstance(t, dict), f"{where}.stations", t, "a table with x, radius, bottom_height (and half_breadth)")
+    cols = {}
+    for key in FUSELAGE_STATION_KEYS:
+        if key == "half_breadth" and key not in t:
+            continue
+        v = t.get(key)
+        require(isinstance(v, list) and 2 <= len(v) <= 10_000 and all(
+            isinstance(e, (int, float)) and not isinstance(e, bool) for e in v), f"{where}.stations.{key}", v,
+            "a list of 2 to 10000 numbers")
+        a = np.asarray(v, dtype=float)
+        require(bool(np.all(np.isfinite(a))), f"{where}.stations.{key}", v, "finite numbers")
+        cols[key] = a
+    n = {len(c) for c in cols.values()}
+    require(len(n) == 1, f"{where}.stations", {k: len(c) for k, c in cols.items()}, "lists of equal length")
+    x = cols["x"]
+    require(abs(x[0]) < 1e-12, f"{where}.stations.x[0]", float(x[0]), "0 (the nose)")
+    require(bool(np.all(np.diff(x) > 0)), f"{where}.stations.x", x.tolist(), "strictly increasing (m aft of the nose)")
+    r = cols["radius"]
+    require(bool(np.all(r >= 0)) and r.max() > 0, f"{where}.stations.radius", r.tolist(),
+            ">= 0 m with a positive maximum")
+    hb = cols.get("half_breadth", r)
+    require(bool(np.all((hb > 0) == (r > 0))) and bool(np.all(hb >= 0)), f"{where}.stations.half_breadth",
+            hb.tolist(), ">= 0 m, positive where the radius is")
+    zb = cols["bottom_height"]
+    require(bool(np.all(zb >= 0)), f"{where}.stations.bottom_height", zb.tolist(),
+            ">= 0 m (above the body's lowest line)")
+    L = float(x[-1])
+    xf = (L - x)[::-1]              # forward of the tail end
+    r, hb, zb = r[::-1].copy(), hb[::-1].copy(), zb[::-1].copy()
+    level = g.get("tail_separation_level", 0)
+    require(isinstance(level, int) and not isinstance(level, bool) and 0 <= level <= TAIL_LEVELS,
+            f"{where}.tail_separation_level", level, f"an integer in [0, {TAIL_LEVELS}]")
+    rmax = r.max()
+    body = np.flatnonzero(r >= rmax * (1 - 1e-9))      # the constant-section body
+    strips_from = level / TAIL_LEVELS * float(xf[body[0]])
+    return L, xf, np.full(xf.size, 0.5 * math.pi), hb, zb, r, strips_from
+
+
 # the keys a body file may hold (a typo is refused, naming it, as in scenario files)
 HULL_KEYS = {
     "name": None, "description": None,
     "geometry": {"kind", "length", "beam", "deadrise_deg", "bow_length", "bow_keel_rise", "depth", "section_law",
-                 "stations"},
+                 "stations", "tail_separation_level"},
     "mass": {"mass", "load_coefficient", "lcg", "vcg", "pitch_gyradius", "roll_gyradius"},
     "water": {"density", "kinematic_viscosity", "gravity"},
     "instruments": {"bow_accelerometer"},
@@ -154,19 +220,33 @@ def hull_from_dict(d: dict, source: str = "") -> Hull:
         refuse_unknown_keys({k: v for k, v in g0.items() if k != "stations"}, {k: None for k in HULL_KEYS["geometry"]},
                             "geometry.")
         if isinstance(g0.get("stations"), dict):
+            known = FUSELAGE_STATION_KEYS if g0.get("kind") == "fuselage" else (
+                "x", "deadrise_deg", "chine_half_beam", "keel_height")
             for k in g0["stations"]:
-                require(k in ("x", "deadrise_deg", "chine_half_beam", "keel_height"), f"geometry.stations.{k}",
-                        g0["stations"][k], "a known key: ['chine_half_beam', 'deadrise_deg', 'keel_height', 'x']")
+                require(k in known, f"geometry.stations.{k}", g0["stations"][k], f"a known key: {sorted(known)}")
+        if g0.get("kind") != "fuselage":
+            require("tail_separation_level" not in g0, "geometry.tail_separation_level",
+                    g0.get("tail_separation_level"), "given for a fuselage only (geometry.kind = 'fuselage')")
     require(isinstance(d.get("name"), str) and d["name"], "name", d.get("name"), "a non-empty string")
     g = d.get("geometry")
     require(isinstance(g, dict), "geometry", g, "a table")
     kind = g.get("kind", "prismatic")
-    builders = {"prismatic": _prismatic_table, "stations": _stations_table}
+    builders = {"prismatic": _prismatic_table, "stations": _stations_table, "fuselage": _fuselage_table}
     require(kind in builders, "geometry.kind", kind, f"one of {sorted(builders)}")
-    L, x, beta, hb, keel = builders[kind](g, "geometry")
+    radius, strips_from = None, 0.0
+    if kind == "fuselage":
+        L, x, beta, hb, keel, radius, strips_from = _fuselage_table(g, "geometry")
+    else:
+        L, x, beta, hb, keel = builders[kind](g, "geometry")
     from .hydro.sections import section_law
-    law = g.get("section_law", "wedge")
+    fuselage_laws = ("circle", "korobkin")
+    law = g.get("section_law", "circle" if kind == "fuselage" else "wedge")
     section_law(law)   # refused by name when unknown
+    if kind == "fuselage":
+        require(law in fuselage_laws, "geometry.section_law", law, f"one of {list(fuselage_laws)} for a fuselage")
+    else:
+        require(law not in fuselage_laws, "geometry.section_law", law, "a hull's law (circular sections need "
+                "geometry.kind = 'fuselage' with a radius table)")
 
     wt = d.get("water", {})
     water = Water(
@@ -183,18 +263,28 @@ def hull_from_dict(d: dict, source: str = "") -> Hull:
         cd = finite_number(m, "load_coefficient", "mass", lo=0.0)
         mass = cd * water.density * (2.0 * hb.max()) ** 3
     lcg = finite_number(m, "lcg", "mass", lo=0.0, hi=L)
+    if kind == "fuselage":
+        lcg = L - lcg        # given aft of the nose
     vcg = finite_number(m, "vcg", "mass", lo=0.0)
     ryy = finite_number(m, "pitch_gyradius", "mass", lo=0.0)
     rxx = finite_number(m, "roll_gyradius", "mass", lo=0.0) if "roll_gyradius" in m else float("nan")
     ins = d.get("instruments", {})
-    acc = finite_number(ins, "bow_accelerometer", "instruments", default=0.9 * L, lo=0.0, hi=L,
-                        lo_open=False, hi_open=False)
+    acc = finite_number(ins, "bow_accelerometer", "instruments", default=0.1 * L if kind == "fuselage" else 0.9 * L,
+                        lo=0.0, hi=L, lo_open=False, hi_open=False)
+    if kind == "fuselage":
+        acc = L - acc        # given aft of the nose
     cond = d.get("condition", {})
     speed = finite_number(cond, "speed", "condition", lo=0.0) if "speed" in cond else None
     # hull depth (keel to deck at the transom): default twice the VCG, the CG at mid-depth
-    depth = finite_number(g, "depth", "geometry", default=2.0 * vcg, lo=vcg)
+    if kind == "fuselage":
+        require("depth" not in g, "geometry.depth", g.get("depth"), "absent for a fuselage (its sections' height is "
+                "their diameter)")
+        depth = float(np.max(keel + 2.0 * radius))
+    else:
+        depth = finite_number(g, "depth", "geometry", default=2.0 * vcg, lo=vcg)
     return Hull(d["name"], L, x, beta, hb, keel, mass, lcg, vcg, ryy, water, acc, speed, depth,
-                d.get("description", ""), source, law, rxx)
+                d.get("description", ""), source, law, rxx, radius, strips_from,
+                "fuselage" if kind == "fuselage" else "hull")
 
 
 def load_hull(path: str | Path) -> Hull:

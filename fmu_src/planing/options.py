@@ -134,6 +134,12 @@ MODEL_OPTIONS = (
     Option("roll_pile_up", "choice", "larger_deadrise", "pile-up of the half sections: both at the larger "
            "effective deadrise (the seed's 5.25) or each at its own", "5.25-5.26",
            choices=("larger_deadrise", "each_side")),
+    Option("water_entry", "choice", "seed", "circular sections (section_law circle): the seed's implicit pile-up "
+           "at the equivalent deadrise with the Lewis Cm, or von Karman's (no pile-up, Cm 1), Wagner's (Cpu 2, "
+           "Cm 1) or the flat-plate pile-up (Cpu pi/2, Cm 1)", "6.4-6.14", choices=("seed", "von_karman", "wagner",
+                                                                                      "flat_plate")),
+    Option("circle_buoyancy", "choice", "exact", "submerged area of a circular section: the exact segment, or the "
+           "seed's 6.18 on the piled-up angle and 6.19 after separation", "6.18-6.19", choices=("exact", "seed")),
 )
 
 # numerics of a run (the scenario's [model] table, the FMU's parameters)
@@ -168,6 +174,8 @@ class ModelOptions:
     roll_added_inertia: str = "strip"
     stop_on_deck_wetting: bool = False
     roll_pile_up: str = "larger_deadrise"
+    water_entry: str = "seed"
+    circle_buoyancy: str = "exact"
     drag_lever: float | None = None  # m below the CG; default the VCG (line of action on the keel)
     force_ext: float = 0.0           # N, + down
     moment_ext: float = 0.0          # N m, bow-up +

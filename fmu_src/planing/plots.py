@@ -145,3 +145,61 @@ def probability_paper(stats: dict, path: Path, title: str = ""):
     ax[2].grid(alpha=0.3, which="both")
     ax[2].legend(fontsize=8)
     _save(fig, path, title)
+
+
+def ditching(ds, path: Path, title: str = ""):
+    """A fuselage's motion and loads (seed Figures 6.9-6.18): CG height and pitch, the earth-frame
+    loads, the wetted length, the 9 segment loads."""
+    fig, ax = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    t = ds.time.values
+    ax[0].plot(t, ds.h_cg.values, label="CG height (m)")
+    ax[0].plot(t, ds.theta_deg.values, label="pitch (deg)")
+    ax[0].legend(loc="upper right", fontsize=8)
+    ax[1].plot(t, ds.F_z.values / 1e3, label="F_z (up)")
+    ax[1].plot(t, ds.F_x.values / 1e3, label="F_x (forward)")
+    ax[1].plot(t, ds.M_y.values / 1e3, label="M_y (bow-up, kN m)")
+    ax[1].set_ylabel("kN")
+    ax[1].legend(loc="upper right", fontsize=8)
+    for k in range(9):
+        ax[2].plot(t, ds[f"F_seg{k + 1}"].values / 1e3, lw=0.9, label=f"{k + 1}")
+    ax[2].set_ylabel("segment force (kN)")
+    ax[2].legend(loc="upper right", fontsize=7, ncol=9, title="segment, 1 nose .. 9 tail", title_fontsize=7)
+    ax[3].plot(t, ds.L_wet.values)
+    ax[3].set_ylabel("wetted length (m)")
+    ax[3].set_xlabel("time (s)")
+    for a in ax:
+        a.grid(alpha=0.3)
+    _save(fig, path, title)
+
+
+def segment_loads(loads, path: Path, title: str = ""):
+    """The 9 segment loads at one instant, nose to tail (seed Figures 6.10-6.18)."""
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.bar(np.arange(1, 10), np.asarray(loads) / 1e3)
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_xticks(np.arange(1, 10))
+    ax.set_xlabel("segment (1 nose .. 9 tail)")
+    ax.set_ylabel("force normal to the centreline (kN)")
+    ax.grid(alpha=0.3, axis="y")
+    _save(fig, path, title)
+
+
+def section_drop(curves: dict, path: Path, title: str = "", reference=None):
+    """Slamming coefficient F/(rho V^2 R) against h/R (seed Figure 6.8): curves {label: (h/R, Cs)},
+    with von Karman's pi and Wagner's 2 pi at entry and Campbell & Weynberg's (1980) fit."""
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for lab, (x, y) in curves.items():
+        ax.plot(x, y, label=lab)
+    x = np.linspace(0.0, 1.0, 200)
+    ax.plot(x, 5.15 / (1 + 9.5 * x / 2) + 0.275 * x / 2, "k:", label="Campbell & Weynberg (1980), h/D = h/(2R)")
+    ax.axhline(np.pi, color="grey", ls="--", lw=0.8)
+    ax.axhline(2 * np.pi, color="grey", ls="-.", lw=0.8)
+    ax.text(0.98, np.pi, "von Karman pi", ha="right", va="bottom", fontsize=8)
+    ax.text(0.98, 2 * np.pi, "Wagner 2 pi", ha="right", va="bottom", fontsize=8)
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 7)
+    ax.set_xlabel("h/R")
+    ax.set_ylabel("slamming coefficient F / (rho V^2 R)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    _save(fig, path, title)

@@ -42,8 +42,12 @@ ALLOWED = {
     "cosim": {"step", "stop_time", "algorithm", "fmu_dir", "record", "components", "connections", "master"},
     "verify": {"ns", "dt", "integrator", "step", "duration", "steady_after", "ramp_time", "target_rmse",
                "integrators", "integrator_ns", "merson_tolerance"},
+    "motion": None,      # kind = "ditching": planing.ditching.fuselage.MOTION_KEYS (checked there)
+    "section": None,     # kind = "section_drop": planing.ditching.section_drop (checked there)
+    "drop": None,
+    "water": None,
 }
-KINDS = ("rao", "calm_sweep", "regular", "irregular", "run", "cosim", "verify")
+KINDS = ("rao", "calm_sweep", "regular", "irregular", "run", "cosim", "verify", "ditching", "section_drop")
 
 
 @dataclass
@@ -87,7 +91,8 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
         require(tname in ALLOWED, "table", tname, f"one of {sorted(ALLOWED)}")
         require(isinstance(t, dict), tname, t, "a table")
         for k in t:
-            require(k in ALLOWED[tname], f"{tname}.{k}", t[k], f"a known key of [{tname}]: {sorted(ALLOWED[tname])}")
+            if ALLOWED[tname] is not None:
+                require(k in ALLOWED[tname], f"{tname}.{k}", t[k], f"a known key of [{tname}]: {sorted(ALLOWED[tname])}")
     sc = d.get("scenario", {})
     kind = sc.get("kind")
     require(kind in KINDS, "scenario.kind", kind, f"one of {list(KINDS)}")
@@ -97,6 +102,12 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
                     "a text of at most 2000 characters")
     if kind == "cosim":
         return cosim_scenario(d, path)
+    if kind == "section_drop":
+        from .ditching.section_drop import section_drop_from_dict
+        return SectionDropScenario(d, path, section_drop_from_dict(d))
+    for t in ("motion", "section", "drop", "water"):
+        require(t not in d or (t == "motion" and kind == "ditching"), f"[{t}]", "a table",
+                "given in a ditching ([motion]) or section_drop scenario only")
     hull_ref = sc.get("hull")
     require(isinstance(hull_ref, str) and hull_ref, "scenario.hull", hull_ref, "a model name or a path")
     if path is not None and not Path(hull_ref).is_absolute() and path_exists(path.parent / hull_ref):
@@ -106,6 +117,10 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     num = {o.name: (o.check(m[o.name], "model") if o.name in m else o.default) for o in NUMERICS}
     ns, dt, integ, tol, dofs = num["ns"], num["dt"], num["integrator"], num["tolerance"], num["dofs"]
     rdt = finite_number(m, "record_dt", "model", default=dt, lo=0.0)
+    if kind == "ditching":
+        return _ditching_scenario(d, path, hull, m, num, rdt)
+    require(not hull.is_fuselage, "scenario.hull", hull.name, "a planing hull for a kind = " + repr(kind) +
+            " scenario (a fuselage runs in kind = 'ditching')")
     if "speed" in m:
         U = finite_number(m, "speed", "model", lo=0.0)
     elif "v_over_sqrtL" in m:
@@ -120,6 +135,34 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     require(rdt >= dt * (1 - 1e-9) and rdt <= 1.0, "model.record_dt", rdt, f"in [dt = {dt:g} s, 1 s]")
     _check_study_tables(d, kind)
     return Scenario(d, path, kind, hull, ns, dt, integ, tol, rdt, U, opts, "ramp_time" in m, dofs)
+
+
+def _ditching_scenario(d, path, hull, m, num, rdt):
+    from .ditching.fuselage import FUSELAGE_DEFAULTS, motion_from_dict
+    require(hull.is_fuselage, "scenario.hull", hull.name, "a fuselage body (geometry.kind = 'fuselage') for a "
+            "ditching scenario")
+    for key in ("speed", "v_over_sqrtL"):
+        require(key not in m, f"model.{key}", m.get(key), "absent in a ditching scenario (the [motion] gives the speed)")
+    require("dofs" not in m, "model.dofs", m.get("dofs"), "absent in a ditching scenario (surge, heave and pitch; the "
+            "[motion] kind holds what is prescribed)")
+    opts = options_from_table({**{k: v for k, v in FUSELAGE_DEFAULTS.items()}, **m}, "model")
+    motion = motion_from_dict(d.get("motion", {}), path.parent if path is not None else None)
+    dt = num["dt"]
+    require(rdt >= dt * (1 - 1e-9) and rdt <= 1.0, "model.record_dt", rdt, f"in [dt = {dt:g} s, 1 s]")
+    require(motion.duration / rdt <= 1e6, "model.record_dt", rdt, f">= motion.duration / 1e6 s")
+    sc = Scenario(d, path, "ditching", hull, num["ns"], dt, num["integrator"], num["tolerance"], rdt, motion.xG_dot,
+                  opts, False, ("surge", "heave", "pitch"))
+    sc.motion = motion
+    return sc
+
+
+@dataclass
+class SectionDropScenario:
+    """A 2D water-entry scenario (planing.ditching.section_drop)."""
+    raw: dict
+    path: Path | None
+    drop: object
+    kind: str = "section_drop"
 
 
 def _number_list(t: dict, key: str, where: str, lo: float, hi: float, *, distinct: bool = True):

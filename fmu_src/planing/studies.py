@@ -278,7 +278,14 @@ def study_verify(sc, out: Path) -> dict:
 STUDIES = {"rao": study_rao, "calm_sweep": study_calm, "cosim": study_cosim, "verify": study_verify,
            "regular": lambda sc, out: _single(sc, out, "regular"),
            "irregular": lambda sc, out: _single(sc, out, "irregular"),
-           "run": lambda sc, out: _single(sc, out, "run")}
+           "run": lambda sc, out: _single(sc, out, "run"),
+           "ditching": lambda sc, out: _ditching().study_ditching(sc, out),
+           "section_drop": lambda sc, out: _ditching().study_section_drop(sc, out)}
+
+
+def _ditching():
+    from .ditching import studies
+    return studies
 
 
 def run_scenario(sc: Scenario, out: Path) -> dict:

@@ -22,9 +22,10 @@ from numba import njit
 from ..hydro.fast import FAST
 from ..hydro.forces import (along_keel_gradient, apply_section_law, friction, sectional_forces,
                             sectional_load_distribution, wetted_keel_length)
-from ..hydro.kinematics import constant_jacobian_rows, heel_of, ramp, station_kinematics, wave_at
+from ..hydro.kinematics import constant_jacobian_rows, forward_motion, heel_of, ramp, station_kinematics, wave_at
 from .assembly import acceleration_force, assemble, assemble_halves, by_parts_generalised, by_parts_totals
-from .layout import (K_DJ, K_DQ, K_H, K_J, K_Q, N_O, N_WK, O_A11, O_A12, O_A22, O_ABOW, O_ACG, O_AH,
+from .layout import (K_DJ, K_DQ, K_H, K_J, K_Q, K_WMA, N_O, O_AXT, O_AXX, O_AXZ, O_FX, O_FZ, O_MY, O_VSUB, P_ABF,
+                     P_FIXED, P_FUSELAGE, P_FX_EXT, N_WK, O_A11, O_A12, O_A22, O_ABOW, O_ACG, O_AH,
                      O_APP, O_D, O_DIRR, O_ETA, O_FB, O_FCFD, O_FH, O_FH_REST, O_LK, O_MB, O_MCFD, O_MH, O_MH_REST,
                      O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X, O_DECK_STEPS, O_DECK_WET, O_MROLL,
                      O_MROLL_REST, O_QT, O_QZ, O_RES, O_SW, OUTPUT_SLOTS, P_BEAM, P_DMDX, P_FZ_EXT, P_G,
@@ -48,6 +49,7 @@ VALIDITY = {
     2: "water over the deck: a section is submerged deeper than the hull depth (stop_on_deck_wetting = true)",
     3: "CG rose more than a hull length above the water: the hull was thrown clear",
     5: "hull submerged: the water stands more than a hull depth over a deck edge, far beyond a planing model",
+    6: "fuselage fully submerged: the water stands over the top of every section, beyond a water-entry model",
     4: "roll left the model's limit (the effective deadrise of a half section would vanish, or |phi| > 30 deg)",
 }
 
@@ -175,7 +177,7 @@ def body_forces(t, y, m):
     Lk = wetted_keel_length(st, wk, i_fore0, ns - 1)
     if nsides == 2:
         Lk = max(Lk, wetted_keel_length(st, wk, i_fore1, 2 * ns - 1))
-    xGd = p[P_U0]
+    xGd = forward_motion(t, y, dofs, p)[1]
     D = friction(xGd * c - zGd * s, Lk, Sw, p)
     # roll: the strips' moment, damping (seed 5.16's B_phi) and the added inertia in use
     g = p[P_G]
@@ -198,6 +200,10 @@ def body_forces(t, y, m):
     if dofs.roll >= 0:
         Am[jr, jr] += p[P_IXX]
         Bv[jr] += p[P_MX_EXT]
+    if dofs.surge >= 0:     # friction along -x' seen along earth x, the external horizontal force
+        js = dofs.surge
+        Am[js, js] += p[P_MASS]
+        Bv[js] += -D * c + p[P_FX_EXT]
     for a_ in range(n):
         o[O_AH + n * n + a_] = Bv[a_]
     o[O_A11] = o[O_AH + jh * n + jh]
@@ -248,9 +254,25 @@ def totals(t, y, qdd, m):
         qt -= o[O_AH + jp * n + b_] * qdd[b_]
     o[O_QZ] = qz
     o[O_QT] = qt
-    U0 = p[P_U0]
+    # the water's loads in the earth frame (the normal forces and friction resolved; buoyancy vertical)
+    o[O_FX] = -o[O_RES]
+    o[O_FZ] = (o[O_FH] + o[O_FCFD]) * c + o[O_FB] - o[O_D] * s
+    o[O_MY] = o[O_MH] + o[O_MCFD] + o[O_MB] - o[O_D] * p[P_XD]
+    rg = p[P_ABF] * p[P_RHO] * g
+    o[O_VSUB] = o[O_FB] / rg if rg > 0.0 else 0.0
+    # added mass along earth x: the strips' normal added mass with the surge Jacobian sin(theta)
+    s0 = 0.0
+    s1 = 0.0
+    wma, xs = m.wk[K_WMA], m.st[S_X]
+    for i in range(wma.size):
+        s0 += wma[i]
+        s1 += wma[i] * xs[i]
+    o[O_AXX] = s * s * s0
+    o[O_AXZ] = s * c * s0
+    o[O_AXT] = -s * s1
+    xG, xGd = forward_motion(t, y, dofs, p)
     R, Rd = ramp(t, p[P_RAMP])
-    r0, _, _, _, _ = wave_at(p[P_XG0] + U0 * t, t, U0, m.wv, int(p[P_NWAVE]), R, Rd)
+    r0, _, _, _, _ = wave_at(xG, t, xGd, m.wv, int(p[P_NWAVE]), R, Rd)
     o[O_ETA] = -r0
 
 
@@ -260,6 +282,13 @@ def rhs(t, y, ydot, m):
     accelerations are completed by record, not here: the integrators do not read them)."""
     body_forces(t, y, m)
     n = m.dofs.n
+    p = m.p
+    for a_ in range(n):     # a held DoF: its row of the equations says q_ddot = 0
+        if p[P_FIXED + a_] > 0.5:
+            for b_ in range(n):
+                m.Am[a_, b_] = 0.0
+            m.Am[a_, a_] = 1.0
+            m.Bv[a_] = 0.0
     _solve(m.Am, m.Bv, n, ydot[n:])
     for a_ in range(n):
         ydot[a_] = y[n + a_]
@@ -328,6 +357,16 @@ def deck_excess(y, m):
 
 
 @njit(cache=True, fastmath=FAST)
+def fully_submerged(m):
+    """Every section of the body is under water (its submergence beyond its height, S_DEPTH)."""
+    st, wk = m.st, m.wk
+    for i in range(st.shape[1]):
+        if st[S_DEPTH, i] > 0.0 and wk[K_H, i] <= st[S_DEPTH, i]:
+            return False
+    return True
+
+
+@njit(cache=True, fastmath=FAST)
 def valid(t, y, m):
     """Validity of the planing model after a step (the submergences are those of the step's
     last evaluation): 0 inside, else a code of VALIDITY."""
@@ -337,6 +376,8 @@ def valid(t, y, m):
     phi, _ = heel_of(y, dofs, p)
     if abs(phi) > p[P_ROLL_LIMIT]:
         return 4
+    if p[P_FUSELAGE] > 0.5:
+        return 6 if fully_submerged(m) else 0
     e_max, i_max = deck_excess(y, m)
     if i_max >= 0 and e_max > st[S_DEPTH, i_max]:
         return 5

@@ -25,16 +25,19 @@ from ..checks import require
 # (roll: the right-hand rule about x' forward, so phi > 0 puts the STARBOARD side down; the seed's
 # chapter 5 states the opposite sign, port down.  Its port/starboard formulas are mirrored here.)
 DOF_COORDINATES = {
+    "surge": ("xG", "m", "m/s", "m/s^2", "CG horizontal position, earth x forward"),
     "heave": ("zG", "m", "m/s", "m/s^2", "CG vertical position, z down (earth)"),
     "roll": ("phi", "rad", "rad/s", "rad/s^2", "roll (heel), starboard down +"),
     "pitch": ("theta", "rad", "rad/s", "rad/s^2", "pitch (trim), bow-up +"),
 }
-DOF_ORDER = ("heave", "roll", "pitch")     # the canonical order of the DoFs that exist
+DOF_ORDER = ("surge", "heave", "roll", "pitch")     # the canonical order of the DoFs that exist
 HEAVE_PITCH = ("heave", "pitch")
 HEAVE_ROLL_PITCH = ("heave", "roll", "pitch")
-DOF_SETS = {"heave-pitch": HEAVE_PITCH, "heave-roll-pitch": HEAVE_ROLL_PITCH}   # FMU parameter values
+SURGE_HEAVE_PITCH = ("surge", "heave", "pitch")
+DOF_SETS = {"heave-pitch": HEAVE_PITCH, "heave-roll-pitch": HEAVE_ROLL_PITCH,
+            "surge-heave-pitch": SURGE_HEAVE_PITCH}   # FMU parameter values
 
-Dofs = namedtuple("Dofs", ["n", "heave", "pitch", "roll"])
+Dofs = namedtuple("Dofs", ["n", "heave", "pitch", "roll", "surge"])
 
 
 class StateLayout:
@@ -46,7 +49,9 @@ class StateLayout:
             require(d in DOF_COORDINATES, "model.dofs", d, f"one of {list(DOF_ORDER)}")
         require(len(set(dofs)) == len(dofs), "model.dofs", list(dofs), "distinct names")
         require({"heave", "pitch"} <= set(dofs), "model.dofs", list(dofs),
-                "heave and pitch, and optionally roll (the body is towed: no surge yet)")
+                "heave and pitch, and optionally roll or surge")
+        require(not {"surge", "roll"} <= set(dofs), "model.dofs", list(dofs),
+                "surge or roll, not both (the half sections of a rolling body are towed)")
         self.dofs = tuple(d for d in DOF_ORDER if d in dofs)
         self.n = len(self.dofs)
         coords = [DOF_COORDINATES[d] for d in self.dofs]
@@ -62,6 +67,7 @@ class StateLayout:
             cols.append((c[0] + "_ddot", c[3], f"acceleration of {c[0]}"))
         self.columns = cols + list(OUTPUT_COLUMNS)   # after the time column
         self.has_roll = "roll" in self.dofs
+        self.has_surge = "surge" in self.dofs
         self._col = {name: 1 + i for i, (name, _, _) in enumerate(self.columns)}
         self._col["time"] = 0
 
@@ -112,7 +118,8 @@ S_CTRU = 18  # C_tr on the unsteady terms d(m_a V)/dt = m_a V_dot + m_a_dot V: S
 S_DFN = 19   # transom_terms "running_lift": Garme's correction of the running attitude's normal force (N/m)
 S_DFB = 20   # ... of its buoyancy (N/m, up +)
 S_DFC = 21   # ... of its cross-flow drag (N/m, normal); 0 otherwise
-N_ST = 22
+S_RADIUS = 22  # a fuselage section's vertical semi-axis (m; its radius when circular, S_BC its half-breadth)
+N_ST = 23
 
 # --- wave component rows (wv) -----------------------------------------------------------------
 W_A = 0      # amplitude (m)
@@ -153,7 +160,11 @@ P_ROLL_LIMIT = 26   # |phi| beyond which the run stops (rad)
 P_OBLIQUE = 27  # 1 when a wave component has a lateral wave number (oblique seas)
 P_STOP_DECK = 28  # 1: water over the deck stops the run; 0: it is recorded as an event and the run goes on
 P_RUNNING_LIFT = 29  # 1: transom_terms running_lift (the st rows S_DFN, S_DFC, S_DFB hold the deficit)
-N_P = 30
+P_FX_EXT = 30   # external horizontal force, earth x forward + (N): thrust, aerodynamic drag (surge)
+P_ABF = 31      # the buoyancy coefficient a_bf (the submerged volume output is F_b / (a_bf rho g))
+P_FUSELAGE = 32  # 1: a fuselage (validity: fully submerged, not water over a deck)
+P_FIXED = 33    # P_FIXED + d = 1: DoF d is held (its acceleration is 0: a towed surge, a rig's fixed pitch)
+N_P = P_FIXED + 4
 
 # --- per-station work rows (wk) ---------------------------------------------------------------
 K_H = 0        # submergence along z'
@@ -217,9 +228,16 @@ O_DECK_MAX = 27      # the deepest: water depth over the deck edge (m)
 O_DECK_MAX_T = 28    # its time (s)
 O_DECK_MAX_X = 29    # its station, m forward of the transom
 O_DECK_WET = 30      # 1 while the deck is wet (the last step's)
-O_AH = 31     # then the hydrodynamic mass matrix Ah (n x n, row-major) and the assembled right side
+O_FX = 31     # the water's loads on the body in the earth frame: horizontal force, forward + (N)
+O_FZ = 32     # vertical force, up + (N)
+O_MY = 33     # moment about the CG, bow-up + (N m)
+O_VSUB = 34   # submerged volume F_b / (a_bf rho g) (m^3)
+O_AXX = 35    # hydrodynamic added mass, surge-surge (kg), surge-heave (kg), surge-pitch (kg m): the
+O_AXZ = 36    # normal added mass of the strips seen along earth x (seed future work 1)
+O_AXT = 37
+O_AH = 38     # then the hydrodynamic mass matrix Ah (n x n, row-major) and the assembled right side
               # B0 (n) of the body's n DoFs: o[O_AH + a n + b], o[O_AH + n n + a]
-N_O = 31      # slots before O_AH (o has N_O + n (n + 1) slots)
+N_O = 38      # slots before O_AH (o has N_O + n (n + 1) slots)
 
 # recorded outputs after the state and its accelerations: (name, unit, description, o slot)
 _OUTPUTS = [
@@ -242,6 +260,13 @@ _OUTPUTS = [
     ("M_roll", "N m", "roll moment of the water about the CG (hydrodynamic, cross-flow drag, buoyancy, damping), "
      "starboard down +", O_MROLL),
     ("A_pp", "kg m^2", "hydrodynamic roll added inertia", O_APP),
+    ("F_x", "N", "the water's horizontal force on the body, earth x forward +", O_FX),
+    ("F_z", "N", "the water's vertical force on the body, up +", O_FZ),
+    ("M_y", "N m", "the water's moment on the body about the CG, bow-up +", O_MY),
+    ("V_sub", "m^3", "submerged volume (F_b / (a_bf rho g))", O_VSUB),
+    ("A_xx", "kg", "hydrodynamic added mass, surge-surge", O_AXX),
+    ("A_xz", "kg", "hydrodynamic added mass, surge-heave", O_AXZ),
+    ("A_xt", "kg m", "hydrodynamic added mass, surge-pitch", O_AXT),
 ]
 OUTPUT_COLUMNS = tuple((n, u, d) for n, u, d, _ in _OUTPUTS)
 OUTPUT_SLOTS = tuple(s for *_, s in _OUTPUTS)

@@ -24,7 +24,7 @@ from ..options import ModelOptions
 from ..sea import WaveComponents
 from . import eom
 from . import integrators as I
-from .layout import (HEAVE_PITCH, K_DQ, K_FB, K_FCFD, K_FH, K_MA, K_MADOT, K_U, K_V, K_VDR, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
+from .layout import (P_ABF, P_FIXED, P_FUSELAGE, P_FX_EXT, HEAVE_PITCH, K_DQ, K_FB, K_FCFD, K_FH, K_MA, K_MADOT, K_U, K_V, K_VDR, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
                      O_DECK_STEPS, O_DECK_WET, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_DMDX, P_FZ_EXT,
                      P_G, P_HEEL, P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NU, P_NWAVE, P_OBLIQUE,
                      P_PITCH_LIMIT, P_RAMP, P_RHO, P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_RUNNING_LIFT,
@@ -54,6 +54,7 @@ class Model:
     waves: WaveComponents
     options: ModelOptions = field(default_factory=ModelOptions)
     dofs: tuple = HEAVE_PITCH
+    held: tuple = ()      # DoFs held at their initial rate (a towed surge, a rig's fixed pitch)
 
     def __post_init__(self):
         require(isinstance(self.speed, (int, float)) and math.isfinite(self.speed) and self.speed >= 0,
@@ -63,6 +64,18 @@ class Model:
         self.layout = StateLayout(self.dofs)
         self.dofs = self.layout.dofs
         self.law = section_law(self.hull.section_law)
+        self.held = tuple(self.held)
+        for d in self.held:
+            require(d in self.dofs, "model.held", list(self.held), f"DoFs of the model {list(self.dofs)}")
+        require(len(self.held) < len(self.dofs), "model.held", list(self.held), "not every DoF")
+        if self.layout.has_surge:
+            require(not (self.options.transom_correction and not self.hull.is_fuselage), "model.transom_correction",
+                    True, "false with surge (Garme's C_tr depends on the forward speed, which then changes)")
+            require(self.options.heel == 0.0, "model.heel_deg", math.degrees(self.options.heel),
+                    "0 with surge (the half sections of a heeled body are towed)")
+        if self.hull.is_fuselage:
+            require(not self.layout.has_roll and self.options.heel == 0.0, "model.dofs", list(self.dofs),
+                    "without roll or heel for a fuselage (its sections are whole)")
         if self.layout.has_roll:
             require(math.isfinite(self.hull.roll_gyradius), "mass.roll_gyradius", self.hull.roll_gyradius,
                     "given in the body file for a run with roll")
@@ -134,6 +147,10 @@ class Model:
         p[P_SINB0] = math.sin(float(self._stations["beta"][0]))
         p[P_ROLL_LIMIT] = self.roll_limit
         p[P_STOP_DECK] = 1.0 if o.stop_on_deck_wetting else 0.0
+        p[P_ABF] = o.abf
+        p[P_FUSELAGE] = 1.0 if h.is_fuselage else 0.0
+        for d in self.held:
+            p[P_FIXED + self.layout.dof(d)] = 1.0
         self.wl = np.zeros((2, self.wv.shape[1], k * self.ns))
         self.m = eom.allocate(law_params, np.ascontiguousarray(law_aux, dtype=float), self.layout.kernel, st,
                               self.wv, self.wl, p)
@@ -142,7 +159,7 @@ class Model:
 
     def _set_transom_factor(self):
         st = self.st
-        if self.options.transom_correction:
+        if self.options.transom_correction and not self.hull.is_fuselage:   # (a fuselage has no transom)
             xr = st[S_X] - st[S_X, 0]
             for i in range(st.shape[1]):
                 st[S_CTR, i], st[S_DCTR, i] = transom_factor(xr[i], self.hull.beam, self.speed,
@@ -223,12 +240,13 @@ class Model:
         self.waves = waves
         self.p[P_NWAVE] = n
 
-    def set_external_load(self, force: float, moment: float, roll_moment: float = 0.0):
-        """External vertical force (N, + down), pitch moment (N m, bow-up +) and roll moment
-        (N m, starboard down +) on the body."""
+    def set_external_load(self, force: float, moment: float, roll_moment: float = 0.0, horizontal: float = 0.0):
+        """External vertical force (N, + down), pitch moment (N m, bow-up +), roll moment
+        (N m, starboard down +) and horizontal force (N, earth x forward +; surge only) on the body."""
         self.p[P_FZ_EXT] = force
         self.p[P_MY_EXT] = moment
         self.p[P_MX_EXT] = roll_moment
+        self.p[P_FX_EXT] = horizontal
 
     def set_forward_motion(self, speed: float, xG: float, t: float):
         """Forward speed from time t on, with the CG at earth x = xG at t (prescribed motion)."""
@@ -239,7 +257,7 @@ class Model:
         self.p[P_XG0] = xG - speed * t
 
     def with_options(self, **kw) -> "Model":
-        return Model(self.hull, self.ns, self.speed, self.waves, self.options.replaced(**kw), self.dofs)
+        return Model(self.hull, self.ns, self.speed, self.waves, self.options.replaced(**kw), self.dofs, self.held)
 
     # --- evaluation (Python side, not the hot path) ---------------------------------------------------
     def _y(self, y):

@@ -36,7 +36,7 @@ N_SECTIONS = 9  # sectional-load output stations (a build option: planing.fmus.b
 MAX_SUBSTEPS = 1_000_000   # internal steps one communication step may hold (a longer one is refused)
 
 SI_UNITS = {"m": "m", "rad": "rad", "m/s": "m/s", "rad/s": "rad/s", "m/s^2": "m/s2", "rad/s^2": "rad/s2",
-            "g": "m/s2", "N": "N", "N m": "N.m", "m^2": "m2", "kg": "kg", "kg m": "kg.m", "kg m^2": "kg.m2",
+            "g": "m/s2", "N": "N", "N m": "N.m", "m^2": "m2", "m^3": "m3", "kg": "kg", "kg m": "kg.m", "kg m^2": "kg.m2",
             "s": "s", "": None}
 KIND = {"real": "real", "integer": "integer", "boolean": "boolean", "choice": "string"}
 

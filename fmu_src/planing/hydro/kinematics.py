@@ -144,6 +144,15 @@ def heel_of(y, dofs, p):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
+def forward_motion(t, y, dofs, p):
+    """The CG's earth x and forward speed: the state's when surge is a DoF, else the towed motion
+    ``x_G = x_G0 + U0 t`` at the speed U0."""
+    if dofs.surge >= 0:
+        return y[dofs.surge], y[dofs.n + dofs.surge]
+    return p[P_XG0] + p[P_U0] * t, p[P_U0]
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
 def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
     """Submergence, relative velocities and DoF Jacobian rows of every strip at (t, y).
 
@@ -157,9 +166,10 @@ def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
     ``V = xG_dot sin + (zG_dot - ww) cos - theta_dot x'`` (the roll part ``phi_dot y'`` is added by
     the section-law stage, where the lever y' is known), so that
     ``V_dot = cos zG_ddot - x' theta_ddot + y' phi_ddot + (theta_dot U - ww_dot cos)`` (towed).
-    Jacobians: heave ``J = cos(theta)``, pitch ``J = -x'``; ``JV`` (vertical velocity of the
+    Jacobians: heave ``J = cos(theta)``, pitch ``J = -x'``, surge ``J = sin(theta)``; ``JV`` (vertical velocity of the
     keel-normal line at x'): heave 1, pitch ``-x' cos(theta)``; the constant ones (and the
-    x'-derivatives) are :func:`constant_jacobian_rows`'.  Returns (phi, phi_dot).
+    x'-derivatives) are :func:`constant_jacobian_rows`'.  The forward motion is
+    :func:`forward_motion`'s.  Returns (phi, phi_dot).
     """
     nsides = int(p[P_NSIDE])
     ns = int(p[P_NS])
@@ -174,9 +184,7 @@ def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
     c = math.cos(th)
     s = math.sin(th)
     tn = s / c
-    U0 = p[P_U0]
-    xG = p[P_XG0] + U0 * t
-    xGd = U0
+    xG, xGd = forward_motion(t, y, dofs, p)
     R, Rd = ramp(t, p[P_RAMP])
     nw = int(p[P_NWAVE])
     oblique = p[P_OBLIQUE] > 0.5
@@ -222,6 +230,8 @@ def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
         wk[K_VDR, i] = thd * U - wwd * c      # V_dot minus (cos th zG_ddot - x' th_ddot + y' phi_ddot)
         Jh[i] = c
         JVp[i] = -xp * c
+    if dofs.surge >= 0:     # surge: J = sin(theta) (V = x_G_dot sin + ...), JV = 0, dJ/dx' = 0
+        wk[K_J + dofs.surge, :n_own] = s
     if n_own < st.shape[1]:
         for k in (K_H, K_HDOT, K_U, K_V, K_DUDX, K_VDR):    # (the wave rows are the stage's own scratch)
             row = wk[k]
@@ -236,8 +246,12 @@ def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
 def constant_jacobian_rows(dofs, st, wk) -> None:
     """The Jacobian rows of :func:`station_kinematics` that do not change with the state, written
     once when the body is packed: heave ``dJ/dx' = 0``, ``JV = 1``; pitch ``J = -x'``,
-    ``dJ/dx' = -1``."""
+    ``dJ/dx' = -1``; surge ``dJ/dx' = 0``, ``JV = 0`` (a horizontal motion does no work against
+    the vertical buoyancy)."""
     wk[K_DJ + dofs.heave] = 0.0
     wk[K_JV + dofs.heave] = 1.0
     wk[K_J + dofs.pitch] = -st[S_X]
     wk[K_DJ + dofs.pitch] = -1.0
+    if dofs.surge >= 0:
+        wk[K_DJ + dofs.surge] = 0.0
+        wk[K_JV + dofs.surge] = 0.0

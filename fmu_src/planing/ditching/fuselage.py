@@ -1,0 +1,319 @@
+"""A fuselage entering the water: prescribed motions (seed Tables 6.1-6.4), free ditching, and
+the chapter 7 rig (pitch held, heave free, carriage speed).
+
+The body is the strip kernel's, with the fuselage's section law and the DoFs surge, heave and
+pitch (``planing.dynamics.layout.SURGE_HEAVE_PITCH``; the horizontal force and added mass in
+models/README.md, "Ditching").  The CG height above the calm water is h = -zG.
+
+``[motion]`` (``kind = "ditching"`` scenarios), every speed in m/s, z down + as in the model:
+
+- ``steady``: towed at ``xG_dot`` with the CG at the water level (h0 = 0), trim ``theta_deg``.
+- ``constant_drop``: ``zG = -h0 + zG_dot t`` at trim theta_deg, forward speed xG_dot.
+- ``accelerated_drop``, ``accelerated_drop_forward``: from rest, ``zG = -h0 + zG_ddot t^2/2``
+  (the seed's tables give the speed at impact, zG_dot = sqrt(2 zG_ddot h0): checked to 1 %).
+- ``table``: a CSV file (``file``) with the columns time_s, xG_dot_mps, zG_m, theta_deg; the
+  velocities and accelerations of zG and theta from a cubic spline.
+- ``free``: the surge-heave-pitch motion integrated from ``xG_dot``, ``zG_dot``, ``theta_deg``,
+  ``h0``, with an aerodynamic lift ``lift_fraction`` x weight x (U/U0)^2 (at the CG, updated every
+  record interval) and a ``thrust`` (N, forward); the run ends when the forward speed falls to
+  ``stop_speed`` (m/s, default 0.5) or at ``duration``.
+- ``rig``: the chapter 7 rig: pitch held at theta_deg, heave free from rest with the CG h0 above
+  the water (0.42 m), the carriage towing at xG_dot (surge held).
+
+Loads of the water on the body: F_x (earth x forward +), F_z (up +), M_y (bow-up +, about the
+CG); the sectional force on 9 equal segments from nose (1) to tail (9), N, normal to the
+centreline (out of the water +), as the seed reports them (Figures 6.10-6.18); the wetted length.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..checks import DefinitionError, finite_number, require
+from ..dynamics.layout import K_H, SURGE_HEAVE_PITCH
+from ..dynamics.model import Marcher, Model, SimulationInvalid, failure_reason
+from ..dynamics import integrators as I
+from ..geometry import Hull
+from ..options import ModelOptions
+from ..sea import WaveComponents
+
+N_SEGMENTS = 9
+MOTION_KINDS = ("steady", "constant_drop", "accelerated_drop", "accelerated_drop_forward", "table", "free", "rig")
+MOTION_KEYS = {"kind", "theta_deg", "xG_dot", "zG_dot", "zG_ddot", "h0", "duration", "file", "lift_fraction",
+               "thrust", "stop_speed"}
+FUSELAGE_DEFAULTS = {"abf": 1.0, "transom_correction": False}   # seed 6.18-6.19: full buoyancy; no transom
+
+
+@dataclass
+class Motion:
+    kind: str
+    theta: float             # rad
+    xG_dot: float            # m/s
+    zG_dot: float            # m/s, down + (constant_drop: constant; free: initial)
+    zG_ddot: float           # m/s^2, down +
+    h0: float                # m, CG above the water at t = 0
+    duration: float          # s
+    lift_fraction: float = 0.0
+    thrust: float = 0.0
+    stop_speed: float = 0.5
+    table: dict | None = None   # kind table: splines
+
+    @property
+    def is_free(self) -> bool:
+        return self.kind in ("free", "rig")
+
+    def at(self, t: float):
+        """Prescribed (y, qdd) at t for the surge-heave-pitch state [xG, zG, theta, rates]."""
+        if self.kind == "table":
+            sp = self.table
+            xd = float(sp["xG_dot"](t))
+            return (np.array([float(sp["xG"](t)), float(sp["zG"](t)), float(sp["theta"](t)), xd,
+                              float(sp["zG"](t, 1)), float(sp["theta"](t, 1))]),
+                    np.array([float(sp["xG_dot"](t, 1)), float(sp["zG"](t, 2)), float(sp["theta"](t, 2))]))
+        if self.kind in ("accelerated_drop", "accelerated_drop_forward"):
+            zG, zd, zdd = -self.h0 + 0.5 * self.zG_ddot * t * t, self.zG_ddot * t, self.zG_ddot
+        else:
+            zG, zd, zdd = -self.h0 + self.zG_dot * t, self.zG_dot, 0.0
+        return (np.array([self.xG_dot * t, zG, self.theta, self.xG_dot, zd, 0.0]), np.array([0.0, zdd, 0.0]))
+
+    def initial_state(self) -> np.ndarray:
+        if self.kind == "rig":
+            return np.array([0.0, -self.h0, self.theta, self.xG_dot, 0.0, 0.0])
+        return self.at(0.0)[0]
+
+
+def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
+    """The [motion] table validated, naming the field of a bad value."""
+    require(isinstance(m, dict) and m, "motion", m, "a table with kind = one of " + str(list(MOTION_KINDS)))
+    for k in m:
+        require(k in MOTION_KEYS, f"motion.{k}", m[k], f"a known key of [motion]: {sorted(MOTION_KEYS)}")
+    kind = m.get("kind")
+    require(kind in MOTION_KINDS, "motion.kind", kind, f"one of {list(MOTION_KINDS)}")
+    num = lambda key, **kw: finite_number(m, key, "motion", **kw)
+    theta = math.radians(num("theta_deg", default=0.0, lo=-30.0, hi=30.0, lo_open=False, hi_open=False))
+    xd = num("xG_dot", default=0.0, lo=0.0, lo_open=False, hi=150.0)
+    zd = num("zG_dot", default=0.0, lo=-50.0, hi=50.0)
+    zdd = num("zG_ddot", default=0.0, lo=-50.0, hi=50.0)
+    h0 = num("h0", default=0.0, lo=-100.0, hi=1000.0)
+    duration = num("duration", default=3.0, lo=0.0, hi=3600.0, hi_open=False)
+    mo = Motion(kind, theta, xd, zd, zdd, h0, duration)
+    if kind == "steady":
+        require(h0 == 0.0 and zd == 0.0 and zdd == 0.0, "motion.h0", h0,
+                "0 with zG_dot = zG_ddot = 0 for a steady tow (the CG at the water level; seed Table 6.1)")
+    if kind == "constant_drop":
+        require(zd > 0.0, "motion.zG_dot", zd, "> 0 m/s (downward) for a constant-speed drop")
+        require(zdd == 0.0, "motion.zG_ddot", zdd, "0 for a constant-speed drop")
+    if kind in ("accelerated_drop", "accelerated_drop_forward"):
+        require(zdd > 0.0, "motion.zG_ddot", zdd, "> 0 m/s^2 (downward) for an accelerated drop")
+        require(h0 > 0.0, "motion.h0", h0, "> 0 m (released from rest above the water)")
+        if "zG_dot" in m:
+            v = math.sqrt(2.0 * zdd * h0)
+            require(abs(zd - v) <= 0.01 * v, "motion.zG_dot", zd, f"the speed at impact sqrt(2 zG_ddot h0) = {v:.4g} "
+                    "m/s to 1 % (the accelerated drops start from rest)")
+    if kind == "accelerated_drop_forward":
+        require(xd > 0.0, "motion.xG_dot", xd, "> 0 m/s for a drop with forward speed")
+    if kind in ("free", "rig"):
+        require(h0 >= 0.0, "motion.h0", h0, ">= 0 m (the CG height above the water at release)")
+    if kind == "rig":
+        require(zd == 0.0 and zdd == 0.0, "motion.zG_dot", zd, "0 for the rig (released from rest, heave free)")
+    if kind == "free":
+        mo.lift_fraction = num("lift_fraction", default=0.0, lo=0.0, lo_open=False, hi=1.5, hi_open=False)
+        mo.thrust = num("thrust", default=0.0, lo=0.0, lo_open=False, hi=1e7, hi_open=False)
+        mo.stop_speed = num("stop_speed", default=0.5, lo=0.0, lo_open=False, hi=max(xd, 1e-9))
+    else:
+        for k in ("lift_fraction", "thrust", "stop_speed"):
+            require(k not in m, f"motion.{k}", m.get(k), "given for kind = 'free' only")
+    if kind == "table":
+        require(isinstance(m.get("file"), str) and m["file"], "motion.file", m.get("file"), "a CSV file name")
+        mo.table = _motion_table(Path(m["file"]) if base is None or Path(m["file"]).is_absolute() else base / m["file"])
+        mo.duration = min(duration, mo.table["t_end"]) if "duration" in m else mo.table["t_end"]
+    else:
+        require("file" not in m, "motion.file", m.get("file"), "given for kind = 'table' only")
+    return mo
+
+
+def _motion_table(path: Path) -> dict:
+    from scipy.interpolate import CubicSpline
+    from ..geometry import path_exists
+    require(path_exists(path) and path.is_file(), "motion.file", str(path), "an existing CSV file")
+    try:
+        data = np.genfromtxt(path, delimiter=",", names=True, comments="#")
+    except ValueError as e:
+        raise DefinitionError(f"motion.file = {str(path)!r}: must be a CSV table ({e})") from None
+    cols = ("time_s", "xG_dot_mps", "zG_m", "theta_deg")
+    names = data.dtype.names or ()
+    require(all(c in names for c in cols), "motion.file", str(path), f"a CSV with the columns {list(cols)}")
+    t = np.atleast_1d(data["time_s"])
+    require(t.size >= 4 and bool(np.all(np.isfinite([data[c] for c in cols]))), "motion.file", str(path),
+            "at least 4 rows of finite numbers")
+    require(abs(t[0]) < 1e-12 and bool(np.all(np.diff(t) > 0)), "motion.file time_s", t[:5].tolist(),
+            "starting at 0 and strictly increasing")
+    xd = CubicSpline(t, data["xG_dot_mps"])
+    return {"t_end": float(t[-1]), "xG_dot": xd, "xG": xd.antiderivative(), "zG": CubicSpline(t, data["zG_m"]),
+            "theta": CubicSpline(t, np.radians(data["theta_deg"]))}
+
+
+def ditching_model(hull: Hull, ns: int, options: ModelOptions, motion: Motion) -> Model:
+    """The fuselage model for a motion: surge-heave-pitch; the rig holds surge and pitch."""
+    require(hull.is_fuselage, "scenario.hull", hull.name, "a fuselage body (geometry.kind = 'fuselage')")
+    held = ("surge", "pitch") if motion.kind == "rig" else ()
+    return Model(hull, ns, motion.xG_dot, WaveComponents.calm(), options, SURGE_HEAVE_PITCH, held)
+
+
+# --- derived loads --------------------------------------------------------------------------------
+def segment_edges(hull: Hull) -> np.ndarray:
+    """The 9 segments' edges in x forward of the tail end, from the nose (segment 1) to the tail."""
+    return hull.length * (1.0 - np.arange(N_SEGMENTS + 1) / N_SEGMENTS)
+
+
+def segment_loads(x: np.ndarray, f: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """The integral of the sectional force per length f(x) (trapezoid between the strips, linear
+    inside) over each segment [edges[k+1], edges[k]]."""
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(x))])
+    at = lambda xe: np.interp(xe, x, cum, left=0.0, right=cum[-1])
+    return np.array([at(edges[k]) - at(edges[k + 1]) for k in range(N_SEGMENTS)])
+
+
+def wetted_length(model: Model) -> float:
+    """The length of the strips under water at the last evaluation (linear at the crossings)."""
+    h = model.wk[K_H]
+    x = model.x
+    wet = np.clip(h, 0.0, None) > 0.0
+    L = 0.0
+    for i in range(x.size - 1):
+        a, b = h[i], h[i + 1]
+        dx = x[i + 1] - x[i]
+        if a > 0 and b > 0:
+            L += dx
+        elif a > 0 or b > 0:
+            L += dx * max(a, b) / (abs(a) + abs(b))
+    return L if wet.any() else 0.0
+
+
+DERIVED = [("L_wet", "m", "wetted length of the fuselage")] + [
+    (f"F_seg{k + 1}", "N", f"force on segment {k + 1} of 9 (1 nose .. 9 tail), normal to the centreline, out of "
+     "the water +") for k in range(N_SEGMENTS)]
+
+
+def _derived_row(model: Model, t: float, y, qdd, edges) -> list:
+    f = model.sectional_loads(t, y, qdd)
+    return [wetted_length(model)] + list(segment_loads(model.x, f, edges))
+
+
+# --- runs -----------------------------------------------------------------------------------------
+@dataclass
+class DitchingRecord:
+    columns: list                     # (name, unit, description), after time
+    rows: np.ndarray                  # [n, 1 + len(columns)]
+    events: dict = field(default_factory=dict)
+    stopped: str = ""                 # why a free run stopped early ('' = it ran to the end)
+
+
+def _check_start(model: Model, motion: Motion, y0):
+    model.derivatives(0.0, y0)
+    from ..dynamics import eom
+    if eom.fully_submerged(model.m):
+        raise DefinitionError(f"motion.h0 = {motion.h0!r}: the fuselage starts fully submerged (every section under "
+                              "water); start with the CG higher")
+
+
+def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, method: str = "rk4") -> DitchingRecord:
+    """The motion's time history with the loads (prescribed: evaluated at each record instant; free:
+    integrated).  A free run that leaves the model's validity raises SimulationInvalid with the
+    record up to there (``err.record``)."""
+    lay = model.layout
+    edges = segment_edges(model.hull)
+    cols = list(lay.columns) + DERIVED
+    n_rec = int(round(motion.duration / record_dt))
+    y0 = motion.initial_state()
+    _check_start(model, motion, y0)
+    rows = []
+    if not motion.is_free:
+        row = np.zeros(lay.n_cols)
+        for j in range(n_rec + 1):
+            t = j * record_dt
+            y, qdd = motion.at(t)
+            model.prescribed_row(t, y, qdd, row)
+            rows.append(np.concatenate([row, _derived_row(model, t, y, qdd, edges)]))
+        return DitchingRecord(cols, np.array(rows))
+    every = max(1, int(round(record_dt / dt)))
+    marcher = Marcher(model, y0, dt=dt, method=method)
+    weight = model.hull.mass * model.hull.water.gravity
+    U0 = max(motion.xG_dot, 1e-9)
+    rec = np.zeros((2, lay.n_cols))
+    stopped = ""
+    for j in range(n_rec + 1):
+        U = marcher.y[lay.index("xG_dot")]
+        model.set_external_load(-motion.lift_fraction * weight * (U / U0) ** 2, 0.0, 0.0, motion.thrust)
+        if j > 0:
+            status, done, code = marcher.march(every, every, rec, False)
+            if status != I.OK:
+                err = SimulationInvalid(f"run stopped at t = {marcher.t:.4f} s: {failure_reason(status, code)}")
+                err.record = DitchingRecord(cols, np.array(rows), stopped=str(err))
+                err.t = marcher.t
+                raise err
+        t, y = marcher.t, marcher.y.copy()
+        model.record_row(t, y, rec[0])      # (the outputs at t, accelerations solved)
+        qdd = rec[0][1 + 2 * lay.n: 1 + 3 * lay.n].copy()
+        rows.append(np.concatenate([rec[0], _derived_row(model, t, y, qdd, edges)]))
+        if motion.kind == "free" and y[lay.index("xG_dot")] <= motion.stop_speed:
+            stopped = f"forward speed fell to {motion.stop_speed:g} m/s"
+            break
+    return DitchingRecord(cols, np.array(rows), stopped=stopped)
+
+
+def to_dataset(r: DitchingRecord, model: Model, motion: Motion, dt: float, method: str):
+    import xarray as xr
+    data = {name: ("time", r.rows[:, 1 + i], {"units": u, "long_name": d}) for i, (name, u, d) in enumerate(r.columns)}
+    ds = xr.Dataset(data, coords={"time": ("time", r.rows[:, 0], {"units": "s"})})
+    ds["theta_deg"] = ("time", np.degrees(ds.theta.values), {"units": "deg", "long_name": "pitch, bow-up +"})
+    ds["h_cg"] = ("time", -ds.zG.values, {"units": "m", "long_name": "CG height above the calm water"})
+    opts = {k: (int(v) if isinstance(v, bool) else v) for k, v in model.options.table().items()}
+    ds.attrs.update({"hull": model.hull.name, "Ns": model.ns, "motion": motion.kind, "dt_s": dt, "integrator": method,
+                     "section_law": model.hull.section_law, "water_density": model.hull.water.density,
+                     "dofs": " ".join(model.dofs), "held": " ".join(model.held), **opts,
+                     "conventions": "earth z down (zG), h_cg up; F_z up +; M_y bow-up +; F_x forward +; segments "
+                                    "1 nose .. 9 tail"})
+    return ds
+
+
+def summary(ds, motion: Motion, model: Model) -> dict:
+    """Peaks and the motion's end: the figures a ditching analyst reads first."""
+    t = ds.time.values
+    g = model.hull.water.gravity
+    k = int(np.argmax(ds.F_z.values))
+    s = {"motion": motion.kind, "theta_deg": math.degrees(motion.theta), "xG_dot_mps": motion.xG_dot,
+         "h0_m": motion.h0, "duration_s": float(t[-1]),
+         "peak_F_z_N": float(ds.F_z.values[k]), "peak_F_z_time_s": float(t[k]),
+         "peak_F_x_N": float(ds.F_x.values[np.argmax(np.abs(ds.F_x.values))]),
+         "peak_M_y_Nm": float(ds.M_y.values[np.argmax(np.abs(ds.M_y.values))]),
+         "max_wetted_length_m": float(ds.L_wet.values.max()),
+         "peak_segment_loads_N": [float(ds[f"F_seg{i + 1}"].values.max()) for i in range(N_SEGMENTS)]}
+    wet = np.flatnonzero(ds.L_wet.values > 0)
+    s["first_contact_time_s"] = float(t[wet[0]]) if wet.size else None
+    if motion.kind != "table" and not motion.is_free:
+        t_cg = motion.h0 / motion.zG_dot if motion.kind == "constant_drop" else (
+            math.sqrt(2 * motion.h0 / motion.zG_ddot) if motion.zG_ddot > 0 else 0.0)
+        s["cg_at_water_time_s"] = t_cg
+        if t_cg <= t[-1]:
+            j = int(np.argmin(np.abs(t - t_cg)))
+            s["at_cg_at_water"] = {"F_z_N": float(ds.F_z.values[j]), "F_x_N": float(ds.F_x.values[j]),
+                                   "M_y_Nm": float(ds.M_y.values[j]),
+                                   "segment_loads_N": [float(ds[f"F_seg{i + 1}"].values[j]) for i in range(N_SEGMENTS)]}
+    if motion.is_free:
+        a = ds.a_cg.values
+        s["peak_vertical_load_factor_cg_g"] = float(a.max())
+        s["peak_vertical_acceleration_time_s"] = float(t[int(np.argmax(a))])
+        s["min_pitch_deg"] = float(ds.theta_deg.values.min())
+        s["max_pitch_deg"] = float(ds.theta_deg.values.max())
+        s["max_depth_cg_m"] = float(ds.zG.values.max())
+    if motion.kind == "free":
+        stopped = ds.attrs.get("stopped", "")
+        s["stopped"] = stopped or None
+        s["time_to_stop_s"] = float(t[-1]) if stopped else None
+        s["distance_to_stop_m"] = float(ds.xG.values[-1] - ds.xG.values[0]) if stopped else None
+        s["final_speed_mps"] = float(ds.xG_dot.values[-1])
+    return s

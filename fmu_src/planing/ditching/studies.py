@@ -1,0 +1,82 @@
+"""The ditching studies a scenario can ask for (``kind = "ditching"`` and ``"section_drop"``):
+each writes its data (NetCDF + CSV), its plots and returns the summary the CLI writes as
+summary.json."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .. import plots
+from ..dynamics.model import SimulationInvalid
+from ..simulate import write_dataset
+from . import fuselage as F
+from . import section_drop as S
+
+
+def study_ditching(sc, out: Path) -> dict:
+    """A fuselage under the scenario's [motion]: time histories of the loads, the 9 segment loads,
+    the summary (peaks; for a free run the load factor and the stop)."""
+    model = F.ditching_model(sc.hull, sc.ns, sc.options, sc.motion)
+    try:
+        r = F.run_ditching(model, sc.motion, sc.dt, sc.record_dt, sc.integrator)
+    except SimulationInvalid as e:      # keep what was computed, then report the stop (exit 3)
+        if len(e.record.rows):
+            ds = F.to_dataset(e.record, model, sc.motion, sc.dt, sc.integrator)
+            write_dataset(ds, out / "ditching")
+        raise
+    ds = F.to_dataset(r, model, sc.motion, sc.dt, sc.integrator)
+    ds.attrs["stopped"] = r.stopped
+    write_dataset(ds, out / "ditching")
+    title = f"{sc.hull.name}  {sc.motion.kind}  theta {math.degrees(sc.motion.theta):g} deg  U {sc.motion.xG_dot:g} m/s"
+    plots.ditching(ds, out / "ditching.png", title)
+    s = {"kind": "ditching", "hull": sc.hull.name, "Ns": sc.ns, "dt_s": sc.dt, "integrator": sc.integrator,
+         "options": vars(sc.options).copy(), "water_density": sc.hull.water.density, "speed_mps": sc.motion.xG_dot}
+    s.update(F.summary(ds, sc.motion, model))
+    at = s.get("at_cg_at_water")
+    if at:
+        plots.segment_loads(at["segment_loads_N"], out / "segment_loads.png",
+                            f"{title}: CG at the water, t = {s['cg_at_water_time_s']:.3g} s")
+    return s
+
+
+def study_section_drop(sc, out: Path) -> dict:
+    """The 2D drop: section_drop.csv/.nc, the slamming-coefficient plot (a circle) beside the
+    von Karman and Wagner laws of the same section, summary.json."""
+    import xarray as xr
+    d = sc.drop
+    r = S.simulate(d)
+    units = {"penetration_m": "m", "velocity_mps": "m/s", "force_N_per_m": "N/m", "added_mass_kg_per_m": "kg/m",
+             "deceleration_g": "g", "slamming_coefficient": "1", "momentum_N_s_per_m": "N s/m"}
+    ds = xr.Dataset({k: ("time_s", v, {"units": units[k]}) for k, v in r.items() if k != "time_s"},
+                    coords={"time_s": ("time_s", r["time_s"], {"units": "s"})})
+    ds.attrs.update({"shape": d.shape, "law": d.law_name, "drop_mode": d.mode, "water_density": d.rho})  # (not "mode": scipy's netCDF writer keeps global attributes on its file object)
+    stem = out / "section_drop"
+    out.mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(stem.with_suffix(".nc"), engine="scipy")
+    ds.to_dataframe().to_csv(stem.with_suffix(".csv"), float_format="%.10g")
+    s = {"kind": "section_drop", "shape": d.shape, "law": d.law_name, "mode": d.mode, "water_density": d.rho,
+         "peak_force_N_per_m": float(np.max(r["force_N_per_m"])),
+         "peak_force_time_s": float(r["time_s"][int(np.argmax(r["force_N_per_m"]))]),
+         "final_penetration_m": float(r["penetration_m"][-1])}
+    if d.mode == "free_fall":
+        s["peak_deceleration_g"] = float(np.max(r["deceleration_g"]))
+    elif d.mass_per_length:
+        s["peak_deceleration_g"] = s["peak_force_N_per_m"] / (d.mass_per_length * d.g)
+    else:
+        s["peak_deceleration_g"] = None      # a constant velocity without a mass: no deceleration
+    if d.shape == "circle":
+        curves = {f"{d.law_name}" + (f" ({sc.raw['section'].get('water_entry', 'seed')})" if d.law_name == "circle"
+                                     else ""): (r["penetration_m"] / d.size, r["slamming_coefficient"])}
+        if d.mode == "constant_velocity":
+            for we in ("von_karman", "wagner"):
+                raw = {k: dict(v) for k, v in sc.raw.items() if k != "scenario"}
+                raw["section"]["law"] = "circle"
+                raw["section"]["water_entry"] = we
+                rr = S.simulate(S.section_drop_from_dict(raw))
+                curves[f"circle ({we})"] = (rr["penetration_m"] / d.size, rr["slamming_coefficient"])
+        plots.section_drop(curves, out / "section_drop.png",
+                           f"circle R = {d.size:g} m at {d.velocity:g} m/s ({d.mode.replace('_', ' ')})")
+        s["slamming_coefficient_at_entry"] = float(r["slamming_coefficient"][1])
+    return s
