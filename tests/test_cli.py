@@ -101,7 +101,7 @@ def test_irregular_scenario(tmp_path):
     assert lines[0].startswith("x_from_transom_m") and len(lines) == sc.ns + 1
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in (ROOT / "scenarios").glob("*.toml")))
+@pytest.mark.parametrize("name", sorted(str(p.relative_to(ROOT / "scenarios")) for p in (ROOT / "scenarios").rglob("*.toml")))
 def test_every_shipped_scenario_is_runnable(name):
     """Each shipped scenario parses and holds what its study needs before anything long runs: a planing
     equilibrium at its speed (its sea and study tables checked by the parser), the verification plan's
@@ -111,6 +111,14 @@ def test_every_shipped_scenario_is_runnable(name):
     sc = load_scenario(ROOT / "scenarios" / name)
     if sc.kind == "cosim":
         assert sc.system.components and all(c.fmu in project_fmus() for c in sc.system.components)
+        return
+    if sc.kind == "section_drop":
+        assert sc.drop.duration > 0 and sc.drop.velocity > 0
+        return
+    if sc.kind == "ditching":       # the fuselage at its start: partly or not yet wet, valid
+        from planing.ditching.fuselage import ditching_model
+        model = ditching_model(sc.hull, sc.ns, sc.options, sc.motion)
+        assert model.validity(0.0, sc.motion.initial_state()) == ""
         return
     if sc.kind == "verify":
         from planing.verification.verify import plan

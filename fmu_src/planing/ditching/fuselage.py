@@ -232,11 +232,18 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
     _check_start(model, motion, y0)
     rows = []
     if not motion.is_free:
+        from ..dynamics import eom
         row = np.zeros(lay.n_cols)
         for j in range(n_rec + 1):
             t = j * record_dt
             y, qdd = motion.at(t)
             model.prescribed_row(t, y, qdd, row)
+            code = eom.valid(t, y, model.m)
+            if code:       # the prescribed motion left the model's validity: stop there
+                err = SimulationInvalid(f"prescribed motion stopped at t = {t:.4f} s: {eom.VALIDITY[code]}")
+                err.record = DitchingRecord(cols, np.array(rows), stopped=str(err))
+                err.t = t
+                raise err
             rows.append(np.concatenate([row, _derived_row(model, t, y, qdd, edges)]))
         return DitchingRecord(cols, np.array(rows))
     every = max(1, int(round(record_dt / dt)))

@@ -1,0 +1,226 @@
+"""The fuselage under prescribed and free motions (seed ch. 6-7): invariances, agreement of the
+load paths, the model's validity, and the rig beside the measured accelerations (Table 7.6)."""
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from planing.checks import DefinitionError
+from planing.cli import main as cli
+from planing.ditching import fuselage as F
+from planing.dynamics.layout import SURGE_HEAVE_PITCH
+from planing.dynamics.model import Model, SimulationInvalid
+from planing.geometry import load_hull
+from planing.options import ModelOptions
+from planing.scenario import scenario_from_dict
+from planing.sea import WaveComponents
+
+ROOT = Path(__file__).resolve().parents[1]
+OPTS = ModelOptions(**F.FUSELAGE_DEFAULTS)
+
+
+def _prescribed(hull, motion, ns=60, record_dt=0.01):
+    model = F.ditching_model(hull, ns, OPTS, motion)
+    return F.to_dataset(F.run_ditching(model, motion, record_dt, record_dt), model, motion, record_dt, "rk4")
+
+
+def test_froude_scaling_of_a_fuselage_drop():
+    """The fuselage at scale s (x2, x10): with times x sqrt(s), speeds x sqrt(s), forces x s^3 (mass
+    scale) and moments x s^4, the prescribed drop's loads are the same non-dimensional history.  The
+    viscosity is scaled by s^1.5 so that the friction's Reynolds number is kept too (friction is
+    the one term that does not Froude-scale); then the histories agree to rounding."""
+    from dataclasses import replace
+    hull = load_hull("Fuselage23")
+    base = F.Motion("accelerated_drop_forward", math.radians(10.0), 50.0, 0.0, 2.0, 4.0, 2.2)
+    ds1 = _prescribed(hull, base)
+    for s in (2.0, 10.0):
+        hs = hull.scaled(s)
+        hs.water = replace(hs.water, kinematic_viscosity=hull.water.kinematic_viscosity * s ** 1.5)
+        m = F.Motion(base.kind, base.theta, base.xG_dot * math.sqrt(s), 0.0, base.zG_ddot, base.h0 * s,
+                     base.duration * math.sqrt(s))
+        ds = _prescribed(hs, m, record_dt=0.01 * math.sqrt(s))
+        for k, p in (("F_z", 3), ("F_x", 3), ("M_y", 4), ("F_seg3", 3), ("F_seg8", 3), ("L_wet", 1)):
+            a, b = ds1[k].values, ds[k].values / s ** p
+            scale = np.max(np.abs(a))
+            assert np.max(np.abs(a - b)) <= 1e-9 * scale, (s, k)
+
+
+def test_the_earth_frame_loads_are_the_generalised_forces():
+    """F_z (up) = -Q_z and M_y = Q_theta: the loads resolved from the sectional forces equal the
+    generalised forces the equations of motion assemble (two independent paths), and F_x = -R."""
+    hull = load_hull("Fuselage23")
+    model = Model(hull, 80, 30.0, WaveComponents.calm(), OPTS, SURGE_HEAVE_PITCH)
+    y = np.array([0.0, 0.3, math.radians(6.0), 30.0, 1.5, 0.05])
+    out = model.prescribed_loads(0.0, y, 0.0, 2.0, 0.1)
+    assert out["F_z"] == pytest.approx(-out["Q_z"], rel=1e-12)
+    assert out["M_y"] == pytest.approx(out["Q_theta"], rel=1e-12)
+    assert out["F_x"] == pytest.approx(-out["R"], rel=1e-15) and out["F_x"] < 0.0     # a drag
+    # the surge row of the mass matrix: the strips' normal added mass seen along x, sin^2 theta
+    s = math.sin(y[2])
+    assert out["A_xx"] == pytest.approx(s * s / math.cos(y[2]) ** 2 * out["A_zz"], rel=1e-12)
+
+
+def test_surge_decelerates_a_towed_fuselage_by_its_drag():
+    """Surge as a DoF, heave and pitch held: the body's mass times its deceleration is the water's
+    horizontal force, M x_ddot = F_x = -R (R with the added-mass reaction A_xx x_ddot in it), i.e.
+    x_ddot = -(R - A_xx x_ddot)/(M + A_xx) with the acceleration-free resistance."""
+    hull = load_hull("Fuselage23")
+    model = Model(hull, 80, 20.0, WaveComponents.calm(), OPTS, SURGE_HEAVE_PITCH, held=("heave", "pitch"))
+    y = np.array([0.0, 0.4, math.radians(5.0), 20.0, 0.0, 0.0])
+    out = model.outputs(0.0, y)
+    assert out["zG_ddot"] == 0.0 and out["theta_ddot"] == 0.0       # held
+    xdd = out["xG_ddot"]
+    assert hull.mass * xdd == pytest.approx(out["F_x"], rel=1e-10) and xdd < 0.0
+    assert xdd == pytest.approx(-(out["R"] - out["A_xx"] * xdd) / (hull.mass + out["A_xx"]), rel=1e-10)
+
+
+def test_the_tail_sucks():
+    """Seed 6.2.2.2: towed at trim with the CG at the water, the shrinking tail sections' -U d(m_a V)/dx'
+    is negative (suction) on the aft segments, positive where the fuselage meets the water."""
+    hull = load_hull("Fuselage23")
+    ds = _prescribed(hull, F.Motion("steady", math.radians(5.0), 50.0, 0.0, 0.0, 0.0, 0.05))
+    loads = [float(ds[f"F_seg{k}"].values[-1]) for k in range(1, 10)]
+    assert min(loads[6:]) < 0.0 and max(loads) > 0.0
+
+
+def test_tail_separation_levels_cut_the_wetted_tail():
+    """A higher tail-separation level starts the strips further forward: less suction, more lift."""
+    import tomllib
+    raw = tomllib.loads((ROOT / "models" / "Fuselage23.toml").read_text())
+    from planing.geometry import hull_from_dict
+    lifts = []
+    for level in (0, 2, 4):
+        raw["geometry"]["tail_separation_level"] = level
+        h = hull_from_dict(raw)
+        ds = _prescribed(h, F.Motion("steady", math.radians(5.0), 50.0, 0.0, 0.0, 0.0, 0.02))
+        lifts.append(float(ds.F_z.values[-1]))
+        assert h.strips_from == pytest.approx(level / 4 * (23.33 - 15.3978), rel=1e-4)
+    assert lifts[0] < lifts[1] < lifts[2]
+
+
+def test_a_prescribed_drop_under_water_stops_with_the_reason(tmp_path):
+    sc = ROOT / "scenarios" / "ditching" / "table_6_4_accelerated_drop_forward_theta10_u50_w4_a2.toml"
+    text = sc.read_text().replace("duration = 2.5", "duration = 3.0")
+    p = tmp_path / "deep.toml"
+    p.write_text(text)
+    assert cli(["run", str(p), "-o", str(tmp_path / "out")]) == 3
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert "fully submerged" in s["stopped"] and 2.5 < s["stopped_at_s"] < 3.0
+    ds_csv = (tmp_path / "out" / "ditching.csv").read_text().splitlines()
+    assert len(ds_csv) > 100 and "nan" not in "".join(ds_csv).lower()
+
+
+def test_the_seeds_table_6_4_case_runs(tmp_path):
+    sc = ROOT / "scenarios" / "ditching" / "table_6_4_accelerated_drop_forward_theta10_u50_w4_a2.toml"
+    assert cli(["run", str(sc), "-o", str(tmp_path)]) == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["cg_at_water_time_s"] == pytest.approx(2.0)
+    assert s["first_contact_time_s"] < 2.0 and s["at_cg_at_water"]["F_z_N"] > 0
+    assert (tmp_path / "segment_loads.png").exists() and (tmp_path / "ditching.png").exists()
+
+
+BAD_DITCHING = [
+    ({"motion": {"kind": "dive"}}, "motion.kind"),
+    ({"motion": {"kind": "constant_drop", "zG_dot": -1.0, "h0": 2.0}}, "motion.zG_dot"),
+    ({"motion": {"kind": "accelerated_drop", "zG_ddot": 2.0, "h0": 2.0, "zG_dot": 3.5}}, "motion.zG_dot"),
+    ({"motion": {"kind": "steady", "xG_dot": 10.0, "h0": 1.0}}, "motion.h0"),
+    ({"motion": {"kind": "constant_drop", "zG_dot": 2.0, "h0": -8.0}}, "motion.h0"),      # starts under water
+    ({"motion": {"kind": "free", "xG_dot": 60.0, "lift_fraction": 2.0}}, "motion.lift_fraction"),
+    ({"motion": {"kind": "rig", "thrust": 5.0}}, "motion.thrust"),
+    ({"motion": {"kind": "table", "file": "nowhere.csv"}}, "motion.file"),
+    ({"motion": {"kind": "steady", "theta_deg": 45.0}}, "motion.theta_deg"),
+    ({"motion": {"kind": "steady", "speed": 3.0}}, "motion.speed"),
+    ({"model": {"speed": 3.0}}, "model.speed"),
+    ({"model": {"water_entry": "newton"}}, "model.water_entry"),
+    ({"scenario": {"kind": "ditching", "hull": "FridsmaB"}}, "scenario.hull"),
+]
+
+
+@pytest.mark.parametrize("patch,field", BAD_DITCHING)
+def test_bad_ditching_input_is_refused_naming_the_field(patch, field):
+    d = {"scenario": {"kind": "ditching", "hull": "Fuselage23"}, "model": {"ns": 40},
+         "motion": {"kind": "constant_drop", "zG_dot": 2.0, "h0": 2.0}}
+    for k, v in patch.items():
+        d[k] = {**d.get(k, {}), **v} if k != "motion" else v
+    with pytest.raises(DefinitionError, match=field.replace(".", r"\.")):
+        sc = scenario_from_dict(d)
+        model = F.ditching_model(sc.hull, sc.ns, sc.options, sc.motion)
+        F.run_ditching(model, sc.motion, sc.dt, sc.record_dt)
+
+
+BAD_SECTION_DROPS = [
+    ({"section": {"shape": "circle", "radius": 0.0}}, "section.radius"),
+    ({"section": {"shape": "circle", "radius": -1.0}}, "section.radius"),
+    ({"section": {"shape": "hexagon"}}, "section.shape"),
+    ({"section": {"shape": "circle", "radius": 1.0, "law": "magic"}}, "section.law"),
+    ({"section": {"shape": "wedge", "deadrise_deg": 20.0, "beam": 1.0, "law": "korobkin"}}, "section.law"),
+    ({"section": {"shape": "wedge", "deadrise_deg": 70.0, "beam": 1.0}}, "section.deadrise_deg"),
+    ({"section": {"shape": "circle", "radius": 1.0, "cm_law": "payne"}}, "section.cm_law"),
+    ({"drop": {"mode": "constant_velocity", "velocity": -2.0, "duration": 0.1}}, "drop.velocity"),
+    ({"drop": {"mode": "fly", "velocity": 2.0, "duration": 0.1}}, "drop.mode"),
+    ({"drop": {"mode": "free_fall", "velocity": 2.0, "duration": 0.1}}, "drop.mass_per_length"),
+    ({"drop": {"mode": "constant_velocity", "velocity": 2.0, "duration": 5.0}}, "drop.duration"),
+    ({"drop": {"mode": "constant_velocity", "velocity": 2.0, "duration": 0.1, "gravity": "on"}}, "drop.gravity"),
+    ({"water": {"density": 0.0}}, "water.density"),
+]
+
+
+@pytest.mark.parametrize("patch,field", BAD_SECTION_DROPS)
+def test_bad_section_drop_input_is_refused_naming_the_field(patch, field):
+    d = {"scenario": {"kind": "section_drop"}, "section": {"shape": "circle", "radius": 1.0},
+         "drop": {"mode": "constant_velocity", "velocity": 2.0, "duration": 0.1}}
+    d.update(patch)
+    with pytest.raises(DefinitionError, match=field.replace(".", r"\.")):
+        scenario_from_dict(d)
+
+
+BAD_FUSELAGES = [
+    ({"x": [0.0, 2.0, 1.0]}, "geometry.stations.x"),
+    ({"radius": [0.0, -1.0, 1.0]}, "geometry.stations.radius"),
+    ({"radius": [0.0, 0.0, 0.0]}, "geometry.stations.radius"),
+    ({"bottom_height": [0.0, -0.5, 0.0]}, "geometry.stations.bottom_height"),
+    ({"half_breadth": [0.0, 0.0, 1.0]}, "geometry.stations.half_breadth"),
+    ({"deadrise_deg": [10, 10, 10]}, "geometry.stations.deadrise_deg"),
+]
+
+
+@pytest.mark.parametrize("patch,field", BAD_FUSELAGES)
+def test_bad_fuselage_files_are_refused_naming_the_field(patch, field):
+    from planing.geometry import hull_from_dict
+    d = {"name": "f", "geometry": {"kind": "fuselage", "stations": {"x": [0.0, 1.0, 2.0], "radius": [0.0, 0.5, 0.5],
+                                                                   "bottom_height": [0.5, 0.0, 0.0]}},
+         "mass": {"mass": 100.0, "lcg": 1.0, "vcg": 0.5, "pitch_gyradius": 0.5}}
+    d["geometry"]["stations"].update(patch)
+    with pytest.raises(DefinitionError, match=field.replace(".", r"\.")):
+        hull_from_dict(d)
+    d["geometry"]["stations"] = {"x": [0.0, 1.0, 2.0], "radius": [0.0, 0.5, 0.5], "bottom_height": [0.5, 0.0, 0.0]}
+    d["geometry"]["tail_separation_level"] = 5
+    with pytest.raises(DefinitionError, match=r"geometry\.tail_separation_level"):
+        hull_from_dict(d)
+
+
+def test_the_rig_beside_the_measured_peak_accelerations(capsys):
+    """The chapter 7 rig (pitch held, heave free, dropped from 0.42 m at the carriage speed) at each
+    condition of Table 7.6, printed beside the measured peak vertical acceleration.  The model's
+    peak is the unfiltered impact spike of the seed's circle law; the measured ones are low-passed
+    (the cut-off chosen per run) and the rig's sliding post and friction (seed 7.2-7.3: mass and
+    friction not reported) slow the fall: the model is expected above the measurements, and is."""
+    with open(ROOT / "data" / "ditching_experiment_peak_accel_table_7_6.csv") as f:
+        rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
+    hull = load_hull("FuselageRig")
+    print("\ntrim deg  U m/s  model peak g  measured (derived) g  measured (filtered) g")
+    ratios = []
+    for r in rows[::3]:          # a spread of the 20 conditions (all of them in tools/validation_report.py)
+        th, U = float(r["theta_deg"]), float(r["U_mps"])
+        motion = F.Motion("rig", math.radians(th), U, 0.0, 0.0, 0.42, 0.32)
+        model = F.ditching_model(hull, 60, OPTS, motion)
+        rec = F.run_ditching(model, motion, 0.0002, 0.001)
+        ds = F.to_dataset(rec, model, motion, 0.0002, "rk4")
+        peak = float(ds.a_cg.values.max())
+        meas = float(r["max_derived_g"])
+        ratios.append(peak / meas)
+        print(f"{th:8.0f}  {U:5.1f}  {peak:12.3f}  {meas:20.3f}  {float(r['max_filtered_g']):21.3f}")
+    assert all(1.0 < q < 6.0 for q in ratios)
