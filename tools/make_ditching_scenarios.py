@@ -78,7 +78,8 @@ duration = 0.6           # s
     (OUT / "free_global5000.toml").write_text('''# A free ditching of the Global 5000-class fuselage: surge, heave and pitch integrated from a
 # touchdown at 65 m/s (126 kn) with a 1.5 m/s sink rate at 8 deg nose-up, the wings' lift starting at
 # 90 % of the weight and falling with the square of the speed, idle thrust 0.  Ends when the forward
-# speed falls to 0.5 m/s, or after 20 s.
+# speed falls to 0.5 m/s, or after 20 s.  The pitch is held: a bare fuselage has no tailplane, and
+# without a flight model's pitch moment its pitch diverges within a fraction of a second.
 [scenario]
 kind = "ditching"
 hull = "Global5000"
@@ -96,6 +97,7 @@ xG_dot = 65.0
 zG_dot = 1.5
 h0 = 1.8                 # m: the CG 1.8 m above the water, the tail about to touch
 lift_fraction = 0.9
+hold_pitch = true
 duration = 20.0
 ''')
 

@@ -164,3 +164,33 @@ if __name__ == "__main__":
     import json
 
     print(json.dumps(main(), indent=2))
+
+
+def ditching_bench(ns: int = 100) -> dict:
+    """The seed's Table 6.4 case (accelerated drop with 50 m/s forward speed, trim 10 deg) at Ns = ns,
+    loads at every 1 ms (the prescribed motion is evaluated, not integrated), to 2.5 s (fully
+    submerged at 2.6 s); and a free ditching (surge and heave integrated, pitch held) of the same
+    fuselage at 50 m/s, 4 m/s sink, from 0.5 m, 1 s at dt = 0.5 ms (RK4).  Wall times after a warm-up."""
+    import math
+    from .ditching import fuselage as F
+    from .geometry import load_hull
+    from .options import ModelOptions
+    hull = load_hull("Fuselage23")
+    opts = ModelOptions(**F.FUSELAGE_DEFAULTS)
+    presc = F.Motion("accelerated_drop_forward", math.radians(10.0), 50.0, 0.0, 2.0, 4.0, 2.5)
+    free = F.Motion("free", math.radians(10.0), 50.0, 4.0, 0.0, 0.5, 1.0, hold_pitch=True)
+    out = {"case": "Fuselage23, seed Table 6.4", "Ns": ns}
+    for key, mo, dt, rdt in (("prescribed", presc, 0.001, 0.001), ("free", free, 0.0005, 0.01)):
+        model = F.ditching_model(hull, ns, opts, mo)
+        F.run_ditching(model, replace_duration(mo, 0.01), dt, rdt)        # warm-up (compile, caches)
+        t0 = time.perf_counter()
+        r = F.run_ditching(model, mo, dt, rdt)
+        wall = time.perf_counter() - t0
+        out[key] = {"simulated_s": mo.duration, "dt_s": dt, "record_dt_s": rdt, "records": int(r.rows.shape[0]),
+                    "wall_s": round(wall, 4), "real_time_factor": round(mo.duration / wall, 2)}
+    return out
+
+
+def replace_duration(motion, duration: float):
+    from dataclasses import replace
+    return replace(motion, duration=duration)

@@ -72,6 +72,9 @@ def _bench(args) -> int:
 
     if args.verify_grid:
         r = verify_grid_bench()
+    elif args.ditching:
+        from .bench import ditching_bench
+        r = ditching_bench()
     else:
         r = fmu_bench(duration=args.duration) if args.fmu else bench_main(duration=args.duration, dofs=args.dofs)
     print(json.dumps(r, indent=2))
@@ -81,7 +84,8 @@ def _bench(args) -> int:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="planing", description="Strip-theory planing-hull simulations")
     sub = ap.add_subparsers(dest="cmd", required=True)
-    r = sub.add_parser("run", help="run a scenario file (calm-water sweep, RAO sweep, regular or irregular run)")
+    r = sub.add_parser("run", help="run a scenario file (calm-water sweep, RAO sweep, regular or irregular run, "
+                       "ditching, 2D section drop)")
     r.add_argument("scenario")
     r.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
     r.set_defaults(func=_run)
@@ -100,6 +104,7 @@ def main(argv=None) -> int:
     b.add_argument("--fmu", action="store_true", help="the standard case through the hull FMU in fmpy")
     b.add_argument("--verify-grid", action="store_true", help="the full 5 x 5 verification grid of the standard case")
     b.add_argument("--dofs", type=int, choices=(2, 3), default=2, help="2: heave-pitch; 3: heave-roll-pitch")
+    b.add_argument("--ditching", action="store_true", help="the seed's Table 6.4 fuselage case (prescribed and free)")
     b.set_defaults(func=_bench)
     args = ap.parse_args(argv)
     try:

@@ -16,7 +16,9 @@ models/README.md, "Ditching").  The CG height above the calm water is h = -zG.
 - ``free``: the surge-heave-pitch motion integrated from ``xG_dot``, ``zG_dot``, ``theta_deg``,
   ``h0``, with an aerodynamic lift ``lift_fraction`` x weight x (U/U0)^2 (at the CG, updated every
   record interval) and a ``thrust`` (N, forward); the run ends when the forward speed falls to
-  ``stop_speed`` (m/s, default 0.5) or at ``duration``.
+  ``stop_speed`` (m/s, default 0.5) or at ``duration``.  ``hold_pitch = true`` holds the pitch (a bare
+  fuselage has no tailplane: without the aerodynamic pitch moment of a flight model its pitch
+  diverges within a fraction of a second at ditching speeds).
 - ``rig``: the chapter 7 rig: pitch held at theta_deg, heave free from rest with the CG h0 above
   the water (0.42 m), the carriage towing at xG_dot (surge held).
 
@@ -43,7 +45,7 @@ from ..sea import WaveComponents
 N_SEGMENTS = 9
 MOTION_KINDS = ("steady", "constant_drop", "accelerated_drop", "accelerated_drop_forward", "table", "free", "rig")
 MOTION_KEYS = {"kind", "theta_deg", "xG_dot", "zG_dot", "zG_ddot", "h0", "duration", "file", "lift_fraction",
-               "thrust", "stop_speed"}
+               "thrust", "stop_speed", "hold_pitch"}
 FUSELAGE_DEFAULTS = {"abf": 1.0, "transom_correction": False}   # seed 6.18-6.19: full buoyancy; no transom
 
 
@@ -60,6 +62,7 @@ class Motion:
     thrust: float = 0.0
     stop_speed: float = 0.5
     table: dict | None = None   # kind table: splines
+    hold_pitch: bool = False    # free: the pitch held (the aerodynamic moments that would hold it are not modelled)
 
     @property
     def is_free(self) -> bool:
@@ -123,8 +126,10 @@ def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
         mo.lift_fraction = num("lift_fraction", default=0.0, lo=0.0, lo_open=False, hi=1.5, hi_open=False)
         mo.thrust = num("thrust", default=0.0, lo=0.0, lo_open=False, hi=1e7, hi_open=False)
         mo.stop_speed = num("stop_speed", default=0.5, lo=0.0, lo_open=False, hi=max(xd, 1e-9))
+        mo.hold_pitch = m.get("hold_pitch", False)
+        require(isinstance(mo.hold_pitch, bool), "motion.hold_pitch", mo.hold_pitch, "true or false")
     else:
-        for k in ("lift_fraction", "thrust", "stop_speed"):
+        for k in ("lift_fraction", "thrust", "stop_speed", "hold_pitch"):
             require(k not in m, f"motion.{k}", m.get(k), "given for kind = 'free' only")
     if kind == "table":
         require(isinstance(m.get("file"), str) and m["file"], "motion.file", m.get("file"), "a CSV file name")
@@ -159,7 +164,7 @@ def _motion_table(path: Path) -> dict:
 def ditching_model(hull: Hull, ns: int, options: ModelOptions, motion: Motion) -> Model:
     """The fuselage model for a motion: surge-heave-pitch; the rig holds surge and pitch."""
     require(hull.is_fuselage, "scenario.hull", hull.name, "a fuselage body (geometry.kind = 'fuselage')")
-    held = ("surge", "pitch") if motion.kind == "rig" else ()
+    held = ("surge", "pitch") if motion.kind == "rig" else ("pitch",) if motion.hold_pitch else ()
     return Model(hull, ns, motion.xG_dot, WaveComponents.calm(), options, SURGE_HEAVE_PITCH, held)
 
 
