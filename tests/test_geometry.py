@@ -26,7 +26,11 @@ def test_model_loads_and_samples(name):
         assert st["x"][0] == 0.0 and st["x"][-1] == pytest.approx(h.length)
         assert np.all(np.diff(st["x"]) > 0)
         assert st["weight"].sum() == pytest.approx(h.length)
-        assert np.all((st["beta"] > 0) & (st["beta"] < math.radians(60)))
+        if h.is_fuselage:     # circular sections: radius, and the section's height its diameter
+            assert np.all(st["radius"] >= 0) and st["radius"].max() == pytest.approx(h.beam / 2, rel=1e-6)
+            assert np.allclose(st["depth"], 2 * st["radius"]) and np.all(st["half_beam"] == st["radius"])
+        else:
+            assert np.all((st["beta"] > 0) & (st["beta"] < math.radians(60)))
     assert 0 < h.lcg < h.length
     assert h.mass > 0 and h.iyy > 0
 

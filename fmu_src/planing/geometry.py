@@ -129,13 +129,13 @@ def _prismatic_table(g: dict, where: str):
     return L, x, np.full(x.size, math.radians(beta)), half_beam, keel
 
 
-def _stations_table(g: dict, where: str):
-    t = g.get("stations")
-    require(isinstance(t, dict), f"{where}.stations", t, "a table with x, deadrise_deg, chine_half_beam, keel_height")
+def _station_columns(t: dict, keys, where: str) -> dict:
+    """The station table's columns as float arrays: each a list of 2 to 10000 finite numbers, all
+    of one length (refused naming the column)."""
     cols = {}
-    for key in ("x", "deadrise_deg", "chine_half_beam", "keel_height"):
+    for key in keys:
         v = t.get(key)
-        require(isinstance(v, list) and len(v) >= 2 and len(v) <= 10_000 and all(
+        require(isinstance(v, list) and 2 <= len(v) <= 10_000 and all(
             isinstance(e, (int, float)) and not isinstance(e, bool) for e in v), f"{where}.stations.{key}", v,
             "a list of 2 to 10000 numbers")
         a = np.asarray(v, dtype=float)
@@ -143,6 +143,13 @@ def _stations_table(g: dict, where: str):
         cols[key] = a
     n = {len(c) for c in cols.values()}
     require(len(n) == 1, f"{where}.stations", {k: len(c) for k, c in cols.items()}, "lists of equal length")
+    return cols
+
+
+def _stations_table(g: dict, where: str):
+    t = g.get("stations")
+    require(isinstance(t, dict), f"{where}.stations", t, "a table with x, deadrise_deg, chine_half_beam, keel_height")
+    cols = _station_columns(t, ("x", "deadrise_deg", "chine_half_beam", "keel_height"), where)
     x = cols["x"]
     require(bool(np.all(np.diff(x) > 0)), f"{where}.stations.x", x.tolist(), "strictly increasing")
     require(abs(x[0]) < 1e-12, f"{where}.stations.x[0]", float(x[0]), "0 (the transom)")
@@ -163,19 +170,7 @@ def _fuselage_table(g: dict, where: str):
     the tail end): (L, x, beta, half-breadth, bottom height, radius, strips_from)."""
     t = g.get("stations")
     require(isinstance(t, dict), f"{where}.stations", t, "a table with x, radius, bottom_height (and half_breadth)")
-    cols = {}
-    for key in FUSELAGE_STATION_KEYS:
-        if key == "half_breadth" and key not in t:
-            continue
-        v = t.get(key)
-        require(isinstance(v, list) and 2 <= len(v) <= 10_000 and all(
-            isinstance(e, (int, float)) and not isinstance(e, bool) for e in v), f"{where}.stations.{key}", v,
-            "a list of 2 to 10000 numbers")
-        a = np.asarray(v, dtype=float)
-        require(bool(np.all(np.isfinite(a))), f"{where}.stations.{key}", v, "finite numbers")
-        cols[key] = a
-    n = {len(c) for c in cols.values()}
-    require(len(n) == 1, f"{where}.stations", {k: len(c) for k, c in cols.items()}, "lists of equal length")
+    cols = _station_columns(t, [k for k in FUSELAGE_STATION_KEYS if k != "half_breadth" or k in t], where)
     x = cols["x"]
     require(abs(x[0]) < 1e-12, f"{where}.stations.x[0]", float(x[0]), "0 (the nose)")
     require(bool(np.all(np.diff(x) > 0)), f"{where}.stations.x", x.tolist(), "strictly increasing (m aft of the nose)")
