@@ -186,7 +186,6 @@ def wetted_length(model: Model) -> float:
     """The length of the strips under water at the last evaluation (linear at the crossings)."""
     h = model.wk[K_H]
     x = model.x
-    wet = np.clip(h, 0.0, None) > 0.0
     L = 0.0
     for i in range(x.size - 1):
         a, b = h[i], h[i + 1]
@@ -195,7 +194,7 @@ def wetted_length(model: Model) -> float:
             L += dx
         elif a > 0 or b > 0:
             L += dx * max(a, b) / (abs(a) + abs(b))
-    return L if wet.any() else 0.0
+    return L
 
 
 DERIVED = [("L_wet", "m", "wetted length of the fuselage")] + [

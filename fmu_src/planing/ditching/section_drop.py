@@ -121,14 +121,9 @@ def section_drop_from_dict(raw: dict) -> SectionDrop:
     mode = d.get("mode")
     require(mode in ("constant_velocity", "free_fall"), "drop.mode", mode, "one of ['constant_velocity', 'free_fall']")
     V = finite_number(d, "velocity", "drop", lo=0.0, hi=1000.0)
-    mpl = None
-    if mode == "free_fall":
-        mpl = finite_number(d, "mass_per_length", "drop", lo=0.0)
-    else:
-        require("mass_per_length" not in d or isinstance(d["mass_per_length"], (int, float)), "drop.mass_per_length",
-                d.get("mass_per_length"), "a number (kg/m)")
-        if "mass_per_length" in d:
-            mpl = finite_number(d, "mass_per_length", "drop", lo=0.0)
+    # the mass: needed for a free fall; at constant velocity it only turns the force into a deceleration
+    mpl = finite_number(d, "mass_per_length", "drop", lo=0.0) if (mode == "free_fall" or "mass_per_length" in d) \
+        else None
     grav = d.get("gravity", True)
     require(isinstance(grav, bool), "drop.gravity", grav, "true or false")
     duration = finite_number(d, "duration", "drop", lo=0.0, hi=1e4)
