@@ -82,7 +82,7 @@ duration = 0.6           # s
 # without a flight model's pitch moment its pitch diverges within a fraction of a second.
 [scenario]
 kind = "ditching"
-hull = "Global5000"
+hull = "FuselageGlobal5000"
 title = "Free ditching, Global 5000-class fuselage, 65 m/s, sink 1.5 m/s, 8 deg"
 
 [model]

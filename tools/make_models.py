@@ -2,7 +2,7 @@
 models/IrregularRun?.toml from data/irregular_runs_table_4_2.csv (seed Table 4.2), and a
 scenario per Table 4.2 run; and the fuselages (seed ch. 6-7; their shape assumptions in
 models/README.md): Fuselage23 (the seed's), FuselageRig (its 1.5 m experiment model) and
-Global5000 (a fuselage of the Global 5000 class for the flight-model co-simulation).
+FuselageGlobal5000 (a fuselage of the Global 5000 class for the flight-model co-simulation).
 
 Run once; the TOML files are committed and are the source of truth after that.
     python tools/make_models.py
@@ -169,7 +169,7 @@ def fuselages():
              ky_bar=0.38, water="fresh",
              title="The seed's 1.5 m ditching-experiment model (ch. 7): Fuselage23 Froude-scaled by 1.5/23.33.",
              description="Seed ch. 7 experiment model: Fuselage23 at 1/15.55, 1.5 m, 9.3 kg (within the seed's 9-16 kg)"),
-        dict(name="Global5000", L=28.0, D=2.69, mass=34000.0, lcg_frac=0.53, ky_bar=0.38, water="sea",
+        dict(name="FuselageGlobal5000", L=28.0, D=2.69, mass=34000.0, lcg_frac=0.53, ky_bar=0.38, water="sea",
              title="A fuselage of the Global 5000 class (public figures: 29.5 m overall, fuselage diameter about "
                    "2.69 m, maximum landing mass 35.65 t): 28 m fuselage, 34 t.",
              description="Global 5000-class fuselage: 28 m, D 2.69 m, 34 t (near the maximum landing mass)"),

@@ -1,4 +1,4 @@
-"""The base of every body FMU (hulls today; the fuselage next): one Model and one Marcher
+"""The base of every body FMU (the hulls, the fuselages): one Model and one Marcher
 behind the FMI calls, with nothing of the physics or of the kernel's layouts here.
 
 mode ``free``: the FMU integrates the body's DoFs with its own internal step and integrator,
@@ -26,7 +26,7 @@ import numpy as np
 from pythonfmu.enums import Fmi2Status
 
 from ..checks import DefinitionError
-from ..dynamics.layout import DOF_SETS, HEAVE_ROLL_PITCH_LAYOUT
+from ..dynamics.layout import DOF_SETS, HEAVE_ROLL_PITCH_LAYOUT, StateLayout
 from ..dynamics.model import Marcher, Model
 from ..options import MODEL_OPTIONS, NUMERICS
 from ..sea import WaveComponents
@@ -44,16 +44,18 @@ KIND = {"real": "real", "integer": "integer", "boolean": "boolean", "choice": "s
 class BodySlave(PlaningSlave):
     """Strip-theory body (FMI 2.0 co-simulation): the shared stepping, outputs and state.
 
-    The variables are those of every DoF the body can have (heave, roll, pitch); the ``dofs``
-    parameter chooses the ones integrated.  A DoF that is not integrated reads its held value
-    (roll: the ``heel`` parameter) with zero rates."""
+    The variables are those of every DoF the body can have (``variables``: a hull's heave, roll,
+    pitch; a fuselage's surge, heave, pitch); a hull's ``dofs`` parameter chooses the ones
+    integrated.  A DoF that is not integrated reads its held value (roll: the ``heel`` parameter)
+    with zero rates."""
 
     n_sections = N_SECTIONS
+    variables: StateLayout = HEAVE_ROLL_PITCH_LAYOUT
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.res = Path(self.resources) if self.resources else Path(".")
-        self.layout = HEAVE_ROLL_PITCH_LAYOUT          # the variables: every DoF
+        self.layout = self.variables          # the variables: every DoF
         for o in MODEL_OPTIONS + NUMERICS:
             setattr(self, o.fmu_name, o.default)
         self.dofs = "heave-pitch"
@@ -64,10 +66,13 @@ class BodySlave(PlaningSlave):
         self.F_ext = 0.0
         self.M_ext = 0.0
         self.M_roll_ext = 0.0
+        self.Fx_ext = 0.0
         lay = self.layout
-        self.motion_names = lay.state_names + lay.acceleration_names + ["xG_dot"]
+        self.motion_names = lay.state_names + lay.acceleration_names + ([] if lay.has_surge else ["xG_dot"])
         self.motion = np.zeros(len(self.motion_names))
         self.i_speed = self.motion_names.index("xG_dot")
+        # with surge the CG's x is integrated here from motion.xG_dot (not an input), as for a towed body
+        self.i_xG = self.motion_names.index("xG") if lay.has_surge else -1
         # run state
         self.model: Model | None = None
         self.marcher: Marcher | None = None
@@ -94,9 +99,11 @@ class BodySlave(PlaningSlave):
         raise NotImplementedError  # pragma: no cover
 
     # --- declarations -------------------------------------------------------------------------------
-    def declare_options(self):
+    def declare_options(self, skip=()):
         """The options table as FMU parameters (same names, bounds and choices as every path)."""
         for o in NUMERICS + MODEL_OPTIONS:
+            if o.name in skip:
+                continue
             if o.kind == "dofs":
                 self.param("string", "dofs", "dofs", choices=set(DOF_SETS),
                            description=f"{o.description}: {' | '.join(DOF_SETS)}")
@@ -123,12 +130,19 @@ class BodySlave(PlaningSlave):
                      setter=lambda v: self._set_input("F_ext", v), description="external vertical force, + down")
         self.declare("real", "M_ext", "input", unit="N.m", getter=lambda: self.M_ext,
                      setter=lambda v: self._set_input("M_ext", v), description="external pitch moment, bow-up +")
-        self.declare("real", "M_roll_ext", "input", unit="N.m", getter=lambda: self.M_roll_ext,
-                     setter=lambda v: self._set_input("M_roll_ext", v),
-                     description="external roll moment, starboard down + (roll integrated only)")
+        if "roll" in self.layout.dofs:
+            self.declare("real", "M_roll_ext", "input", unit="N.m", getter=lambda: self.M_roll_ext,
+                         setter=lambda v: self._set_input("M_roll_ext", v),
+                         description="external roll moment, starboard down + (roll integrated only)")
+        if self.layout.has_surge:
+            self.declare("real", "Fx_ext", "input", unit="N", getter=lambda: self.Fx_ext,
+                         setter=lambda v: self._set_input("Fx_ext", v),
+                         description="external horizontal force, earth x forward + (thrust minus aerodynamic drag)")
         units = {n: SI_UNITS[u] for n, u, _ in self.layout.columns}
         units["xG_dot"] = "m/s"
         for j, name in enumerate(self.motion_names):
+            if j == self.i_xG:
+                continue
             self.declare("real", f"motion.{name}", "input", unit=units[name], description=f"prescribed {name}",
                          getter=lambda j=j: float(self.motion[j]), setter=lambda v, j=j: self._set_motion(j, v))
 
@@ -221,8 +235,8 @@ class BodySlave(PlaningSlave):
         if self._waves_dirty:
             m.set_waves(self._waves())
             self._waves_dirty = False
-        m.set_external_load(self.F_ext, self.M_ext, self.M_roll_ext)
-        if self.mode == "prescribed":
+        m.set_external_load(self.F_ext, self.M_ext, self.M_roll_ext, self.Fx_ext)
+        if self.mode == "prescribed" and not m.layout.has_surge:
             m.set_forward_motion(float(self.motion[self.i_speed]), self.xG, self.time)
         self._inputs_dirty = False
 
@@ -247,7 +261,10 @@ class BodySlave(PlaningSlave):
         why = self.marcher.advance(step_size, self._row2d)   # the outputs at t + h are recorded into row
         if why:
             return self.discard(f"t = {t:.6g} s + {step_size:.6g} s: {why}")
-        self.xG += self.forward_speed() * step_size
+        if self.model.layout.has_surge:
+            self.xG = float(self.marcher.y[self.model.layout.index("xG")])
+        else:
+            self.xG += self.forward_speed() * step_size
         self.time = t + step_size
         self._dirty = self._inputs_dirty
         self._sections_dirty = True
@@ -256,6 +273,8 @@ class BodySlave(PlaningSlave):
     # --- outputs -----------------------------------------------------------------------------------------
     def _prescribed_motion(self):
         """The motion inputs as the model's state and accelerations (indices set at _build)."""
+        if self.i_xG >= 0:
+            self.motion[self.i_xG] = self.xG
         return self.motion[self._i_state], self.motion[self._i_acc]
 
     def _refresh(self):
@@ -317,7 +336,8 @@ class BodySlave(PlaningSlave):
     # --- state: deep copies, serialisable (rollback-capable masters) ------------------------------------------
     def _get_fmu_state(self):
         s = {"time": self.time, "xG": self.xG, "wave": self.wave.copy(), "wave_n": self.wave_n,
-             "motion": self.motion.copy(), "F_ext": self.F_ext, "M_ext": self.M_ext, "M_roll_ext": self.M_roll_ext}
+             "motion": self.motion.copy(), "F_ext": self.F_ext, "M_ext": self.M_ext, "M_roll_ext": self.M_roll_ext,
+             "Fx_ext": self.Fx_ext}
         if self.marcher is not None:
             s["marcher"] = self.marcher.get_state()
         return s
@@ -340,6 +360,7 @@ class BodySlave(PlaningSlave):
             self.F_ext = float(state["F_ext"])
             self.M_ext = float(state["M_ext"])
             self.M_roll_ext = float(state.get("M_roll_ext", 0.0))
+            self.Fx_ext = float(state.get("Fx_ext", 0.0))
             if self.marcher is not None and "marcher" in state:
                 self.marcher.set_state(state["marcher"])
         except (KeyError, TypeError, ValueError) as e:

@@ -1,0 +1,108 @@
+"""The Fuselage FMUs: valid FMI 2.0 in fmpy's validator, the core's loads in prescribed mode, the
+core's free motion, and the seed's Table 6.4 case native = fmpy master = libcosim."""
+import math
+
+import numpy as np
+import pytest
+from fmpy.validation import validate_fmu
+
+from planing.cosim.master import run_fmpy
+from planing.cosim.osp import run_libcosim
+from planing.cosim.system import system_from_dict
+from planing.ditching import fuselage as F
+from planing.geometry import load_hull
+from planing.options import ModelOptions
+
+from harness import Slave
+
+FUSELAGES = ("Fuselage23", "FuselageRig", "FuselageGlobal5000")
+OPTS = ModelOptions(**F.FUSELAGE_DEFAULTS)
+TABLE_6_4 = F.Motion("accelerated_drop_forward", math.radians(10.0), 50.0, 0.0, 2.0, 4.0, 2.5)
+
+
+@pytest.mark.parametrize("name", FUSELAGES)
+def test_fuselage_fmus_validate(fmus, name):
+    assert validate_fmu(str(fmus[name])) == []
+
+
+def test_prescribed_mode_returns_the_cores_loads(fmus):
+    hull = load_hull("Fuselage23")
+    sl = Slave(fmus["Fuselage23"], "p", mode="prescribed", Ns=100).init()
+    y = [0.0, 0.4, math.radians(7.0), 40.0, 3.0, 0.02]
+    qdd = [0.0, 1.5, 0.0]
+    for name, v in zip(("theta", "zG", "xG_dot", "zG_dot", "theta_dot", "xG_ddot", "zG_ddot", "theta_ddot"),
+                       [y[2], y[1], y[3], y[4], y[5]] + qdd):
+        sl.set(f"motion.{name}", v)
+    model = F.ditching_model(hull, 100, OPTS, TABLE_6_4)
+    ref = model.prescribed_loads(0.0, y, *qdd)
+    for k in ("F_x", "F_z", "M_y", "V_sub", "A_xx", "A_xz", "A_xt", "A_zz", "A_zt", "A_tt", "L_k"):
+        assert sl.get(k) == pytest.approx(ref[k], rel=1e-12), k
+    derived = F._derived_row(model, 0.0, np.array(y), np.array(qdd), F.segment_edges(hull))
+    assert sl.get("L_wet") == pytest.approx(derived[0], rel=1e-12)
+    assert [sl.get(f"segment.F[{k}]") for k in range(1, 10)] == pytest.approx(derived[1:], rel=1e-12, abs=1e-9)
+    assert ref["F_z"] > 0 and min(derived[1:]) < 0 < max(derived[1:])     # lift forward, tail suction
+    sl.free()
+
+
+def test_free_mode_is_the_cores_free_motion(fmus):
+    """Free surge and heave (pitch held) from a touchdown: the FMU's march is the native runner's."""
+    hull = load_hull("Fuselage23")
+    mo = F.Motion("free", math.radians(8.0), 40.0, 1.5, 0.0, 1.3, 0.5, hold_pitch=True)
+    model = F.ditching_model(hull, 80, OPTS, mo)
+    ds = F.to_dataset(F.run_ditching(model, mo, 0.0005, 0.01), model, mo, 0.0005, "rk4")
+    sl = Slave(fmus["Fuselage23"], "f", mode="free", Ns=80, dt=0.0005, held="pitch", h0=1.3, xG_dot0=40.0,
+               zG_dot0=1.5, theta0=math.radians(8.0)).init()
+    for k in range(1, ds.time.size):
+        sl.s.doStep(currentCommunicationPoint=(k - 1) * 0.01, communicationStepSize=0.01)
+        for name in ("xG", "zG", "xG_dot", "zG_dot", "F_z"):
+            ref = float(ds[name].values[k])
+            assert sl.get(name) == pytest.approx(ref, rel=1e-10, abs=1e-9), (k, name)
+    assert sl.get("theta") == pytest.approx(math.radians(8.0), abs=0)
+    assert ds.F_z.values.max() > 0 and ds.xG_dot.values[-1] < 40.0      # it met the water and slowed
+    sl.free()
+
+
+def test_a_start_under_water_is_refused_and_logged(fmus):
+    from fmpy.fmi1 import FMICallException
+    sl = Slave(fmus["Fuselage23"], "u", mode="free", h0=-10.0).init()
+    with pytest.raises(FMICallException):
+        sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    assert any("fully submerged" in m for _, _, m in sl.log), sl.log
+    sl.free()
+
+
+def _table_6_4_system(fmus, stop):
+    return system_from_dict({
+        "step": 0.01, "stop_time": stop, "algorithm": "gauss_seidel", "fmu_dir": str(fmus["Fuselage23"].parent),
+        "record": ["fuselage.F_z", "fuselage.F_x", "fuselage.M_y", "fuselage.L_wet", "fuselage.segment.F[3]",
+                   "fuselage.segment.F[8]"],
+        "components": [{"name": "drive", "fmu": "PrescribedMotion",
+                        "parameters": {"kind": "constant_acceleration", "zG0": -4.0, "zG_dot0": 0.0, "zG_ddot0": 2.0,
+                                       "theta0": math.radians(10.0), "xG_dot": 50.0}},
+                       {"name": "fuselage", "fmu": "Fuselage23", "parameters": {"mode": "prescribed", "Ns": 100}}],
+        "connections": [{"from": "drive", "to": "fuselage", "variables": "motion.*"}]})
+
+
+def test_table_6_4_native_fmpy_and_libcosim_agree(fmus, tmp_path):
+    """The seed's Table 6.4 case (10 deg, 50 m/s, from 4 m at 2 m/s^2) driven by the PrescribedMotion
+    FMU: the fmpy master gives the native loads to round-off; libcosim (fixed step, the driver's
+    outputs reach the fuselage a step later) the native loads one step earlier."""
+    stop = 2.5
+    hull = load_hull("Fuselage23")
+    model = F.ditching_model(hull, 100, OPTS, TABLE_6_4)
+    native = F.to_dataset(F.run_ditching(model, TABLE_6_4, 0.01, 0.01), model, TABLE_6_4, 0.01, "rk4")
+    fm = run_fmpy(_table_6_4_system(fmus, stop))
+    lc = run_libcosim(_table_6_4_system(fmus, stop), tmp_path)
+    tn = native.time.values
+    keys = (("fuselage.F_z", "F_z"), ("fuselage.F_x", "F_x"), ("fuselage.M_y", "M_y"), ("fuselage.L_wet", "L_wet"),
+            ("fuselage.segment.F[3]", "F_seg3"), ("fuselage.segment.F[8]", "F_seg8"))
+    i = np.searchsorted(tn, fm.time.values - 1e-9)
+    for a, b in keys:
+        scale = np.max(np.abs(native[b].values))
+        assert np.max(np.abs(fm[a].values - native[b].values[i])) <= 1e-9 * scale, a
+    j = np.searchsorted(tn, lc.time.values - 0.01 - 1e-9)
+    ok = j >= 0
+    for a, b in keys:
+        scale = np.max(np.abs(native[b].values))
+        assert np.max(np.abs(lc[a].values[ok] - native[b].values[j[ok]])) <= 1e-9 * scale, a
+    assert native.F_z.values.max() > 1e5 and native.L_wet.values.max() > 10.0    # not a dry run
