@@ -194,3 +194,34 @@ def ditching_bench(ns: int = 100) -> dict:
 def replace_duration(motion, duration: float):
     from dataclasses import replace
     return replace(motion, duration=duration)
+
+
+def ditching_fmu_bench(step: float = 0.001, stop: float = 2.5) -> dict:
+    """The Table 6.4 case through the FMUs in the fmpy master: PrescribedMotion -> Fuselage23
+    (prescribed, Ns = 100), communication step 1 ms, the loads recorded every step.  The FMUs are
+    built first (not timed)."""
+    import math
+    from .cosim.master import run_fmpy
+    from .cosim.system import system_from_dict
+    from .fmus.build import build_all
+    with tempfile.TemporaryDirectory() as d:
+        build_all(d, only=["Fuselage23", "PrescribedMotion"])
+
+        def system(t_end):
+            return system_from_dict({
+                "step": step, "stop_time": t_end, "fmu_dir": d,
+                "record": ["fuselage.F_z", "fuselage.F_x", "fuselage.M_y", "fuselage.L_wet"] +
+                          [f"fuselage.segment.F[{k}]" for k in range(1, 10)],
+                "components": [{"name": "drive", "fmu": "PrescribedMotion",
+                                "parameters": {"kind": "constant_acceleration", "zG0": -4.0, "zG_ddot0": 2.0,
+                                               "theta0": math.radians(10.0), "xG_dot": 50.0}},
+                               {"name": "fuselage", "fmu": "Fuselage23", "parameters": {"mode": "prescribed",
+                                                                                        "Ns": 100}}],
+                "connections": [{"from": "drive", "to": "fuselage", "variables": "motion.*"}]})
+        run_fmpy(system(10 * step))             # warm-up: load, compile caches
+        t0 = time.perf_counter()
+        ds = run_fmpy(system(stop))
+        wall = time.perf_counter() - t0
+    return {"case": "Fuselage23, seed Table 6.4, PrescribedMotion -> Fuselage23 in the fmpy master",
+            "Ns": 100, "step_s": step, "simulated_s": stop, "records": int(ds.time.size), "wall_s": round(wall, 3),
+            "real_time_factor": round(stop / wall, 2)}
