@@ -55,6 +55,35 @@ def _verify(args) -> int:
     return 0
 
 
+def _experiment(args) -> int:
+    import math
+    from .ditching import experiment as E
+    # (flag, value, lower bound, lower bound open, upper bound)
+    for name, v, lo, lo_open, hi in (("--model-mass", args.model_mass, 0.0, True, 1e6),
+                                     ("--post-mass", args.post_mass, 0.0, False, 1e6),
+                                     ("--h0", args.h0, 0.0, False, 100.0),
+                                     ("--keel-below-cg", args.keel_below_cg, 0.0, False, 100.0),
+                                     ("--tail-lever", args.tail_lever, 0.0, False, 100.0),
+                                     ("--trim-deg", args.trim_deg, -45.0, False, 45.0),
+                                     ("--window", args.window, 0.0, True, 10.0),
+                                     ("--envelope-window", args.envelope_window, 0.0, True, 1.0),
+                                     ("--smooth", args.smooth, 0.0, True, 1.0)):
+        if not (math.isfinite(v) and (v > lo if lo_open else v >= lo) and v <= hi):
+            raise DefinitionError(f"experiment {name} = {v!r}: must be a number in {'(' if lo_open else '['}{lo:g}, "
+                                  f"{hi:g}]")
+    rig = E.Rig(args.model_mass, args.post_mass, args.h0, args.keel_below_cg, args.tail_lever,
+                math.radians(args.trim_deg), args.window)
+    out = Path(args.output) if args.output else Path("out") / Path(args.signals).stem
+    if out.exists() and not out.is_dir():
+        raise DefinitionError(f"-o {str(out)!r}: must be a folder (it names an existing file, which is not overwritten)")
+    r = E.process(E.read_signals(Path(args.signals)), rig, args.envelope_window, args.smooth)
+    s = E.write_outputs(r, out, f"{Path(args.signals).name}: trim {args.trim_deg:g} deg")
+    print(json.dumps({k: s[k] for k in ("cutoff_Hz", "first_impact_time_s", "max_derived_g", "max_filtered_g",
+                                        "peak_F_h_N")}, indent=1))
+    print(f"results in {out}/ (summary.json, experiment.csv, fft.csv, experiment.png)")
+    return 0
+
+
 def _fmu(args) -> int:
     from .fmus.build import main as build_main
 
@@ -95,6 +124,20 @@ def main(argv=None) -> int:
     v.add_argument("--scheduler", help="Dask scheduler address, tcp://host:port (default: a local process pool)")
     v.add_argument("--workers", type=int, help="local worker processes (default: the number of cores)")
     v.set_defaults(func=_verify)
+    e = sub.add_parser("experiment", help="process a ditching-rig run's signals (seed ch. 7.3): envelope, "
+                       "Butterworth low-pass with an FFT-chosen cut-off, impact instants, force balance")
+    e.add_argument("signals", help="CSV: time_s, displacement_m (+ down), acceleration_mps2 (+ down), load_cell_N")
+    e.add_argument("--model-mass", type=float, required=True, help="M, the model's mass (kg)")
+    e.add_argument("--post-mass", type=float, default=0.0, help="m, the sliding post's mass (kg; 7.2)")
+    e.add_argument("--h0", type=float, default=0.42, help="the CG's height above the water at release (m)")
+    e.add_argument("--keel-below-cg", type=float, default=0.0, help="the bottom below the CG (m)")
+    e.add_argument("--tail-lever", type=float, default=0.0, help="l: CG to where the tail begins (m; 7.1)")
+    e.add_argument("--trim-deg", type=float, default=0.0, help="the model's trim (deg)")
+    e.add_argument("--window", type=float, default=0.3, help="s after first impact for the maximum impact")
+    e.add_argument("--envelope-window", type=float, default=0.005, help="string-pot envelope window (s)")
+    e.add_argument("--smooth", type=float, default=0.01, help="moving average of the derived velocity (s)")
+    e.add_argument("-o", "--output", help="output directory (default out/<signals name>)")
+    e.set_defaults(func=_experiment)
     f = sub.add_parser("fmu", help="FMU tools: planing fmu build [-o DIR] [--sections K] [--only NAME ...]")
     f.add_argument("action", choices=["build"])
     f.add_argument("rest", nargs=argparse.REMAINDER)

@@ -203,3 +203,32 @@ def section_drop(curves: dict, path: Path, title: str = "", reference=None):
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     _save(fig, path, title)
+
+
+def experiment(r: dict, path: Path, title: str = ""):
+    """The processed signals of one rig run (seed Figures 7.9-7.15): the string pot's envelope, the
+    derived and filtered accelerations with the impact instants, the forces, the spectrum."""
+    s = r["summary"]
+    t = r["time_s"]
+    fig, ax = plt.subplots(4, 1, figsize=(9, 10))
+    ax[0].plot(t, r["displacement_envelope_m"], label="string pot, upper envelope")
+    ax[0].set_ylabel("fall (m)")
+    ax[1].plot(t, r["acceleration_derived_mps2"] / 9.80665, label="derived (string pot)")
+    ax[1].plot(t, r["acceleration_filtered_mps2"] / 9.80665, lw=0.9, label=f"accelerometer, low-pass {s['cutoff_Hz']:.0f} Hz")
+    for k, lab in (("first_impact_time_s", "first impact"), ("max_impact_time_s", "maximum impact")):
+        ax[1].axvline(s[k], color="grey", ls="--", lw=0.8)
+        ax[1].text(s[k], ax[1].get_ylim()[1], lab, fontsize=7, rotation=90, va="top")
+    ax[1].set_ylabel("acceleration, down + (g)")
+    ax[2].plot(t, r["F_h_N"], label="F_h (7.3)")
+    ax[2].plot(t, r["F_f_N"], label="friction F_f (7.2)")
+    ax[2].set_ylabel("N")
+    ax[2].set_xlabel("time (s)")
+    ax[3].loglog(r["fft_frequency_Hz"][1:], r["fft_amplitude"][1:], lw=0.7)
+    ax[3].axvline(s["cutoff_Hz"], color="r", lw=0.8)
+    ax[3].set_xlabel("frequency (Hz)")
+    ax[3].set_ylabel("accelerometer FFT (m/s^2)")
+    for a in ax:
+        a.grid(alpha=0.3)
+        if a is not ax[3]:
+            a.legend(loc="upper left", fontsize=8)
+    _save(fig, path, title)

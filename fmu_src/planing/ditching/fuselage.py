@@ -20,7 +20,10 @@ models/README.md, "Ditching").  The CG height above the calm water is h = -zG.
   fuselage has no tailplane: without the aerodynamic pitch moment of a flight model its pitch
   diverges within a fraction of a second at ditching speeds).
 - ``rig``: the chapter 7 rig: pitch held at theta_deg, heave free from rest with the CG h0 above
-  the water (0.42 m), the carriage towing at xG_dot (surge held).
+  the water (0.42 m), the carriage towing at xG_dot (surge held).  The model hangs under a sliding
+  post (seed 7.2-7.3, Figure 7.14): ``rig_post_mass`` (kg, falls with it) and ``rig_friction`` (N,
+  the rail and the string pot, against the fall: a constant, its sign updated every record
+  interval).  The seed gives neither: both default to 0 (a free model), named unknowns.
 
 Loads of the water on the body: F_x (earth x forward +), F_z (up +), M_y (bow-up +, about the
 CG); the sectional force on 9 equal segments from nose (1) to tail (9), N, normal to the
@@ -45,7 +48,7 @@ from ..sea import WaveComponents
 N_SEGMENTS = 9
 MOTION_KINDS = ("steady", "constant_drop", "accelerated_drop", "accelerated_drop_forward", "table", "free", "rig")
 MOTION_KEYS = {"kind", "theta_deg", "xG_dot", "zG_dot", "zG_ddot", "h0", "duration", "file", "lift_fraction",
-               "thrust", "stop_speed", "hold_pitch"}
+               "thrust", "stop_speed", "hold_pitch", "rig_post_mass", "rig_friction"}
 FUSELAGE_DEFAULTS = {"abf": 1.0, "transom_correction": False}   # seed 6.18-6.19: full buoyancy; no transom
 
 
@@ -63,6 +66,8 @@ class Motion:
     stop_speed: float = 0.5
     table: dict | None = None   # kind table: splines
     hold_pitch: bool = False    # free: the pitch held (the aerodynamic moments that would hold it are not modelled)
+    rig_post_mass: float = 0.0  # rig: the sliding post's mass (kg), falling with the model
+    rig_friction: float = 0.0   # rig: the friction against the fall (N)
 
     @property
     def is_free(self) -> bool:
@@ -122,6 +127,11 @@ def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
         require(h0 >= 0.0, "motion.h0", h0, ">= 0 m (the CG height above the water at release)")
     if kind == "rig":
         require(zd == 0.0 and zdd == 0.0, "motion.zG_dot", zd, "0 for the rig (released from rest, heave free)")
+        mo.rig_post_mass = num("rig_post_mass", default=0.0, lo=0.0, lo_open=False, hi=1e6)
+        mo.rig_friction = num("rig_friction", default=0.0, lo=0.0, lo_open=False, hi=1e7)
+    else:
+        for k in ("rig_post_mass", "rig_friction"):
+            require(k not in m, f"motion.{k}", m.get(k), "given for kind = 'rig' only")
     if kind == "free":
         mo.lift_fraction = num("lift_fraction", default=0.0, lo=0.0, lo_open=False, hi=1.5, hi_open=False)
         mo.thrust = num("thrust", default=0.0, lo=0.0, lo_open=False, hi=1e7, hi_open=False)
@@ -165,6 +175,9 @@ def ditching_model(hull: Hull, ns: int, options: ModelOptions, motion: Motion) -
     """The fuselage model for a motion: surge-heave-pitch; the rig holds surge and pitch."""
     require(hull.is_fuselage, "scenario.hull", hull.name, "a fuselage body (geometry.kind = 'fuselage')")
     held = ("surge", "pitch") if motion.kind == "rig" else ("pitch",) if motion.hold_pitch else ()
+    if motion.rig_post_mass:     # the post falls with the model (surge and pitch are held: only heave sees it)
+        from dataclasses import replace
+        hull = replace(hull, mass=hull.mass + motion.rig_post_mass)
     return Model(hull, ns, motion.xG_dot, WaveComponents.calm(), options, SURGE_HEAVE_PITCH, held)
 
 
@@ -258,7 +271,8 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
     stopped = ""
     for j in range(n_rec + 1):
         U = marcher.y[lay.index("xG_dot")]
-        model.set_external_load(-motion.lift_fraction * weight * (U / U0) ** 2, 0.0, 0.0, motion.thrust)
+        rig = -math.copysign(motion.rig_friction, marcher.y[lay.index("zG_dot")] if j else 1.0)
+        model.set_external_load(rig - motion.lift_fraction * weight * (U / U0) ** 2, 0.0, 0.0, motion.thrust)
         if j > 0:
             status, done, code = marcher.march(every, every, rec, False)
             if status != I.OK:
