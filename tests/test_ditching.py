@@ -224,3 +224,27 @@ def test_the_rig_beside_the_measured_peak_accelerations(capsys):
         ratios.append(peak / meas)
         print(f"{th:8.0f}  {U:5.1f}  {peak:12.3f}  {meas:20.3f}  {float(r['max_filtered_g']):21.3f}")
     assert all(1.0 < q < 6.0 for q in ratios)
+
+
+def test_planing_verify_runs_on_a_fuselage(tmp_path):
+    """The verification master on the shipped rig scenario with a small grid (2 x 2): every case
+    completes, the finest is the reference, the errors shrink with dt at the finer Ns, and a pair is
+    recommended."""
+    import tomllib
+    from planing.verification.verify import verify
+    raw = tomllib.loads((ROOT / "scenarios" / "ditching" / "verify_rig.toml").read_text())
+    raw["verify"].update({"ns": [40, 80], "dt": [0.001, 0.0002], "duration": 0.32})
+    sc = scenario_from_dict(raw, ROOT / "scenarios" / "ditching" / "verify_rig.toml")
+    s = verify(sc, tmp_path, workers=1)
+    assert s["diverged"] == [] and s["cases"] == 4 and s["reference"] == {"Ns": 80, "dt_s": 0.0002, "integrator": "rk4"}
+    heave = np.array(s["tables"]["heave"])            # rows Ns 40, 80; columns dt 0.001, 0.0002
+    assert heave[1, 1] == 0.0 and 0.0 < heave[1, 0] < 1e-2 and np.all(np.isfinite(heave))
+    assert s["recommendation"] is not None and s["normalisation"].startswith("heave / R")
+    assert (tmp_path / "table_a_cg.csv").exists() and (tmp_path / "error_pareto_heave.png").exists()
+
+
+def test_a_verification_of_a_prescribed_motion_is_refused():
+    d = {"scenario": {"kind": "verify", "hull": "Fuselage23"}, "model": {"ns": 40},
+         "motion": {"kind": "constant_drop", "zG_dot": 2.0, "h0": 2.0}, "verify": {"ns": [40, 80]}}
+    with pytest.raises(DefinitionError, match=r"motion\.kind"):
+        scenario_from_dict(d)

@@ -106,8 +106,8 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
         from .ditching.section_drop import section_drop_from_dict
         return SectionDropScenario(d, path, section_drop_from_dict(d))
     for t in ("motion", "section", "drop", "water"):
-        require(t not in d or (t == "motion" and kind == "ditching"), f"[{t}]", "a table",
-                "given in a ditching ([motion]) or section_drop scenario only")
+        require(t not in d or (t == "motion" and kind in ("ditching", "verify")), f"[{t}]", "a table",
+                "given in a ditching or verify ([motion]) or section_drop scenario only")
     hull_ref = sc.get("hull")
     require(isinstance(hull_ref, str) and hull_ref, "scenario.hull", hull_ref, "a model name or a path")
     if path is not None and not Path(hull_ref).is_absolute() and path_exists(path.parent / hull_ref):
@@ -117,8 +117,8 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     num = {o.name: (o.check(m[o.name], "model") if o.name in m else o.default) for o in NUMERICS}
     ns, dt, integ, tol, dofs = num["ns"], num["dt"], num["integrator"], num["tolerance"], num["dofs"]
     rdt = finite_number(m, "record_dt", "model", default=dt, lo=0.0)
-    if kind == "ditching":
-        return _ditching_scenario(d, path, hull, m, num, rdt)
+    if kind == "ditching" or (kind == "verify" and hull.is_fuselage):
+        return _ditching_scenario(d, path, hull, m, num, rdt, kind)
     require(not hull.is_fuselage, "scenario.hull", hull.name, "a planing hull for a kind = " + repr(kind) +
             " scenario (a fuselage runs in kind = 'ditching')")
     if "speed" in m:
@@ -137,7 +137,7 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     return Scenario(d, path, kind, hull, ns, dt, integ, tol, rdt, U, opts, "ramp_time" in m, dofs)
 
 
-def _ditching_scenario(d, path, hull, m, num, rdt):
+def _ditching_scenario(d, path, hull, m, num, rdt, kind="ditching"):
     from .ditching.fuselage import FUSELAGE_DEFAULTS, motion_from_dict
     require(hull.is_fuselage, "scenario.hull", hull.name, "a fuselage body (geometry.kind = 'fuselage') for a "
             "ditching scenario")
@@ -150,7 +150,12 @@ def _ditching_scenario(d, path, hull, m, num, rdt):
     dt = num["dt"]
     require(rdt >= dt * (1 - 1e-9) and rdt <= 1.0, "model.record_dt", rdt, f"in [dt = {dt:g} s, 1 s]")
     require(motion.duration / rdt <= 1e6, "model.record_dt", rdt, f">= motion.duration / 1e6 s")
-    sc = Scenario(d, path, "ditching", hull, num["ns"], dt, num["integrator"], num["tolerance"], rdt, motion.xG_dot,
+    if kind == "verify":       # a fuselage's verification: a free or rig motion, no sea
+        require(motion.is_free, "motion.kind", motion.kind, "'free' or 'rig' for a verification study (a prescribed "
+                "motion integrates nothing)")
+        require("sea" not in d, "[sea]", "a table", "absent in a fuselage's verification (calm water)")
+        _check_verify_table(d.get("verify", {}))
+    sc = Scenario(d, path, kind, hull, num["ns"], dt, num["integrator"], num["tolerance"], rdt, motion.xG_dot,
                   opts, False, ("surge", "heave", "pitch"))
     sc.motion = motion
     return sc

@@ -222,9 +222,26 @@ class BodySlave(PlaningSlave):
         self.model.set_waves(WaveComponents.calm(), capacity=NMAX_WAVES)
         self._waves_dirty = self._inputs_dirty = self._dirty = True
         self.marcher = None
+        y0 = self.initial_state(self.model) if self.mode == "free" else None
+        self._load_kernel(y0)
         if self.mode == "free":
-            self.marcher = Marcher(self.model, self.initial_state(self.model), t0=self.time, dt=self.dt,
-                                   method=self.integrator, tol=self.tolerance)
+            self.marcher = Marcher(self.model, y0, t0=self.time, dt=self.dt, method=self.integrator, tol=self.tolerance)
+
+    def _load_kernel(self, y0):
+        """Load (or, on a machine without the compile cache, compile) the kernel functions this
+        instance will step with, now, in the initialisation: a master's first step would otherwise
+        take them (seconds from the cache, a minute compiled), and a timing master (the
+        verification) would count it.  One throw-away step on a scratch marcher (free) or one
+        evaluation of the loads (prescribed); logged with its time."""
+        import time
+        t0 = time.perf_counter()
+        if y0 is not None:
+            Marcher(self.model, y0, t0=self.time, dt=self.dt, method=self.integrator,
+                    tol=self.tolerance).march(1, 0, self._row2d, False)
+        else:
+            y, qdd = self._prescribed_motion()
+            self.model.prescribed_row(self.time, y, qdd, self._row_new)
+        self.log(f"{self.instance_name}: kernel ready in {time.perf_counter() - t0:.3g} s", Fmi2Status.ok)
 
     def _waves(self) -> WaveComponents:
         n = self.wave_n

@@ -49,8 +49,13 @@ def _warm_up():
 
 
 def fmu_case_parameters(p: dict) -> dict:
-    """The hull FMU's parameters and wave inputs of a verification case."""
+    """The body FMU's parameters (and a hull's wave inputs) of a verification case."""
     from ..fmus.base import wave_inputs
+    if p.get("body") == "fuselage":     # a free or rig ditching: the Fuselage FMU's start parameters
+        params = {"Ns": int(p["ns"]), "dt": float(p["dt"]), "integrator": p["integrator"],
+                  "tolerance": float(p.get("tolerance", 0.0)), "mode": "free", **p["start"]}
+        params.update(p.get("options", {}))
+        return params
     params = {"Ns": int(p["ns"]), "dt": float(p["dt"]), "integrator": p["integrator"],
               "tolerance": float(p.get("tolerance", 0.0)), "ramp_time": float(p["ramp_time"]),
               "speed": float(p["speed"]), "dofs": p.get("dofs", "heave-pitch")}
@@ -182,6 +187,12 @@ def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
     import matplotlib.pyplot as plt
     for q in QUANTITIES:
         fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+        if not np.any(ds[f"rmse_{q}"].values > 0):      # a held DoF (the rig's pitch): nothing on log axes
+            for a in ax:
+                a.text(0.5, 0.5, f"RMSE of {q} is 0 everywhere (held)", ha="center", transform=a.transAxes)
+            fig.savefig(out / f"error_pareto_{q}.png", dpi=110)
+            plt.close(fig)
+            continue
         for i, n in enumerate(ds.Ns.values):
             ax[0].loglog(ds.dt.values, ds[f"rmse_{q}"].values[i], "o-", label=f"Ns = {n}")
             ax[1].loglog(ds.tcs.values[i], ds[f"rmse_{q}"].values[i], "o", label=f"Ns = {n}")
@@ -256,6 +267,8 @@ def plan(sc, fmu_dir: Path) -> Plan:
         require(abs(step / d - round(step / d)) < 1e-9, "verify.dt", d, f"a divisor of the communication step {step} s")
     duration = float(v.get("duration", 100.0))
     target = float(v.get("target_rmse", 1e-3))
+    if sc.hull.is_fuselage:
+        return _fuselage_plan(sc, fmu_dir, v, grid, step, duration, target)
     waves = sc.waves()
     g = sc.hull.water.gravity
     irregular = waves.n > 1
@@ -291,6 +304,29 @@ def plan(sc, fmu_dir: Path) -> Plan:
     return Plan(grid, cases, H, lam, t_steady, step, duration, target, list(integrators), ins, mtol, irregular, g)
 
 
+def _fuselage_plan(sc, fmu_dir, v, grid, step, duration, target) -> Plan:
+    """A fuselage's verification: its free or rig motion through the Fuselage FMU at every (Ns, dt).
+    The measures normalise heave by the fuselage's radius R (H = R) and pitch by 1 rad (lambda =
+    2 pi R); the accelerations by g.  The whole record counts (the impact is the point), unless
+    steady_after says otherwise."""
+    from ..options import fmu_parameters
+    mo = sc.motion
+    require(duration <= mo.duration, "verify.duration", duration, f"<= motion.duration = {mo.duration:g} s")
+    held = "surge-pitch" if mo.kind == "rig" else ("pitch" if mo.hold_pitch else "none")
+    require(mo.lift_fraction == 0.0 and mo.thrust == 0.0 and mo.rig_post_mass == 0.0 and mo.rig_friction == 0.0,
+            "motion", mo.kind, "without lift, thrust or rig post and friction in a verification study (the Fuselage "
+            "FMU takes those as inputs from a flight model)")
+    R = sc.hull.beam / 2
+    base = {"body": "fuselage", "fmu": sc.hull.name, "fmu_dir": str(fmu_dir), "step": step, "duration": duration,
+            "tolerance": sc.tolerance, "options": fmu_parameters(sc.options),
+            "start": {"held": held, "h0": mo.h0, "xG_dot0": mo.xG_dot, "zG_dot0": mo.zG_dot, "theta0": mo.theta}}
+    cases = {case_key(n, d, grid.integrator): dict(base, ns=n, dt=d, integrator=grid.integrator)
+             for n in grid.ns for d in grid.dt}
+    t_steady = float(v.get("steady_after", 0.0))
+    return Plan(grid, cases, R, 2 * math.pi * R, t_steady, step, duration, target, [], 0, 0.0, False,
+                sc.hull.water.gravity)
+
+
 def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None = None) -> dict:
     """Run the verification study of a ``kind = "verify"`` scenario into out/."""
     from ..fmus.build import build_all
@@ -312,8 +348,12 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
     ds.attrs.update({"hull": sc.hull.name, "integrator": grid.integrator, "H_m": H, "lambda_m": lam})
     ds.to_netcdf(out / "verification.nc", engine="scipy")
     write_tables(ds, out)
-    plot(ds, summary, out, f"{sc.hull.name} {'irregular' if irregular else 'regular'} sea")
-    summary.update({"kind": "verify", "hull": sc.hull.name, "speed_mps": sc.speed, "sea": "irregular" if irregular else "regular",
+    what = f"{sc.motion.kind} ditching" if sc.hull.is_fuselage else ("irregular" if irregular else "regular") + " sea"
+    plot(ds, summary, out, f"{sc.hull.name} {what}")
+    summary.update({"kind": "verify", "hull": sc.hull.name, "speed_mps": sc.speed,
+                    "sea": "calm (ditching)" if sc.hull.is_fuselage else "irregular" if irregular else "regular",
+                    "normalisation": "heave / R, pitch / 1 rad, accelerations / g" if sc.hull.is_fuselage else
+                    "heave / H, pitch / (2 pi H / lambda), accelerations / g",
                     "H_m": H, "lambda_m": lam, "duration_s": duration, "step_s": step, "grid_wall_s": wall,
                     "cases": len(cases), "tables": {q: ds[f"rmse_{q}"].values.tolist() for q in QUANTITIES},
                     "tcs": ds.tcs.values.tolist(), "Ns": grid.ns, "dt_s": sorted(grid.dt, reverse=True)})
