@@ -184,6 +184,7 @@ BAD_FUSELAGES = [
     ({"bottom_height": [0.0, -0.5, 0.0]}, "geometry.stations.bottom_height"),
     ({"half_breadth": [0.0, 0.0, 1.0]}, "geometry.stations.half_breadth"),
     ({"deadrise_deg": [10, 10, 10]}, "geometry.stations.deadrise_deg"),
+    ({"radius": [0.0, 0.5]}, "geometry.stations"),
 ]
 
 
@@ -197,9 +198,12 @@ def test_bad_fuselage_files_are_refused_naming_the_field(patch, field):
     with pytest.raises(DefinitionError, match=field.replace(".", r"\.")):
         hull_from_dict(d)
     d["geometry"]["stations"] = {"x": [0.0, 1.0, 2.0], "radius": [0.0, 0.5, 0.5], "bottom_height": [0.5, 0.0, 0.0]}
-    d["geometry"]["tail_separation_level"] = 5
-    with pytest.raises(DefinitionError, match=r"geometry\.tail_separation_level"):
-        hull_from_dict(d)
+    for key, value, field_ in (("tail_separation_level", 5, "tail_separation_level"),
+                               ("section_law", "magic", "section_law"), ("section_law", "wedge", "section_law"),
+                               ("depth", 2.0, "depth")):
+        g = dict(d["geometry"], **{key: value})
+        with pytest.raises(DefinitionError, match=rf"geometry\.{field_}"):
+            hull_from_dict(dict(d, geometry=g))
 
 
 def test_the_rig_beside_the_measured_peak_accelerations(capsys):
@@ -248,3 +252,17 @@ def test_a_verification_of_a_prescribed_motion_is_refused():
          "motion": {"kind": "constant_drop", "zG_dot": 2.0, "h0": 2.0}, "verify": {"ns": [40, 80]}}
     with pytest.raises(DefinitionError, match=r"motion\.kind"):
         scenario_from_dict(d)
+
+
+def test_a_free_ditching_that_pitches_beyond_the_limit_stops_with_the_reason(tmp_path):
+    """A bare fuselage free in pitch at 50 m/s (no tailplane) pitches past 34.4 deg: the run stops
+    there with the time and the reason (exit 3), its record kept, never NaN."""
+    sc = tmp_path / "pitch.toml"
+    sc.write_text('[scenario]\nkind = "ditching"\nhull = "Fuselage23"\n[model]\nns = 60\ndt = 0.0005\n'
+                  'record_dt = 0.005\n[motion]\nkind = "free"\ntheta_deg = 10\nxG_dot = 50\nzG_dot = 4\nh0 = 0.5\n'
+                  'duration = 3\n')
+    assert cli(["run", str(sc), "-o", str(tmp_path / "out")]) == 3
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert "pitch left the model's limit" in s["stopped"] and 0.0 < s["stopped_at_s"] < 3.0
+    text = (tmp_path / "out" / "ditching.csv").read_text().lower()
+    assert "nan" not in text and len(text.splitlines()) > 5
