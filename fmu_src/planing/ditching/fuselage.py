@@ -15,7 +15,7 @@ models/README.md, "Ditching").  The CG height above the calm water is h = -zG.
   velocities and accelerations of zG and theta from a cubic spline.
 - ``free``: the surge-heave-pitch motion integrated from ``xG_dot``, ``zG_dot``, ``theta_deg``,
   ``h0``, with an aerodynamic lift ``lift_fraction`` x weight x (U/U0)^2 (at the CG, updated every
-  record interval) and a ``thrust`` (N, forward); the run ends when the forward speed falls to
+  record interval; ``lift_law = "constant"``: f x weight) and a ``thrust`` (N, forward); the run ends when the forward speed falls to
   ``stop_speed`` (m/s, default 0.5) or at ``duration``.  ``hold_pitch = true`` holds the pitch (a bare
   fuselage has no tailplane: without the aerodynamic pitch moment of a flight model its pitch
   diverges within a fraction of a second at ditching speeds).
@@ -48,7 +48,7 @@ from ..sea import WaveComponents
 N_SEGMENTS = 9
 MOTION_KINDS = ("steady", "constant_drop", "accelerated_drop", "accelerated_drop_forward", "table", "free", "rig")
 MOTION_KEYS = {"kind", "theta_deg", "xG_dot", "zG_dot", "zG_ddot", "h0", "duration", "file", "lift_fraction",
-               "thrust", "stop_speed", "hold_pitch", "rig_post_mass", "rig_friction"}
+               "thrust", "stop_speed", "hold_pitch", "rig_post_mass", "rig_friction", "lift_law"}
 FUSELAGE_DEFAULTS = {"abf": 1.0, "transom_correction": False}   # seed 6.18-6.19: full buoyancy; no transom
 
 
@@ -68,6 +68,7 @@ class Motion:
     hold_pitch: bool = False    # free: the pitch held (the aerodynamic moments that would hold it are not modelled)
     rig_post_mass: float = 0.0  # rig: the sliding post's mass (kg), falling with the model
     rig_friction: float = 0.0   # rig: the friction against the fall (N)
+    lift_law: str = "speed_squared"   # free: the lift f W (U/U0)^2, or "constant" f W
 
     @property
     def is_free(self) -> bool:
@@ -137,9 +138,12 @@ def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
         mo.thrust = num("thrust", default=0.0, lo=0.0, lo_open=False, hi=1e7, hi_open=False)
         mo.stop_speed = num("stop_speed", default=0.5, lo=0.0, lo_open=False, hi=max(xd, 1e-9))
         mo.hold_pitch = m.get("hold_pitch", False)
+        mo.lift_law = m.get("lift_law", "speed_squared")
+        require(mo.lift_law in ("speed_squared", "constant"), "motion.lift_law", mo.lift_law,
+                "one of ['constant', 'speed_squared']")
         require(isinstance(mo.hold_pitch, bool), "motion.hold_pitch", mo.hold_pitch, "true or false")
     else:
-        for k in ("lift_fraction", "thrust", "stop_speed", "hold_pitch"):
+        for k in ("lift_fraction", "thrust", "stop_speed", "hold_pitch", "lift_law"):
             require(k not in m, f"motion.{k}", m.get(k), "given for kind = 'free' only")
     if kind == "table":
         require(isinstance(m.get("file"), str) and m["file"], "motion.file", m.get("file"), "a CSV file name")
@@ -272,7 +276,8 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
     for j in range(n_rec + 1):
         U = marcher.y[lay.index("xG_dot")]
         rig = -math.copysign(motion.rig_friction, marcher.y[lay.index("zG_dot")] if j else 1.0)
-        model.set_external_load(rig - motion.lift_fraction * weight * (U / U0) ** 2, 0.0, 0.0, motion.thrust)
+        lift = motion.lift_fraction * weight * ((U / U0) ** 2 if motion.lift_law == "speed_squared" else 1.0)
+        model.set_external_load(rig - lift, 0.0, 0.0, motion.thrust)
         if j > 0:
             status, done, code = marcher.march(every, every, rec, False)
             if status != I.OK:

@@ -270,7 +270,15 @@ class BodySlave(PlaningSlave):
         if self._inputs_dirty:
             self._sync_inputs()
         t = self.time
-        if self.mode == "prescribed":
+        if self.mode == "prescribed":      # the motion fed in must stay inside the model's validity
+            from ..dynamics import eom
+            if self._dirty:
+                self._refresh()
+            y, _ = self._prescribed_motion()
+            code = eom.valid(t, y, self.model.m)
+            if code:
+                return self.discard(f"t = {t:.6g} s: the prescribed motion left the model's validity: "
+                                    f"{eom.VALIDITY[code]}")
             self.xG += float(self.motion[self.i_speed]) * step_size
             self.time = t + step_size
             self._dirty = self._inputs_dirty = True   # xG moved: the loads are recomputed when read

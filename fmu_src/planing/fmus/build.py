@@ -110,7 +110,9 @@ class {name}({base}):
 
 OTHERS = {"RegularWave": ("waves", "RegularWaveSlave", "Regular deep-water wave generator"),
           "IrregularSea": ("waves", "IrregularSeaSlave", "Irregular sea generator"),
-          "PrescribedMotion": ("motion", "PrescribedMotionSlave", "Prescribed rigid-body motion")}
+          "PrescribedMotion": ("motion", "PrescribedMotionSlave", "Prescribed rigid-body motion"),
+          "RigidAircraft": ("rigid_aircraft", "RigidAircraftSlave", "Rigid aircraft with constant lift and thrust "
+                            "(the aircraft side of a ditching co-simulation)")}
 
 REQUIREMENTS = "numpy>=1.26\nscipy>=1.11\nnumba>=0.59\nxarray>=2024.1\ntqdm>=4.66\n"
 

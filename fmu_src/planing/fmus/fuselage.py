@@ -21,10 +21,11 @@ from dataclasses import replace
 import numpy as np
 
 from ..checks import DefinitionError
+from ..cosim.coupling import INTERFACE, generalised
 from ..constants import PITCH_LIMIT
 from ..ditching import fuselage as F
 from ..dynamics import eom
-from ..dynamics.layout import SURGE_HEAVE_PITCH, StateLayout
+from ..dynamics.layout import O_AH, SURGE_HEAVE_PITCH, StateLayout
 from ..dynamics.model import Model
 from ..geometry import load_hull
 from ..options import MODEL_OPTIONS, ModelOptions
@@ -78,6 +79,14 @@ class FuselageSlave(BodySlave):
             self.declare("real", f"segment.F[{k + 1}]", "output", unit="N", getter=lambda k=k: self._segment(k + 1),
                          description=f"force on segment {k + 1} of {F.N_SEGMENTS} (1 nose .. {F.N_SEGMENTS} tail), "
                                      "normal to the centreline, out of the water +")
+        # the interface of an aircraft-side FMU (planing.cosim.coupling): the loads, the loads without
+        # the added-mass acceleration term, the added-mass matrix on (x, z down, theta)
+        for name, unit in INTERFACE:
+            what = ("the water's load" if "_rest" not in name else "the water's load without the added-mass "
+                    "acceleration term") if name[0] in "FM" else "hydrodynamic added mass"
+            self.declare("real", f"interface.{name}", "output", unit=unit, getter=lambda name=name: self._interface(name),
+                         description=f"{what}: {name} (x forward, z up for forces, bow-up moment; A on x, z down, "
+                                     "theta)")
 
     def make_model(self) -> Model:
         hull = replace(self.hull, water=replace(self.hull.water, density=self.rho, kinematic_viscosity=self.nu))
@@ -117,6 +126,24 @@ class FuselageSlave(BodySlave):
             self._segments_dirty = False
             self._sections_dirty = True                 # (the sectional-force outputs re-evaluate)
         return float(self.segments[k])
+
+    def _interface(self, name):
+        if self._dirty:
+            self._refresh()
+        if self.model is None:
+            return 0.0
+        m = self.model
+        n = m.layout.n
+        A = m.m.o[O_AH:O_AH + n * n].reshape(n, n)
+        if name.startswith("A_"):
+            i, j = {"A_xx": (0, 0), "A_xz": (0, 1), "A_xt": (0, 2), "A_zz": (1, 1), "A_zt": (1, 2), "A_tt": (2, 2)}[name]
+            return float(A[i, j])
+        Fx, Fz, My = (self._out(k) for k in ("F_x", "F_z", "M_y"))
+        if "_rest" not in name:
+            return {"F_x": Fx, "F_z": Fz, "M_y": My}[name]
+        qdd = self.row[1 + 2 * n: 1 + 3 * n]
+        Qr = generalised(Fx, Fz, My) + A @ qdd          # Q_w = Q_rest - A q_ddot
+        return float({"F_x_rest": Qr[0], "F_z_rest": -Qr[1], "M_y_rest": Qr[2]}[name])
 
     def do_step(self, current_time, step_size):
         self._segments_dirty = True

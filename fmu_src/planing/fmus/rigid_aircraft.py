@@ -1,0 +1,109 @@
+"""The RigidAircraft FMU slave: the simplest aircraft side of a ditching co-simulation, a rigid body
+in surge, heave and pitch with a constant aerodynamic lift and thrust (the monolithic reference's
+aerodynamic model, planing.ditching.fuselage ``lift_law = "constant"``).  It is the verification
+partner of the coupling (planing.cosim.coupling); the flight model of a real aircraft is the
+JSBSim FMU.
+
+Inputs: the fuselage FMU's ``interface.*`` (its loads, the loads without the added-mass acceleration
+term and the added-mass matrix).  Each communication step holds them: with ``coupling =
+added_mass`` the accelerations come from ``(M + A) q_ddot = Q_other + Q_rest``, with ``explicit``
+from the fuselage's total loads; the body then moves at those constant accelerations over the step
+(exact for constant forces).  Outputs ``motion.*``: the names the fuselage FMU's prescribed mode
+takes.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..constants import G_STANDARD, PITCH_LIMIT
+from ..cosim.coupling import COUPLINGS, INTERFACE, generalised, interface_solve
+from .base import PlaningSlave
+
+MOTION = [("xG", "m"), ("zG", "m"), ("theta", "rad"), ("xG_dot", "m/s"), ("zG_dot", "m/s"), ("theta_dot", "rad/s"),
+          ("xG_ddot", "m/s2"), ("zG_ddot", "m/s2"), ("theta_ddot", "rad/s2")]
+
+
+class RigidAircraftSlave(PlaningSlave):
+    """A rigid aircraft (surge, heave, pitch) with constant lift and thrust, coupled to a fuselage FMU."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.description = "Rigid aircraft with constant lift and thrust: the aircraft side of a ditching co-simulation"
+        self.mass = 34000.0
+        self.iyy = 34000.0 * 5.32 ** 2
+        self.lift = 0.0
+        self.thrust = 0.0
+        self.g = G_STANDARD
+        self.h0 = 2.0
+        self.xG_dot0 = 60.0
+        self.zG_dot0 = 1.5
+        self.theta0 = math.radians(8.0)
+        self.coupling = "added_mass"
+        self.hold_pitch = False
+        self.time = 0.0
+        self.q = np.zeros(3)
+        self.qd = np.zeros(3)
+        self.qdd = np.zeros(3)
+        self.v = {name: 0.0 for name, _ in INTERFACE}
+        P = self.param
+        P("real", "mass", "mass", unit="kg", lo=0.0, lo_open=True, description="aircraft mass")
+        P("real", "iyy", "iyy", unit="kg.m2", lo=0.0, lo_open=True, description="pitch inertia about the CG")
+        P("real", "lift", "lift", unit="N", description="aerodynamic lift, up + (constant)")
+        P("real", "thrust", "thrust", unit="N", description="thrust minus drag, forward + (constant)")
+        P("real", "g", "g", unit="m/s2", lo=0.0, description="gravity")
+        P("real", "h0", "h0", unit="m", description="CG height above the calm water at the start")
+        P("real", "xG_dot0", "xG_dot0", unit="m/s", lo=0.0, description="forward speed at the start")
+        P("real", "zG_dot0", "zG_dot0", unit="m/s", description="sink rate at the start, + down")
+        P("real", "theta0", "theta0", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT, description="pitch at the start")
+        P("string", "coupling", "coupling", choices=set(COUPLINGS),
+          description="added_mass (solve (M + A) q_ddot = Q_other + Q_rest) | explicit (apply the total loads)")
+        P("boolean", "hold_pitch", "hold_pitch", description="a pitch-attitude hold: the pitch stays theta0 (the "
+          "water's pitch moment is reacted by the hold)")
+        for name, unit in INTERFACE:
+            self.declare("real", f"interface.{name}", "input", unit=unit, getter=lambda name=name: self.v[name],
+                         setter=lambda x, name=name: self._set(name, x), description=f"the fuselage's {name}")
+        for j, (name, unit) in enumerate(MOTION):
+            self.declare("real", f"motion.{name}", "output", unit=unit, getter=lambda j=j: self._motion(j),
+                         description=f"the aircraft's {name} (z down)")
+        self.declare("real", "h", "output", unit="m", getter=lambda: -float(self.q[1]),
+                     description="CG height above the calm water")
+        self.declare("real", "load_factor", "output", unit="1", getter=lambda: 1.0 - float(self.qdd[1]) / self.g,
+                     description="vertical load factor n_z = 1 - z_ddot/g (1 in level flight)")
+        self.declare("real", "water.F_z", "output", unit="N", getter=lambda: -float(self._Qw[1]),
+                     description="the water's vertical force the aircraft applied in the last step, up +")
+        self._Qw = np.zeros(3)
+
+    def _set(self, name, x):
+        if self._check(f"interface.{name}", x, "real"):
+            self.v[name] = float(x)
+
+    def _motion(self, j):
+        return float(np.concatenate([self.q, self.qd, self.qdd])[j])
+
+    def exit_initialization_mode(self):
+        def build():
+            self.q[:] = (0.0, -self.h0, self.theta0)
+            self.qd[:] = (self.xG_dot0, self.zG_dot0, 0.0)
+            self.qdd[:] = self._accelerations()[0]
+        self.initialise(build)
+
+    def _accelerations(self):
+        M = np.diag([self.mass, self.mass, self.iyy])
+        Q_other = generalised(self.thrust, self.lift, 0.0) + np.array([0.0, self.mass * self.g, 0.0])
+        return interface_solve(M, Q_other, self.v, self.coupling, (True, True, not self.hold_pitch))
+
+    def do_step(self, current_time, step_size):
+        if self.blocked():
+            return self.discard(self.blocked())
+        qdd, Qw = self._accelerations()
+        if not np.all(np.isfinite(qdd)):
+            return self.discard(f"t = {current_time:.6g} s: the interface gives non-finite accelerations")
+        h = step_size
+        self.q += self.qd * h + 0.5 * qdd * h * h
+        self.qd += qdd * h
+        self.qdd[:] = qdd
+        self._Qw = Qw
+        self.time = current_time + h
+        return True
