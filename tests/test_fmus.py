@@ -17,7 +17,7 @@ from planing.simulate import run
 
 from harness import Slave, set_wave
 
-ALL = sorted([p.stem for p in models_dir().glob("*.toml")] + ["RegularWave", "IrregularSea", "PrescribedMotion", "RigidAircraft"])
+ALL = sorted([p.stem for p in models_dir().glob("*.toml")] + ["RegularWave", "IrregularSea", "PrescribedMotion", "RigidAircraft", "Aircraft"])
 
 
 @pytest.fixture(scope="session")

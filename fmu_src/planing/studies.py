@@ -267,7 +267,29 @@ def study_cosim(sc, out: Path) -> dict:
                          "final": {k: float(ds[k].values[-1]) for k in ds.data_vars},
                          "max": {k: float(np.nanmax(ds[k].values)) for k in ds.data_vars},
                          "min": {k: float(np.nanmin(ds[k].values)) for k in ds.data_vars}}
+        summary[name].update(ditching_figures(ds))
     return summary
+
+
+def ditching_figures(ds, stop_speed: float = 0.5) -> dict:
+    """The figures of a ditching co-simulation, from the recorded aircraft.* and fuselage.* variables
+    (empty when they were not recorded): peak load factor, peak pitch, peak vertical water load, and
+    the time and distance to stop (forward speed <= stop_speed; null when not reached)."""
+    keys = {k.split(".", 1)[1]: k for k in ds.data_vars}
+    if not {"load_factor", "motion.theta", "motion.xG_dot", "motion.xG"} <= set(keys):
+        return {}
+    t = ds.time.values
+    u = ds[keys["motion.xG_dot"]].values
+    out = {"peak_load_factor_g": float(np.nanmax(ds[keys["load_factor"]].values)),
+           "peak_pitch_deg": float(np.degrees(np.nanmax(ds[keys["motion.theta"]].values)))}
+    fz = [k for k in ds.data_vars if k.endswith(".F_z") and not k.startswith("aircraft")]
+    if fz:
+        out["peak_Fz_N"] = float(np.nanmax(ds[fz[0]].values))
+    stopped = np.flatnonzero(u <= stop_speed)
+    x = ds[keys["motion.xG"]].values
+    out["time_to_stop_s"] = float(t[stopped[0]] - t[0]) if stopped.size else None
+    out["stop_distance_m"] = float(x[stopped[0]] - x[0]) if stopped.size else None
+    return out
 
 
 def study_verify(sc, out: Path) -> dict:

@@ -112,9 +112,10 @@ OTHERS = {"RegularWave": ("waves", "RegularWaveSlave", "Regular deep-water wave 
           "IrregularSea": ("waves", "IrregularSeaSlave", "Irregular sea generator"),
           "PrescribedMotion": ("motion", "PrescribedMotionSlave", "Prescribed rigid-body motion"),
           "RigidAircraft": ("rigid_aircraft", "RigidAircraftSlave", "Rigid aircraft with constant lift and thrust "
-                            "(the aircraft side of a ditching co-simulation)")}
+                            "(the aircraft side of a ditching co-simulation)"),
+          "Aircraft": ("aircraft", "AircraftSlave", "JSBSim flight model with the water's loads (ditching)")}
 
-REQUIREMENTS = "numpy>=1.26\nscipy>=1.11\nnumba>=0.59\nxarray>=2024.1\ntqdm>=4.66\n"
+REQUIREMENTS = "numpy>=1.26\nscipy>=1.11\nnumba>=0.59\nxarray>=2024.1\ntqdm>=4.66\njsbsim>=1.2\n"
 
 
 def bundled_name() -> str:

@@ -1,0 +1,1 @@
+"""Flight models: a JSBSim aircraft with the water's loads as external reactions."""

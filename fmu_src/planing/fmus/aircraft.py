@@ -1,0 +1,131 @@
+"""The Aircraft FMU slave: a JSBSim flight model (planing.flight.jsbsim_model) whose inputs are the
+fuselage FMU's ``interface.*`` and whose outputs are the ``motion.*`` the fuselage FMU's prescribed
+mode takes.  JSBSim runs at its own rate (``rate``, Hz) inside each communication step; at each of
+its steps the water's force is the interface solve's (planing.cosim.coupling: ``added_mass`` puts
+the water's added mass on the aircraft's side, ``explicit`` applies the fuselage's total loads), so
+the results depend on the communication step only through the coupling error.
+
+A pitch-attitude hold for the flare (the recommended ditching technique: the lowest safe speed,
+nose up about 8-12 deg, a low sink rate): ``pitch_hold`` drives the elevator by a PID on the
+pitch error, ``delta_e = k_p e + k_i int(e) + k_d q``, e = theta - theta_hold (saturated at +-1,
+the integral held while saturated; JSBSim's positive elevator is trailing edge down).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..constants import PITCH_LIMIT
+from ..cosim.coupling import COUPLINGS, INTERFACE, interface_solve
+from ..flight.jsbsim_model import FT, JSBSimAircraft
+from .base import PlaningSlave
+from .rigid_aircraft import MOTION
+
+
+class AircraftSlave(PlaningSlave):
+    """A JSBSim aircraft ditching: the flight model beside the fuselage FMU."""
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.description = "JSBSim flight model with the water's loads as external reactions (ditching co-simulation)"
+        self.aircraft = "global5000"
+        self.altitude0 = 20.0
+        self.airspeed0 = 65.0
+        self.gamma0 = math.radians(-1.5)
+        self.theta0 = math.radians(8.0)
+        self.flaps = 1.0
+        self.throttle = 0.0
+        self.pitch_hold = True
+        self.theta_hold = math.radians(8.0)
+        self.k_p = 4.0
+        self.k_d = 1.5
+        self.k_i = 2.0
+        self._int = 0.0
+        self.rate = 1000.0
+        self.coupling = "added_mass"
+        self.ac: JSBSimAircraft | None = None
+        self.time = 0.0
+        self.v = {name: 0.0 for name, _ in INTERFACE}
+        self.qdd = np.zeros(3)
+        P = self.param
+        P("string", "aircraft", "aircraft", description="a JSBSim aircraft (its installed definitions: global5000, "
+          "Boeing314, Short_S23, ...)")
+        P("real", "altitude0", "altitude0", unit="m", lo=0.0, lo_open=True, hi=15000.0,
+          description="the CG's height above the calm water at the start")
+        P("real", "airspeed0", "airspeed0", unit="m/s", lo=0.0, lo_open=True, hi=300.0, description="airspeed at the start")
+        P("real", "gamma0", "gamma0", unit="rad", lo=-0.5, hi=0.5, description="flight-path angle at the start, climb +")
+        P("real", "theta0", "theta0", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT, description="pitch at the start")
+        P("real", "flaps", "flaps", lo=0.0, hi=1.0, description="flap command (0 up .. 1 full)")
+        P("real", "throttle", "throttle", lo=0.0, hi=1.0, description="throttle of every engine")
+        P("boolean", "pitch_hold", "pitch_hold", description="pitch-attitude hold on the elevator (the flare)")
+        P("real", "theta_hold", "theta_hold", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT, description="the held pitch")
+        P("real", "k_p", "k_p", unit="1/rad", lo=0.0, description="pitch hold: elevator per rad of pitch error")
+        P("real", "k_d", "k_d", unit="s/rad", lo=0.0, description="pitch hold: elevator per rad/s of pitch rate")
+        P("real", "k_i", "k_i", unit="1/(rad.s)", lo=0.0, description="pitch hold: elevator per rad s of integrated error")
+        P("real", "rate", "rate", unit="Hz", lo=60.0, hi=20000.0, description="JSBSim's rate inside a communication step")
+        P("string", "coupling", "coupling", choices=set(COUPLINGS),
+          description="added_mass (solve (M + A) q_ddot = Q_other + Q_rest) | explicit (apply the total loads)")
+        for name, unit in INTERFACE:
+            self.declare("real", f"interface.{name}", "input", unit=unit, getter=lambda name=name: self.v[name],
+                         setter=lambda x, name=name: self._set(name, x), description=f"the fuselage's {name}")
+        for j, (name, unit) in enumerate(MOTION):
+            self.declare("real", f"motion.{name}", "output", unit=unit, getter=lambda j=j: self._motion(j),
+                         description=f"the aircraft's CG: {name} (z down)")
+        self.declare("real", "load_factor", "output", unit="1", getter=lambda: self._prop("accelerations/Nz"),
+                     description="vertical load factor n_z (1 in level flight)")
+        self.declare("real", "airspeed", "output", unit="m/s", getter=lambda: self._prop("velocities/vt-fps") * FT,
+                     description="true airspeed")
+        self.declare("real", "altitude", "output", unit="m", getter=lambda: self._prop("position/h-sl-ft") * FT,
+                     description="the CG's height above the calm water")
+        self.declare("real", "phi", "output", unit="rad", getter=lambda: self._prop("attitude/phi-rad"), description="roll")
+        self.declare("real", "elevator", "output", unit="1", getter=lambda: self._prop("fcs/elevator-cmd-norm"),
+                     description="elevator command")
+
+    def _set(self, name, x):
+        if self._check(f"interface.{name}", x, "real"):
+            self.v[name] = float(x)
+
+    def _prop(self, p):
+        return float(self.ac.fdm[p]) if self.ac is not None else 0.0
+
+    def _motion(self, j):
+        if self.ac is None:
+            return 0.0
+        return float(np.concatenate([self.ac.state(), self.qdd])[j])
+
+    def exit_initialization_mode(self):
+        def build():
+            self.ac = JSBSimAircraft(self.aircraft, altitude=self.altitude0, airspeed=self.airspeed0,
+                                     gamma=self.gamma0, theta=self.theta0, flaps=self.flaps, throttle=self.throttle,
+                                     rate=self.rate)
+            self.qdd[:] = np.linalg.solve(self.ac.mass_matrix, self.ac.other_forces())
+        self.initialise(build)
+
+    def do_step(self, current_time, step_size):
+        if self.blocked():
+            return self.discard(self.blocked())
+        ac = self.ac
+        n = max(1, int(round(step_size * self.rate)))
+        ac.fdm.set_dt(step_size / n)
+        try:
+            for _ in range(n):
+                if self.pitch_hold:
+                    f = ac.fdm
+                    err = f["attitude/theta-rad"] - self.theta_hold
+                    u = self.k_p * err + self.k_i * self._int + self.k_d * f["velocities/q-rad_sec"]
+                    if abs(u) < 1.0:          # (anti-windup: no integration while saturated)
+                        self._int += err * (step_size / n)
+                    f["fcs/elevator-cmd-norm"] = max(-1.0, min(1.0, u))
+                qdd, Qw = interface_solve(ac.mass_matrix, ac.other_forces(), self.v, self.coupling)
+                if not np.all(np.isfinite(Qw)):
+                    return self.discard(f"t = {current_time:.6g} s: the interface gives non-finite loads")
+                ac.apply_water(Qw)
+                ac.step()
+        except RuntimeError as e:
+            return self.discard(f"t = {current_time:.6g} s: {e}")
+        self.qdd[:] = ac.qdd
+        if not np.all(np.isfinite(ac.state())):
+            return self.discard(f"t = {current_time:.6g} s: JSBSim's state became non-finite")
+        self.time = current_time + step_size
+        return True
