@@ -56,3 +56,18 @@ def test_a_global5000_ditching_with_the_fuselage(fmus):
         assert all(np.all(np.isfinite(ds[k].values)) for k in ds.data_vars)
     pa, pb = a["fuselage.F_z"].values.max(), b["fuselage.F_z"].values.max()
     assert abs(pa - pb) / pb < 0.05
+
+
+def test_the_ditching_figures_of_a_cosim_summary():
+    import xarray as xr
+    from planing.studies import ditching_figures
+    t = np.linspace(0.0, 4.0, 401)
+    u = np.maximum(50.0 - 15.0 * t, 0.0)
+    ds = xr.Dataset({"aircraft.motion.xG_dot": ("time", u), "aircraft.motion.xG": ("time", np.cumsum(u) * 0.01),
+                     "aircraft.load_factor": ("time", 1.0 + np.exp(-((t - 1.0) / 0.1) ** 2)),
+                     "aircraft.motion.theta": ("time", np.radians(8.0 + t)), "fuselage.F_z": ("time", 1e5 * t)},
+                    coords={"time": t})
+    f = ditching_figures(ds)
+    assert f["peak_load_factor_g"] == pytest.approx(2.0) and f["peak_pitch_deg"] == pytest.approx(12.0)
+    assert f["peak_Fz_N"] == pytest.approx(4e5) and f["time_to_stop_s"] == pytest.approx(3.30, abs=1e-9)
+    assert f["stop_distance_m"] == pytest.approx(float(np.sum(u[1:331]) * 0.01), rel=1e-9)   # u <= 0.5 from t = 3.30 s

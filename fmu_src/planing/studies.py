@@ -268,6 +268,10 @@ def study_cosim(sc, out: Path) -> dict:
                          "max": {k: float(np.nanmax(ds[k].values)) for k in ds.data_vars},
                          "min": {k: float(np.nanmin(ds[k].values)) for k in ds.data_vars}}
         summary[name].update(ditching_figures(ds))
+    first = summary.get("fmpy") or summary.get("libcosim") or {}
+    for k in ("peak_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "time_to_stop_s", "stop_distance_m"):
+        if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
+            summary[k] = first[k]
     return summary
 
 
