@@ -225,3 +225,37 @@ def ditching_fmu_bench(step: float = 0.001, stop: float = 2.5) -> dict:
     return {"case": "Fuselage23, seed Table 6.4, PrescribedMotion -> Fuselage23 in the fmpy master",
             "Ns": 100, "step_s": step, "simulated_s": stop, "records": int(ds.time.size), "wall_s": round(wall, 3),
             "real_time_factor": round(stop / wall, 2)}
+
+
+def ditching_cosim_bench(stop: float = 10.0, step: float = 0.01) -> dict:
+    """A 10 s ditching co-simulation: the JSBSim Global 5000 (Aircraft FMU, 1 kHz inside) and the
+    FuselageGlobal5000 FMU (prescribed, Ns = 100) in the fmpy master, communication step 10 ms.
+    The approach (60 m/s, 8 deg, 1.5 deg path from 3 m) touches down, skips and flies on for the 10 s
+    (the scenario's 50 m/s approach leaves the model's pitch limit at 6.9 s).  The FMUs are built and
+    loaded first (not timed)."""
+    import math
+    from .cosim.master import run_fmpy
+    from .cosim.system import system_from_dict
+    from .fmus.build import build_all
+    with tempfile.TemporaryDirectory() as d:
+        build_all(d, only=["Aircraft", "FuselageGlobal5000"])
+
+        def system(t_end):
+            return system_from_dict({
+                "step": step, "stop_time": t_end, "fmu_dir": d,
+                "record": ["aircraft.motion.zG", "aircraft.load_factor", "fuselage.F_z", "fuselage.L_wet"],
+                "components": [{"name": "aircraft", "fmu": "Aircraft",
+                                "parameters": {"altitude0": 3.0, "airspeed0": 60.0, "gamma0": math.radians(-1.5),
+                                               "theta0": math.radians(8.0), "theta_hold": math.radians(8.0)}},
+                               {"name": "fuselage", "fmu": "FuselageGlobal5000",
+                                "parameters": {"mode": "prescribed", "Ns": 100}}],
+                "connections": [{"from": "aircraft", "to": "fuselage", "variables": "motion.*"},
+                                {"from": "fuselage", "to": "aircraft", "variables": "interface.*"}]})
+        run_fmpy(system(0.1))
+        t0 = time.perf_counter()
+        ds = run_fmpy(system(stop))
+        wall = time.perf_counter() - t0
+    return {"case": "JSBSim global5000 <-> FuselageGlobal5000 in the fmpy master", "simulated_s": stop, "step_s": step,
+            "wall_s": round(wall, 3), "real_time_factor": round(stop / wall, 2),
+            "peak_F_z_N": float(ds["fuselage.F_z"].values.max()),
+            "max_wetted_length_m": float(ds["fuselage.L_wet"].values.max())}

@@ -101,6 +101,9 @@ def _bench(args) -> int:
 
     if args.verify_grid:
         r = verify_grid_bench()
+    elif args.ditching_cosim:
+        from .bench import ditching_cosim_bench
+        r = ditching_cosim_bench()
     elif args.ditching:
         from .bench import ditching_bench, ditching_fmu_bench
         r = ditching_fmu_bench() if args.fmu else ditching_bench()
@@ -147,6 +150,8 @@ def main(argv=None) -> int:
     b.add_argument("--fmu", action="store_true", help="the standard case through the hull FMU in fmpy")
     b.add_argument("--verify-grid", action="store_true", help="the full 5 x 5 verification grid of the standard case")
     b.add_argument("--dofs", type=int, choices=(2, 3), default=2, help="2: heave-pitch; 3: heave-roll-pitch")
+    b.add_argument("--ditching-cosim", action="store_true", help="a 10 s ditching co-simulation: JSBSim Global 5000 "
+                   "and the fuselage FMU in fmpy")
     b.add_argument("--ditching", action="store_true", help="the seed's Table 6.4 fuselage case (prescribed and free; "
                    "with --fmu: through the Fuselage FMU in fmpy)")
     b.set_defaults(func=_bench)
