@@ -15,15 +15,18 @@ from planing.ditching import fuselage as F
 from planing.geometry import load_hull
 from planing.options import ModelOptions
 
-# a flat ditching of the Global 5000-class fuselage: 34 t, 2 deg (pitch held by the attitude hold),
-# 65 m/s, sinking at 6 m/s (the seed's Table 7.1 sink rate), lift 30 % of the weight: the heave added
-# mass reaches 41 t, more than the aircraft's 34 t.  Ns = 160: at 80 strips the wetting front's crossing
+# a flat ditching of the seed's fuselage (Fuselage23, its tail wetted: level 0) carrying a 20 t aircraft:
+# 2 deg (pitch held by the attitude hold), 65 m/s, sinking at 6 m/s (the seed's Table 7.1 sink rate),
+# lift 30 % of the weight: the heave added mass reaches 24 t, more than the aircraft's 20 t.  Ns = 160: at 80 strips the wetting front's crossing
 # of a strip aliases with the communication step (the peak load's error was then not monotone in it)
 TRIM, U0, SINK, H0, LIFT, DURATION, NS = math.radians(2.0), 65.0, 6.0, 1.8, 0.3, 1.2, 160
 
 
+MASS = 20000.0
+
+
 def _hull():
-    return load_hull("FuselageGlobal5000")
+    return replace(load_hull("Fuselage23"), mass=MASS)
 
 
 def _system(fmus, coupling, step):
@@ -37,7 +40,7 @@ def _system(fmus, coupling, step):
                         "parameters": {"mass": h.mass, "iyy": h.iyy, "lift": LIFT * W, "g": h.water.gravity, "h0": H0,
                                        "xG_dot0": U0, "zG_dot0": SINK, "theta0": TRIM, "coupling": coupling,
                                        "hold_pitch": True}},
-                       {"name": "fuselage", "fmu": "FuselageGlobal5000", "parameters": {"mode": "prescribed", "Ns": NS}}],
+                       {"name": "fuselage", "fmu": "Fuselage23", "parameters": {"mode": "prescribed", "Ns": NS}}],
         "connections": [{"from": "aircraft", "to": "fuselage", "variables": "motion.*"},
                         {"from": "fuselage", "to": "aircraft", "variables": "interface.*"}]})
 

@@ -123,7 +123,7 @@ description = "{description}"
 [geometry]
 kind = "fuselage"
 section_law = "circle"
-tail_separation_level = 0     # 0-4: the flow stays on the whole tail (seed Fig. 6.17-6.18 levels)
+tail_separation_level = {level}     # 0-4 (seed Fig. 6.17-6.18 levels){level_note}
 [geometry.stations]           # x m aft of the nose; radius m; bottom height m above the lowest line
 x             = [{x}]
 radius        = [{r}]
@@ -169,7 +169,10 @@ def fuselages():
              ky_bar=0.38, water="fresh",
              title="The seed's 1.5 m ditching-experiment model (ch. 7): Fuselage23 Froude-scaled by 1.5/23.33.",
              description="Seed ch. 7 experiment model: Fuselage23 at 1/15.55, 1.5 m, 9.3 kg (within the seed's 9-16 kg)"),
-        dict(name="FuselageGlobal5000", L=28.0, D=2.69, mass=34000.0, lcg_frac=0.53, ky_bar=0.38, water="sea",
+        dict(name="FuselageGlobal5000", L=28.0, D=2.69, mass=34000.0, lcg_frac=0.53, ky_bar=0.38, water="sea", level=4,
+             level_note="\n# level 4: the flow leaves the tail where the constant section ends, the seed's choice at a\n"
+                        "# forward speed (Figure 6.18, and ch. 7.4.2: attached at the lowest speed, separating as the\n"
+                        "# landing speed rises); this body is the flight-model co-simulation's, at ditching speeds",
              title="A fuselage of the Global 5000 class (public figures: 29.5 m overall, fuselage diameter about "
                    "2.69 m, maximum landing mass 35.65 t): 28 m fuselage, 34 t.",
              description="Global 5000-class fuselage: 28 m, D 2.69 m, 34 t (near the maximum landing mass)"),
@@ -185,7 +188,8 @@ def fuselages():
         txt = FUSELAGE.format(title=c["title"], name=c["name"], description=c["description"], nose=1.5,
                               tail_pct=34, r_tail=rt_end, sweep=math.degrees(math.atan((D - 2 * rt_end) / Lt)),
                               x=fmt(x), r=fmt(r), zb=fmt(zb), mass=c["mass"], lcg=c["lcg_frac"] * L, vcg=D / 2,
-                              ky=c["ky_bar"] * L / 2, acc=0.1 * L, water=water)
+                              ky=c["ky_bar"] * L / 2, acc=0.1 * L, water=water, level=c.get("level", 0),
+                              level_note=c.get("level_note", ": 0 keeps the whole tail wetted"))
         (ROOT / "models" / f"{c['name']}.toml").write_text(txt)
         print("wrote", f"models/{c['name']}.toml")
 
