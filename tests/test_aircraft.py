@@ -71,3 +71,16 @@ def test_the_ditching_figures_of_a_cosim_summary():
     assert f["peak_load_factor_g"] == pytest.approx(2.0) and f["peak_pitch_deg"] == pytest.approx(12.0)
     assert f["peak_Fz_N"] == pytest.approx(4e5) and f["time_to_stop_s"] == pytest.approx(3.30, abs=1e-9)
     assert f["stop_distance_m"] == pytest.approx(float(np.sum(u[1:331]) * 0.01), rel=1e-9)   # u <= 0.5 from t = 3.30 s
+
+
+def test_the_ditching_runs_in_libcosim_too(fmus, tmp_path):
+    """The same FMUs, unchanged, in DNV's libcosim: wetted, finite, and the first impact's peak load
+    beside the fmpy master's (libcosim's fixed-step exchange hands the motion over a step later)."""
+    from planing.cosim.osp import run_libcosim
+    lc = run_libcosim(_ditching(fmus, 0.01, 1.5), tmp_path)
+    fm = run_fmpy(_ditching(fmus, 0.01, 1.5))
+    assert lc["fuselage.L_wet"].values.max() > 3.0
+    assert all(np.all(np.isfinite(lc[k].values)) for k in lc.data_vars)
+    pl, pf = lc["fuselage.F_z"].values.max(), fm["fuselage.F_z"].values.max()
+    print(f"\nfirst impact peak F_z: fmpy {pf:.6g} N, libcosim {pl:.6g} N")
+    assert abs(pl - pf) / pf < 0.15

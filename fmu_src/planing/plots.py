@@ -232,3 +232,33 @@ def experiment(r: dict, path: Path, title: str = ""):
         if a is not ax[3]:
             a.legend(loc="upper left", fontsize=8)
     _save(fig, path, title)
+
+
+def ditching_cosim(ds, path: Path, title: str = ""):
+    """A ditching co-simulation (aircraft.* and fuselage.* records): the trajectory, pitch, vertical
+    load factor, the water's loads and the sectional (segment) loads recorded."""
+    t = ds.time.values
+    keys = {k.split(".", 1)[1]: k for k in ds.data_vars}
+    fig, ax = plt.subplots(5, 1, figsize=(9, 12), sharex=True)
+    ax[0].plot(t, -ds[keys["motion.zG"]].values, label="CG height (m)")
+    if "motion.xG_dot" in keys:
+        ax[0].plot(t, ds[keys["motion.xG_dot"]].values / 10.0, label="forward speed / 10 (m/s)")
+    ax[1].plot(t, np.degrees(ds[keys["motion.theta"]].values))
+    ax[1].set_ylabel("pitch (deg)")
+    ax[2].plot(t, ds[keys["load_factor"]].values)
+    ax[2].set_ylabel("load factor n_z")
+    for name in ("F_z", "F_x"):
+        k = next((v for v in ds.data_vars if v.endswith("." + name) and "interface" not in v), None)
+        if k:
+            ax[3].plot(t, ds[k].values / 1e3, label=k)
+    ax[3].set_ylabel("water load (kN)")
+    for k in ds.data_vars:
+        if ".segment.F[" in k:
+            ax[4].plot(t, ds[k].values / 1e3, lw=0.9, label=k.split(".", 1)[1])
+    ax[4].set_ylabel("segment load (kN)")
+    ax[4].set_xlabel("time (s)")
+    for a in ax:
+        a.grid(alpha=0.3)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(loc="upper right", fontsize=7)
+    _save(fig, path, title)

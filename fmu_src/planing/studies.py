@@ -267,7 +267,10 @@ def study_cosim(sc, out: Path) -> dict:
                          "final": {k: float(ds[k].values[-1]) for k in ds.data_vars},
                          "max": {k: float(np.nanmax(ds[k].values)) for k in ds.data_vars},
                          "min": {k: float(np.nanmin(ds[k].values)) for k in ds.data_vars}}
-        summary[name].update(ditching_figures(ds))
+        figures = ditching_figures(ds)
+        summary[name].update(figures)
+        if figures:
+            plots.ditching_cosim(ds, out / f"ditching_{name}.png", f"ditching co-simulation ({name})")
     first = summary.get("fmpy") or summary.get("libcosim") or {}
     for k in ("peak_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "time_to_stop_s", "stop_distance_m"):
         if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
