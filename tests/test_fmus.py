@@ -309,3 +309,19 @@ def test_prescribed_motion_refuses_to_start_without_a_forward_speed(fmus, params
     sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
     assert sl.get("motion.xG_dot") == 0.0
     sl.free()
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_every_fmu_documents_itself(fmus, name):
+    """A DefaultExperiment, the host it needs in its description and in resources/requirements.txt, a
+    description on every variable, and documentation/index.html with the variable table."""
+    with zipfile.ZipFile(fmus[name]) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+        doc = z.read("documentation/index.html").decode()
+        req = z.read("resources/requirements.txt").decode()
+    de = root.find("DefaultExperiment")
+    assert de is not None and float(de.get("stepSize")) > 0 and float(de.get("stopTime")) > 0
+    assert "CPython >= 3.11" in root.get("description") and "CPython >= 3.11" in req and "numba" in req
+    names = [sv.get("name") for sv in root.find("ModelVariables")]
+    assert all((sv.get("description") or "").strip() for sv in root.find("ModelVariables")), name
+    assert all(f"<td>{n}</td>" in doc.replace("&quot;", '"') for n in names[:20])

@@ -107,7 +107,8 @@ class IrregularSeaSlave(WaveSlave):
         self.spreading_s = 0.0
         self.param("string", "spectrum", "spectrum", choices=set(SPECTRA) | {"zarnick10"},
                    description="zarnick10 | pierson_moskowitz | bretschneider | ittc | jonswap")
-        self.param("real", "significant_height", "significant_height", unit="m", lo=0.0, lo_open=True)
+        self.param("real", "significant_height", "significant_height", unit="m", lo=0.0, lo_open=True,
+                   description="significant wave height H1/3")
         self.param("real", "peak_period", "peak_period", unit="s", lo=0.0, lo_open=True,
                    description="peak period (not used by the PM spectra, which follow from H1/3)")
         self.param("integer", "components", "components", lo=1, hi=NMAX_WAVES, description="number of components")
