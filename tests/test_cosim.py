@@ -169,3 +169,37 @@ def test_a_stale_project_fmu_is_rebuilt_and_a_foreign_one_left_alone(fmus, tmp_p
     ensure_fmus(sysm)
     assert built_from(stale) == "these sources"
     assert foreign.read_bytes() == before       # not this project's build: used as it is
+
+
+def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
+    """export_bundle: the FMUs copied in, sources by name, an OspModelDescription per FMU with its
+    variable groups, EndTime, ssd:Units; the SSD valid against the SSP 1.0 schema fmpy ships; the
+    folder, moved, runs in libcosim; system.ssp holds the SSD and the FMUs as resources."""
+    import shutil
+    import zipfile
+    from lxml import etree
+    from fmpy.ssp.ssd import validate_tree
+    from libcosimpy.CosimExecution import CosimExecution
+    from planing.cosim.osp import export_bundle
+    files = export_bundle(_system(fmus, stop=0.1), tmp_path / "osp")
+    validate_tree(etree.parse(str(files["ssd"])).getroot(), "SystemStructureDescription.xsd")   # raises if invalid
+    ssd = ET.parse(files["ssd"]).getroot()
+    d, c = "{http://ssp-standard.org/SSP1/SystemStructureDescription}", "{http://ssp-standard.org/SSP1/SystemStructureCommon}"
+    assert {u.get("name") for u in ssd.find(f"{d}Units")} >= {"m", "rad/s", "rad/m"}
+    assert [e.get("source") for e in ssd.find(f"{d}System/{d}Elements")] == ["RegularWave.fmu", "FridsmaB.fmu"]
+    osp = ET.parse(files["osp"]).getroot()
+    ns = "{http://opensimulationplatform.com/MSMI/OSPSystemStructure}"
+    assert osp.find(f"{ns}EndTime").text == "0.1"
+    md = ET.parse(tmp_path / "osp" / "FridsmaB_OspModelDescription.xml").getroot()
+    groups = {g.get("name"): len(g) for g in md[0]}
+    assert groups["wave_components"] == 1 + 5 * 64 and "water_force" in groups and "motion_linear_velocity" in groups
+    moved = tmp_path / "elsewhere" / "system"
+    shutil.copytree(tmp_path / "osp", moved)
+    shutil.rmtree(tmp_path / "osp")
+    ex = CosimExecution.from_osp_config_file(str(moved / "OspSystemStructure.xml"))
+    assert ex.num_slaves() == 2 and ex.step(5)
+    with zipfile.ZipFile(moved / "system.ssp") as z:
+        assert sorted(z.namelist()) == ["SystemStructure.ssd", "resources/FridsmaB.fmu", "resources/RegularWave.fmu"]
+        inner = ET.fromstring(z.read("SystemStructure.ssd"))
+        assert [e.get("source") for e in inner.find(f"{d}System/{d}Elements")] == ["resources/RegularWave.fmu",
+                                                                                      "resources/FridsmaB.fmu"]

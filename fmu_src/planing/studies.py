@@ -245,7 +245,7 @@ def peak_statistics(ds, encounter_period: float) -> dict:
 def study_cosim(sc, out: Path) -> dict:
     """Run a system of FMUs with the fmpy master and/or libcosim; export OSP and SSP files."""
     from .cosim.master import run_fmpy
-    from .cosim.osp import export_osp, export_ssd, run_libcosim
+    from .cosim.osp import export_bundle, run_libcosim
     system = sc.system
     summary = {"kind": "cosim", "step_s": system.step, "stop_time_s": system.stop_time,
                "components": {c.name: {"fmu": c.fmu, "parameters": c.parameters} for c in system.components},
@@ -253,12 +253,10 @@ def study_cosim(sc, out: Path) -> dict:
     runs = {}
     if sc.master in ("fmpy", "both"):
         runs["fmpy"] = run_fmpy(system)
+    bundle = export_bundle(system, out / "osp")     # self-contained: the FMUs copied in, movable
     if sc.master in ("libcosim", "both"):
-        runs["libcosim"] = run_libcosim(system, out / "osp")
-    else:
-        export_osp(system, out / "osp")
-    summary["files"]["osp"] = str(out / "osp" / "OspSystemStructure.xml")
-    summary["files"]["ssd"] = str(export_ssd(system, out / "osp"))
+        runs["libcosim"] = run_libcosim(system, out / "libcosim")
+    summary["files"].update({k: str(v) for k, v in bundle.items()})
     for name, ds in runs.items():
         stem = out / ("time_history" if len(runs) == 1 else f"time_history_{name}")
         write_dataset(ds, stem)

@@ -2,6 +2,11 @@
 OspSystemStructure.xml and as an SSP 1.0 SystemStructure.ssd, and run it in libcosim
 (libcosimpy) from the exported OSP file.
 
+:func:`export_bundle` makes an output folder self-contained: the FMUs copied next to the two
+files (sources relative to the folder, so that it can be moved), an ``<FMU>_OspModelDescription.xml``
+per FMU with its variable groups, and a ``system.ssp`` archive (SystemStructure.ssd with the FMUs
+under resources/).
+
 libcosim's fixedStep algorithm is a Jacobi scheme; the components here are coupled one way
 (sea -> hull, motion -> hull), so it gives the same results as the fmpy master's Gauss-Seidel
 up to the one-step delay of the sources' outputs, which are constant (wave components) or
@@ -10,6 +15,7 @@ known in advance.
 from __future__ import annotations
 
 import os
+import tempfile
 import time as _time
 from pathlib import Path
 from xml.etree import ElementTree as ET
@@ -49,8 +55,8 @@ def _value_element(parent, typ, value, ns=""):
     ET.SubElement(parent, f"{ns}{tag}", value=str(value))
 
 
-def export_osp(system: System, out_dir: Path) -> Path:
-    """Write out_dir/OspSystemStructure.xml (FMU sources as paths relative to out_dir)."""
+def export_osp(system: System, out_dir: Path, sources: dict | None = None) -> Path:
+    """Write out_dir/OspSystemStructure.xml (FMU sources as paths relative to out_dir, or as given)."""
     ensure_fmus(system)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -58,11 +64,12 @@ def export_osp(system: System, out_dir: Path) -> Path:
     ET.register_namespace("", OSP_NS)
     root = ET.Element(f"{{{OSP_NS}}}OspSystemStructure", version="0.1")
     ET.SubElement(root, f"{{{OSP_NS}}}StartTime").text = "0.0"
+    ET.SubElement(root, f"{{{OSP_NS}}}EndTime").text = repr(system.stop_time)
     ET.SubElement(root, f"{{{OSP_NS}}}BaseStepSize").text = repr(system.step)
     ET.SubElement(root, f"{{{OSP_NS}}}Algorithm").text = "fixedStep"
     sims = ET.SubElement(root, f"{{{OSP_NS}}}Simulators")
     for c in system.components:
-        src = os.path.relpath(system.fmu_path(c).resolve(), out_dir.resolve())
+        src = (sources or {}).get(c.name) or os.path.relpath(system.fmu_path(c).resolve(), out_dir.resolve())
         s = ET.SubElement(sims, f"{{{OSP_NS}}}Simulator", name=c.name, source=src, stepSize=repr(system.step))
         if c.parameters:
             iv = ET.SubElement(s, f"{{{OSP_NS}}}InitialValues")
@@ -80,9 +87,9 @@ def export_osp(system: System, out_dir: Path) -> Path:
     return path
 
 
-def export_ssd(system: System, out_dir: Path) -> Path:
+def export_ssd(system: System, out_dir: Path, sources: dict | None = None) -> Path:
     """Write out_dir/SystemStructure.ssd (SSP 1.0): components, connectors, connections,
-    parameter values as ssv bindings, the default experiment."""
+    parameter values as ssv bindings, the units used (ssd:Units), the default experiment."""
     ensure_fmus(system)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -98,8 +105,11 @@ def export_ssd(system: System, out_dir: Path) -> Path:
     for src, a, dst, b, typ in conns:
         used.setdefault(src, {})[a] = ("output", typ)
         used.setdefault(dst, {})[b] = ("input", typ)
+    units = {}
     for comp in system.components:
-        src = os.path.relpath(system.fmu_path(comp).resolve(), out_dir.resolve())
+        src = (sources or {}).get(comp.name) or os.path.relpath(system.fmu_path(comp).resolve(), out_dir.resolve())
+        md = read_model_description(str(system.fmu_path(comp)))
+        units.update({u.name: u for u in md.unitDefinitions})
         ce = ET.SubElement(elements, f"{d}Component", name=comp.name, source=src,
                            type="application/x-fmu-sharedlibrary")
         cn = ET.SubElement(ce, f"{d}Connectors")
@@ -118,11 +128,105 @@ def export_ssd(system: System, out_dir: Path) -> Path:
     ce = ET.SubElement(sysel, f"{d}Connections")
     for src, a, dst, b, _ in conns:
         ET.SubElement(ce, f"{d}Connection", startElement=src, startConnector=a, endElement=dst, endConnector=b)
+    used_units = sorted({vars_[c][n].unit for c, names in used.items() for n in names if vars_[c][n].unit})
+    if used_units:    # the SSD's own unit definitions (SSP 1.0, 5.5), from the FMUs' (SI base exponents)
+        ue = ET.SubElement(root, f"{d}Units")
+        for name in used_units:
+            u = ET.SubElement(ue, f"{c_}Unit", name=name)
+            bu = units[name].baseUnit if name in units else None
+            attrs = {}
+            if bu is not None:
+                for k in ("kg", "m", "s", "A", "K", "mol", "cd", "rad"):
+                    v = getattr(bu, k, 0)
+                    if v:
+                        attrs[k] = str(v)
+            ET.SubElement(u, f"{c_}BaseUnit", attrs)
     ET.SubElement(root, f"{d}DefaultExperiment", startTime="0.0", stopTime=repr(system.stop_time))
     ET.indent(root)
     path = out_dir / "SystemStructure.ssd"
     ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
     return path
+
+
+# OSP interface types of the variable groups (OspModelDescription 1.0.0): which variables of an FMU
+# form a linear or angular mechanical port or a generic group
+OSP_MD_NS = "https://open-simulation-platform.com/OspModelDescription/1.0.0"
+
+
+def _variable_groups(names: list[str]) -> list[tuple[str, str, list[tuple[str, list[str]]]]]:
+    """(group type, group name, [(member type, [variables])]) of an FMU's variables."""
+    groups = []
+    waves = [n for n in names if n.startswith("wave.")]
+    if waves:
+        groups.append(("Generic", "wave_components", [("", waves)]))
+    motion = [n for n in names if n.startswith("motion.")]
+    lin = [n for n in motion if n.split(".")[1] in ("xG_dot", "zG_dot")]
+    ang = [n for n in motion if n.split(".")[1] == "theta_dot"]
+    if lin:
+        groups.append(("LinearVelocity", "motion_linear_velocity", [("", lin)]))
+    if ang:
+        groups.append(("AngularVelocity", "motion_angular_velocity", [("", ang)]))
+    if motion:
+        groups.append(("Generic", "motion", [("", motion)]))
+    forces = [n for n in names if n in ("F_x", "F_z", "interface.F_x", "interface.F_z")]
+    moments = [n for n in names if n in ("M_y", "interface.M_y")]
+    if forces:
+        groups.append(("Force", "water_force", [("", forces)]))
+    if moments:
+        groups.append(("Torque", "water_moment", [("", moments)]))
+    iface = [n for n in names if n.startswith("interface.")]
+    if iface:
+        groups.append(("Generic", "interface", [("", iface)]))
+    return groups
+
+
+def export_osp_model_description(fmu: Path, dest: Path) -> Path:
+    """<dest>/<FMU>_OspModelDescription.xml: the FMU's variable groups (wave components, motion,
+    the water's force and moment, the coupling interface)."""
+    md = read_model_description(str(fmu))
+    names = [v.name for v in md.modelVariables]
+    ET.register_namespace("", OSP_MD_NS)
+    n = f"{{{OSP_MD_NS}}}"
+    root = ET.Element(f"{n}OspModelDescription", version="1.0")
+    vg = ET.SubElement(root, f"{n}VariableGroups")
+    for gtype, gname, members in _variable_groups(names):
+        g = ET.SubElement(vg, f"{n}{gtype}", name=gname)
+        for _, variables in members:
+            for v in variables:
+                ET.SubElement(g, f"{n}Variable", ref=v)
+    ET.indent(root)
+    path = Path(dest) / f"{Path(fmu).stem}_OspModelDescription.xml"
+    ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
+    return path
+
+
+def export_bundle(system: System, out_dir: Path) -> dict:
+    """A self-contained, movable co-simulation folder: the FMUs copied into out_dir, the OSP and SSD
+    files referring to them by name, an OspModelDescription per FMU, and out_dir/system.ssp (the
+    SSD with the FMUs as resources/<name>.fmu).  Returns the paths written."""
+    import shutil
+    import zipfile
+    ensure_fmus(system)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    sources, files = {}, {}
+    for c in system.components:
+        src = system.fmu_path(c)
+        dst = out_dir / src.name
+        if src.resolve() != dst.resolve():
+            shutil.copy2(src, dst)
+        sources[c.name] = dst.name
+        export_osp_model_description(dst, out_dir)
+    files["osp"] = export_osp(system, out_dir, sources)
+    files["ssd"] = export_ssd(system, out_dir, sources)
+    with tempfile.TemporaryDirectory() as d:
+        inner = export_ssd(system, Path(d), {c: f"resources/{s}" for c, s in sources.items()})
+        files["ssp"] = out_dir / "system.ssp"
+        with zipfile.ZipFile(files["ssp"], "w", zipfile.ZIP_DEFLATED) as z:
+            z.write(inner, "SystemStructure.ssd")
+            for s_ in sorted(set(sources.values())):
+                z.write(out_dir / s_, f"resources/{s_}")
+    return files
 
 
 def run_libcosim(system: System, work_dir: Path) -> xr.Dataset:
