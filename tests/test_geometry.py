@@ -23,9 +23,10 @@ def test_model_loads_and_samples(name):
     h = load_hull(name)
     for ns in (10, 80, 201):
         st = h.stations(ns)
-        assert st["x"][0] == 0.0 and st["x"][-1] == pytest.approx(h.length)
+        # the strips run from the aft end (a fuselage's tail-separation line) to the bow
+        assert st["x"][0] == h.strips_from and st["x"][-1] == pytest.approx(h.length)
         assert np.all(np.diff(st["x"]) > 0)
-        assert st["weight"].sum() == pytest.approx(h.length)
+        assert st["weight"].sum() == pytest.approx(h.length - h.strips_from)
         if h.is_fuselage:     # circular sections: radius, and the section's height its diameter
             assert np.all(st["radius"] >= 0) and st["radius"].max() == pytest.approx(h.beam / 2, rel=1e-6)
             assert np.allclose(st["depth"], 2 * st["radius"]) and np.all(st["half_beam"] == st["radius"])
