@@ -196,32 +196,34 @@ def replace_duration(motion, duration: float):
     return replace(motion, duration=duration)
 
 
+def _timed_fmpy(fmus: list[str], system: dict, stop: float, warm: float):
+    """Build the FMUs into a temporary folder, run the system (a cosim table without step limits)
+    once to ``warm`` s (loading, compile caches), then to ``stop`` s timed: (dataset, wall s)."""
+    from .cosim.master import run_fmpy
+    from .cosim.system import system_from_dict
+    from .fmus.build import build_all
+    with tempfile.TemporaryDirectory() as d:
+        build_all(d, only=fmus)
+        run_fmpy(system_from_dict(dict(system, stop_time=warm, fmu_dir=d)))
+        t0 = time.perf_counter()
+        ds = run_fmpy(system_from_dict(dict(system, stop_time=stop, fmu_dir=d)))
+        return ds, time.perf_counter() - t0
+
+
 def ditching_fmu_bench(step: float = 0.001, stop: float = 2.5) -> dict:
     """The Table 6.4 case through the FMUs in the fmpy master: PrescribedMotion -> Fuselage23
     (prescribed, Ns = 100), communication step 1 ms, the loads recorded every step.  The FMUs are
     built first (not timed)."""
     import math
-    from .cosim.master import run_fmpy
-    from .cosim.system import system_from_dict
-    from .fmus.build import build_all
-    with tempfile.TemporaryDirectory() as d:
-        build_all(d, only=["Fuselage23", "PrescribedMotion"])
-
-        def system(t_end):
-            return system_from_dict({
-                "step": step, "stop_time": t_end, "fmu_dir": d,
-                "record": ["fuselage.F_z", "fuselage.F_x", "fuselage.M_y", "fuselage.L_wet"] +
-                          [f"fuselage.segment.F[{k}]" for k in range(1, 10)],
-                "components": [{"name": "drive", "fmu": "PrescribedMotion",
-                                "parameters": {"kind": "constant_acceleration", "zG0": -4.0, "zG_ddot0": 2.0,
-                                               "theta0": math.radians(10.0), "xG_dot": 50.0}},
-                               {"name": "fuselage", "fmu": "Fuselage23", "parameters": {"mode": "prescribed",
-                                                                                        "Ns": 100}}],
-                "connections": [{"from": "drive", "to": "fuselage", "variables": "motion.*"}]})
-        run_fmpy(system(10 * step))             # warm-up: load, compile caches
-        t0 = time.perf_counter()
-        ds = run_fmpy(system(stop))
-        wall = time.perf_counter() - t0
+    ds, wall = _timed_fmpy(["Fuselage23", "PrescribedMotion"], {
+        "step": step,
+        "record": ["fuselage.F_z", "fuselage.F_x", "fuselage.M_y", "fuselage.L_wet"] +
+                  [f"fuselage.segment.F[{k}]" for k in range(1, 10)],
+        "components": [{"name": "drive", "fmu": "PrescribedMotion",
+                        "parameters": {"kind": "constant_acceleration", "zG0": -4.0, "zG_ddot0": 2.0,
+                                       "theta0": math.radians(10.0), "xG_dot": 50.0}},
+                       {"name": "fuselage", "fmu": "Fuselage23", "parameters": {"mode": "prescribed", "Ns": 100}}],
+        "connections": [{"from": "drive", "to": "fuselage", "variables": "motion.*"}]}, stop, 10 * step)
     return {"case": "Fuselage23, seed Table 6.4, PrescribedMotion -> Fuselage23 in the fmpy master",
             "Ns": 100, "step_s": step, "simulated_s": stop, "records": int(ds.time.size), "wall_s": round(wall, 3),
             "real_time_factor": round(stop / wall, 2)}
@@ -230,31 +232,19 @@ def ditching_fmu_bench(step: float = 0.001, stop: float = 2.5) -> dict:
 def ditching_cosim_bench(stop: float = 10.0, step: float = 0.01) -> dict:
     """A 10 s ditching co-simulation: the JSBSim Global 5000 (Aircraft FMU, 1 kHz inside) and the
     FuselageGlobal5000 FMU (prescribed, Ns = 100) in the fmpy master, communication step 10 ms.
-    The approach (60 m/s, 8 deg, 1.5 deg path from 3 m) touches down, skips and flies on for the 10 s
-    (the scenario's 50 m/s approach leaves the model's pitch limit at 6.9 s).  The FMUs are built and
-    loaded first (not timed)."""
+    The approach of scenarios/ditching_global5000.toml (50 m/s, 8 deg, a 2 deg path from 3 m, flaps
+    full, idle) touches down and stays on the water for the 10 s.  The FMUs are built and loaded first
+    (not timed)."""
     import math
-    from .cosim.master import run_fmpy
-    from .cosim.system import system_from_dict
-    from .fmus.build import build_all
-    with tempfile.TemporaryDirectory() as d:
-        build_all(d, only=["Aircraft", "FuselageGlobal5000"])
-
-        def system(t_end):
-            return system_from_dict({
-                "step": step, "stop_time": t_end, "fmu_dir": d,
-                "record": ["aircraft.motion.zG", "aircraft.load_factor", "fuselage.F_z", "fuselage.L_wet"],
-                "components": [{"name": "aircraft", "fmu": "Aircraft",
-                                "parameters": {"altitude0": 3.0, "airspeed0": 60.0, "gamma0": math.radians(-1.5),
-                                               "theta0": math.radians(8.0), "theta_hold": math.radians(8.0)}},
-                               {"name": "fuselage", "fmu": "FuselageGlobal5000",
-                                "parameters": {"mode": "prescribed", "Ns": 100}}],
-                "connections": [{"from": "aircraft", "to": "fuselage", "variables": "motion.*"},
-                                {"from": "fuselage", "to": "aircraft", "variables": "interface.*"}]})
-        run_fmpy(system(0.1))
-        t0 = time.perf_counter()
-        ds = run_fmpy(system(stop))
-        wall = time.perf_counter() - t0
+    ds, wall = _timed_fmpy(["Aircraft", "FuselageGlobal5000"], {
+        "step": step, "record": ["aircraft.motion.zG", "aircraft.load_factor", "fuselage.F_z", "fuselage.L_wet"],
+        "components": [{"name": "aircraft", "fmu": "Aircraft",
+                        "parameters": {"altitude0": 3.0, "airspeed0": 50.0, "gamma0": math.radians(-2.0),
+                                       "theta0": math.radians(8.0), "theta_hold": math.radians(8.0), "flaps": 1.0,
+                                       "throttle": 0.0}},
+                       {"name": "fuselage", "fmu": "FuselageGlobal5000", "parameters": {"mode": "prescribed", "Ns": 100}}],
+        "connections": [{"from": "aircraft", "to": "fuselage", "variables": "motion.*"},
+                        {"from": "fuselage", "to": "aircraft", "variables": "interface.*"}]}, stop, 0.1)
     return {"case": "JSBSim global5000 <-> FuselageGlobal5000 in the fmpy master", "simulated_s": stop, "step_s": step,
             "wall_s": round(wall, 3), "real_time_factor": round(stop / wall, 2),
             "peak_F_z_N": float(ds["fuselage.F_z"].values.max()),

@@ -17,13 +17,12 @@ import math
 import numpy as np
 
 from ..constants import PITCH_LIMIT
-from ..cosim.coupling import COUPLINGS, INTERFACE, interface_solve
+from ..cosim.coupling import COUPLINGS, interface_solve
 from ..flight.jsbsim_model import FT, JSBSimAircraft
-from .base import PlaningSlave
-from .rigid_aircraft import MOTION
+from .rigid_aircraft import AircraftSideSlave
 
 
-class AircraftSlave(PlaningSlave):
+class AircraftSlave(AircraftSideSlave):
     """A JSBSim aircraft ditching: the flight model beside the fuselage FMU."""
 
     def __init__(self, **kwargs):
@@ -46,7 +45,6 @@ class AircraftSlave(PlaningSlave):
         self.coupling = "added_mass"
         self.ac: JSBSimAircraft | None = None
         self.time = 0.0
-        self.v = {name: 0.0 for name, _ in INTERFACE}
         self.qdd = np.zeros(3)
         P = self.param
         P("string", "aircraft", "aircraft", description="a JSBSim aircraft (its installed definitions: global5000, "
@@ -66,12 +64,7 @@ class AircraftSlave(PlaningSlave):
         P("real", "rate", "rate", unit="Hz", lo=60.0, hi=20000.0, description="JSBSim's rate inside a communication step")
         P("string", "coupling", "coupling", choices=set(COUPLINGS),
           description="added_mass (solve (M + A) q_ddot = Q_other + Q_rest) | explicit (apply the total loads)")
-        for name, unit in INTERFACE:
-            self.declare("real", f"interface.{name}", "input", unit=unit, getter=lambda name=name: self.v[name],
-                         setter=lambda x, name=name: self._set(name, x), description=f"the fuselage's {name}")
-        for j, (name, unit) in enumerate(MOTION):
-            self.declare("real", f"motion.{name}", "output", unit=unit, getter=lambda j=j: self._motion(j),
-                         description=f"the aircraft's CG: {name} (z down)")
+        self.declare_interface("the aircraft's CG:")
         self.declare("real", "load_factor", "output", unit="1", getter=lambda: self._prop("accelerations/Nz"),
                      description="vertical load factor n_z (1 in level flight)")
         self.declare("real", "airspeed", "output", unit="m/s", getter=lambda: self._prop("velocities/vt-fps") * FT,
@@ -81,10 +74,6 @@ class AircraftSlave(PlaningSlave):
         self.declare("real", "phi", "output", unit="rad", getter=lambda: self._prop("attitude/phi-rad"), description="roll")
         self.declare("real", "elevator", "output", unit="1", getter=lambda: self._prop("fcs/elevator-cmd-norm"),
                      description="elevator command")
-
-    def _set(self, name, x):
-        if self._check(f"interface.{name}", x, "real"):
-            self.v[name] = float(x)
 
     def _prop(self, p):
         return float(self.ac.fdm[p]) if self.ac is not None else 0.0

@@ -25,7 +25,28 @@ MOTION = [("xG", "m"), ("zG", "m"), ("theta", "rad"), ("xG_dot", "m/s"), ("zG_do
           ("xG_ddot", "m/s2"), ("zG_ddot", "m/s2"), ("theta_ddot", "rad/s2")]
 
 
-class RigidAircraftSlave(PlaningSlave):
+class AircraftSideSlave(PlaningSlave):
+    """The base of an aircraft-side FMU: the fuselage's ``interface.*`` as inputs, the CG's
+    ``motion.*`` as outputs (a subclass gives ``_motion(j)``, j an index of MOTION)."""
+
+    def declare_interface(self, whose: str):
+        self.v = {name: 0.0 for name, _ in INTERFACE}
+        for name, unit in INTERFACE:
+            self.declare("real", f"interface.{name}", "input", unit=unit, getter=lambda name=name: self.v[name],
+                         setter=lambda x, name=name: self._set(name, x), description=f"the fuselage's {name}")
+        for j, (name, unit) in enumerate(MOTION):
+            self.declare("real", f"motion.{name}", "output", unit=unit, getter=lambda j=j: self._motion(j),
+                         description=f"{whose} {name} (z down)")
+
+    def _set(self, name, x):
+        if self._check(f"interface.{name}", x, "real"):
+            self.v[name] = float(x)
+
+    def _motion(self, j):  # pragma: no cover - abstract
+        raise NotImplementedError
+
+
+class RigidAircraftSlave(AircraftSideSlave):
     """A rigid aircraft (surge, heave, pitch) with constant lift and thrust, coupled to a fuselage FMU."""
 
     def __init__(self, **kwargs):
@@ -46,7 +67,6 @@ class RigidAircraftSlave(PlaningSlave):
         self.q = np.zeros(3)
         self.qd = np.zeros(3)
         self.qdd = np.zeros(3)
-        self.v = {name: 0.0 for name, _ in INTERFACE}
         P = self.param
         P("real", "mass", "mass", unit="kg", lo=0.0, lo_open=True, description="aircraft mass")
         P("real", "iyy", "iyy", unit="kg.m2", lo=0.0, lo_open=True, description="pitch inertia about the CG")
@@ -61,12 +81,7 @@ class RigidAircraftSlave(PlaningSlave):
           description="added_mass (solve (M + A) q_ddot = Q_other + Q_rest) | explicit (apply the total loads)")
         P("boolean", "hold_pitch", "hold_pitch", description="a pitch-attitude hold: the pitch stays theta0 (the "
           "water's pitch moment is reacted by the hold)")
-        for name, unit in INTERFACE:
-            self.declare("real", f"interface.{name}", "input", unit=unit, getter=lambda name=name: self.v[name],
-                         setter=lambda x, name=name: self._set(name, x), description=f"the fuselage's {name}")
-        for j, (name, unit) in enumerate(MOTION):
-            self.declare("real", f"motion.{name}", "output", unit=unit, getter=lambda j=j: self._motion(j),
-                         description=f"the aircraft's {name} (z down)")
+        self.declare_interface("the aircraft's")
         self.declare("real", "h", "output", unit="m", getter=lambda: -float(self.q[1]),
                      description="CG height above the calm water")
         self.declare("real", "load_factor", "output", unit="1", getter=lambda: 1.0 - float(self.qdd[1]) / self.g,
@@ -74,10 +89,6 @@ class RigidAircraftSlave(PlaningSlave):
         self.declare("real", "water.F_z", "output", unit="N", getter=lambda: -float(self._Qw[1]),
                      description="the water's vertical force the aircraft applied in the last step, up +")
         self._Qw = np.zeros(3)
-
-    def _set(self, name, x):
-        if self._check(f"interface.{name}", x, "real"):
-            self.v[name] = float(x)
 
     def _motion(self, j):
         return float(np.concatenate([self.q, self.qd, self.qdd])[j])
