@@ -325,3 +325,25 @@ def test_every_fmu_documents_itself(fmus, name):
     names = [sv.get("name") for sv in root.find("ModelVariables")]
     assert all((sv.get("description") or "").strip() for sv in root.find("ModelVariables")), name
     assert all(f"<td>{n}</td>" in doc.replace("&quot;", '"') for n in names[:20])
+
+
+@pytest.mark.parametrize("name,params,out", [
+    ("RegularWave", {"height": 0.05, "wavelength": 3.0}, "eta_probe"),
+    ("IrregularSea", {"significant_height": 0.05}, "eta_probe"),
+    ("PrescribedMotion", {"kind": "constant_acceleration", "zG_ddot0": 2.0, "xG_dot": 3.0}, "motion.zG"),
+    ("RigidAircraft", {"h0": 5.0}, "motion.zG"),
+])
+def test_stateless_and_simple_fmus_roll_back(fmus, name, params, out):
+    """The generators and the rigid aircraft get, set and serialise their state (a master can roll
+    back a whole system): set back, the same steps give the same outputs."""
+    sl = Slave(fmus[name], "rb", **params).init()
+    for k in range(3):
+        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+    st = sl.s.getFMUstate()
+    data = sl.s.serializeFMUstate(st)
+    sl.s.doStep(currentCommunicationPoint=0.03, communicationStepSize=0.02)
+    after = sl.get(out)
+    sl.s.setFMUstate(sl.s.deSerializeFMUstate(data))
+    sl.s.doStep(currentCommunicationPoint=0.03, communicationStepSize=0.02)
+    assert sl.get(out) == after and after != 0.0
+    sl.free()

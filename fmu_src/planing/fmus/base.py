@@ -69,7 +69,13 @@ def wave_inputs(a, omega, k, phase, heading) -> dict:
 
 
 class PlaningSlave(Fmi2Slave):
-    """Base of the project's slaves.  Subclasses call :meth:`declare` for every variable."""
+    """Base of the project's slaves.  Subclasses call :meth:`declare` for every variable.
+
+    ``STATE`` names the attributes that make a slave's run state (time, a rigid body's motion);
+    get/set FMU state copies them, serialisation writes them as JSON (rollback-capable masters can
+    then roll back a whole system).  A slave with a richer state overrides the two methods."""
+
+    STATE: tuple = ()
 
     author = "planing contributors"
     license = "MIT"
@@ -167,3 +173,48 @@ class PlaningSlave(Fmi2Slave):
         """Log why the step is refused and return False (the host sees fmi2Discard)."""
         self.log(f"{self.instance_name}: step discarded: {why}", Fmi2Status.discard)
         return False
+
+
+    # --- state: deep copies, serialisable -------------------------------------------------------------
+    def _get_fmu_state(self):
+        import copy
+        return {a: copy.deepcopy(getattr(self, a)) for a in self.STATE}
+
+    def _set_fmu_state(self, state):
+        import copy
+        import numpy as np
+        bad = not isinstance(state, dict) or "__bad__" in state or set(state) != set(self.STATE)
+        if not bad:
+            for a in self.STATE:
+                now = getattr(self, a)
+                if isinstance(now, np.ndarray) and np.shape(state[a]) != now.shape:
+                    bad = True
+        if bad:
+            why = state.get("__bad__", "other variables") if isinstance(state, dict) else "not a state"
+            self.fault = f"a state that is not this FMU's was set: {why}"
+            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
+            return
+        for a in self.STATE:
+            now = getattr(self, a)
+            setattr(self, a, np.array(state[a], dtype=float) if isinstance(now, np.ndarray) else copy.deepcopy(state[a]))
+
+    @staticmethod
+    def _fmu_state_to_bytes(state):
+        import json
+        import numpy as np
+
+        def plain(v):
+            if isinstance(v, np.ndarray):
+                return v.tolist()
+            if isinstance(v, dict):
+                return {k: plain(x) for k, x in v.items()}
+            return v
+        return json.dumps(plain(state)).encode()
+
+    @staticmethod
+    def _fmu_state_from_bytes(data):
+        import json
+        try:
+            return json.loads(bytes(data).decode())
+        except (ValueError, UnicodeDecodeError, TypeError):
+            return {"__bad__": "a serialised state that is not this FMU's (not its JSON)"}

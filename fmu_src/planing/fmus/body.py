@@ -18,7 +18,6 @@ A subclass provides the body: ``make_model()`` (a :class:`planing.dynamics.model
 """
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -392,20 +391,3 @@ class BodySlave(PlaningSlave):
             self.fault = f"a state that is not this FMU's was set: {e}"
             self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
         self._waves_dirty = self._dirty = self._inputs_dirty = self._sections_dirty = True
-
-    @staticmethod
-    def _fmu_state_to_bytes(state):
-        def plain(v):
-            if isinstance(v, np.ndarray):
-                return v.tolist()
-            if isinstance(v, dict):
-                return {k: plain(x) for k, x in v.items()}
-            return v
-        return json.dumps(plain(state)).encode()
-
-    @staticmethod
-    def _fmu_state_from_bytes(data):
-        try:
-            return json.loads(bytes(data).decode())
-        except (ValueError, UnicodeDecodeError, TypeError):
-            return {"__bad__": "a serialised state that is not this FMU's (not its JSON)"}

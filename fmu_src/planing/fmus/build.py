@@ -333,8 +333,10 @@ def build_all(dest: Path | str = "build/fmus", *, sections: int = 9, only: list[
     for name, (module, base, doc) in OTHERS.items():
         if only and name not in only:
             continue
+        import importlib
+        cls = getattr(importlib.import_module(f"{__package__}.{module}"), base)
         out.append(build_one(name, _script(OTHER_SCRIPT, name=name, module=module, base=base, doc=doc), [], dest,
-                             handle_state=False))
+                             handle_state=bool(cls.STATE)))     # (JSBSim's state is not copied: Aircraft)
     return out
 
 

@@ -57,6 +57,8 @@ def read_motion_table(path: Path) -> dict[str, np.ndarray]:
 class PrescribedMotionSlave(PlaningSlave):
     """Prescribed rigid-body motion (heave, pitch, forward speed) and its derivatives."""
 
+    STATE = ("time",)
+
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.description = "Prescribed motion: drops, steady, or a smoothed table; outputs motion.* for a body FMU"

@@ -49,6 +49,8 @@ class AircraftSideSlave(PlaningSlave):
 class RigidAircraftSlave(AircraftSideSlave):
     """A rigid aircraft (surge, heave, pitch) with constant lift and thrust, coupled to a fuselage FMU."""
 
+    STATE = ("time", "q", "qd", "qdd", "v", "_Qw")
+
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.description = "Rigid aircraft with constant lift and thrust: the aircraft side of a ditching co-simulation"
