@@ -347,3 +347,12 @@ def test_stateless_and_simple_fmus_roll_back(fmus, name, params, out):
     sl.s.doStep(currentCommunicationPoint=0.03, communicationStepSize=0.02)
     assert sl.get(out) == after and after != 0.0
     sl.free()
+
+
+def test_steps_taken_is_an_integer_counting_the_internal_steps(fmus):
+    sl = Slave(fmus["FridsmaB"], "steps", dt=0.002).init()
+    assert sl.v["steps_taken"].type == "Integer"
+    for k in range(3):
+        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+    assert sl.s.getInteger([sl.v["steps_taken"].valueReference])[0] == 15    # (the kernel's load at init is not counted)
+    sl.free()

@@ -262,7 +262,7 @@ def _run_libcosim(system: System, work_dir: Path):
         comp, _, var = full.partition(".")
         if comp not in vars_ or var not in vars_[comp]:
             raise CosimError(f"cosim.record: {full!r} is not a variable of the system")
-        plan.append((index[comp], vars_[comp][var].reference, full))
+        plan.append((index[comp], vars_[comp][var].reference, full, int(vars_[comp][var].type)))
     n = int(round(system.stop_time / system.step))
     data = np.full((n, len(plan)), np.nan)
     step_ns = int(round(system.step * 1e9))
@@ -271,13 +271,13 @@ def _run_libcosim(system: System, work_dir: Path):
     for k in range(n):
         if not ex.step(1):
             break
-        for j, (si, vr, _) in enumerate(plan):
-            data[k, j] = obs.last_real_values(si, [vr])[0]
+        for j, (si, vr, _, typ) in enumerate(plan):     # (type 1: an Integer, as steps_taken)
+            data[k, j] = (obs.last_integer_values if typ == 1 else obs.last_real_values)(si, [vr])[0]
         done = k + 1
     wall = _time.perf_counter() - t0
     times = np.arange(1, done + 1) * system.step   # libcosim reports after each step
     ds = xr.Dataset(coords={"time": ("time", times, {"units": "s"})})
-    for j, (_, _, full) in enumerate(plan):
+    for j, (_, _, full, _) in enumerate(plan):
         ds[full] = ("time", data[:done, j])
     ds.attrs.update({"master": "libcosim", "algorithm": "fixedStep", "step_s": system.step, "wall_s": wall,
                      "step_ns": step_ns})

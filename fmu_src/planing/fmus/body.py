@@ -155,8 +155,8 @@ class BodySlave(PlaningSlave):
             self._fast_out[len(self.vars) - 1] = (name, scale)
         self.declare("real", "heave", "output", unit="m", getter=lambda: -self._out("zG"),
                      description="CG height above the calm-water plane")
-        self.declare("real", "steps_taken", "output",
-                     getter=lambda: float(self.marcher.steps_taken if self.marcher else 0),
+        self.declare("integer", "steps_taken", "output",
+                     getter=lambda: int(self.marcher.steps_taken if self.marcher else 0),
                      description="integrator steps taken so far (sub-steps of rkm/rkf45 with a tolerance)")
         self.declare("real", "Q_z", "output", unit="N", getter=lambda: self._extra("Q_z"),
                      description="generalised hydrodynamic+hydrostatic+friction force, heave, + down")
