@@ -84,3 +84,17 @@ def test_the_ditching_runs_in_libcosim_too(fmus, tmp_path):
     pl, pf = lc["fuselage.F_z"].values.max(), fm["fuselage.F_z"].values.max()
     print(f"\nfirst impact peak F_z: fmpy {pf:.6g} N, libcosim {pl:.6g} N")
     assert abs(pl - pf) / pf < 0.15
+
+
+@pytest.mark.parametrize("fmu,params,step,needle", [
+    ("Aircraft", {"altitude0": -1.0}, 0.01, "altitude0 = -1.0 refused"),          # a start under the water
+    ("Aircraft", {}, 0.2, "communication step 0.2"),                               # longer than the exchange holds
+    ("RigidAircraft", {}, 0.1, "communication step 0.1"),
+    ("Aircraft", {"coupling": "implicit"}, 0.01, "coupling = 'implicit' refused"),
+])
+def test_bad_aircraft_input_is_refused_with_the_reason(fmus, fmu, params, step, needle):
+    sl = Slave(fmus[fmu], "bad", **params).init()
+    with pytest.raises(FMICallException):
+        sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=step)
+    assert any(needle in m for _, _, m in sl.log), sl.log
+    sl.free()

@@ -92,8 +92,9 @@ class AircraftSlave(AircraftSideSlave):
         self.initialise(build)
 
     def do_step(self, current_time, step_size):
-        if self.blocked():
-            return self.discard(self.blocked())
+        why = self.step_refused(current_time, step_size)
+        if why:
+            return self.discard(why)
         ac = self.ac
         n = max(1, int(round(step_size * self.rate)))
         ac.fdm.set_dt(step_size / n)

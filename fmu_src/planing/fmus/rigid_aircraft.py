@@ -25,9 +25,25 @@ MOTION = [("xG", "m"), ("zG", "m"), ("theta", "rad"), ("xG_dot", "m/s"), ("zG_do
           ("xG_ddot", "m/s2"), ("zG_ddot", "m/s2"), ("theta_ddot", "rad/s2")]
 
 
+# The longest communication step an aircraft-side FMU takes: the water's force without the
+# added-mass term depends on the motion's velocity (m_a_dot V, the cross-flow drag) and lags one
+# step; that exchange is stable while h < 2 (M + A) / c with c = d(force)/dV ~ 2 (dm_a/dh) V:
+# about 0.1 s at a 6 m/s sink on a 2.7 m fuselage carrying 34 t.  50 ms keeps a factor 2.
+MAX_STEP = 0.05
+
+
 class AircraftSideSlave(PlaningSlave):
     """The base of an aircraft-side FMU: the fuselage's ``interface.*`` as inputs, the CG's
     ``motion.*`` as outputs (a subclass gives ``_motion(j)``, j an index of MOTION)."""
+
+    def step_refused(self, current_time, step_size) -> str:
+        """Why a communication step cannot be taken ('' when it can)."""
+        if self.blocked():
+            return self.blocked()
+        if not (math.isfinite(step_size) and 0.0 < step_size <= MAX_STEP):
+            return (f"communication step {step_size!r} s: the water-aircraft exchange holds steps in (0, {MAX_STEP}] s "
+                    "(the velocity-dependent water force lags a step: planing.cosim.coupling)")
+        return ""
 
     def declare_interface(self, whose: str):
         self.v = {name: 0.0 for name, _ in INTERFACE}
@@ -108,8 +124,9 @@ class RigidAircraftSlave(AircraftSideSlave):
         return interface_solve(M, Q_other, self.v, self.coupling, (True, True, not self.hold_pitch))
 
     def do_step(self, current_time, step_size):
-        if self.blocked():
-            return self.discard(self.blocked())
+        why = self.step_refused(current_time, step_size)
+        if why:
+            return self.discard(why)
         qdd, Qw = self._accelerations()
         if not np.all(np.isfinite(qdd)):
             return self.discard(f"t = {current_time:.6g} s: the interface gives non-finite accelerations")
