@@ -7,6 +7,7 @@ cache (first run on a new machine) and once with the cache filled (every later r
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import subprocess
 import sys
 import tempfile
@@ -83,6 +84,26 @@ def main(duration: float = 100.0, dofs: int = 2) -> dict:
     return res
 
 
+FMU_COLD = r"""
+import sys, time
+t0 = time.perf_counter()
+from fmpy import simulate_fmu
+simulate_fmu(sys.argv[1], stop_time=0.05, output_interval=0.01)
+print(time.perf_counter() - t0)
+"""
+
+
+def _fmu_cold(fmu: str, cache_dir: str) -> float:
+    """Wall time of a fresh process unpacking the FMU, instantiating, initialising (the kernel's
+    load or compile happens there) and taking five steps, with XDG_CACHE_HOME = cache_dir."""
+    env = dict(os.environ, XDG_CACHE_HOME=cache_dir)
+    env.pop("NUMBA_CACHE_DIR", None)
+    r = subprocess.run([sys.executable, "-c", FMU_COLD, fmu], capture_output=True, text=True, env=env, timeout=900)
+    if r.returncode != 0:
+        raise RuntimeError(f"cold FMU run failed: {r.stderr[-500:]}")
+    return float(r.stdout.strip().splitlines()[-1])
+
+
 def fmu_bench(duration: float = 100.0, step: float = 0.01) -> dict:
     """The standard case through the hull FMU in the fmpy master (communication step 0.01 s)
     against the same run natively; the difference per communication step is the FMU overhead."""
@@ -120,6 +141,12 @@ def fmu_bench(duration: float = 100.0, step: float = 0.01) -> dict:
                 if best is None or ds.attrs["wall_s"] < best[0]:
                     best = (ds.attrs["wall_s"], setup)
             out[key] = {"wall_s": best[0], "setup_s": best[1]}
+        # cold start of a fresh unpack (fmpy's simulate_fmu unpacks into a new folder each time), in
+        # fresh processes: with an empty compile cache (a new machine), then with the cache it wrote
+        with tempfile.TemporaryDirectory() as cache:
+            fmu = str(Path(d) / "FridsmaB.fmu")
+            res["cold_start_empty_cache_s"] = _fmu_cold(fmu, cache)
+            res["cold_start_fresh_unpack_cached_s"] = _fmu_cold(fmu, cache)
     model = Model(h, 80, h.design_speed, w, ModelOptions(ramp_time=2.0))
     y0 = running_attitude(model).state(model)
     n = int(round(duration / 0.002))
