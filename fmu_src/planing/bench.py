@@ -199,6 +199,7 @@ def ditching_bench(ns: int = 100) -> dict:
     submerged at 2.6 s); and a free ditching (surge and heave integrated, pitch held) of the same
     fuselage at 50 m/s, 4 m/s sink, from 0.5 m, 1 s at dt = 0.5 ms (RK4).  Wall times after a warm-up."""
     import math
+    from dataclasses import replace
     from .ditching import fuselage as F
     from .geometry import load_hull
     from .options import ModelOptions
@@ -209,18 +210,13 @@ def ditching_bench(ns: int = 100) -> dict:
     out = {"case": "Fuselage23, seed Table 6.4", "Ns": ns}
     for key, mo, dt, rdt in (("prescribed", presc, 0.001, 0.001), ("free", free, 0.0005, 0.01)):
         model = F.ditching_model(hull, ns, opts, mo)
-        F.run_ditching(model, replace_duration(mo, 0.01), dt, rdt)        # warm-up (compile, caches)
+        F.run_ditching(model, replace(mo, duration=0.01), dt, rdt)        # warm-up (compile, caches)
         t0 = time.perf_counter()
         r = F.run_ditching(model, mo, dt, rdt)
         wall = time.perf_counter() - t0
         out[key] = {"simulated_s": mo.duration, "dt_s": dt, "record_dt_s": rdt, "records": int(r.rows.shape[0]),
                     "wall_s": round(wall, 4), "real_time_factor": round(mo.duration / wall, 2)}
     return out
-
-
-def replace_duration(motion, duration: float):
-    from dataclasses import replace
-    return replace(motion, duration=duration)
 
 
 def _timed_fmpy(fmus: list[str], system: dict, stop: float, warm: float):

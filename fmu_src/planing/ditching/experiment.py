@@ -180,29 +180,6 @@ def process(signals: dict, rig: Rig, envelope_window: float = 0.005, smooth: flo
         }}
 
 
-def synthetic_run(rig: Rig, F_h, t, friction: float, noise: dict, seed: int = 1) -> dict:
-    """Signals of a rig drop with a known answer (tests, the README's example): the fall of post and
-    model under gravity, a constant friction and the hydrodynamic force F_h(t) (N, up +),
-    ``(m + M) a = (m + M) g - F_f - F_h``; the load cell ``T = m g - F_f - m a`` (7.2); noise:
-    ``spikes`` (m, downward string-pot spikes, their rate per s in ``spike_rate``), ``acc`` (m/s^2
-    white), ``hum`` (m/s^2 at ``hum_hz``: the carriage's motor), ``load`` (N white)."""
-    rng = np.random.default_rng(seed)
-    dt = t[1] - t[0]
-    mt = rig.model_mass + rig.post_mass
-    a = rig.g - (friction + F_h) / mt
-    v = np.concatenate([[0.0], np.cumsum(0.5 * (a[1:] + a[:-1]) * dt)])
-    x = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * dt)])
-    T = rig.post_mass * rig.g - friction - rig.post_mass * a
-    spikes = np.zeros_like(t)
-    hits = rng.random(t.size) < noise.get("spike_rate", 200.0) * dt
-    spikes[hits] = -rng.uniform(0.2, 1.0, hits.sum()) * noise.get("spikes", 0.0)
-    acc = (a + rng.normal(0.0, noise.get("acc", 0.0), t.size)
-           + noise.get("hum", 0.0) * np.sin(2 * math.pi * noise.get("hum_hz", 300.0) * t))
-    return {"time_s": t, "displacement_m": x + spikes, "acceleration_mps2": acc,
-            "load_cell_N": T + rng.normal(0.0, noise.get("load", 0.0), t.size),
-            "truth": {"acceleration_mps2": a, "displacement_m": x, "velocity_mps": v, "F_h_N": F_h}}
-
-
 def write_outputs(r: dict, out: Path, title: str = "") -> dict:
     """experiment.csv (the processed signals), fft.csv, summary.json's figures, experiment.png."""
     import json

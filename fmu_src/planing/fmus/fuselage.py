@@ -104,16 +104,16 @@ class FuselageSlave(BodySlave):
             raise DefinitionError(f"h0 = {self.h0!r}: the fuselage starts fully submerged; start with the CG higher")
         return y
 
-    def forward_speed(self) -> float:      # (surge is a state: the base reads xG from it)
-        return float(self.marcher.y[self.layout.index("xG_dot")])
+    def _refresh(self):
+        super()._refresh()
+        self._segments_dirty = True      # new outputs: the segment loads follow them when read
 
     def _segment(self, k):
         if self._dirty:
             self._refresh()
-            self._segments_dirty = True
         if self.model is None:
             return 0.0
-        if self._sections_dirty or self._segments_dirty:
+        if self._segments_dirty:         # once per new state or inputs, not once per segment read
             m = self.model
             if self.mode == "free":
                 y = self.marcher.y
@@ -124,7 +124,6 @@ class FuselageSlave(BodySlave):
             if all(math.isfinite(v) for v in vals):      # else they stay at the last good point
                 self.segments[:] = vals
             self._segments_dirty = False
-            self._sections_dirty = True                 # (the sectional-force outputs re-evaluate)
         return float(self.segments[k])
 
     def _interface(self, name):
