@@ -33,13 +33,14 @@ def test_the_pitch_hold_in_flight(fmus):
     sl.free()
 
 
-def _ditching(fmus, step, stop):
+def _ditching(fmus, step, stop, **aircraft):
     return system_from_dict({
         "step": step, "stop_time": stop, "fmu_dir": str(fmus["Aircraft"].parent),
-        "record": ["aircraft.motion.zG", "aircraft.load_factor", "fuselage.F_z", "fuselage.L_wet"],
+        "record": ["aircraft.motion.zG", "aircraft.motion.xG_dot", "aircraft.load_factor", "aircraft.thrust",
+                   "aircraft.contact_time", "fuselage.F_z", "fuselage.L_wet"],
         "components": [{"name": "aircraft", "fmu": "Aircraft",
                         "parameters": {"altitude0": 3.0, "airspeed0": 50.0, "gamma0": math.radians(-2.0),
-                                       "theta0": math.radians(8.0), "theta_hold": math.radians(8.0)}},
+                                       "theta0": math.radians(8.0), "theta_hold": math.radians(8.0), **aircraft}},
                        {"name": "fuselage", "fmu": "FuselageGlobal5000", "parameters": {"mode": "prescribed", "Ns": 100}}],
         "connections": [{"from": "aircraft", "to": "fuselage", "variables": "motion.*"},
                         {"from": "fuselage", "to": "aircraft", "variables": "interface.*"}]})
@@ -58,19 +59,58 @@ def test_a_global5000_ditching_with_the_fuselage(fmus):
     assert abs(pa - pb) / pb < 0.05
 
 
+def test_the_engines_are_cut_off_at_the_first_water_contact(fmus):
+    """engines_off_at_contact (the ditching procedure): the contact is seen at the start of the
+    step after the first wetted record (the fuselage's loads reach the aircraft then), and the
+    thrust then spools down; without it the thrust stays."""
+    on, off = (run_fmpy(_ditching(fmus, 0.01, 3.0, throttle=0.3, engines_off_at_contact=cut)) for cut in (False, True))
+    wet = np.flatnonzero(off["fuselage.F_z"].values > 0.0)[0]
+    t_contact = off["aircraft.contact_time"].values[-1]
+    assert t_contact == pytest.approx(off.time.values[wet], abs=1e-12)
+    assert np.all(off["aircraft.contact_time"].values[: wet + 1] == -1.0)
+    T_on, T_off = on["aircraft.thrust"].values, off["aircraft.thrust"].values
+    assert T_off[wet - 1] == pytest.approx(T_on[wet - 1], rel=1e-9) and T_on[wet - 1] > 5e3
+    assert T_off[-1] < 0.05 * T_off[wet - 1] and T_on[-1] > 5e3
+
+
+def test_the_aircraft_sides_output_their_start_motion_in_the_initialisation(fmus):
+    """Before exitInitializationMode the motion outputs are the start parameters' (a host that
+    propagates values in the initialisation, libcosim, hands them to the fuselage)."""
+    a = Slave(fmus["Aircraft"], "init", altitude0=7.0, airspeed0=60.0, gamma0=-0.05, theta0=0.1)
+    a.s.enterInitializationMode()
+    want = {"motion.zG": -7.0, "motion.theta": 0.1, "motion.xG_dot": 60.0 * math.cos(0.05),
+            "motion.zG_dot": 60.0 * math.sin(0.05), "motion.theta_dot": 0.0}
+    assert {k: a.get(k) for k in want} == pytest.approx(want, abs=1e-12)
+    a.s.exitInitializationMode()
+    assert {k: a.get(k) for k in want} == pytest.approx(want, abs=1e-6)    # JSBSim's initial conditions
+    a.free()
+    r = Slave(fmus["RigidAircraft"], "init", h0=4.0, xG_dot0=55.0, zG_dot0=2.0, theta0=0.12)
+    r.s.enterInitializationMode()
+    assert [r.get(k) for k in ("motion.zG", "motion.xG_dot", "motion.zG_dot", "motion.theta")] == \
+        pytest.approx([-4.0, 55.0, 2.0, 0.12], abs=1e-15)
+    r.free()
+
+
 def test_the_ditching_figures_of_a_cosim_summary():
     import xarray as xr
     from planing.studies import ditching_figures
     t = np.linspace(0.0, 4.0, 401)
     u = np.maximum(50.0 - 15.0 * t, 0.0)
-    ds = xr.Dataset({"aircraft.motion.xG_dot": ("time", u), "aircraft.motion.xG": ("time", np.cumsum(u) * 0.01),
+    x = np.cumsum(u) * 0.01
+    fz = np.where(t >= 0.5, 1e5 * t, 0.0)           # the touchdown at t = 0.5 s
+    ds = xr.Dataset({"aircraft.motion.xG_dot": ("time", u), "aircraft.motion.xG": ("time", x),
                      "aircraft.load_factor": ("time", 1.0 + np.exp(-((t - 1.0) / 0.1) ** 2)),
-                     "aircraft.motion.theta": ("time", np.radians(8.0 + t)), "fuselage.F_z": ("time", 1e5 * t)},
+                     "aircraft.motion.theta": ("time", np.radians(8.0 + t)), "fuselage.F_z": ("time", fz)},
                     coords={"time": t})
     f = ditching_figures(ds)
-    assert f["peak_load_factor_g"] == pytest.approx(2.0) and f["peak_pitch_deg"] == pytest.approx(12.0)
-    assert f["peak_Fz_N"] == pytest.approx(4e5) and f["time_to_stop_s"] == pytest.approx(3.30, abs=1e-9)
-    assert f["stop_distance_m"] == pytest.approx(float(np.sum(u[1:331]) * 0.01), rel=1e-9)   # u <= 0.5 from t = 3.30 s
+    # u <= 0.5 from t = 3.30 s: the peaks up to it, time and distance from the touchdown
+    assert f["peak_load_factor_g"] == pytest.approx(2.0) and f["peak_pitch_deg"] == pytest.approx(11.30)
+    assert f["peak_Fz_N"] == pytest.approx(3.3e5) and f["time_to_stop_s"] == pytest.approx(2.80, abs=1e-9)
+    assert f["touchdown_time_s"] == pytest.approx(0.5) and f["touchdown_speed_mps"] == pytest.approx(42.5)
+    assert f["stop_distance_m"] == pytest.approx(float(x[330] - x[50]), rel=1e-12)
+    g = ditching_figures(ds, stop_speed=20.0)        # u <= 20 from t = 2.0 s
+    assert g["time_to_stop_s"] == pytest.approx(1.5, abs=1e-9) and g["stop_speed_mps"] == 20.0
+    assert ditching_figures(ds.isel(time=slice(0, 200)))["time_to_stop_s"] is None
 
 
 def test_the_ditching_runs_in_libcosim_too(fmus, tmp_path):
@@ -79,6 +119,10 @@ def test_the_ditching_runs_in_libcosim_too(fmus, tmp_path):
     from planing.cosim.osp import run_libcosim
     lc = run_libcosim(_ditching(fmus, 0.01, 1.5), tmp_path)
     fm = run_fmpy(_ditching(fmus, 0.01, 1.5))
+    # before the touchdown the two masters fly the same aircraft (libcosim records from t = h)
+    dry = np.flatnonzero(fm["fuselage.F_z"].values > 0.0)[0] - 1
+    np.testing.assert_allclose(lc["aircraft.motion.zG"].values[: dry], fm["aircraft.motion.zG"].values[1: dry + 1],
+                               rtol=0, atol=1e-12)
     assert lc["fuselage.L_wet"].values.max() > 3.0
     assert all(np.all(np.isfinite(lc[k].values)) for k in lc.data_vars)
     pl, pf = lc["fuselage.F_z"].values.max(), fm["fuselage.F_z"].values.max()

@@ -106,3 +106,30 @@ def test_table_6_4_native_fmpy_and_libcosim_agree(fmus, tmp_path):
         scale = np.max(np.abs(native[b].values))
         assert np.max(np.abs(lc[a].values[ok] - native[b].values[j[ok]])) <= 1e-9 * scale, a
     assert native.F_z.values.max() > 1e5 and native.L_wet.values.max() > 10.0    # not a dry run
+
+
+def test_a_cosim_leaving_the_models_validity_keeps_its_record_and_says_why(fmus, tmp_path):
+    """The Table 6.4 motion run on to 3 s puts the fuselage under water at about 2.6 s: each master's
+    run stops there, its record up to the last good point is written and summarised with the
+    reason, and the refusal is raised (planing run's exit 3)."""
+    import json
+    import xarray as xr
+    from planing.cosim.master import CosimError
+    from planing.scenario import scenario_from_dict
+    from planing.studies import run_scenario
+    sysd = _table_6_4_system(fmus, 3.0)
+    d = {"scenario": {"kind": "cosim"},
+         "cosim": {"step": 0.01, "stop_time": 3.0, "master": "both", "fmu_dir": str(sysd.fmu_dir),
+                   "record": sysd.record,
+                   "components": [{"name": c.name, "fmu": c.fmu, "parameters": c.parameters} for c in sysd.components],
+                   "connections": [{"from": "drive", "to": "fuselage", "variables": "motion.*"}]}}
+    with pytest.raises(CosimError, match="fully submerged"):
+        run_scenario(scenario_from_dict(d), tmp_path)
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert "fully submerged" in s["fmpy"]["stopped"] and "fully submerged" in s["stopped"]
+    assert "libcosim stopped" in s["libcosim"]["stopped"]
+    for m in ("fmpy", "libcosim"):
+        assert 2.5 < s[m]["stopped_at_s"] < 2.7, m
+        ds = xr.load_dataset(tmp_path / f"time_history_{m}.nc")
+        assert ds.time.values[-1] == pytest.approx(s[m]["stopped_at_s"])
+        assert all(np.all(np.isfinite(ds[k].values)) for k in ds.data_vars) and ds["fuselage.F_z"].values.max() > 1e5

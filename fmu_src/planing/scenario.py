@@ -12,7 +12,8 @@ Schema (every table optional except [scenario]; unknown keys are refused, naming
             periods (20), settle_periods (5)
 [calm]      v_over_sqrtL (list) or speeds (list, m/s), porpoising (true), porpoising_duration (30 s)
 [run]       duration (s) of a single regular / irregular run, settle (s, irregular statistics start)
-[cosim]     kind = "cosim": a system of FMUs (planing.cosim.system), master = "fmpy" | "libcosim" | "both"
+[cosim]     kind = "cosim": a system of FMUs (planing.cosim.system), master = "fmpy" | "libcosim" | "both",
+            stop_speed (m/s, 0.5: a ditching's stop, the forward speed at or below which it counts as stopped)
 [verify]    kind = "verify" (planing verify): ns, dt (lists), integrator, step (communication, 0.01 s),
             duration (100 s), steady_after (s), target_rmse (1e-3), integrators (comparison study),
             integrator_ns (80), merson_tolerance (0: no variable-step Merson run)
@@ -39,7 +40,8 @@ ALLOWED = {
     "rao": {"wavelengths_over_length", "height_over_beam", "height", "periods", "settle_periods", "headings_deg"},
     "calm": {"v_over_sqrtL", "speeds", "porpoising", "porpoising_duration"},
     "run": {"duration", "settle", "seeds"},
-    "cosim": {"step", "stop_time", "algorithm", "fmu_dir", "record", "components", "connections", "master"},
+    "cosim": {"step", "stop_time", "algorithm", "fmu_dir", "record", "components", "connections", "master",
+              "stop_speed"},
     "verify": {"ns", "dt", "integrator", "step", "duration", "steady_after", "ramp_time", "target_rmse",
                "integrators", "integrator_ns", "merson_tolerance"},
     "motion": None,      # kind = "ditching": planing.ditching.fuselage.MOTION_KEYS (checked there)
@@ -278,6 +280,7 @@ class CosimScenario:
     path: Path | None
     system: object
     master: str          # "fmpy" | "libcosim" | "both"
+    stop_speed: float = 0.5      # m/s: a ditching counts as stopped at or below this forward speed
     kind: str = "cosim"
 
 
@@ -289,8 +292,11 @@ def cosim_scenario(d: dict, path: Path | None) -> CosimScenario:
     c = dict(d.get("cosim", {}))
     master = c.pop("master", "fmpy")
     require(master in ("fmpy", "libcosim", "both"), "cosim.master", master, "one of ['both', 'fmpy', 'libcosim']")
+    stop_speed = c.pop("stop_speed", 0.5)
+    require(isinstance(stop_speed, (int, float)) and not isinstance(stop_speed, bool) and math.isfinite(stop_speed)
+            and stop_speed > 0, "cosim.stop_speed", stop_speed, "a number > 0 m/s")
     base = path.parent.parent if path is not None else None   # scenarios/x.toml -> project root
-    return CosimScenario(d, path, system_from_dict(c, base), master)
+    return CosimScenario(d, path, system_from_dict(c, base), master, float(stop_speed))
 
 
 def load_scenario(path: str | Path) -> Scenario:

@@ -243,57 +243,87 @@ def peak_statistics(ds, encounter_period: float) -> dict:
 
 
 def study_cosim(sc, out: Path) -> dict:
-    """Run a system of FMUs with the fmpy master and/or libcosim; export OSP and SSP files."""
-    from .cosim.master import run_fmpy
+    """Run a system of FMUs with the fmpy master and/or libcosim; export OSP and SSP files.  A
+    component that refuses a step (a motion outside its model's validity) ends that master's run:
+    the record up to the last good communication point is written and summarised with the reason
+    (``stopped``), then the refusal is raised (the command line's exit 3)."""
+    from .cosim.master import CosimError, run_fmpy
     from .cosim.osp import export_bundle, run_libcosim
     system = sc.system
     summary = {"kind": "cosim", "step_s": system.step, "stop_time_s": system.stop_time,
                "components": {c.name: {"fmu": c.fmu, "parameters": c.parameters} for c in system.components},
                "files": {}}
-    runs = {}
+    runs, stops = {}, {}
+
+    def attempt(name, run):
+        try:
+            runs[name] = run()
+        except CosimError as e:
+            if getattr(e, "dataset", None) is None or e.dataset.sizes["time"] < 2:
+                raise
+            runs[name], stops[name] = e.dataset, e
+
     if sc.master in ("fmpy", "both"):
-        runs["fmpy"] = run_fmpy(system)
+        attempt("fmpy", lambda: run_fmpy(system))
     bundle = export_bundle(system, out / "osp")     # self-contained: the FMUs copied in, movable
     if sc.master in ("libcosim", "both"):
-        runs["libcosim"] = run_libcosim(system, out / "libcosim")
+        attempt("libcosim", lambda: run_libcosim(system, out / "libcosim"))
     summary["files"].update({k: str(v) for k, v in bundle.items()})
     for name, ds in runs.items():
         stem = out / ("time_history" if len(runs) == 1 else f"time_history_{name}")
         write_dataset(ds, stem)
         plots.records(ds, stem.with_suffix(".png"), f"co-simulation ({name})")
-        summary[name] = {"wall_s": ds.attrs["wall_s"],
+        summary[name] = {"wall_s": ds.attrs.get("wall_s"),
                          "final": {k: float(ds[k].values[-1]) for k in ds.data_vars},
                          "max": {k: float(np.nanmax(ds[k].values)) for k in ds.data_vars},
                          "min": {k: float(np.nanmin(ds[k].values)) for k in ds.data_vars}}
-        figures = ditching_figures(ds)
+        if name in stops:
+            summary[name]["stopped"] = str(stops[name])
+            summary[name]["stopped_at_s"] = float(ds.time.values[-1])
+        figures = ditching_figures(ds, sc.stop_speed)
         summary[name].update(figures)
         if figures:
             plots.ditching_cosim(ds, out / f"ditching_{name}.png", f"ditching co-simulation ({name})")
     first = summary.get("fmpy") or summary.get("libcosim") or {}
-    for k in ("peak_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "time_to_stop_s", "stop_distance_m"):
+    for k in ("peak_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "touchdown_time_s", "touchdown_speed_mps",
+              "stop_speed_mps", "time_to_stop_s", "stop_distance_m", "stopped"):
         if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
             summary[k] = first[k]
+    if stops:
+        (out / "summary.json").write_text(json.dumps(strict_json(summary), indent=2, allow_nan=False))
+        raise next(iter(stops.values()))
     return summary
 
 
 def ditching_figures(ds, stop_speed: float = 0.5) -> dict:
     """The figures of a ditching co-simulation, from the recorded aircraft.* and fuselage.* variables
-    (empty when they were not recorded): peak load factor, peak pitch, peak vertical water load, and
-    the time and distance to stop (forward speed <= stop_speed; null when not reached)."""
+    (empty when they were not recorded).
+
+    The touchdown is the first record with a water load (a fuselage's F_z > 0; the first record when
+    none was recorded); the stop, the first record after it with the forward speed at or below
+    ``stop_speed``.  ``time_to_stop_s`` and ``stop_distance_m`` count from the touchdown (null when the
+    run ends before the stop).  The peaks (load factor, pitch, vertical water load) are taken up to the
+    stop: after it the aircraft floats, outside the strip theory's high-speed validity."""
     keys = {k.split(".", 1)[1]: k for k in ds.data_vars}
     if not {"load_factor", "motion.theta", "motion.xG_dot", "motion.xG"} <= set(keys):
         return {}
     t = ds.time.values
     u = ds[keys["motion.xG_dot"]].values
-    out = {"peak_load_factor_g": float(np.nanmax(ds[keys["load_factor"]].values)),
-           "peak_pitch_deg": float(np.degrees(np.nanmax(ds[keys["motion.theta"]].values)))}
-    fz = [k for k in ds.data_vars if k.endswith(".F_z") and not k.startswith("aircraft")]
-    if fz:
-        out["peak_Fz_N"] = float(np.nanmax(ds[fz[0]].values))
-    stopped = np.flatnonzero(u <= stop_speed)
     x = ds[keys["motion.xG"]].values
-    out["time_to_stop_s"] = float(t[stopped[0]] - t[0]) if stopped.size else None
-    out["stop_distance_m"] = float(x[stopped[0]] - x[0]) if stopped.size else None
+    fz = [k for k in ds.data_vars if k.endswith(".F_z") and not k.startswith("aircraft")]
+    wet = np.flatnonzero(ds[fz[0]].values > 0.0) if fz else np.array([0])
+    i0 = int(wet[0]) if wet.size else None
+    stopped = np.flatnonzero(u[i0:] <= stop_speed) + i0 if i0 is not None else np.array([], int)
+    end = int(stopped[0]) + 1 if stopped.size else len(t)
+    out = {"peak_load_factor_g": float(np.nanmax(ds[keys["load_factor"]].values[:end])),
+           "peak_pitch_deg": float(np.degrees(np.nanmax(ds[keys["motion.theta"]].values[:end])))}
+    if fz:
+        out["peak_Fz_N"] = float(np.nanmax(ds[fz[0]].values[:end]))
+    out["touchdown_time_s"] = float(t[i0]) if i0 is not None else None
+    out["touchdown_speed_mps"] = float(u[i0]) if i0 is not None else None
+    out["stop_speed_mps"] = float(stop_speed)
+    out["time_to_stop_s"] = float(t[stopped[0]] - t[i0]) if stopped.size else None
+    out["stop_distance_m"] = float(x[stopped[0]] - x[i0]) if stopped.size else None
     return out
 
 

@@ -142,11 +142,9 @@ class JSBSimAircraft:
         if not f.run_ic():
             raise DefinitionError(f"aircraft {name!r}: JSBSim refused the initial conditions")
         f["propulsion/set-running"] = -1
-        for i in range(8):
-            try:
-                f[f"fcs/throttle-cmd-norm[{i}]"] = throttle
-            except Exception:
-                break
+        self.n_engines = f.get_propulsion().get_num_engines()
+        for i in range(self.n_engines):
+            f[f"fcs/throttle-cmd-norm[{i}]"] = throttle
         f["fcs/flap-cmd-norm"] = flaps
         f["gear/gear-cmd-norm"] = 0.0
         self.x = 0.0

@@ -9,6 +9,11 @@ A pitch-attitude hold for the flare (the recommended ditching technique: the low
 nose up about 8-12 deg, a low sink rate): ``pitch_hold`` drives the elevator by a PID on the
 pitch error, ``delta_e = k_p e + k_i int(e) + k_d q``, e = theta - theta_hold (saturated at +-1,
 the integral held while saturated; JSBSim's positive elevator is trailing edge down).
+
+At the first water contact (the fuselage's interface reports a wetted added mass or a load) the
+engines are cut off (``engines_off_at_contact``): the ditching procedure's "at touchdown, engine
+masters off" (e.g. the Airbus A320 QRH ditching procedure); an idle jet engine keeps a few kN of
+thrust that would push the floating aircraft on indefinitely.
 """
 from __future__ import annotations
 
@@ -18,7 +23,7 @@ import numpy as np
 
 from ..constants import PITCH_LIMIT
 from ..cosim.coupling import COUPLINGS, interface_solve
-from ..flight.jsbsim_model import FT, JSBSimAircraft
+from ..flight.jsbsim_model import FT, LBF, JSBSimAircraft
 from .rigid_aircraft import AircraftSideSlave
 
 
@@ -43,6 +48,8 @@ class AircraftSlave(AircraftSideSlave):
         self._int = 0.0
         self.rate = 1000.0
         self.coupling = "added_mass"
+        self.engines_off_at_contact = True
+        self.contact_time = -1.0
         self.ac: JSBSimAircraft | None = None
         self.time = 0.0
         self.qdd = np.zeros(3)
@@ -64,6 +71,8 @@ class AircraftSlave(AircraftSideSlave):
         P("real", "rate", "rate", unit="Hz", lo=60.0, hi=20000.0, description="JSBSim's rate inside a communication step")
         P("string", "coupling", "coupling", choices=set(COUPLINGS),
           description="added_mass (solve (M + A) q_ddot = Q_other + Q_rest) | explicit (apply the total loads)")
+        P("boolean", "engines_off_at_contact", "engines_off_at_contact",
+          description="cut the engines off at the first water contact (the ditching procedure)")
         self.declare_interface("the aircraft's CG:")
         self.declare("real", "load_factor", "output", unit="1", getter=lambda: self._prop("accelerations/Nz"),
                      description="vertical load factor n_z (1 in level flight)")
@@ -72,15 +81,27 @@ class AircraftSlave(AircraftSideSlave):
         self.declare("real", "altitude", "output", unit="m", getter=lambda: self._prop("position/h-sl-ft") * FT,
                      description="the CG's height above the calm water")
         self.declare("real", "phi", "output", unit="rad", getter=lambda: self._prop("attitude/phi-rad"), description="roll")
+        self.declare("real", "thrust", "output", unit="N", getter=self._thrust,
+                     description="the engines' total thrust")
+        self.declare("real", "contact_time", "output", unit="s", getter=lambda: self.contact_time,
+                     description="the time of the first water contact (-1 before it)")
         self.declare("real", "elevator", "output", unit="1", getter=lambda: self._prop("fcs/elevator-cmd-norm"),
                      description="elevator command")
+
+    def _thrust(self):
+        if self.ac is None:
+            return 0.0
+        f = self.ac.fdm
+        return sum(float(f[f"propulsion/engine[{i}]/thrust-lbs"]) for i in range(self.ac.n_engines)) * LBF
 
     def _prop(self, p):
         return float(self.ac.fdm[p]) if self.ac is not None else 0.0
 
     def _motion(self, j):
-        if self.ac is None:
-            return 0.0
+        if self.ac is None:     # the start parameters' motion (JSBSim's initial conditions)
+            v = self.airspeed0
+            return float(self.start_motion(self.altitude0, v * math.cos(self.gamma0), -v * math.sin(self.gamma0),
+                                           self.theta0)[j])
         return float(np.concatenate([self.ac.state(), self.qdd])[j])
 
     def exit_initialization_mode(self):
@@ -99,7 +120,13 @@ class AircraftSlave(AircraftSideSlave):
         n = max(1, int(round(step_size * self.rate)))
         ac.fdm.set_dt(step_size / n)
         try:
-            for _ in range(n):
+            for k in range(n):
+                if self.contact_time < 0.0 and (self.v["A_zz"] > 0.0 or self.v["F_z"] != 0.0):
+                    self.contact_time = current_time + k * (step_size / n)
+                    if self.engines_off_at_contact:
+                        ac.fdm["propulsion/cutoff_cmd"] = 1
+                    self.log(f"{self.instance_name}: t = {self.contact_time:.6g} s: water contact"
+                             + (", engines cut off" if self.engines_off_at_contact else ""))
                 if self.pitch_hold:
                     f = ac.fdm
                     err = f["attitude/theta-rad"] - self.theta_hold

@@ -61,6 +61,13 @@ class AircraftSideSlave(PlaningSlave):
     def _motion(self, j):  # pragma: no cover - abstract
         raise NotImplementedError
 
+    @staticmethod
+    def start_motion(h0: float, xG_dot0: float, zG_dot0: float, theta0: float) -> np.ndarray:
+        """The ``motion.*`` of the start parameters, read before the initialisation has built the
+        aircraft: a host that propagates values in the initialisation mode (libcosim) hands these to
+        the fuselage, which computes its first loads from them (not from a CG at the water, at rest)."""
+        return np.array([0.0, -h0, theta0, xG_dot0, zG_dot0, 0.0, 0.0, 0.0, 0.0])
+
 
 class RigidAircraftSlave(AircraftSideSlave):
     """A rigid aircraft (surge, heave, pitch) with constant lift and thrust, coupled to a fuselage FMU."""
@@ -109,6 +116,8 @@ class RigidAircraftSlave(AircraftSideSlave):
         self._Qw = np.zeros(3)
 
     def _motion(self, j):
+        if not self.started:
+            return float(self.start_motion(self.h0, self.xG_dot0, self.zG_dot0, self.theta0)[j])
         return float(np.concatenate([self.q, self.qd, self.qdd])[j])
 
     def exit_initialization_mode(self):
