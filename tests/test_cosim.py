@@ -180,6 +180,7 @@ def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
     from lxml import etree
     from fmpy.ssp.ssd import validate_tree
     from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
     from planing.cosim.osp import export_bundle
     files = export_bundle(_system(fmus, stop=0.1), tmp_path / "osp")
     validate_tree(etree.parse(str(files["ssd"])).getroot(), "SystemStructureDescription.xsd")   # raises if invalid
@@ -196,8 +197,22 @@ def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
     moved = tmp_path / "elsewhere" / "system"
     shutil.copytree(tmp_path / "osp", moved)
     shutil.rmtree(tmp_path / "osp")
-    ex = CosimExecution.from_osp_config_file(str(moved / "OspSystemStructure.xml"))
-    assert ex.num_slaves() == 2 and ex.step(5)
+    # the moved folder runs in libcosim from the OSP file and from the .ssp archive (its DefaultExperiment
+    # carries the OSP algorithm annotation), to the same values: the SSP's parameter bindings applied
+    last = {}
+    for kind in ("osp", "ssp"):
+        ex = (CosimExecution.from_osp_config_file(str(moved / "OspSystemStructure.xml")) if kind == "osp"
+              else CosimExecution.from_ssp_file(str(moved / "system.ssp")))
+        obs = CosimObserver.create_last_value()
+        ex.add_observer(obs)
+        hull = ex.slave_index_from_instance_name("hull")
+        refs = {v.name.decode(): v.reference for v in ex.slave_variables(hull)}
+        waves = ex.slave_index_from_instance_name("waves")
+        a1 = {v.name.decode(): v.reference for v in ex.slave_variables(waves)}["wave.a[1]"]
+        assert ex.num_slaves() == 2 and ex.step(5)
+        last[kind] = obs.last_real_values(hull, [refs["zG"], refs["theta"], refs["R"]])
+        assert obs.last_real_values(waves, [a1])[0] == pytest.approx(0.5 * 0.111 * load_hull("FridsmaB").beam, rel=1e-12)
+    assert last["ssp"] == last["osp"] and last["osp"][2] > 1.0
     with zipfile.ZipFile(moved / "system.ssp") as z:
         assert sorted(z.namelist()) == ["SystemStructure.ssd", "resources/FridsmaB.fmu", "resources/RegularWave.fmu"]
         inner = ET.fromstring(z.read("SystemStructure.ssd"))

@@ -5,7 +5,7 @@ OspSystemStructure.xml and as an SSP 1.0 SystemStructure.ssd, and run it in libc
 :func:`export_bundle` makes an output folder self-contained: the FMUs copied next to the two
 files (sources relative to the folder, so that it can be moved), an ``<FMU>_OspModelDescription.xml``
 per FMU with its variable groups, and a ``system.ssp`` archive (SystemStructure.ssd with the FMUs
-under resources/).
+under resources/; libcosimpy's ``from_ssp_file`` runs it).
 
 libcosim's fixedStep algorithm is a Jacobi scheme; the components here are coupled one way
 (sea -> hull, motion -> hull), so it gives the same results as the fmpy master's Gauss-Seidel
@@ -31,6 +31,7 @@ OSP_NS = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
 SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSV_NS = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+OSPA_NS = "http://opensimulationplatform.com/SSP/OSPAnnotations"
 
 
 def _variables(system: System):
@@ -94,7 +95,7 @@ def export_ssd(system: System, out_dir: Path, sources: dict | None = None) -> Pa
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     vars_ = _variables(system)
-    for p, ns in (("ssd", SSD_NS), ("ssc", SSC_NS), ("ssv", SSV_NS)):
+    for p, ns in (("ssd", SSD_NS), ("ssc", SSC_NS), ("ssv", SSV_NS), ("osp", OSPA_NS)):
         ET.register_namespace(p, ns)
     d, c_, v_ = f"{{{SSD_NS}}}", f"{{{SSC_NS}}}", f"{{{SSV_NS}}}"
     root = ET.Element(f"{d}SystemStructureDescription", version="1.0", name="planing-system")
@@ -141,7 +142,12 @@ def export_ssd(system: System, out_dir: Path, sources: dict | None = None) -> Pa
                     if v:
                         attrs[k] = str(v)
             ET.SubElement(u, f"{c_}BaseUnit", attrs)
-    ET.SubElement(root, f"{d}DefaultExperiment", startTime="0.0", stopTime=repr(system.stop_time))
+    # the co-simulation algorithm as libcosim's OSP annotation: without one libcosim's SSP loader has
+    # no step size (cosim_ssp_execution_create then crashes; libcosim 0.10)
+    de = ET.SubElement(root, f"{d}DefaultExperiment", startTime="0.0", stopTime=repr(system.stop_time))
+    ann = ET.SubElement(ET.SubElement(de, f"{d}Annotations"), f"{c_}Annotation", type="com.opensimulationplatform")
+    alg = ET.SubElement(ann, f"{{{OSPA_NS}}}Algorithm")
+    ET.SubElement(alg, f"{{{OSPA_NS}}}FixedStepAlgorithm", baseStepSize=repr(system.step))
     ET.indent(root)
     path = out_dir / "SystemStructure.ssd"
     ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
