@@ -171,10 +171,24 @@ def test_a_stale_project_fmu_is_rebuilt_and_a_foreign_one_left_alone(fmus, tmp_p
     assert foreign.read_bytes() == before       # not this project's build: used as it is
 
 
+def _libcosim_osp_schema() -> bytes:
+    """The OspSystemStructure schema libcosim validates its configuration files against, read from
+    the installed libcosimc binary (where it is embedded; it is not shipped as a file)."""
+    import re
+    from pathlib import Path
+    import libcosimpy
+    so = next((Path(libcosimpy.__file__).parent / "libcosimc").glob("libcosimc*.so*"))
+    for m in re.finditer(rb"<xs:schema.*?</xs:schema>", so.read_bytes(), re.S):
+        if b'targetNamespace="http://opensimulationplatform.com/MSMI/OSPSystemStructure"' in m.group(0):
+            return m.group(0)
+    pytest.fail(f"no OspSystemStructure schema found in {so}")
+
+
 def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
     """export_bundle: the FMUs copied in, sources by name, an OspModelDescription per FMU with its
-    variable groups, EndTime, ssd:Units; the SSD valid against the SSP 1.0 schema fmpy ships; the
-    folder, moved, runs in libcosim; system.ssp holds the SSD and the FMUs as resources."""
+    variable groups, EndTime, ssd:Units; the SSD valid against the SSP 1.0 schema fmpy ships and the
+    OSP file against libcosim's own schema; the folder, moved, runs in libcosim; system.ssp holds the
+    SSD and the FMUs as resources."""
     import shutil
     import zipfile
     from lxml import etree
@@ -188,6 +202,7 @@ def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
     d, c = "{http://ssp-standard.org/SSP1/SystemStructureDescription}", "{http://ssp-standard.org/SSP1/SystemStructureCommon}"
     assert {u.get("name") for u in ssd.find(f"{d}Units")} >= {"m", "rad/s", "rad/m"}
     assert [e.get("source") for e in ssd.find(f"{d}System/{d}Elements")] == ["RegularWave.fmu", "FridsmaB.fmu"]
+    etree.XMLSchema(etree.fromstring(_libcosim_osp_schema())).assertValid(etree.parse(str(files["osp"])))
     osp = ET.parse(files["osp"]).getroot()
     ns = "{http://opensimulationplatform.com/MSMI/OSPSystemStructure}"
     assert osp.find(f"{ns}EndTime").text == "0.1"
