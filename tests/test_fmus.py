@@ -356,3 +356,58 @@ def test_steps_taken_is_an_integer_counting_the_internal_steps(fmus):
         sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
     assert sl.s.getInteger([sl.v["steps_taken"].valueReference])[0] == 15    # (the kernel's load at init is not counted)
     sl.free()
+
+
+# (FMU, parameters, the motion inputs for prescribed mode, the inputs to perturb)
+FEEDTHROUGH_CASES = [
+    ("FridsmaB", {}, None, ["F_ext", "M_ext", "wave.a[1]", "motion.zG", "motion.theta"]),
+    ("FridsmaB", {"mode": "prescribed"}, {"motion.zG": 0.0, "motion.theta": math.radians(4.0), "motion.xG_dot": 4.0},
+     ["F_ext", "wave.a[1]", "motion.zG", "motion.theta", "motion.zG_ddot"]),
+    ("Fuselage23", {"mode": "prescribed"}, {"motion.zG": -1.0, "motion.theta": math.radians(6.0), "motion.xG_dot": 50.0,
+                                            "motion.zG_dot": 2.0}, ["F_ext", "Fx_ext", "motion.zG", "motion.zG_ddot"]),
+    ("RigidAircraft", {"h0": 0.0}, None, ["interface.F_z_rest", "interface.A_zz", "interface.F_z"]),
+    ("Aircraft", {}, None, ["interface.F_z_rest", "interface.A_zz", "interface.M_y"]),
+    ("RegularWave", {"height": 0.1, "wavelength": 5.0}, None, []),
+]
+
+
+@pytest.mark.parametrize("name, params, motion, perturbed", FEEDTHROUGH_CASES,
+                         ids=[f"{c[0]}-{c[1].get('mode', 'free')}" for c in FEEDTHROUGH_CASES])
+def test_the_declared_output_dependencies_are_true(fmus, name, params, motion, perturbed):
+    """ModelStructure's dependencies: change one input after a step and read every output without
+    stepping; an output that changes must list that input (or list none, meaning every input).  The
+    declarations say something: on the bodies the motion's state does not follow the forces or the
+    waves, on the aircraft sides and the generators nothing follows an input without a step."""
+    md = read_model_description(str(fmus[name]))
+    deps = {u.variable.name: (None if u.dependencies is None else {d.name for d in u.dependencies})
+            for u in md.outputs}
+    assert len(deps) == sum(v.causality == "output" for v in md.modelVariables)
+    sl = Slave(fmus[name], "dep", **params)
+    for k, v in (motion or {}).items():
+        sl.set(k, v)
+    sl.init()
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    reals = [n for n, v in sl.v.items() if v.causality == "output" and v.type == "Real"]
+    before = dict(zip(reals, sl.s.getReal([sl.v[n].valueReference for n in reals])))
+    followed = set()
+    for inp in perturbed:
+        x0 = sl.s.getReal([sl.v[inp].valueReference])[0]
+        sl.set(inp, x0 + (1e5 if inp.startswith(("F", "M", "interface.F", "interface.M")) else
+                          1e3 if inp.startswith("interface.A") else 0.01))
+        after = dict(zip(reals, sl.s.getReal([sl.v[n].valueReference for n in reals])))
+        changed = {n for n in reals if after[n] != before[n]}
+        wrong = {n for n in changed if deps[n] is not None and inp not in deps[n]}
+        assert not wrong, f"{inp} changed {sorted(wrong)} without a step, undeclared"
+        followed |= changed
+        sl.set(inp, x0)
+    explicit = {n for n in reals if deps[n] is not None}
+    if name in ("FridsmaB", "Fuselage23"):
+        assert deps["zG"] == deps["theta_dot"] == {n for n in sl.v if n.startswith("motion.") and
+                                                    sl.v[n].causality == "input"}
+        assert deps["steps_taken"] == set() and deps["F_z" if name == "Fuselage23" else "F_h"] is None
+        assert followed - explicit, "no undeclared-dependency output followed an input: the test perturbs nothing"
+        if params.get("mode") == "prescribed":
+            assert "zG" in followed       # the prescribed state is the motion input
+    else:
+        assert explicit == set(reals) and all(deps[n] == set() for n in reals)
+    sl.free()

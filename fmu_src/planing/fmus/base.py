@@ -76,6 +76,10 @@ class PlaningSlave(Fmi2Slave):
     then roll back a whole system).  A slave with a richer state overrides the two methods."""
 
     STATE: tuple = ()
+    # Do outputs follow the inputs without a step (direct feedthrough)?  False: every output changes
+    # only in doStep, and ModelStructure says so (dependencies=""); True: an output depends on the
+    # inputs its declaration names (``depends``: glob patterns of input names), or on all of them.
+    FEEDTHROUGH: bool = True
 
     author = "planing contributors"
     license = "MIT"
@@ -90,9 +94,11 @@ class PlaningSlave(Fmi2Slave):
 
     # --- declarations ------------------------------------------------------------------------------
     def declare(self, kind, name, causality, *, getter, setter=None, start=None, unit=None, lo=None, hi=None,
-                description="", variability=None):
+                description="", variability=None, depends=None):
         """Register a variable with explicit variability (parameters fixed, Real outputs and
-        inputs continuous, Integer/Boolean/String inputs and outputs discrete)."""
+        inputs continuous, Integer/Boolean/String inputs and outputs discrete).  ``depends`` (an
+        output's direct dependencies, for ModelStructure): a list of glob patterns of input names
+        ([] none); None: none when the slave has no feedthrough, else every input."""
         cls = {"real": Real, "integer": Integer, "boolean": Boolean, "string": String}[kind]
         caus = {"parameter": C.parameter, "input": C.input, "output": C.output}[causality]
         if variability is None:
@@ -109,7 +115,10 @@ class PlaningSlave(Fmi2Slave):
         if setter is not None:
             kw["setter"] = setter
         self.register_variable(cls(name, **kw), nested=False)
-        self.meta[name] = {"unit": unit if kind == "real" else None, "min": lo, "max": hi}
+        if causality == "output" and depends is None and not self.FEEDTHROUGH:
+            depends = []
+        self.meta[name] = {"unit": unit if kind == "real" else None, "min": lo, "max": hi,
+                           "depends": depends if causality == "output" else None}
 
     def param(self, kind, name, attr, *, unit=None, lo=None, hi=None, lo_open=False, hi_open=False, choices=None,
               description=""):

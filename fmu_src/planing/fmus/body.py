@@ -148,14 +148,18 @@ class BodySlave(PlaningSlave):
     def declare_outputs(self, length: float, gravity: float):
         self._fast_out = {}   # value reference -> (recorded name, scale)
         lay = self.layout
+        # direct feedthrough: the motion's state is the integrator's (free) or the motion inputs
+        # (prescribed); the loads and accelerations follow every input
+        states = set(lay.state_names)
         for name, unit, desc in lay.columns:
             scale = gravity if unit == "g" else 1.0
             self.declare("real", name, "output", unit=SI_UNITS[unit], description=desc.replace(", in g", ""),
-                         getter=lambda name=name, scale=scale: self._out(name) * scale)
+                         getter=lambda name=name, scale=scale: self._out(name) * scale,
+                         depends=["motion.*"] if name in states else None)
             self._fast_out[len(self.vars) - 1] = (name, scale)
         self.declare("real", "heave", "output", unit="m", getter=lambda: -self._out("zG"),
-                     description="CG height above the calm-water plane")
-        self.declare("integer", "steps_taken", "output",
+                     description="CG height above the calm-water plane", depends=["motion.*"])
+        self.declare("integer", "steps_taken", "output", depends=[],
                      getter=lambda: int(self.marcher.steps_taken if self.marcher else 0),
                      description="integrator steps taken so far (sub-steps of rkm/rkf45 with a tolerance)")
         self.declare("real", "Q_z", "output", unit="N", getter=lambda: self._extra("Q_z"),

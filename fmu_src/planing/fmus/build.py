@@ -9,9 +9,12 @@ unknowns; this step adds them to modelDescription.xml from each slave's declarat
 slave's ``meta``) and re-zips the FMU, so that ``fmpy validate`` reports no problem:
 - ``UnitDefinitions`` with SI base units and display units (deg for rad, g for m/s2, ...);
 - ``unit``/``displayUnit`` on every Real, ``min``/``max`` on parameters and inputs;
-- ``ModelStructure/InitialUnknowns`` listing every output (initial = calculated), whose
-  dependencies are left implicit (all inputs): hull outputs depend on the wave, force and motion
-  inputs directly.
+- ``ModelStructure``: every output in ``Outputs`` and ``InitialUnknowns`` (initial = calculated).
+  An output's ``dependencies`` (its direct feedthrough) come from the slave's declaration: none
+  for the generators, the prescribed motion and the aircraft sides (their outputs change in
+  doStep only), the motion inputs for a body's state outputs (free: the integrator's; prescribed:
+  the inputs), absent (every input) for the loads and accelerations.  The initial unknowns' are
+  left implicit.
 
 Each slave script has its own module name (the FMU's model identifier), so FMUs of different
 hulls can share one interpreter.  Each FMU runs its own copy of the package, bundled in
@@ -26,6 +29,7 @@ deploy``).
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import importlib.util
 import shutil
 import sys
@@ -220,6 +224,8 @@ def postprocess(fmu: Path, meta: dict[str, dict]):
     root = ET.fromstring(entries["modelDescription.xml"])
     used = set()
     outputs = []
+    inputs = {sv.get("name"): idx for idx, sv in enumerate(root.find("ModelVariables"), start=1)
+              if sv.get("causality") == "input"}
     for idx, sv in enumerate(root.find("ModelVariables"), start=1):
         name = sv.get("name")
         m = meta.get(name, {})
@@ -253,8 +259,13 @@ def postprocess(fmu: Path, meta: dict[str, dict]):
     if outputs:
         o = ET.SubElement(ms, "Outputs")
         iu = ET.SubElement(ms, "InitialUnknowns")
+        names = {idx: sv.get("name") for idx, sv in enumerate(root.find("ModelVariables"), start=1)}
         for i in outputs:
-            ET.SubElement(o, "Unknown", index=str(i))
+            u = ET.SubElement(o, "Unknown", index=str(i))
+            deps = meta.get(names[i], {}).get("depends")
+            if deps is not None:       # the direct dependencies on inputs (absent: on every input)
+                u.set("dependencies", " ".join(str(inputs[n]) for n in sorted(inputs, key=inputs.get)
+                                               if any(fnmatch.fnmatchcase(n, pat) for pat in deps)))
             ET.SubElement(iu, "Unknown", index=str(i))
     # the host this FMU needs, where a user sees it (the FMU's description, resources/requirements.txt)
     root.set("description", ((root.get("description") or "").rstrip(". ") + ". " + HOST).strip())

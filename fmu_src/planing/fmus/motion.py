@@ -57,6 +57,8 @@ def read_motion_table(path: Path) -> dict[str, np.ndarray]:
 class PrescribedMotionSlave(PlaningSlave):
     """Prescribed rigid-body motion (heave, pitch, forward speed) and its derivatives."""
 
+    FEEDTHROUGH = False       # the outputs change in doStep only
+
     STATE = ("time",)
 
     def __init__(self, **kwargs):

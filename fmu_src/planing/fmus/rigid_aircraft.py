@@ -36,6 +36,8 @@ class AircraftSideSlave(PlaningSlave):
     """The base of an aircraft-side FMU: the fuselage's ``interface.*`` as inputs, the CG's
     ``motion.*`` as outputs (a subclass gives ``_motion(j)``, j an index of MOTION)."""
 
+    FEEDTHROUGH = False       # the outputs change in doStep only
+
     def step_refused(self, current_time, step_size) -> str:
         """Why a communication step cannot be taken ('' when it can)."""
         if self.blocked():

@@ -19,6 +19,8 @@ from .base import NMAX_WAVES, WAVE_FIELDS, PlaningSlave
 class WaveSlave(PlaningSlave):
     """Common part: component outputs, the probe, the ramp of the probe elevation."""
 
+    FEEDTHROUGH = False       # the outputs change in doStep only
+
     STATE = ("time",)     # the components follow from the parameters; the run state is the time
 
     def __init__(self, **kwargs):
