@@ -125,3 +125,68 @@ def test_a_plain_c_host_runs_the_hull_fmu_as_fmpy_does(fmus, tmp_path):
     z_c = [z for _, z in c]
     assert max(abs(a - b) for a, b in zip(z_c, r["zG"])) < 1e-12
     assert z_c[-1] - z_c[0] > 1e-4          # the force moved the hull: not a trivial comparison
+
+
+# instantiates an FMU in a fresh interpreter whose Python lacks a module (sys.argv[2], none: '-')
+MISSING = r"""
+import json, sys
+if sys.argv[2] != "-":
+    sys.modules[sys.argv[2]] = None               # this host's Python lacks it
+import fmpy
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+md = read_model_description(sys.argv[1])
+log = []
+cb = fmi2CallbackFunctions()
+cb.logger = fmi2CallbackLoggerTYPE(lambda env, name, status, cat, msg: log.append([status, msg.decode()]))
+cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(fmpy.calloc)
+cb.freeMemory = fmi2CallbackFreeMemoryTYPE(fmpy.free)
+s = FMU2Slave(guid=md.guid, unzipDirectory=extract(sys.argv[1]), modelIdentifier=md.coSimulation.modelIdentifier,
+              instanceName="x")
+try:
+    s.instantiate(callbacks=cb, loggingOn=True)
+    ok = True
+except Exception:
+    ok = False
+print("RESULT " + json.dumps([ok, log]), flush=True)
+import os
+os._exit(0)
+"""
+
+
+@pytest.mark.parametrize("name, missing, needle", [
+    ("FridsmaB", "numba", "the package numba (>= 0.59) is not installed"),
+    ("Aircraft", "jsbsim", "the package jsbsim (>= 1.2) is not installed"),
+    ("RegularWave", "jsbsim", None),                   # a wave generator does not need JSBSim
+])
+def test_an_instantiation_in_a_host_without_a_package_says_which(fmus, name, missing, needle):
+    """The slave script checks the host's Python before importing the package: the instantiation
+    fails with a message naming the package, the least version and this Python, through the FMI
+    logger (pythonfmu reports a failing constructor at status fatal, with logging on) and on stderr."""
+    p = subprocess.run([sys.executable, "-c", MISSING, str(fmus[name]), missing], capture_output=True, text=True,
+                       timeout=600)
+    ok, log = json.loads(next(x for x in p.stdout.splitlines() if x.startswith("RESULT "))[len("RESULT "):])
+    if needle is None:
+        assert ok, log
+        return
+    assert not ok
+    msg = f"{name}.fmu cannot start in this host's Python"
+    assert any(status == 4 and msg in m and needle in m and "requirements.txt" in m for status, m in log), log
+    assert msg in p.stderr and needle in p.stderr
+
+
+def test_the_host_check_names_an_old_python_or_package(monkeypatch):
+    from planing.fmus import host
+    assert host._release("2024.1.0rc1") == (2024, 1, 0) and host._release("1.26") < host._release("1.26.4")
+    assert host.problems({"numpy": "1.0"}) == []
+    monkeypatch.setattr(sys, "version_info", (3, 10, 12, "final", 0))
+    monkeypatch.setattr(host.platform, "python_version", lambda: "3.10.12")
+    assert host.problems({}) == ["it needs CPython >= 3.11, this is 3.10.12"]
+    monkeypatch.undo()
+    from importlib import metadata
+    monkeypatch.setattr(metadata, "version", lambda dist: "1.2.0")
+    assert host.problems({"numpy": "1.26"}) == ["the package numpy is 1.2.0, older than the 1.26 needed"]
+    with pytest.raises(ImportError, match="X.fmu cannot start .* older than the 1.26 needed"):
+        host.check("X", {"numpy": "1.26"})
+    assert "the package no_such_package_here (>= 1) is not installed" in host.problems({"no_such_package_here": "1"})[0]
