@@ -5,6 +5,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from planing.dynamics.model import Model
@@ -87,44 +88,67 @@ def test_the_fmus_bundle_their_own_copy_under_a_name_of_the_build(fmus):
     assert not re.search(r"\b(from|import) planing\b(?!_)", script)      # never an installed planing
 
 
-def test_a_plain_c_host_runs_the_hull_fmu_as_fmpy_does(fmus, tmp_path):
-    """A C FMI 2.0 host (tests/hosts/fmi2_host.c: dlopen, instantiate, setup, initialise, doStep,
-    getReal, free) runs FridsmaB.fmu, pushed off its equilibrium by F_ext, to fmpy's heave to 1e-12 m.
-    The binary needs libpython (linked by the build); the embedded interpreter is told its home
-    (PYTHONHOME) and finds numpy & co through PYTHONPATH (README: host requirements)."""
+def _c_host(tmp_path):
     import shutil
-    import site
-    import zipfile
-    import fmpy
     from pathlib import Path
     cc = shutil.which("cc") or shutil.which("gcc")
     if cc is None:
         pytest.skip("no C compiler on this machine")
     host = tmp_path / "fmi2_host"
     subprocess.run([cc, "-O1", "-o", str(host), str(Path(__file__).parent / "hosts" / "fmi2_host.c"), "-ldl"], check=True)
-    fmu = fmus["FridsmaB"]
+    return host
+
+
+def _hull_push():
+    h = load_hull("FridsmaB")
+    return {"F_ext": 0.3 * h.mass * h.water.gravity}
+
+
+# (FMU, Real start values, the output compared): each kind of FMU the project builds
+C_HOST_CASES = [
+    ("FridsmaB", _hull_push, "zG"),                                       # a hull pushed off its equilibrium
+    ("Fuselage23", lambda: {"h0": 0.5, "zG_dot0": 3.0, "xG_dot0": 40.0}, "F_z"),   # a fuselage meeting the water
+    ("RegularWave", lambda: {"height": 0.4, "wavelength": 12.0}, "eta_probe"),
+    ("Aircraft", lambda: {"altitude0": 30.0, "airspeed0": 60.0}, "motion.zG"),    # JSBSim in the embedded Python
+]
+
+
+@pytest.mark.parametrize("name, starts, output", C_HOST_CASES, ids=[c[0] for c in C_HOST_CASES])
+def test_a_plain_c_host_runs_the_fmu_as_fmpy_does(fmus, tmp_path, name, starts, output):
+    """A C FMI 2.0 host (tests/hosts/fmi2_host.c: dlopen, instantiate, setup, initialise, doStep,
+    getReal, free) runs the FMU to fmpy's values to 1e-12 (relative to their range).  The binary
+    needs libpython (linked by the build); the embedded interpreter is told its home (PYTHONHOME)
+    and finds numpy & co through PYTHONPATH (README: host requirements)."""
+    import os
+    import re
+    import site
+    import zipfile
+    import fmpy
+    host = _c_host(tmp_path)
+    fmu = fmus[name]
     unz = tmp_path / "unz"
     with zipfile.ZipFile(fmu) as z:
         z.extractall(unz)
     md = fmpy.read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    h = load_hull("FridsmaB")
-    F = 0.3 * h.mass * h.water.gravity
+    start = starts()
     env = {"PYTHONHOME": sys.base_prefix, "PYTHONPATH": ":".join(site.getsitepackages()), "PATH": "/usr/bin:/bin",
-           **{k: v for k, v in __import__("os").environ.items() if k in ("HOME", "XDG_CACHE_HOME", "NUMBA_CACHE_DIR")}}
+           **{k: v for k, v in os.environ.items() if k in ("HOME", "XDG_CACHE_HOME", "NUMBA_CACHE_DIR")}}
     # fmpy first: it fills the compiled cache, so that the C host starts from it
-    r = fmpy.simulate_fmu(str(fmu), stop_time=0.2, output_interval=0.01, start_values={"F_ext": F}, output=["zG"])
-    p = subprocess.run([str(host), str(unz / "binaries" / "linux64" / "FridsmaB.so"), (unz / "resources").as_uri(),
-                        md.guid, str(vr["zG"]), "0.01", "20", str(vr["F_ext"]), repr(float(F))],
+    r = fmpy.simulate_fmu(str(fmu), stop_time=0.2, output_interval=0.01, start_values=start, output=[output])
+    sets = [x for k, v in start.items() for x in (str(vr[k]), repr(float(v)))]
+    p = subprocess.run([str(host), str(unz / "binaries" / "linux64" / f"{name}.so"), (unz / "resources").as_uri(),
+                        md.guid, str(vr[output]), "0.01", "20", *sets],
                        capture_output=True, text=True, env=env, timeout=600)
     # every call returned OK through fmi2FreeInstance ("freed"); the process may then crash at exit (a
     # known problem, README: the embedded interpreter's threads at process exit), after the results
-    assert "freed" in p.stderr and p.returncode in (0, -11), (p.returncode, p.stderr[-3000:])
-    c = [tuple(map(float, line.split())) for line in p.stdout.split("\n") if line.strip()]
+    assert "freed" in p.stderr and p.returncode in (0, -6, -11), (p.returncode, p.stderr[-3000:])
+    c = [tuple(map(float, line.split())) for line in p.stdout.split("\n") if re.fullmatch(r"\S+ \S+", line)]
     assert len(c) == len(r) == 21
-    z_c = [z for _, z in c]
-    assert max(abs(a - b) for a, b in zip(z_c, r["zG"])) < 1e-12
-    assert z_c[-1] - z_c[0] > 1e-4          # the force moved the hull: not a trivial comparison
+    x_c = np.array([x for _, x in c])
+    scale = np.ptp(r[output])
+    assert scale > 1e-6 * max(1.0, np.max(np.abs(r[output])))       # the output moved: not a trivial comparison
+    assert np.max(np.abs(x_c - r[output])) <= 1e-12 * max(scale, np.max(np.abs(r[output])))
 
 
 # instantiates an FMU in a fresh interpreter whose Python lacks a module (sys.argv[2], none: '-')

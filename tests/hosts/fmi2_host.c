@@ -52,7 +52,7 @@ int main(int argc, char **argv) {
     LOAD(terminate, OneArg, "fmi2Terminate")
     LOAD(freeinst, Free, "fmi2FreeInstance")
     fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
-    fmi2Component c = inst("c_host", 1 /* fmi2CoSimulation */, argv[3], argv[2], &cb, 0, 0);
+    fmi2Component c = inst("c_host", 1 /* fmi2CoSimulation */, argv[3], argv[2], &cb, 0, 1 /* logging on */);
     if (!c) { fprintf(stderr, "fmi2Instantiate failed\n"); return 1; }
     fmi2ValueReference vr = (fmi2ValueReference)atoi(argv[4]);
     double h = atof(argv[5]);

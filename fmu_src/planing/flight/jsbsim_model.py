@@ -5,8 +5,9 @@ JSBSim's aircraft definitions ship with its Python package (``jsbsim``); none of
 kept in this project.  :func:`derived_root` writes, into a cache directory, a JSBSim root whose
 ``aircraft/<name>`` is a copy of the installed definition with three external reactions added at
 the aircraft's CG: ``water-x`` (a force along the local horizontal, forward when heading north),
-``water-z`` (along the local down) and ``water-my`` (a pitch moment about the body y axis); the
-engines and systems are links to the installed package's.  The ground is put far below the water
+``water-z`` (along the local down) and ``water-my`` (a pitch moment about the body y axis), and
+without the definition's data logging (its ``<output>`` CSV); the engines and systems are links to
+the installed package's.  The ground is put far below the water
 (the water is the fuselage model's, not JSBSim's gear).
 
 :class:`JSBSimAircraft` steps JSBSim at its own rate and gives the CG's motion in the fuselage
@@ -33,11 +34,15 @@ COUPLE_IN = 100.0               # half the lever of the pitch couple (in)
 
 
 def installed_root() -> Path:
+    """The installed package's folder of aircraft, engines and systems: the package's own folder
+    (its wheel ships them there).  jsbsim.get_default_root_dir() searches site.getsitepackages()
+    only, which misses a package found through PYTHONPATH (an FMU in a C host): the fallback."""
     try:
         import jsbsim
     except ImportError as e:      # pragma: no cover - jsbsim is a dependency
         raise DefinitionError(f"aircraft: the jsbsim package is needed ({e})") from None
-    return Path(jsbsim.get_default_root_dir())
+    here = Path(jsbsim.__file__).resolve().parent
+    return here if (here / "aircraft").is_dir() else Path(jsbsim.get_default_root_dir())
 
 
 def available_aircraft() -> list[str]:
@@ -52,6 +57,9 @@ def _cache_base() -> Path:
 
 def _fdm(root: Path):
     import jsbsim
+    # JSBSim's banner and notices go to stdout, a host's data stream (a C host's): quiet unless the
+    # user asks for them (JSBSIM_DEBUG, read by FGFDMExec's constructor)
+    os.environ.setdefault("JSBSIM_DEBUG", "0")
     fdm = jsbsim.FGFDMExec(str(root), None)
     fdm.set_debug_level(0)
     return fdm
@@ -67,7 +75,7 @@ def derived_root(name: str) -> Path:
     import jsbsim
     root = _cache_base() / jsbsim.__version__
     dst = root / "aircraft" / name
-    done = dst / ".planing-derived-2"
+    done = dst / ".planing-derived-3"
     if done.exists():
         return root
     root.mkdir(parents=True, exist_ok=True)
@@ -88,6 +96,10 @@ def derived_root(name: str) -> Path:
     xml = dst / f"{name}.xml"
     tree = ET.parse(xml)
     top = tree.getroot()
+    # the definition's own data logging (<output>: a CSV written at 60 Hz into the root, every run)
+    # is not this model's output: removed
+    for out in top.findall("output"):
+        top.remove(out)
     ext = top.find("external_reactions")
     if ext is None:
         ext = ET.SubElement(top, "external_reactions")
