@@ -411,3 +411,29 @@ def test_the_declared_output_dependencies_are_true(fmus, name, params, motion, p
     else:
         assert explicit == set(reals) and all(deps[n] == set() for n in reals)
     sl.free()
+
+
+@pytest.mark.parametrize("name", ["FridsmaB", "Fuselage23", "IrregularSea", "PrescribedMotion",
+                                  "RigidAircraft", "Aircraft"])
+def test_every_option_lists_its_choices_where_a_host_shows_them(fmus, name):
+    """Option parameters are Strings (pythonfmu writes no Enumeration): a value that is not one of
+    the choices is refused at set time naming them, and the variable's description (what a host's
+    GUI shows) lists every one of them."""
+    import re
+    md = read_model_description(str(fmus[name]))
+    strings = [v for v in md.modelVariables if v.causality == "parameter" and v.type == "String"]
+    assert strings
+    sl = Slave(fmus[name], "choices")
+    options = 0
+    for v in strings:
+        n = len(sl.log)
+        sl.set(v.name, "no-such-choice")
+        refused = [m for _, _, m in sl.log[n:] if f"{v.name} = 'no-such-choice' refused: must be one of" in m]
+        if not refused:
+            continue                      # free text (an aircraft name, a file)
+        options += 1
+        choices = re.search(r"must be one of \[(.*)\]", refused[0]).group(1)
+        for c in (x.strip().strip("'") for x in choices.split(",")):
+            assert c in v.description, (v.name, c, v.description)
+    assert options >= 1
+    sl.free()

@@ -131,6 +131,9 @@ class PlaningSlave(Fmi2Slave):
                 return
             if self._check(name, v, kind, lo, hi, lo_open, hi_open, choices):
                 setattr(self, attr, v)
+        if choices and not all(str(c) in description for c in choices):
+            # the allowed choices where a host shows them (FMI 2.0 has no Enumeration of strings)
+            description = f"{description}; one of {' | '.join(sorted(map(str, choices)))}"
         self.declare(kind, name, "parameter", getter=lambda attr=attr: getattr(self, attr), setter=setter,
                      unit=unit, lo=lo, hi=hi, description=description)
 
