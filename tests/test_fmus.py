@@ -46,6 +46,8 @@ def test_units_and_display_units(fmus):
     v = {x.name: x for x in md.modelVariables}
     assert v["theta"].unit == "rad" and v["theta"].displayUnit == "deg"
     assert v["a_bow"].unit == "m/s2" and v["a_bow"].displayUnit == "g"
+    assert v["theta_dot"].displayUnit == "deg/s"
+    assert v["wave.omega[1]"].unit == "rad/s" and v["wave.omega[1]"].displayUnit is None   # a frequency, not a rate
     assert v["F_h"].unit == "N" and v["speed"].unit == "m/s"
     assert v["Ns"].min == "10" or float(v["Ns"].min) == 10
     # every output is an initial unknown

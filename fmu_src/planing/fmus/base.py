@@ -94,11 +94,12 @@ class PlaningSlave(Fmi2Slave):
 
     # --- declarations ------------------------------------------------------------------------------
     def declare(self, kind, name, causality, *, getter, setter=None, start=None, unit=None, lo=None, hi=None,
-                description="", variability=None, depends=None):
+                description="", variability=None, depends=None, display=True):
         """Register a variable with explicit variability (parameters fixed, Real outputs and
         inputs continuous, Integer/Boolean/String inputs and outputs discrete).  ``depends`` (an
         output's direct dependencies, for ModelStructure): a list of glob patterns of input names
-        ([] none); None: none when the slave has no feedthrough, else every input."""
+        ([] none); None: none when the slave has no feedthrough, else every input.  ``display``:
+        False keeps a Real's display unit its unit (a wave's circular frequency is not a rate in deg/s)."""
         cls = {"real": Real, "integer": Integer, "boolean": Boolean, "string": String}[kind]
         caus = {"parameter": C.parameter, "input": C.input, "output": C.output}[causality]
         if variability is None:
@@ -117,7 +118,7 @@ class PlaningSlave(Fmi2Slave):
         self.register_variable(cls(name, **kw), nested=False)
         if causality == "output" and depends is None and not self.FEEDTHROUGH:
             depends = []
-        self.meta[name] = {"unit": unit if kind == "real" else None, "min": lo, "max": hi,
+        self.meta[name] = {"unit": unit if kind == "real" else None, "min": lo, "max": hi, "display": display,
                            "depends": depends if causality == "output" else None}
 
     def param(self, kind, name, attr, *, unit=None, lo=None, hi=None, lo_open=False, hi_open=False, choices=None,

@@ -122,7 +122,8 @@ class BodySlave(PlaningSlave):
                      lo=0, hi=NMAX_WAVES, description="number of active wave components")
         for f, (name, unit, desc) in enumerate(WAVE_FIELDS):
             for i in range(NMAX_WAVES):
-                self.declare("real", f"wave.{name}[{i + 1}]", "input", unit=unit, description=f"wave component {desc}",
+                self.declare("real", f"wave.{name}[{i + 1}]", "input", unit=unit, display=name != "omega",
+                             description=f"wave component {desc}",
                              getter=lambda f=f, i=i: float(self.wave[f, i]),
                              setter=lambda v, f=f, i=i: self._set_wave(f, i, v))
         self.declare("real", "F_ext", "input", unit="N", getter=lambda: self.F_ext,

@@ -252,7 +252,7 @@ def postprocess(fmu: Path, meta: dict[str, dict]):
         if t.tag == "Real" and m.get("unit"):
             t.set("unit", m["unit"])
             used.add(m["unit"])
-            if m["unit"] in DISPLAY:
+            if m["unit"] in DISPLAY and m.get("display", True):
                 t.set("displayUnit", DISPLAY[m["unit"]])
         if t.tag in ("Real", "Integer") and sv.get("causality") in ("parameter", "input"):
             if m.get("min") is not None:

@@ -41,7 +41,8 @@ class WaveSlave(PlaningSlave):
         self.declare("integer", "wave.n", "output", getter=lambda: self.n, description="number of components")
         for f, (name, unit, desc) in enumerate(WAVE_FIELDS):
             for i in range(NMAX_WAVES):
-                self.declare("real", f"wave.{name}[{i + 1}]", "output", unit=unit, description=f"component {desc}",
+                self.declare("real", f"wave.{name}[{i + 1}]", "output", unit=unit, display=name != "omega",
+                             description=f"component {desc}",
                              getter=lambda f=f, i=i: float(self.table[f, i]))
         self.declare("real", "eta_probe", "output", unit="m", getter=self._eta,
                      description="wave elevation at the probe, up +")
