@@ -7,7 +7,7 @@ G_STANDARD = 9.80665          # m/s^2, standard gravity (a body file may give it
 KNOT = 1852.0 / 3600.0        # m/s
 FOOT = 0.3048                 # m
 
-# Pitch beyond which a planing hull's small-angle strip model is left (a run stops there):
+# Pitch beyond which the small-angle strip model (hull or fuselage) is left (a run stops there):
 # 0.6 rad = 34.4 deg.
 PITCH_LIMIT = 0.6
 

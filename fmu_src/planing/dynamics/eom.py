@@ -45,7 +45,7 @@ OUT_SLOTS = np.array(OUTPUT_SLOTS, dtype=np.int64)
 
 # validity codes of the planing model
 VALIDITY = {
-    1: "pitch left the model's limit (|theta| > 34.4 deg): outside a planing hull's small-angle strip model",
+    1: "pitch left the model's limit (|theta| > 34.4 deg): outside the small-angle strip model",
     2: "water over the deck: a section is submerged deeper than the hull depth (stop_on_deck_wetting = true)",
     3: "CG rose more than a hull length above the water: the hull was thrown clear",
     5: "hull submerged: the water stands more than a hull depth over a deck edge, far beyond a planing model",
