@@ -290,8 +290,9 @@ def study_cosim(sc, out: Path) -> dict:
         if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
             summary[k] = first[k]
     if stops:
-        (out / "summary.json").write_text(json.dumps(strict_json(summary), indent=2, allow_nan=False))
-        raise next(iter(stops.values()))
+        stop = next(iter(stops.values()))
+        stop.summary = summary        # written by run_scenario
+        raise stop
     return summary
 
 
@@ -346,9 +347,23 @@ def _ditching():
 
 
 def run_scenario(sc: Scenario, out: Path) -> dict:
+    """Run the scenario's study into ``out`` and write its summary.json.  A study that stops (a run
+    leaving the model's validity) attaches what it computed as ``summary`` to the exception: that
+    is written too, then the exception goes on to the caller."""
+    from .cosim.master import CosimError
+    from .dynamics.model import SimulationInvalid
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    summary = STUDIES[sc.kind](sc, out)
+    try:
+        summary = STUDIES[sc.kind](sc, out)
+    except (SimulationInvalid, CosimError) as e:
+        if getattr(e, "summary", None) is not None:
+            _write_summary(sc, out, e.summary)
+        raise
+    return _write_summary(sc, out, summary)
+
+
+def _write_summary(sc, out: Path, summary: dict) -> dict:
     if sc.path is not None:
         summary["scenario_file"] = str(sc.path)
     summary = strict_json(summary)

@@ -22,15 +22,13 @@ def study_ditching(sc, out: Path) -> dict:
     try:
         r = F.run_ditching(model, sc.motion, sc.dt, sc.record_dt, sc.integrator)
     except SimulationInvalid as e:      # keep what was computed, then report the stop (exit 3)
-        import json
-        from ..studies import strict_json
         s = {"kind": "ditching", "hull": sc.hull.name, "stopped": str(e), "stopped_at_s": e.t}
         if len(e.record.rows):
             ds = F.to_dataset(e.record, model, sc.motion, sc.dt, sc.integrator)
             write_dataset(ds, out / "ditching")
             s.update(F.summary(ds, sc.motion, model))
             s["stopped"] = str(e)
-        (out / "summary.json").write_text(json.dumps(strict_json(s), indent=2))
+        e.summary = s                   # written by run_scenario
         raise
     ds = F.to_dataset(r, model, sc.motion, sc.dt, sc.integrator)
     ds.attrs["stopped"] = r.stopped

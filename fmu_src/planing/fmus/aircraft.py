@@ -119,14 +119,14 @@ class AircraftSlave(AircraftSideSlave):
         ac = self.ac
         n = max(1, int(round(step_size * self.rate)))
         ac.fdm.set_dt(step_size / n)
+        if self.contact_time < 0.0 and (self.v["A_zz"] > 0.0 or self.v["F_z"] != 0.0):   # (inputs held over the step)
+            self.contact_time = current_time
+            if self.engines_off_at_contact:
+                ac.fdm["propulsion/cutoff_cmd"] = 1
+            self.log(f"{self.instance_name}: t = {current_time:.6g} s: water contact"
+                     + (", engines cut off" if self.engines_off_at_contact else ""))
         try:
-            for k in range(n):
-                if self.contact_time < 0.0 and (self.v["A_zz"] > 0.0 or self.v["F_z"] != 0.0):
-                    self.contact_time = current_time + k * (step_size / n)
-                    if self.engines_off_at_contact:
-                        ac.fdm["propulsion/cutoff_cmd"] = 1
-                    self.log(f"{self.instance_name}: t = {self.contact_time:.6g} s: water contact"
-                             + (", engines cut off" if self.engines_off_at_contact else ""))
+            for _ in range(n):
                 if self.pitch_hold:
                     f = ac.fdm
                     err = f["attitude/theta-rad"] - self.theta_hold
