@@ -165,10 +165,10 @@ BAD_COSIM = [
     ({"algorithm": "newton"}, "cosim.algorithm = 'newton'"),
     ({"connections": [{"from": "waves", "to": "nobody", "variables": "wave.*"}]}, "cosim.connections[0]"),
     ({"nonsense": 1}, "cosim.nonsense = 1: must be a known key of [cosim]"),
-    ({"stop_speed": 0.0}, "cosim.stop_speed = 0.0: must be a number > 0 m/s"),
-    ({"stop_speed": "slow"}, "cosim.stop_speed = 'slow': must be a number > 0 m/s"),
-    ({"stop_speed": float("nan")}, "cosim.stop_speed = nan: must be a number > 0 m/s"),
-    ({"stop_speed": True}, "cosim.stop_speed = True: must be a number > 0 m/s"),
+    ({"stop_speed": 0.0}, "cosim.stop_speed = 0.0: must be > 0.0"),
+    ({"stop_speed": "slow"}, "cosim.stop_speed = 'slow': must be a number"),
+    ({"stop_speed": float("nan")}, "cosim.stop_speed = nan: must be finite"),
+    ({"stop_speed": True}, "cosim.stop_speed = True: must be a number"),
 ]
 
 

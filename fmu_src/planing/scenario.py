@@ -292,11 +292,10 @@ def cosim_scenario(d: dict, path: Path | None) -> CosimScenario:
     c = dict(d.get("cosim", {}))
     master = c.pop("master", "fmpy")
     require(master in ("fmpy", "libcosim", "both"), "cosim.master", master, "one of ['both', 'fmpy', 'libcosim']")
-    stop_speed = c.pop("stop_speed", 0.5)
-    require(isinstance(stop_speed, (int, float)) and not isinstance(stop_speed, bool) and math.isfinite(stop_speed)
-            and stop_speed > 0, "cosim.stop_speed", stop_speed, "a number > 0 m/s")
+    stop_speed = finite_number(c, "stop_speed", "cosim", default=0.5, lo=0.0)    # m/s
+    c.pop("stop_speed", None)
     base = path.parent.parent if path is not None else None   # scenarios/x.toml -> project root
-    return CosimScenario(d, path, system_from_dict(c, base), master, float(stop_speed))
+    return CosimScenario(d, path, system_from_dict(c, base), master, stop_speed)
 
 
 def load_scenario(path: str | Path) -> Scenario:

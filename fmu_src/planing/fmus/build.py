@@ -240,8 +240,8 @@ def postprocess(fmu: Path, meta: dict[str, dict]):
     root = ET.fromstring(entries["modelDescription.xml"])
     used = set()
     outputs = []
-    inputs = {sv.get("name"): idx for idx, sv in enumerate(root.find("ModelVariables"), start=1)
-              if sv.get("causality") == "input"}
+    names = {idx: sv.get("name") for idx, sv in enumerate(root.find("ModelVariables"), start=1)}
+    inputs = [idx for idx, sv in enumerate(root.find("ModelVariables"), start=1) if sv.get("causality") == "input"]
     for idx, sv in enumerate(root.find("ModelVariables"), start=1):
         name = sv.get("name")
         m = meta.get(name, {})
@@ -275,13 +275,12 @@ def postprocess(fmu: Path, meta: dict[str, dict]):
     if outputs:
         o = ET.SubElement(ms, "Outputs")
         iu = ET.SubElement(ms, "InitialUnknowns")
-        names = {idx: sv.get("name") for idx, sv in enumerate(root.find("ModelVariables"), start=1)}
         for i in outputs:
             u = ET.SubElement(o, "Unknown", index=str(i))
             deps = meta.get(names[i], {}).get("depends")
             if deps is not None:       # the direct dependencies on inputs (absent: on every input)
-                u.set("dependencies", " ".join(str(inputs[n]) for n in sorted(inputs, key=inputs.get)
-                                               if any(fnmatch.fnmatchcase(n, pat) for pat in deps)))
+                u.set("dependencies", " ".join(str(j) for j in inputs
+                                               if any(fnmatch.fnmatchcase(names[j], pat) for pat in deps)))
             ET.SubElement(iu, "Unknown", index=str(i))
     # the host this FMU needs, where a user sees it (the FMU's description, resources/requirements.txt)
     root.set("description", ((root.get("description") or "").rstrip(". ") + ". " + HOST).strip())
