@@ -130,6 +130,19 @@ def test_the_ditching_runs_in_libcosim_too(fmus, tmp_path):
     assert abs(pl - pf) / pf < 0.15
 
 
+def test_libcosims_coupling_error_shrinks_with_the_step(fmus, tmp_path):
+    """libcosim's fixed-step (Jacobi) exchange hands the motion to the fuselage a step late: a
+    first-order coupling error, so the peak load factor's distance to the fmpy master's shrinks as
+    the communication step halves (measured: 6.9 %, 2.3 %, 0.8 % at 10, 5, 2.5 ms)."""
+    from planing.cosim.osp import run_libcosim
+    gap = []
+    for step in (0.01, 0.005):
+        fm = run_fmpy(_ditching(fmus, step, 1.5))["aircraft.load_factor"].values.max()
+        lc = run_libcosim(_ditching(fmus, step, 1.5), tmp_path / f"lc{step}")["aircraft.load_factor"].values.max()
+        gap.append(abs(lc - fm) / fm)
+    assert gap[1] < 0.5 * gap[0] and gap[0] < 0.1, gap
+
+
 @pytest.mark.parametrize("fmu,params,step,needle", [
     ("Aircraft", {"altitude0": -1.0}, 0.01, "altitude0 = -1.0 refused"),          # a start under the water
     ("Aircraft", {}, 0.2, "communication step 0.2"),                               # longer than the exchange holds
