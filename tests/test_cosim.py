@@ -206,14 +206,20 @@ def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
     osp = ET.parse(files["osp"]).getroot()
     ns = "{http://opensimulationplatform.com/MSMI/OSPSystemStructure}"
     assert osp.find(f"{ns}EndTime").text == "0.1"
+    # the sea's 321 wave variables as one group connection (libcosim reads the groups beside the FMUs)
+    groups = osp.findall(f"{ns}Connections/{ns}VariableGroupConnection")
+    assert [[(e.get("simulator"), e.get("name")) for e in g] for g in groups] == \
+        [[("waves", "wave_components"), ("hull", "wave_components")]]
+    assert osp.findall(f"{ns}Connections/{ns}VariableConnection") == []
     md = ET.parse(tmp_path / "osp" / "FridsmaB_OspModelDescription.xml").getroot()
     groups = {g.get("name"): len(g) for g in md[0]}
     assert groups["wave_components"] == 1 + 5 * 64 and "water_force" in groups and "motion_linear_velocity" in groups
     moved = tmp_path / "elsewhere" / "system"
     shutil.copytree(tmp_path / "osp", moved)
     shutil.rmtree(tmp_path / "osp")
-    # the moved folder runs in libcosim from the OSP file and from the .ssp archive (its DefaultExperiment
-    # carries the OSP algorithm annotation), to the same values: the SSP's parameter bindings applied
+    # the moved folder runs in libcosim from the OSP file (group connection) and from the .ssp archive
+    # (scalar connections; its DefaultExperiment carries the OSP algorithm annotation), to the same
+    # values: the group connected member by member, the SSP's parameter bindings applied
     last = {}
     for kind in ("osp", "ssp"):
         ex = (CosimExecution.from_osp_config_file(str(moved / "OspSystemStructure.xml")) if kind == "osp"

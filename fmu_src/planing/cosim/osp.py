@@ -56,8 +56,11 @@ def _value_element(parent, typ, value, ns=""):
     ET.SubElement(parent, f"{ns}{tag}", value=str(value))
 
 
-def export_osp(system: System, out_dir: Path, sources: dict | None = None) -> Path:
-    """Write out_dir/OspSystemStructure.xml (FMU sources as paths relative to out_dir, or as given)."""
+def export_osp(system: System, out_dir: Path, sources: dict | None = None, groups: bool = False) -> Path:
+    """Write out_dir/OspSystemStructure.xml (FMU sources as paths relative to out_dir, or as given).
+    ``groups``: where a connection joins a whole variable group of one FMU to the group of the same
+    name and type of the other, member by member in order, write one VariableGroupConnection for it
+    (libcosim reads the groups from each FMU's <FMU>_OspModelDescription.xml beside it: export_bundle)."""
     ensure_fmus(system)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -78,7 +81,10 @@ def export_osp(system: System, out_dir: Path, sources: dict | None = None) -> Pa
                 e = ET.SubElement(iv, f"{{{OSP_NS}}}InitialValue", variable=k)
                 _value_element(e, vars_[c.name][k].type, v, f"{{{OSP_NS}}}")
     cons = ET.SubElement(root, f"{{{OSP_NS}}}Connections")
-    for src, a, dst, b, _ in _resolved_connections(system, vars_):
+    scalar = _resolved_connections(system, vars_)
+    if groups:
+        scalar = _group_connections(scalar, vars_, cons)
+    for src, a, dst, b, _ in scalar:
         vc = ET.SubElement(cons, f"{{{OSP_NS}}}VariableConnection")
         ET.SubElement(vc, f"{{{OSP_NS}}}Variable", simulator=src, name=a)
         ET.SubElement(vc, f"{{{OSP_NS}}}Variable", simulator=dst, name=b)
@@ -186,6 +192,26 @@ def _variable_groups(names: list[str]) -> list[tuple[str, str, list[tuple[str, l
     return groups
 
 
+def _group_connections(scalar, vars_, cons) -> list:
+    """Write a VariableGroupConnection into ``cons`` for every group the scalar connections join
+    whole; return the scalar connections left."""
+    left = list(scalar)
+    for src, dst in dict.fromkeys((c[0], c[2]) for c in scalar):
+        pairs = {a: b for s_, a, d_, b, _ in left if s_ == src and d_ == dst}
+        theirs = {(t, name): members for t, name, members in _variable_groups(list(vars_[dst]))}
+        for gtype, gname, members in _variable_groups(list(vars_[src])):
+            mine = [v for _, vs in members for v in vs]
+            other = [v for _, vs in theirs.get((gtype, gname), []) for v in vs]
+            if other and len(mine) == len(other) and all(pairs.get(a) == b for a, b in zip(mine, other)):
+                g = ET.SubElement(cons, f"{{{OSP_NS}}}VariableGroupConnection")
+                ET.SubElement(g, f"{{{OSP_NS}}}VariableGroup", simulator=src, name=gname)
+                ET.SubElement(g, f"{{{OSP_NS}}}VariableGroup", simulator=dst, name=gname)
+                joined = set(mine)
+                left = [c for c in left if not (c[0] == src and c[2] == dst and c[1] in joined)]
+                pairs = {a: b for a, b in pairs.items() if a not in joined}
+    return left
+
+
 def export_osp_model_description(fmu: Path, dest: Path) -> Path:
     """<dest>/<FMU>_OspModelDescription.xml: the FMU's variable groups (wave components, motion,
     the water's force and moment, the coupling interface)."""
@@ -223,7 +249,7 @@ def export_bundle(system: System, out_dir: Path) -> dict:
             shutil.copy2(src, dst)
         sources[c.name] = dst.name
         export_osp_model_description(dst, out_dir)
-    files["osp"] = export_osp(system, out_dir, sources)
+    files["osp"] = export_osp(system, out_dir, sources, groups=True)
     files["ssd"] = export_ssd(system, out_dir, sources)
     with tempfile.TemporaryDirectory() as d:
         inner = export_ssd(system, Path(d), {c: f"resources/{s}" for c, s in sources.items()})
