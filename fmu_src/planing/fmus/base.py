@@ -121,6 +121,18 @@ class PlaningSlave(Fmi2Slave):
         self.meta[name] = {"unit": unit if kind == "real" else None, "min": lo, "max": hi, "display": display,
                            "depends": depends if causality == "output" else None}
 
+    def declare_wave_components(self, causality, attr, describe, setter=None):
+        """The indexed wave-component variables wave.<field>[1..NMAX_WAVES] over the array
+        self.<attr> (fields x components), with ``describe(field description)`` as description and
+        ``setter(f, i, v)`` for inputs.  The circular frequency keeps rad/s as its display unit (a
+        frequency, not a rate in deg/s)."""
+        for f, (name, unit, desc) in enumerate(WAVE_FIELDS):
+            for i in range(NMAX_WAVES):
+                kw = {} if setter is None else {"setter": lambda v, f=f, i=i: setter(f, i, v)}
+                self.declare("real", f"wave.{name}[{i + 1}]", causality, unit=unit, display=name != "omega",
+                             description=describe(desc), getter=lambda f=f, i=i: float(getattr(self, attr)[f, i]),
+                             **kw)
+
     def param(self, kind, name, attr, *, unit=None, lo=None, hi=None, lo_open=False, hi_open=False, choices=None,
               description=""):
         """A parameter stored in self.<attr>, validated when set."""

@@ -120,12 +120,7 @@ class BodySlave(PlaningSlave):
     def declare_inputs(self):
         self.declare("integer", "wave.n", "input", getter=lambda: self.wave_n, setter=self._set_wave_n,
                      lo=0, hi=NMAX_WAVES, description="number of active wave components")
-        for f, (name, unit, desc) in enumerate(WAVE_FIELDS):
-            for i in range(NMAX_WAVES):
-                self.declare("real", f"wave.{name}[{i + 1}]", "input", unit=unit, display=name != "omega",
-                             description=f"wave component {desc}",
-                             getter=lambda f=f, i=i: float(self.wave[f, i]),
-                             setter=lambda v, f=f, i=i: self._set_wave(f, i, v))
+        self.declare_wave_components("input", "wave", lambda desc: f"wave component {desc}", self._set_wave)
         self.declare("real", "F_ext", "input", unit="N", getter=lambda: self.F_ext,
                      setter=lambda v: self._set_input("F_ext", v), description="external vertical force, + down")
         self.declare("real", "M_ext", "input", unit="N.m", getter=lambda: self.M_ext,

@@ -39,11 +39,7 @@ class WaveSlave(PlaningSlave):
                    description="ramp of the probe elevation (give the hull the same ramp_time)")
         self.param("real", "gravity", "gravity", unit="m/s2", lo=0.0, lo_open=True, description="gravity")
         self.declare("integer", "wave.n", "output", getter=lambda: self.n, description="number of components")
-        for f, (name, unit, desc) in enumerate(WAVE_FIELDS):
-            for i in range(NMAX_WAVES):
-                self.declare("real", f"wave.{name}[{i + 1}]", "output", unit=unit, display=name != "omega",
-                             description=f"component {desc}",
-                             getter=lambda f=f, i=i: float(self.table[f, i]))
+        self.declare_wave_components("output", "table", lambda desc: f"component {desc}")
         self.declare("real", "eta_probe", "output", unit="m", getter=self._eta,
                      description="wave elevation at the probe, up +")
 
