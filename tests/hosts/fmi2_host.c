@@ -1,5 +1,5 @@
 /* A plain C FMI 2.0 co-simulation host: dlopen the FMU's binary, instantiate, set up, initialise,
-   step, read one Real, free.  Usage: fmi2_host BINARY.so RESOURCE_URI GUID VR STEP N [VR_SET VALUE]...
+   step, read one Real, free, dlclose, exit.  Usage: fmi2_host BINARY.so RESOURCE_URI GUID VR STEP N [VR_SET VALUE]...
    Prints the Real after each step as "t value".  Exit 1 on any status other than OK. */
 #include <dlfcn.h>
 #include <stdarg.h>
@@ -77,5 +77,7 @@ int main(int argc, char **argv) {
     fprintf(stderr, "terminated\n");
     freeinst(c);
     fprintf(stderr, "freed\n");
+    if (dlclose(lib) != 0) { fprintf(stderr, "dlclose: %s\n", dlerror()); return 1; }
+    fprintf(stderr, "closed\n");
     return 0;
 }

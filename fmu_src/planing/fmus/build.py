@@ -30,6 +30,8 @@ from __future__ import annotations
 
 import argparse
 import fnmatch
+import functools
+import json
 import importlib.util
 import shutil
 import sys
@@ -184,53 +186,37 @@ def _instantiate(script: Path, name: str, resources: Path):
         sys.modules.pop(spec.name, None)
 
 
-# A shim the FMU binary needs: its constructor makes libpython's symbols global before the embedded
-# interpreter starts.  A host dlopens an FMU with RTLD_LOCAL, so the libpython it brings in would be
-# local to it, and every extension module the interpreter loads later (hashlib's, numpy's), which
-# resolves Py* symbols in the global scope, would fail to load.
-PYGLOBAL_C = r"""
-#include <dlfcn.h>
-__attribute__((constructor)) static void planing_libpython_global(void) {
-    dlopen(LIBPYTHON, RTLD_NOW | RTLD_GLOBAL | RTLD_NOLOAD);
-}
-"""
-PYGLOBAL = "libplaning_pyglobal.so"
+NATIVE = Path(__file__).resolve().parent / "native"
+BINARY_SOURCE = NATIVE / "fmi2_python.c"      # the FMI 2.0 binary of every FMU (its docstring says why)
+ADAPTER = NATIVE / "planing_fmi2.py"           # its Python side, in resources/
+PYTHON_QUERY = NATIVE / "planing_python_query.py"   # describes a Python (resources/python.txt)
 
 
-def _libpython():
-    """(soname, directory) of this Python's shared libpython, or None."""
-    import sysconfig
-    lib = sysconfig.get_config_var("INSTSONAME") or sysconfig.get_config_var("LDLIBRARY")
-    libdir = sysconfig.get_config_var("LIBDIR")
-    if sys.platform.startswith("linux") and lib and ".so" in lib and libdir and (Path(libdir) / lib).exists():
-        return lib, libdir
-    return None
-
-
-def link_libpython(so: bytes) -> tuple[bytes, bytes | None]:
-    """The Linux binary of an FMU made loadable by a host that is not Python (a C program, Dymola,
-    the libcosim command line): pythonfmu's leaves the ~40 Py* symbols it uses undefined.  The
-    binary gets libpython (this Python's, found through its RUNPATH, this Python's LIBDIR, or the
-    host's library path) and the shim :data:`PYGLOBAL_C` (next to it, RUNPATH $ORIGIN) as needed
-    libraries; the host's embedded interpreter finds its packages through PYTHONPATH (README:
-    host requirements).  Returns (binary, shim); unchanged, shim None, where this Python has no
-    shared libpython or patchelf or a C compiler is missing."""
+@functools.lru_cache(maxsize=None)
+def fmu_binary() -> bytes:
+    """The Linux x86-64 binary of every FMU, compiled from :data:`BINARY_SOURCE` (no libpython linked:
+    it finds its Python at run time)."""
     import subprocess
-    lp = _libpython()
-    patchelf = shutil.which("patchelf") or str(Path(sys.executable).parent / "patchelf")
+    from ..checks import DefinitionError
     cc = shutil.which("cc") or shutil.which("gcc")
-    if lp is None or not Path(patchelf).exists() or cc is None:
-        return so, None
-    lib, libdir = lp
+    if cc is None:
+        raise DefinitionError("planing fmu build needs a C compiler (cc or gcc) for the FMU binary; none is on PATH")
     with tempfile.TemporaryDirectory() as d:
-        src, shim, f = Path(d) / "pyglobal.c", Path(d) / PYGLOBAL, Path(d) / "binary.so"
-        src.write_text(PYGLOBAL_C)
-        subprocess.run([cc, "-shared", "-fPIC", "-O2", f'-DLIBPYTHON="{lib}"', "-o", str(shim), str(src), "-ldl"],
-                       check=True, capture_output=True)
-        f.write_bytes(so)
-        subprocess.run([patchelf, "--add-needed", lib, "--add-needed", PYGLOBAL, "--add-rpath", f"$ORIGIN:{libdir}",
-                        str(f)], check=True, capture_output=True)
-        return f.read_bytes(), shim.read_bytes()
+        out = Path(d) / "fmu.so"
+        r = subprocess.run([cc, "-shared", "-fPIC", "-O2", "-fvisibility=hidden", "-o", str(out), str(BINARY_SOURCE),
+                            "-ldl", "-lpthread"], capture_output=True, text=True)
+        if r.returncode != 0:
+            raise DefinitionError(f"the FMU binary did not compile ({cc}): {r.stderr.strip()[-2000:]}")
+        return out.read_bytes()
+
+
+@functools.lru_cache(maxsize=None)
+def python_description() -> str:
+    """resources/python.txt: this Python (the one that builds), as the binary starts it in a host
+    that has none: its library, home, module search path and site directories."""
+    import subprocess
+    r = subprocess.run([sys.executable, "-I", str(PYTHON_QUERY)], capture_output=True, text=True, check=True)
+    return r.stdout
 
 
 def postprocess(fmu: Path, meta: dict[str, dict]):
@@ -293,10 +279,18 @@ def postprocess(fmu: Path, meta: dict[str, dict]):
     ET.indent(root)
     entries["modelDescription.xml"] = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
     entries["documentation/index.html"] = documentation(root).encode()
-    for n in [n for n in entries if n.startswith("binaries/linux64/") and n.endswith(".so") and PYGLOBAL not in n]:
-        entries[n], shim = link_libpython(entries[n])
-        if shim is not None:
-            entries[f"binaries/linux64/{PYGLOBAL}"] = shim
+    # the project's binary replaces pythonfmu's (linux64 and its untested win64): the only platform declared
+    # is the one built and tested
+    model = root.find("CoSimulation").get("modelIdentifier")
+    for n in [n for n in entries if n.startswith("binaries/")]:
+        del entries[n]
+    entries[f"binaries/linux64/{model}.so"] = fmu_binary()
+    entries["resources/planing_fmi2.py"] = ADAPTER.read_bytes()
+    entries["resources/planing_python_query.py"] = PYTHON_QUERY.read_bytes()
+    entries["resources/python.txt"] = python_description().encode()
+    entries["resources/planing_fmu.json"] = json.dumps({
+        "guid": root.get("guid"), "model": model,
+        "module": entries["resources/slavemodule.txt"].decode().strip()}, indent=1).encode()
     tmp = fmu.with_suffix(".fmu.tmp")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
         for n, data in entries.items():

@@ -1,0 +1,332 @@
+"""The Python side of the project's FMI 2.0 binary (fmi2_python.c): one :class:`Instance` per
+fmi2Instantiate, holding the FMU's slave (a pythonfmu ``Fmi2Slave`` subclass of the slave script
+in resources/).  Standard library only; shipped in every FMU's resources/ and run by the binary.
+
+What it adds to the slave, for every FMU alike:
+- the FMI 2.0 status of each call: the worst of what the slave returned and of the messages it
+  logged during the call (a refused value logged at error makes the setter return fmi2Error), an
+  exception is fmi2Error with its message;
+- the FMI 2.0 call sequence (doStep only after initialisation and before terminate, a step that
+  starts where the last one ended unless a state was set, finite times and a positive step);
+- the slave's states behind integer handles, serialised with the slave's own serialiser;
+- the messages, handed to the binary one by one (``pop_log``): status digit, category, NUL, text.
+
+The binary passes value references and values as memoryviews over the host's arrays (read-only
+for the inputs, writable for the outputs), valid for the call only.
+"""
+import importlib.util
+import json
+import math
+import os
+import struct
+import sys
+import traceback
+
+OK, WARNING, DISCARD, ERROR, FATAL = range(5)
+HAS_LOGS = 8
+STARTED, INITIALISING, STEPPING, TERMINATED = "instantiated", "initialisation mode", "stepping", "terminated"
+_FORMATS = {}
+
+
+def _fmt(code, n):
+    key = (code, n)
+    f = _FORMATS.get(key)
+    if f is None:
+        f = _FORMATS[key] = struct.Struct("=%d%s" % (n, code))
+    return f
+
+
+def _slave_class(resources, module):
+    """Execute the slave script resources/<module>.py anew (its loader points the FMU's bundled
+    package at this unpacked folder) and return its deepest Fmi2Slave subclass."""
+    if resources not in sys.path:
+        sys.path.insert(0, resources)
+    spec = importlib.util.spec_from_file_location(module, os.path.join(resources, module + ".py"))
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[module] = mod
+    spec.loader.exec_module(mod)
+    base = sys.modules["pythonfmu"].Fmi2Slave
+    found = [v for v in vars(mod).values() if isinstance(v, type) and issubclass(v, base) and v.__module__ == module]
+    if not found:
+        raise ImportError("%s.py defines no Fmi2Slave subclass" % module)
+    return max(found, key=lambda c: len(c.__mro__))
+
+
+class Instance:
+    """One FMU instance behind the binary's calls."""
+
+    def __init__(self, resources, instance_name, guid, name, visible, logging_on):
+        self.logs = []
+        self.strbuf = b""
+        self.blob = b""
+        self.states = {}
+        self.next_state = 1
+        self.logging_on = bool(logging_on)
+        self.phase = STARTED
+        self.time = None          # where the next step must start (None: anywhere, after a state was set)
+        self.last_good = 0.0
+        self.failed = ""
+        self.discarded = False
+        self.resources = resources
+        self.name = instance_name
+        self.slave = None
+        try:
+            with open(os.path.join(resources, "planing_fmu.json")) as f:
+                about = json.load(f)
+            if guid != about["guid"]:
+                raise ValueError("the GUID %r is not this FMU's (%s, GUID %s): the host read another "
+                                 "modelDescription.xml" % (guid, about["model"], about["guid"]))
+            self.kwargs = dict(instance_name=instance_name, resources=resources, visible=bool(visible))
+            self.cls = _slave_class(resources, about["module"])
+            self.slave = self.cls(**self.kwargs)
+            self._collect()
+        except Exception as e:   # the reason reaches the host; fmi2Instantiate returns NULL
+            self.failed = "%s could not be instantiated: %s" % (instance_name, _text(e))
+            self._log(ERROR, "logStatusError", self.failed)
+            if self.logging_on:
+                self._log(OK, "logAll", traceback.format_exc())
+
+    # --- messages -----------------------------------------------------------------------------------
+    def _log(self, status, category, msg):
+        self.logs.append((int(status), category or "logAll", str(msg)))
+
+    def _collect(self):
+        """Move the slave's messages to the log; the worst status among them."""
+        worst = OK
+        q = getattr(self.slave, "log_queue", None)
+        if q:
+            for m in q:
+                st = int(m.status)
+                worst = max(worst, st)
+                self._log(st, m.category, m.msg)
+            del q[:]
+        return worst
+
+    def _done(self, status):
+        status = max(int(status), self._collect()) if self.slave is not None else int(status)
+        return min(status, FATAL) | (HAS_LOGS if self.logs else 0)
+
+    def _refuse(self, status, msg):
+        self._log(status, "logStatusError" if status >= ERROR else "logStatusDiscard", "%s: %s" % (self.name, msg))
+        return self._done(status)
+
+    def _call(self, what, fn, *args):
+        """Run a slave call; an exception is fmi2Error with its message."""
+        try:
+            return fn(*args), OK
+        except Exception as e:
+            self._log(ERROR, "logStatusError", "%s: %s failed: %s" % (self.name, what, _text(e)))
+            if self.logging_on:
+                self._log(OK, "logAll", traceback.format_exc())
+            return None, ERROR
+
+    def pop_log(self):
+        if not self.logs:
+            return b""
+        st, cat, msg = self.logs.pop(0)
+        return ("%d%s\0%s" % (st, cat, msg)).encode("utf-8", "replace")
+
+    def status(self):
+        return self._done(ERROR if self.failed else OK)
+
+    def set_logging(self, on):
+        self.logging_on = bool(on)
+        return self._done(OK)
+
+    # --- the call sequence --------------------------------------------------------------------------
+    def setup_experiment(self, tol_defined, tol, start, stop_defined, stop):
+        if self.phase != STARTED:
+            return self._refuse(ERROR, "fmi2SetupExperiment after initialisation (FMI 2.0: instantiated state only)")
+        if not math.isfinite(start) or (stop_defined and not (math.isfinite(stop) and stop >= start)):
+            return self._refuse(ERROR, "fmi2SetupExperiment: start time %r, stop time %r: the start must be finite "
+                                "and the stop, when defined, finite and not before it" % (start, stop))
+        self.time = self.last_good = float(start)
+        _, st = self._call("setup_experiment", self.slave.setup_experiment, start, stop if stop_defined else None,
+                           tol if tol_defined else None)
+        return self._done(st)
+
+    def enter_initialization_mode(self):
+        if self.phase != STARTED:
+            return self._refuse(ERROR, "fmi2EnterInitializationMode twice, or after initialisation")
+        if self.time is None:
+            self.time = self.last_good = 0.0
+        self.phase = INITIALISING
+        _, st = self._call("enter_initialization_mode", self.slave.enter_initialization_mode)
+        return self._done(st)
+
+    def exit_initialization_mode(self):
+        if self.phase != INITIALISING:
+            return self._refuse(ERROR, "fmi2ExitInitializationMode outside initialisation mode")
+        self.phase = STEPPING
+        _, st = self._call("exit_initialization_mode", self.slave.exit_initialization_mode)
+        return self._done(st)
+
+    def do_step(self, t, h):
+        if self.phase != STEPPING:
+            return self._refuse(ERROR, "fmi2DoStep in the %s state (only after fmi2ExitInitializationMode and before "
+                                "fmi2Terminate)" % self.phase)
+        if not (math.isfinite(t) and math.isfinite(h)) or h <= 0.0:
+            return self._refuse(ERROR, "fmi2DoStep at t = %r with a step of %r: the time must be finite and the step "
+                                "finite and positive" % (t, h))
+        if self.time is not None and abs(t - self.time) > 1e-9 * max(1.0, abs(self.time)):
+            return self._refuse(ERROR, "fmi2DoStep at t = %r: the last step ended at %r (FMI 2.0: a step starts where "
+                                "the last one ended, unless a state was set)" % (t, self.time))
+        ok, st = self._call("doStep", self.slave.do_step, t, h)
+        if st == OK and ok:
+            self.time = self.last_good = t + h
+            self.discarded = False
+            return self._done(OK)
+        self.discarded = True
+        return self._done(max(st, DISCARD))
+
+    def last_successful_time(self):
+        return self.last_good
+
+    def terminated(self):
+        """fmi2Terminated: 1 after a discarded step (the slave cannot go on from its last good point)."""
+        return 1 if self.discarded else 0
+
+    def terminate(self):
+        if self.phase not in (STEPPING, INITIALISING):
+            return self._refuse(ERROR, "fmi2Terminate in the %s state" % self.phase)
+        self.phase = TERMINATED
+        _, st = self._call("terminate", self.slave.terminate)
+        return self._done(st)
+
+    def reset(self):
+        self._collect()
+        slave, st = self._call("fmi2Reset", lambda: self.cls(**self.kwargs))
+        if slave is not None:
+            self.slave = slave
+            self.phase, self.time, self.last_good = STARTED, None, 0.0
+            self.states.clear()
+        return self._done(st)
+
+    def free(self):
+        self.states.clear()
+        self.slave = None
+        return OK
+
+    # --- values -------------------------------------------------------------------------------------
+    def _vrs(self, vrs):
+        n = len(vrs) // 4
+        refs = list(_fmt("I", n).unpack_from(vrs)) if n else []
+        known = self.slave.vars
+        bad = [r for r in refs if r not in known]
+        return refs, bad
+
+    def _get(self, kind, code, vrs, out):
+        refs, bad = self._vrs(vrs)
+        if bad:
+            return self._refuse(ERROR, "fmi2Get%s: value references %s are not variables of this FMU" % (kind, bad[:5]))
+        values, st = self._call("fmi2Get" + kind, getattr(self.slave, "get_" + kind.lower()), refs)
+        if st == OK:
+            try:
+                _fmt(code, len(refs)).pack_into(out, 0, *values)
+            except (struct.error, TypeError) as e:
+                return self._refuse(ERROR, "fmi2Get%s: a value that is not a %s (%s)" % (kind, kind, e))
+        return self._done(st)
+
+    def _set(self, kind, code, vrs, values, convert):
+        refs, bad = self._vrs(vrs)
+        if bad:
+            return self._refuse(ERROR, "fmi2Set%s: value references %s are not variables of this FMU" % (kind, bad[:5]))
+        vals = [convert(v) for v in _fmt(code, len(refs)).unpack_from(values)] if refs else []
+        _, st = self._call("fmi2Set" + kind, getattr(self.slave, "set_" + kind.lower()), refs, vals)
+        return self._done(st)
+
+    def get_real(self, vrs, out):
+        return self._get("Real", "d", vrs, out)
+
+    def get_integer(self, vrs, out):
+        return self._get("Integer", "i", vrs, out)
+
+    def get_boolean(self, vrs, out):
+        refs, bad = self._vrs(vrs)
+        if bad:
+            return self._refuse(ERROR, "fmi2GetBoolean: value references %s are not variables of this FMU" % bad[:5])
+        values, st = self._call("fmi2GetBoolean", self.slave.get_boolean, refs)
+        if st == OK:
+            _fmt("i", len(refs)).pack_into(out, 0, *[1 if v else 0 for v in values])
+        return self._done(st)
+
+    def set_real(self, vrs, values):
+        return self._set("Real", "d", vrs, values, float)
+
+    def set_integer(self, vrs, values):
+        return self._set("Integer", "i", vrs, values, int)
+
+    def set_boolean(self, vrs, values):
+        return self._set("Boolean", "i", vrs, values, bool)
+
+    def get_string(self, vrs):
+        refs, bad = self._vrs(vrs)
+        if bad:
+            return self._refuse(ERROR, "fmi2GetString: value references %s are not variables of this FMU" % bad[:5])
+        values, st = self._call("fmi2GetString", self.slave.get_string, refs)
+        if st == OK:
+            self.strbuf = b"\0".join(str(v).encode("utf-8") for v in values) + b"\0"
+        return self._done(st)
+
+    def set_string(self, vrs, buf):
+        refs, bad = self._vrs(vrs)
+        if bad:
+            return self._refuse(ERROR, "fmi2SetString: value references %s are not variables of this FMU" % bad[:5])
+        parts = bytes(buf).split(b"\0")[:len(refs)]
+        try:
+            vals = [p.decode("utf-8") for p in parts]
+        except UnicodeDecodeError as e:
+            return self._refuse(ERROR, "fmi2SetString: a value that is not UTF-8 (%s)" % e)
+        _, st = self._call("fmi2SetString", self.slave.set_string, refs, vals)
+        return self._done(st)
+
+    # --- states ---------------------------------------------------------------------------------------
+    def get_state(self, handle):
+        state, st = self._call("fmi2GetFMUstate", self.slave._get_fmu_state)
+        if st != OK:
+            return self._done(st)
+        if handle not in self.states:
+            handle = self.next_state
+            self.next_state += 1
+        self.states[handle] = (state, self.time, self.phase)
+        self._collect()
+        return (handle << 4) | (HAS_LOGS if self.logs else 0)
+
+    def set_state(self, handle):
+        if self.states.get(handle) is None:
+            return self._refuse(ERROR, "fmi2SetFMUstate: not a state of this instance (freed, or never taken)")
+        state, t, phase = self.states[handle]
+        _, st = self._call("fmi2SetFMUstate", self.slave._set_fmu_state, state)
+        st = max(st, self._collect())
+        if st < ERROR:
+            self.time = None     # the next step starts at the state's time, which the slave knows
+            self.phase = phase if phase != TERMINATED else STEPPING
+        return self._done(st)
+
+    def free_state(self, handle):
+        self.states.pop(handle, None)
+        return self._done(OK)
+
+    def serialize_state(self, handle):
+        if self.states.get(handle) is None:
+            return self._refuse(ERROR, "fmi2SerializeFMUstate: not a state of this instance")
+        state, t, phase = self.states[handle]
+        data, st = self._call("fmi2SerializeFMUstate", self.slave._fmu_state_to_bytes, state)
+        if st == OK:
+            self.blob = bytes(data)
+        return self._done(st)
+
+    def deserialize_state(self, buf):
+        state, st = self._call("fmi2DeSerializeFMUstate", self.slave._fmu_state_from_bytes, bytes(buf))
+        if st != OK:
+            return self._done(st)
+        handle = self.next_state
+        self.next_state += 1
+        self.states[handle] = (state, None, STEPPING)
+        self._collect()
+        return (handle << 4) | (HAS_LOGS if self.logs else 0)
+
+
+def _text(e):
+    s = str(e)
+    return "%s: %s" % (type(e).__name__, s) if s else type(e).__name__
