@@ -39,17 +39,14 @@ if libcosim:
     assert ex.step(5)
     out.append([names[-1] + "@libcosim", "zG", obs.last_real_values(i, [vr["zG"]])[0], 5])
 print("RESULT " + json.dumps(out), flush=True)
-# (the results are out; a process that ran pythonfmu FMUs in fmpy and libcosim can abort in its teardown,
-# after the last FMU is freed: a known, open problem, README; this host ends without that teardown)
-import os
-os._exit(0)
+# (and the process exits as any Python does: the FMUs' binary leaves nothing to crash at exit)
 """
 
 
 def _host(fmus, names, libcosim=False):
     p = subprocess.run([sys.executable, "-c", HOST, str(fmus["FridsmaB"].parent), ",".join(names),
                         "1" if libcosim else "0"], capture_output=True, text=True, timeout=600)
-    assert p.returncode == 0, p.stderr[-3000:]
+    assert p.returncode == 0, (p.returncode, p.stderr[-3000:])      # a crash at exit is a crash
     return json.loads(next(x for x in p.stdout.splitlines() if x.startswith("RESULT "))[len("RESULT "):])
 
 
@@ -116,12 +113,11 @@ C_HOST_CASES = [
 @pytest.mark.parametrize("name, starts, output", C_HOST_CASES, ids=[c[0] for c in C_HOST_CASES])
 def test_a_plain_c_host_runs_the_fmu_as_fmpy_does(fmus, tmp_path, name, starts, output):
     """A C FMI 2.0 host (tests/hosts/fmi2_host.c: dlopen, instantiate, setup, initialise, doStep,
-    getReal, free) runs the FMU to fmpy's values to 1e-12 (relative to their range).  The binary
-    needs libpython (linked by the build); the embedded interpreter is told its home (PYTHONHOME)
-    and finds numpy & co through PYTHONPATH (README: host requirements)."""
+    getReal, free, dlclose, exit) runs the FMU to fmpy's values to 1e-12 (relative to their range),
+    three times in a row, each exiting 0.  The host's environment names no Python (no PYTHONHOME,
+    no PYTHONPATH): the binary starts the Python that built the FMU (resources/python.txt)."""
     import os
     import re
-    import site
     import zipfile
     import fmpy
     host = _c_host(tmp_path)
@@ -132,17 +128,17 @@ def test_a_plain_c_host_runs_the_fmu_as_fmpy_does(fmus, tmp_path, name, starts, 
     md = fmpy.read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     start = starts()
-    env = {"PYTHONHOME": sys.base_prefix, "PYTHONPATH": ":".join(site.getsitepackages()), "PATH": "/usr/bin:/bin",
+    env = {"PATH": "/usr/bin:/bin",
            **{k: v for k, v in os.environ.items() if k in ("HOME", "XDG_CACHE_HOME", "NUMBA_CACHE_DIR")}}
     # fmpy first: it fills the compiled cache, so that the C host starts from it
     r = fmpy.simulate_fmu(str(fmu), stop_time=0.2, output_interval=0.01, start_values=start, output=[output])
     sets = [x for k, v in start.items() for x in (str(vr[k]), repr(float(v)))]
-    p = subprocess.run([str(host), str(unz / "binaries" / "linux64" / f"{name}.so"), (unz / "resources").as_uri(),
-                        md.guid, str(vr[output]), "0.01", "20", *sets],
-                       capture_output=True, text=True, env=env, timeout=600)
-    # every call returned OK through fmi2FreeInstance ("freed"); the process may then crash at exit (a
-    # known problem, README: the embedded interpreter's threads at process exit), after the results
-    assert "freed" in p.stderr and p.returncode in (0, -6, -11), (p.returncode, p.stderr[-3000:])
+    for _ in range(3):
+        p = subprocess.run([str(host), str(unz / "binaries" / "linux64" / f"{name}.so"),
+                            (unz / "resources").as_uri(), md.guid, str(vr[output]), "0.01", "20", *sets],
+                           capture_output=True, text=True, env=env, timeout=600)
+        # every call returned OK through dlclose ("closed"), and the process exited 0
+        assert "closed" in p.stderr and p.returncode == 0, (p.returncode, p.stderr[-3000:])
     c = [tuple(map(float, line.split())) for line in p.stdout.split("\n") if re.fullmatch(r"\S+ \S+", line)]
     assert len(c) == len(r) == 21
     x_c = np.array([x for _, x in c])
@@ -169,7 +165,7 @@ cb.freeMemory = fmi2CallbackFreeMemoryTYPE(fmpy.free)
 s = FMU2Slave(guid=md.guid, unzipDirectory=extract(sys.argv[1]), modelIdentifier=md.coSimulation.modelIdentifier,
               instanceName="x")
 try:
-    s.instantiate(callbacks=cb, loggingOn=True)
+    s.instantiate(callbacks=cb, loggingOn=False)     # errors reach the logger with logging off
     ok = True
 except Exception:
     ok = False
@@ -186,8 +182,9 @@ os._exit(0)
 ])
 def test_an_instantiation_in_a_host_without_a_package_says_which(fmus, name, missing, needle):
     """The slave script checks the host's Python before importing the package: the instantiation
-    fails with a message naming the package, the least version and this Python, through the FMI
-    logger (pythonfmu reports a failing constructor at status fatal, with logging on) and on stderr."""
+    fails (NULL) with a message naming the package, the least version and this Python, through the
+    FMI logger at status error (with logging off: FMI 2.0 lets an FMU report errors at any time) and
+    on stderr."""
     p = subprocess.run([sys.executable, "-c", MISSING, str(fmus[name]), missing], capture_output=True, text=True,
                        timeout=600)
     ok, log = json.loads(next(x for x in p.stdout.splitlines() if x.startswith("RESULT "))[len("RESULT "):])
@@ -196,7 +193,7 @@ def test_an_instantiation_in_a_host_without_a_package_says_which(fmus, name, mis
         return
     assert not ok
     msg = f"{name}.fmu cannot start in this host's Python"
-    assert any(status == 4 and msg in m and needle in m and "requirements.txt" in m for status, m in log), log
+    assert any(status == 3 and msg in m and needle in m and "requirements.txt" in m for status, m in log), log
     assert msg in p.stderr and needle in p.stderr
 
 

@@ -4,11 +4,11 @@ with FMI 2.0 co-simulation FMUs.
 The compiled core is cached by numba.  numba invalidates a cached function only when its own
 source file changes, not when a function it calls (in another file) does, so a cache written
 by another version of this package could silently run old code.  The cache therefore lives in
-a directory keyed by a hash of this package's sources, outside the package (per user:
+a directory keyed by a hash of the kernel's sources (:data:`KERNEL_FILES`), outside the package (per user:
 ``$XDG_CACHE_HOME/planing/numba/<hash>/<package name>``, default ``~/.cache``): a changed or
 different copy of the package (an FMU's bundled copy included) never reads another's cache.  A
 cache locator of this package's own (:func:`_register_cache_locator`) keys each cached function
-by its path inside the package and the sources' hash, not by where the package lies, so an FMU
+by its path inside the package and that hash, not by where the package lies, so an FMU
 unpacked into a new temporary folder finds the cache its first run wrote.  ``NUMBA_CACHE_DIR``,
 when set, is used as the base instead.
 """
@@ -20,24 +20,33 @@ import sys
 from pathlib import Path
 
 
-def _source_hash() -> str:
+# The files the compiled functions are defined in or read at compile time (their globals): the
+# kernel's sub-packages and the modules they import.  A change elsewhere (the FMU slaves, the CLI,
+# the studies, the plots) leaves the compiled cache valid.
+KERNEL_FILES = ("hydro/*.py", "dynamics/*.py", "__init__.py", "checks.py", "constants.py", "options.py", "sea.py",
+                "geometry.py", "bench.py")
+
+
+def _source_hash(patterns=("**/*.py",)) -> str:
     h = hashlib.sha256()
     root = Path(__file__).resolve().parent
-    for f in sorted(root.rglob("*.py")):
+    files = sorted({f for p in patterns for f in root.glob(p)})
+    for f in files:
         h.update(str(f.relative_to(root)).encode())
         h.update(f.read_bytes())
     return h.hexdigest()[:16]
 
 
-SOURCE_HASH = _source_hash()   # of this copy's sources: names a bundled copy, keys the compiled cache
+SOURCE_HASH = _source_hash()   # of this copy's sources: names a bundled copy
+KERNEL_HASH = _source_hash(KERNEL_FILES)   # of the compiled kernel's sources: keys the compiled cache
 
 
 def numba_cache_dir() -> Path:
     """Where the compiled core of this copy of the package is cached."""
     if os.environ.get("NUMBA_CACHE_DIR"):
-        return Path(os.environ["NUMBA_CACHE_DIR"]) / SOURCE_HASH / __name__
+        return Path(os.environ["NUMBA_CACHE_DIR"]) / KERNEL_HASH / __name__
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    return base / "planing" / "numba" / SOURCE_HASH / __name__
+    return base / "planing" / "numba" / KERNEL_HASH / __name__
 
 
 def _register_cache_locator(cache: Path) -> bool:
@@ -62,7 +71,7 @@ def _register_cache_locator(cache: Path) -> bool:
             return self._path
 
         def get_source_stamp(self):
-            return SOURCE_HASH
+            return KERNEL_HASH
 
         def get_disambiguator(self):
             return str(self._lineno)

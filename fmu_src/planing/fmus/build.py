@@ -107,11 +107,13 @@ OTHERS = {"RegularWave": ("waves", "RegularWaveSlave", "Regular deep-water wave 
                             "(the aircraft side of a ditching co-simulation)"),
           "Aircraft": ("aircraft", "AircraftSlave", "JSBSim flight model with the water's loads (ditching)")}
 
-REQUIREMENTS = ("# the host's Python: CPython >= 3.11 (tomllib), tested 3.11-3.12, Linux x86-64 (no darwin or\n"
+REQUIREMENTS = ("# the host's Python: CPython >= 3.11 (tomllib), tested 3.11-3.13, Linux x86-64 (no darwin or\n"
                 "# win64 binaries); these packages in it:\n"
                 "numpy>=1.26\nscipy>=1.11\nnumba>=0.59\nxarray>=2024.1\ntqdm>=4.66\njsbsim>=1.2\n")
-HOST = ("Host: CPython >= 3.11 (tested 3.11, 3.12) on Linux x86-64 with numpy, scipy, numba, xarray, tqdm and jsbsim "
-        "(resources/requirements.txt); a C host sets PYTHONHOME/PYTHONPATH to that Python (README).")
+HOST = ("Platform: Linux x86-64 only (binaries/linux64). Host: any FMI 2.0 co-simulation host; the FMU runs in the "
+        "host's Python when it has one, else it starts the Python that built it (resources/python.txt) or the one "
+        "named by PLANING_FMU_PYTHON (or the file ~/.config/planing/fmu-python): CPython >= 3.11 (tested 3.11, 3.12, "
+        "3.13) with numpy, scipy, numba, xarray, tqdm and jsbsim (resources/requirements.txt).")
 
 
 def documentation(root) -> str:

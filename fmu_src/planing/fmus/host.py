@@ -2,8 +2,8 @@
 modules are imported: on a host that lacks them the instantiation fails with a message that names
 the missing module or the old version (and this Python), not a bare "failed to instantiate".
 
-pythonfmu's wrapper passes the message to the host's FMI logger (status fatal) when logging is on;
-the message is also written to stderr, which a host shows without debug logging.  Standard
+The FMU's binary passes the message to the host's FMI logger (status error, with or without
+logging on) and returns NULL from fmi2Instantiate; the message is also written to stderr.  Standard
 library only, and no syntax newer than Python 3.6, so that an old Python reaches the message.
 """
 import platform
@@ -63,7 +63,7 @@ def check(fmu, needs):
     found = problems(needs)
     if found:
         text = ("%s.fmu cannot start in this host's Python (%s, Python %s): %s. Install the packages of the "
-                "FMU's resources/requirements.txt into it (a C host: PYTHONHOME and PYTHONPATH name it)."
+                "FMU's resources/requirements.txt into it, or name another Python in PLANING_FMU_PYTHON."
                 % (fmu, sys.executable or "embedded", platform.python_version(), "; ".join(found)))
         sys.stderr.write(text + "\n")
         sys.stderr.flush()
