@@ -31,6 +31,24 @@ class Slave:
              "String": self.s.setString}[v.type]
         f([v.valueReference], [value])
 
+    def try_set(self, name, value) -> int:
+        """set, returning the FMI status (0 OK, 3 fmi2Error for a refused value) instead of raising."""
+        from fmpy.fmi1 import FMICallException
+        try:
+            self.set(name, value)
+            return 0
+        except FMICallException as e:
+            return e.status
+
+    def try_init(self) -> int:
+        """init, returning the FMI status of the failing call (0: initialised)."""
+        from fmpy.fmi1 import FMICallException
+        try:
+            self.init()
+            return 0
+        except FMICallException as e:
+            return e.status
+
     def get_any(self, name):
         """Any variable's value (Real, Integer, Boolean or String) by name."""
         v = self.v[name]

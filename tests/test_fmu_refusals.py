@@ -27,22 +27,42 @@ def _step_discarded(sl, t, h):
     return e.value.status == 2          # fmi2Discard
 
 
+def _error(call):
+    """The call raises fmi2Error (status 3)."""
+    with pytest.raises(FMICallException) as e:
+        call()
+    return e.value.status == 3
+
+
 # (parameters before initialisation, the reason that must be logged)
 FAILED_INITIALISATION = [
     ({"speed": 100.0}, "initialisation failed"),                     # no running attitude at 100 m/s
     ({"Ns": 0}, "Ns = 0 refused"),
+    ({"Ns": 5}, "Ns = 5 refused"),
     ({"dt": 1e-300}, "dt = 1e-300 refused"),
     ({"speed": 0.0}, "must be > 0 m/s in free mode"),
 ]
 
 
 @pytest.mark.parametrize("params, reason", FAILED_INITIALISATION)
-def test_a_failed_initialisation_refuses_every_step(fmus, params, reason):
-    sl = Slave(fmus["FridsmaB"], "bad", **params)
-    sl.init()                            # returns (pythonfmu cannot return fmi2Error here) ...
-    assert _logged(sl, reason), sl.log   # ... with the reason logged at status error
+def test_a_refused_parameter_or_a_failed_initialisation_is_fmi2error(fmus, params, reason):
+    """A refused value is fmi2Error from the call that sets it, a failed initialisation fmi2Error
+    from exitInitializationMode, the reason logged at status error; every step is then refused."""
+    sl = Slave(fmus["FridsmaB"], "bad")
+    errors = 0
+    for k, v in params.items():
+        try:
+            sl.set(k, v)
+        except FMICallException as e:
+            errors += e.status == 3
+    try:
+        sl.init()
+    except FMICallException as e:
+        errors += e.status == 3
+    assert errors >= 1 and any(st == 3 and reason in m for st, _, m in sl.log), sl.log
     for k in range(3):
-        assert _step_discarded(sl, 0.01 * k, 0.01)
+        with pytest.raises(FMICallException):
+            sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
     assert np.isfinite(sl.get("zG"))
     sl.free()
 
@@ -58,27 +78,78 @@ def test_fixed_parameters_are_refused_after_initialisation(fmus, wave_b, name, v
     set_wave(sl, wave_b)
     sl.init()
     before = sl.get_any(name)
-    sl.set(name, value)
+    assert _error(lambda: sl.set(name, value))
     assert _logged(sl, f"{name} = {value!r} refused: a fixed parameter cannot change after initialisation")
     assert sl.get_any(name) == before
     sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)   # and it runs on as it was
     sl.free()
 
 
-# (communication step, reason)
-BAD_STEPS = [(float("inf"), "must be finite and > 0"), (float("nan"), "must be finite and > 0"),
-             (-0.01, "must be finite and > 0"), (1e6, "internal steps")]
+# (communication point, step, status, reason): the FMI 2.0 call sequence, and steps the FMU cannot take
+BAD_STEPS = [(0.0, float("inf"), 3, "the step finite and positive"), (0.0, float("nan"), 3, "finite and positive"),
+             (0.0, -0.01, 3, "finite and positive"), (0.0, 0.0, 3, "finite and positive"),
+             (float("nan"), 0.01, 3, "the time must be finite"), (0.05, 0.01, 3, "the last step ended at 0.0"),
+             (-0.01, 0.01, 3, "the last step ended at 0.0"), (0.0, 1e6, 2, "internal steps")]
 
 
-@pytest.mark.parametrize("h, reason", BAD_STEPS)
-def test_bad_communication_steps_are_discarded(fmus, wave_b, h, reason):
+@pytest.mark.parametrize("t, h, status, reason", BAD_STEPS)
+def test_bad_communication_steps_are_refused(fmus, wave_b, t, h, status, reason):
     sl = Slave(fmus["FridsmaB"], "steps", ramp_time=1.0)
     set_wave(sl, wave_b)
     sl.init()
     z0 = sl.get("zG")
-    assert _step_discarded(sl, 0.0, h)
+    with pytest.raises(FMICallException) as e:
+        sl.s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+    assert e.value.status == status
     assert _logged(sl, reason) and sl.get("zG") == z0
     sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)   # a good step still runs
+    sl.free()
+
+
+# (FMU, parameters) of the FMUs without a body: their steps follow the same rules
+STEPPERS = [("RegularWave", {}), ("IrregularSea", {}), ("PrescribedMotion", {"xG_dot": 4.0})]
+
+
+@pytest.mark.parametrize("name, params", STEPPERS, ids=[n for n, _ in STEPPERS])
+@pytest.mark.parametrize("t, h", [(0.0, float("nan")), (0.0, -1.0), (float("nan"), 0.01), (0.3, 0.01)])
+def test_generators_refuse_steps_out_of_sequence(fmus, name, params, t, h):
+    sl = Slave(fmus[name], "gen", **params)
+    sl.init()
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    assert _error(lambda: sl.s.doStep(currentCommunicationPoint=t + 0.01 if t == 0.0 else t,
+                                      communicationStepSize=h))
+    sl.s.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01)
+    sl.free()
+
+
+def test_calls_out_of_order_are_fmi2error(fmus, wave_b):
+    sl = Slave(fmus["FridsmaB"], "order", ramp_time=1.0)
+    set_wave(sl, wave_b)
+    assert _error(lambda: sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01))  # before init
+    sl.init()
+    assert _error(lambda: sl.s.exitInitializationMode())
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    sl.s.terminate()
+    assert _error(lambda: sl.s.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01))  # after terminate
+    assert _logged(sl, "in the terminated state")
+    sl.s.fmi2FreeInstance(sl.s.component)
+
+
+# (input, a value set mid-run that no sea can have, the reason)
+IMPOSSIBLE_INPUTS = [("wave.k[1]", 0.0, "both must be > 0"), ("wave.omega[1]", 0.0, "both must be > 0"),
+                     ("wave.heading[1]", 1e300, "within [-2 pi, 2 pi]"), ("wave.phase[1]", 1e300, "within [-1e6, 1e6]")]
+
+
+@pytest.mark.parametrize("name, value, reason", IMPOSSIBLE_INPUTS)
+def test_impossible_wave_inputs_mid_run_refuse_the_step(fmus, wave_b, name, value, reason):
+    sl = Slave(fmus["FridsmaB"], "waves", ramp_time=1.0)
+    set_wave(sl, wave_b)
+    sl.init()
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    z = sl.get("zG")
+    sl.set(name, value)
+    assert _error(lambda: sl.s.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01))
+    assert _logged(sl, reason) and sl.get("zG") == z
     sl.free()
 
 
@@ -104,26 +175,68 @@ def test_a_corrupted_serialised_state_is_refused(fmus, wave_b, blob):
     sl = Slave(fmus["FridsmaB"], "state", ramp_time=1.0)
     set_wave(sl, wave_b)
     sl.init()
-    try:
-        state = sl.s.deSerializeFMUstate(bytes(blob))
-        sl.s.setFMUstate(state)
-    except FMICallException:
-        pass                              # refused by the host library: fine as well
-    else:
-        assert _logged(sl, "a state that is not this FMU's")
-        assert _step_discarded(sl, 0.0, 0.01)
+    state = sl.s.deSerializeFMUstate(bytes(blob))
+    assert _error(lambda: sl.s.setFMUstate(state))
+    assert _logged(sl, "a state that is not this FMU's")
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)    # it keeps its own state
     sl.free()
 
 
+def _edit(state: dict, path: str, value):
+    """state with the field at path ("wave.0.0": wave[0][0]) set to value."""
+    keys = path.split(".")
+    d = state
+    for k in keys[:-1]:
+        d = d[int(k)] if isinstance(d, list) else d[k]
+    last = keys[-1]
+    if isinstance(d, list):
+        d[int(last)] = value
+    else:
+        d[last] = value
+    return state
+
+
+# (field of the serialised state, a value from outside): every one refused before compiled code sees it
+BAD_STATES = [("wave.0.0", float("nan")), ("wave.2.0", -1.0), ("wave_n", -5), ("wave_n", 99), ("wave_n", 2.5),
+              ("time", float("nan")), ("time", "0"), ("xG", float("inf")), ("motion", [1.0]),
+              ("F_ext", float("nan")), ("marcher.y.0", float("nan")), ("marcher.nhist.0", 99),
+              ("marcher.nhist.0", -1), ("marcher.hist", [[0.0]]), ("marcher.t", float("nan")),
+              ("marcher.counter.0", -3), ("marcher", "x")]
+
+
+@pytest.mark.parametrize("path, value", BAD_STATES, ids=[f"{p}={v!r}" for p, v in BAD_STATES])
+def test_a_deserialised_state_with_bad_numbers_is_refused_and_never_stepped(fmus, wave_b, path, value):
+    """Serialise a state, edit one number, deserialise and set it: fmi2Error with the field named,
+    and the instance steps on from its own state, to the values of an instance that never saw it."""
+    import json
+    ref = Slave(fmus["FridsmaB"], "ref", ramp_time=1.0)
+    sl = Slave(fmus["FridsmaB"], "fuzz", ramp_time=1.0)
+    for x in (ref, sl):
+        set_wave(x, wave_b)
+        x.init()
+        x.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    blob = sl.s.serializeFMUstate(sl.s.getFMUstate())
+    state = _edit(json.loads(bytes(blob).decode()), path, value)
+    bad = sl.s.deSerializeFMUstate(json.dumps(state).encode())     # (NaN written as JSON's NaN)
+    assert _error(lambda: sl.s.setFMUstate(bad))
+    assert _logged(sl, "refused (the instance keeps its state)")
+    for x in (ref, sl):
+        x.s.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01)
+    assert sl.get("zG") == ref.get("zG") and sl.get("a_cg") == ref.get("a_cg")
+    sl.free()
+    ref.free()
+
+
 @pytest.mark.parametrize("start, reason", [({"Ns": 0}, "Ns = 0 refused: must be >= 10"),
+                                           ({"Ns": 5}, "Ns = 5 refused: must be >= 10"),
                                            ({"speed": 1e300}, "refused"), ({"speed": 100.0}, "initialisation")])
-def test_fmpy_simulate_fmu_with_a_bad_start_value_stops_with_the_reason(fmus, start, reason):
-    """fmpy stops at the first discarded step: no row past t = 0, no NaN, the reason in the log (pythonfmu
-    forwards messages to the host's logger when the host turns logging on)."""
+def test_fmpy_simulate_fmu_with_a_bad_start_value_raises_with_the_reason(fmus, start, reason):
+    """fmpy raises (the FMU answers fmi2Error), with the reason in the log even with logging off."""
     import fmpy
     log = []
-    r = fmpy.simulate_fmu(str(fmus["FridsmaB"]), stop_time=0.05, output_interval=0.01, start_values=start,
-                          output=["zG", "a_cg"], debug_logging=True,
+    with pytest.raises(FMICallException) as e:
+        fmpy.simulate_fmu(str(fmus["FridsmaB"]), stop_time=0.05, output_interval=0.01, start_values=start,
+                          output=["zG", "a_cg"], debug_logging=False,
                           logger=lambda c, i, status, cat, msg: log.append((status, msg.decode())))
-    assert np.all(r["time"] == 0.0) and np.all(np.isfinite(r["zG"])) and np.all(np.isfinite(r["a_cg"]))
-    assert any(status >= 2 and reason in m for status, m in log), log
+    assert e.value.status == 3
+    assert any(status == 3 and reason in m for status, m in log), log

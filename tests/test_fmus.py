@@ -172,20 +172,20 @@ def test_state_rollback_and_serialisation(fmus, wave_b):
     ("wave.n", 65, "wave.n = 65 refused: must be <= 64"),
 ])
 def test_bad_inputs_are_refused_with_a_logged_reason(fmus, name, value, needle):
-    """A refused value is logged with status error and not applied; the instance then refuses
-    to initialise or to step (fmi2Discard, reason logged) until the value is corrected
-    (pythonfmu 0.7.0 cannot return fmi2Error from a setter safely: see planing.fmus.base)."""
+    """A refused value is fmi2Error from the call that sets it, logged at status error, and not
+    applied; initialising with it standing is fmi2Error too, and every step is then refused, the
+    reason logged."""
     from fmpy.fmi1 import FMICallException
     sl = Slave(fmus["FridsmaB"], "bad")
     before = sl.get(name) if sl.v[name].type in ("Real", "Integer") else None
-    sl.set(name, value)
+    assert sl.try_set(name, value) == 3
     assert any(st == 3 and needle in m for st, _, m in sl.log), sl.log
     if before is not None:
         assert sl.get(name) == before           # not applied
-    sl.init()
+    assert sl.try_init() == 3
     with pytest.raises(FMICallException):
         sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
-    assert any("refused" in m and name in m for st, _, m in sl.log if st == 2), sl.log
+    assert any("refused" in m and name in m for st, _, m in sl.log if st >= 2), sl.log
     sl.free()
 
 
@@ -194,7 +194,7 @@ def test_a_corrected_input_lifts_the_refusal(fmus, wave_b):
     sl = Slave(fmus["FridsmaB"], "fix")
     set_wave(sl, w)
     sl.init()
-    sl.set("F_ext", float("nan"))
+    assert sl.try_set("F_ext", float("nan")) == 3
     from fmpy.fmi1 import FMICallException
     with pytest.raises(FMICallException):
         sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
@@ -302,7 +302,7 @@ def test_prescribed_motion_refuses_to_start_without_a_forward_speed(fmus, params
     """No silent zero speed: wiring motion.* into a hull without setting xG_dot would tow it at rest."""
     from fmpy.fmi1 import FMICallException
     sl = Slave(fmus["PrescribedMotion"], "nospeed", **params)
-    sl.init()
+    assert sl.try_init() == 3
     assert any(st >= 3 and "xG_dot is not set: the forward speed is required" in m for st, _, m in sl.log), sl.log
     with pytest.raises(FMICallException):
         sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
@@ -429,7 +429,7 @@ def test_every_option_lists_its_choices_where_a_host_shows_them(fmus, name):
     options = 0
     for v in strings:
         n = len(sl.log)
-        sl.set(v.name, "no-such-choice")
+        sl.try_set(v.name, "no-such-choice")
         refused = [m for _, _, m in sl.log[n:] if f"{v.name} = 'no-such-choice' refused: must be one of" in m]
         if not refused:
             continue                      # free text (an aircraft name, a file)

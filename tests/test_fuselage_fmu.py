@@ -64,7 +64,8 @@ def test_free_mode_is_the_cores_free_motion(fmus):
 
 def test_a_start_under_water_is_refused_and_logged(fmus):
     from fmpy.fmi1 import FMICallException
-    sl = Slave(fmus["Fuselage23"], "u", mode="free", h0=-10.0).init()
+    sl = Slave(fmus["Fuselage23"], "u", mode="free", h0=-10.0)
+    assert sl.try_init() == 3
     with pytest.raises(FMICallException):
         sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
     assert any("fully submerged" in m for _, _, m in sl.log), sl.log

@@ -400,15 +400,34 @@ class Marcher:
                 "counter": self.counter.copy()}
 
     def set_state(self, s: dict):
-        y = np.array(s["y"], dtype=float)
-        hist = np.array(s["hist"], dtype=float)
-        require(y.shape == self.y.shape and hist.shape == self.hist.shape, "FMU state", "shapes",
-                "a state of this model")
-        self.t = float(s["t"])
-        self.y = y
-        self.hist = hist
-        self.nhist = np.array(s["nhist"], dtype=np.int64).reshape(1)
-        self.counter = np.array(s["counter"], dtype=np.int64).reshape(2)
+        """Restore a state of :meth:`get_state` (an FMU's deserialised state: it arrives from outside).
+        Every number is checked before the compiled march sees it: the shapes of this model, finite
+        values, the multistep history's count inside its array (an index), counters >= 0.  Nothing
+        is applied when anything is refused (DefinitionError naming the field)."""
+        def arr(key, dtype, shape):
+            try:
+                a = np.array(s[key], dtype=dtype)
+            except (KeyError, TypeError, ValueError, OverflowError) as e:
+                raise DefinitionError(f"FMU state: marcher.{key}: {e}") from None
+            require(a.shape == shape, f"FMU state: marcher.{key} shape", a.shape, f"{shape} (this model's)")
+            if dtype is float:
+                require(bool(np.all(np.isfinite(a))), f"FMU state: marcher.{key}", "non-finite values",
+                        "finite numbers")
+            return a
+        require(isinstance(s, dict), "FMU state: marcher", type(s).__name__, "a table")
+        y = arr("y", float, self.y.shape)
+        hist = arr("hist", float, self.hist.shape)
+        nhist = arr("nhist", np.int64, (1,))
+        counter = arr("counter", np.int64, (2,))
+        try:
+            t = float(s["t"])
+        except (KeyError, TypeError, ValueError) as e:
+            raise DefinitionError(f"FMU state: marcher.t: {e}") from None
+        require(math.isfinite(t), "FMU state: marcher.t", t, "a finite time")
+        require(0 <= int(nhist[0]) <= hist.shape[0], "FMU state: marcher.nhist", int(nhist[0]),
+                f"an integer in [0, {hist.shape[0]}] (the history's length)")
+        require(bool(np.all(counter >= 0)), "FMU state: marcher.counter", counter.tolist(), "counts >= 0")
+        self.t, self.y, self.hist, self.nhist, self.counter = t, y, hist, nhist, counter
 
 
 def integrate(model: Model, y0, t0: float, dt: float, n_steps: int, *, method: str = "rk4",

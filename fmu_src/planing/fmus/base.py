@@ -208,16 +208,30 @@ class PlaningSlave(Fmi2Slave):
     def _set_fmu_state(self, state):
         import copy
         import numpy as np
-        bad = not isinstance(state, dict) or "__bad__" in state or set(state) != set(self.STATE)
-        if not bad:
+        # all or nothing, every number checked (a deserialised state arrives from outside): a refused
+        # state is logged at error (the host gets fmi2Error) and the instance keeps its state
+        why = None
+        if not isinstance(state, dict) or "__bad__" in state:
+            why = state.get("__bad__") if isinstance(state, dict) else "not a state"
+        elif set(state) != set(self.STATE):
+            why = f"other variables ({sorted(map(str, state))[:8]}, not {sorted(self.STATE)})"
+        else:
             for a in self.STATE:
                 now = getattr(self, a)
-                if isinstance(now, np.ndarray) and np.shape(state[a]) != now.shape:
-                    bad = True
-        if bad:
-            why = state.get("__bad__", "other variables") if isinstance(state, dict) else "not a state"
-            self.fault = f"a state that is not this FMU's was set: {why}"
-            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
+                try:
+                    v = np.array(state[a], dtype=float)
+                except (TypeError, ValueError) as e:
+                    why = f"{a}: {e}"
+                    break
+                if v.shape != np.shape(now):
+                    why = f"{a} has the shape {v.shape}, not {np.shape(now)}"
+                elif not np.all(np.isfinite(v)):
+                    why = f"{a} has non-finite values"
+                if why:
+                    break
+        if why:
+            self.log(f"{self.instance_name}: a state that is not this FMU's was set, refused (the instance keeps "
+                     f"its state): {why}", Fmi2Status.error)
             return
         for a in self.STATE:
             now = getattr(self, a)

@@ -242,6 +242,22 @@ class BodySlave(PlaningSlave):
             self.model.prescribed_row(self.time, y, qdd, self._row_new)
         self.log(f"{self.instance_name}: kernel ready in {time.perf_counter() - t0:.3g} s", Fmi2Status.ok)
 
+    def _wave_problem(self) -> str:
+        """Why the active wave components cannot be a sea ('' when they can): a component with an
+        amplitude needs a frequency and a wave number > 0; a heading within one turn either way and
+        a phase within +-1e6 rad (sin and cos still exact to 1e-10 rad)."""
+        n = self.wave_n
+        a, omega, k, phase, heading = (self.wave[f, :n] for f in range(len(WAVE_FIELDS)))
+        for i in range(n):
+            if a[i] > 0.0 and not (omega[i] > 0.0 and k[i] > 0.0):
+                return (f"wave component {i + 1} has an amplitude {a[i]!r} m but omega = {omega[i]!r} rad/s, "
+                        f"k = {k[i]!r} rad/m: both must be > 0")
+            if abs(heading[i]) > 2.0 * math.pi:
+                return f"wave.heading[{i + 1}] = {heading[i]!r} rad: must be within [-2 pi, 2 pi]"
+            if abs(phase[i]) > 1e6:
+                return f"wave.phase[{i + 1}] = {phase[i]!r} rad: must be within [-1e6, 1e6]"
+        return ""
+
     def _waves(self) -> WaveComponents:
         n = self.wave_n
         return WaveComponents(*(self.wave[f, :n] for f in range(len(WAVE_FIELDS))))
@@ -266,6 +282,11 @@ class BodySlave(PlaningSlave):
         if step_size > MAX_SUBSTEPS * self.dt:
             return self.discard(f"communication step {step_size!r} s holds more than {MAX_SUBSTEPS} internal steps "
                                 f"of dt = {self.dt!r} s: take shorter communication steps")
+        if self._waves_dirty:
+            why = self._wave_problem()
+            if why:
+                self.log(f"{self.instance_name}: t = {self.time:.6g} s: step refused: {why}", Fmi2Status.error)
+                return False
         if self._inputs_dirty:
             self._sync_inputs()
         t = self.time
@@ -366,28 +387,57 @@ class BodySlave(PlaningSlave):
             s["marcher"] = self.marcher.get_state()
         return s
 
-    def _set_fmu_state(self, state):
+    def _checked_state(self, state) -> dict:
+        """The state of :meth:`_get_fmu_state` checked as every input is (it arrives from outside: a
+        host's deserialised bytes): the fields and shapes of this FMU, finite numbers, the wave
+        components' count within [0, NMAX_WAVES] and amplitudes, frequencies and wave numbers >= 0,
+        a forward speed >= 0.  DefinitionError names the first refused field."""
+        from ..checks import require
         if not isinstance(state, dict) or "__bad__" in state:
-            why = state.get("__bad__") if isinstance(state, dict) else "not a state"
-            self.fault = f"a state that is not this FMU's was set: {why}"
-            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
-            return
+            raise DefinitionError(state.get("__bad__") if isinstance(state, dict) else "not a state")
+
+        def num(key, default=None):
+            v = state.get(key, default)
+            require(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v), f"{key}", v,
+                    "a finite number")
+            return float(v)
+
+        def arr(key, shape):
+            try:
+                a = np.array(state[key], dtype=float)
+            except (KeyError, TypeError, ValueError) as e:
+                raise DefinitionError(f"{key}: {e}") from None
+            require(a.shape == shape, f"{key} shape", a.shape, f"{shape} (this FMU's)")
+            require(bool(np.all(np.isfinite(a))), key, "non-finite values", "finite numbers")
+            return a
+        out = {"time": num("time"), "xG": num("xG"), "F_ext": num("F_ext"), "M_ext": num("M_ext"),
+               "M_roll_ext": num("M_roll_ext", 0.0), "Fx_ext": num("Fx_ext", 0.0)}
+        wave_n = state.get("wave_n")
+        require(isinstance(wave_n, int) and not isinstance(wave_n, bool) and 0 <= wave_n <= NMAX_WAVES, "wave_n",
+                wave_n, f"an integer in [0, {NMAX_WAVES}]")
+        out["wave_n"] = wave_n
+        out["wave"] = wave = arr("wave", self.wave.shape)
+        for f in (0, 1, 2):
+            require(bool(np.all(wave[f] >= 0.0)), f"wave.{WAVE_FIELDS[f][0]}", wave[f][wave[f] < 0][:3].tolist(),
+                    ">= 0")
+        out["motion"] = motion = arr("motion", self.motion.shape)
+        require(motion[self.i_speed] >= 0.0, "motion.xG_dot", float(motion[self.i_speed]), ">= 0")
+        if "marcher" in state:
+            require(isinstance(state["marcher"], dict), "marcher", type(state["marcher"]).__name__, "a table")
+        out["marcher"] = state.get("marcher")
+        return out
+
+    def _set_fmu_state(self, state):
+        """Set a state, all or nothing: a refused one is logged at error (the host gets fmi2Error)
+        and the instance keeps the state it had."""
         try:
-            self.time = float(state["time"])
-            self.xG = float(state["xG"])
-            wave = np.array(state["wave"], dtype=float)
-            motion = np.array(state["motion"], dtype=float)
-            if wave.shape != self.wave.shape or motion.shape != self.motion.shape:
-                raise DefinitionError("FMU state: wave or motion arrays of another FMU")
-            self.wave, self.motion = wave, motion
-            self.wave_n = int(state["wave_n"])
-            self.F_ext = float(state["F_ext"])
-            self.M_ext = float(state["M_ext"])
-            self.M_roll_ext = float(state.get("M_roll_ext", 0.0))
-            self.Fx_ext = float(state.get("Fx_ext", 0.0))
-            if self.marcher is not None and "marcher" in state:
-                self.marcher.set_state(state["marcher"])
-        except (KeyError, TypeError, ValueError) as e:
-            self.fault = f"a state that is not this FMU's was set: {e}"
-            self.log(f"{self.instance_name}: {self.fault}", Fmi2Status.error)
+            s = self._checked_state(state)
+            if self.marcher is not None and s["marcher"] is not None:
+                self.marcher.set_state(s["marcher"])      # checked there; applied last of the checks
+        except DefinitionError as e:
+            self.log(f"{self.instance_name}: a state that is not this FMU's was set, refused (the instance keeps "
+                     f"its state): {e}", Fmi2Status.error)
+            return
+        self.time, self.xG, self.wave, self.wave_n, self.motion = s["time"], s["xG"], s["wave"], s["wave_n"], s["motion"]
+        self.F_ext, self.M_ext, self.M_roll_ext, self.Fx_ext = s["F_ext"], s["M_ext"], s["M_roll_ext"], s["Fx_ext"]
         self._waves_dirty = self._dirty = self._inputs_dirty = self._sections_dirty = True
