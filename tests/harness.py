@@ -22,8 +22,8 @@ class Slave:
         self.s.instantiate(callbacks=self.cb, loggingOn=True)
         self.v = {v.name: v for v in self.md.modelVariables}
         self.s.setupExperiment(startTime=0.0)
-        for k, val in params.items():
-            self.set(k, val)
+        # the statuses of setting the parameters (3: refused, fmi2Error), for the tests of refusals
+        self.set_status = {k: self.try_set(k, val) for k, val in params.items()}
 
     def set(self, name, value):
         v = self.v[name]

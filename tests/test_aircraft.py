@@ -13,7 +13,8 @@ from harness import Slave
 
 
 def test_an_unknown_aircraft_is_refused_naming_the_installed_ones(fmus):
-    sl = Slave(fmus["Aircraft"], "bad", aircraft="concorde").init()
+    sl = Slave(fmus["Aircraft"], "bad", aircraft="concorde")
+    assert 3 in (sl.set_status["aircraft"], sl.try_init())          # fmi2Error, at the set or at initialisation
     with pytest.raises(FMICallException):
         sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
     text = " ".join(m for _, _, m in sl.log)
@@ -150,7 +151,11 @@ def test_libcosims_coupling_error_shrinks_with_the_step(fmus, tmp_path):
     ("Aircraft", {"coupling": "implicit"}, 0.01, "coupling = 'implicit' refused"),
 ])
 def test_bad_aircraft_input_is_refused_with_the_reason(fmus, fmu, params, step, needle):
-    sl = Slave(fmus[fmu], "bad", **params).init()
+    sl = Slave(fmus[fmu], "bad", **params)
+    if params:                   # a refused parameter: fmi2Error when set, and at initialisation
+        assert set(sl.set_status.values()) == {3} and sl.try_init() == 3
+    else:
+        sl.init()
     with pytest.raises(FMICallException):
         sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=step)
     assert any(needle in m for _, _, m in sl.log), sl.log

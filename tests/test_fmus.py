@@ -439,3 +439,18 @@ def test_every_option_lists_its_choices_where_a_host_shows_them(fmus, name):
             assert c in v.description, (v.name, c, v.description)
     assert options >= 1
     sl.free()
+
+
+# one FMU of each kind (PrescribedMotion refuses to start without its forward speed, by design)
+DEFAULT_RUNS = ["FridsmaB", "RosenGarme", "Fuselage23", "FuselageRig", "FuselageGlobal5000", "RegularWave",
+                "IrregularSea", "RigidAircraft", "Aircraft"]
+
+
+@pytest.mark.parametrize("name", DEFAULT_RUNS)
+def test_the_defaults_run_the_default_experiment_to_its_end(fmus, name):
+    """fmpy's simulate_fmu with nothing but the FMU: the DefaultExperiment runs to its stop time."""
+    import fmpy
+    md = read_model_description(str(fmus[name]))
+    r = fmpy.simulate_fmu(str(fmus[name]))
+    assert r["time"][-1] == pytest.approx(float(md.defaultExperiment.stopTime))
+    assert all(np.all(np.isfinite(r[c])) for c in r.dtype.names)

@@ -5,12 +5,10 @@ input with a logged message, and logging.
 
 The slaves are thin adapters over the physics core (planing.*): no physics here.
 
-Refused input.  pythonfmu 0.7.0 offers no safe way to return fmi2Error from a setter: an
-exception raised in a setter comes back as fmi2Fatal, and logging before raising corrupts the
-interpreter (a crash at the next garbage collection).  So a refused value is logged with status
-error, is NOT applied, and the instance refuses to step (fmi2Discard, reason logged) until a
-valid value is set for that variable; initialisation with a refused parameter fails the same
-way.
+Refused input.  A refused value is logged with status error and NOT applied; the project's FMU
+binary (fmus/native) turns a message logged at error during a call into fmi2Error from that call.
+The instance also refuses to step until a valid value is set for that variable; initialisation
+with a refused parameter fails the same way (fmi2Error from exitInitializationMode).
 """
 from __future__ import annotations
 
@@ -66,6 +64,25 @@ def wave_inputs(a, omega, k, phase, heading) -> dict:
     for i, comp in enumerate(zip(a, omega, k, phase, heading), start=1):
         out.update({f"wave.{name}[{i}]": float(v) for (name, _, _), v in zip(WAVE_FIELDS, comp)})
     return out
+
+
+def _state_problem(name, now, value) -> str:
+    """Why ``value`` cannot replace the state attribute ``now`` ('' when it can): a table of the same
+    keys, a number or array of the same shape, every number finite."""
+    import numpy as np
+    if isinstance(now, dict):
+        if not isinstance(value, dict) or set(value) != set(now):
+            return f"{name} is not a table of {sorted(now)}"
+        return next((w for k in now if (w := _state_problem(f"{name}.{k}", now[k], value[k]))), "")
+    try:
+        v = np.array(value, dtype=float)
+    except (TypeError, ValueError) as e:
+        return f"{name}: {e}"
+    if v.shape != np.shape(now):
+        return f"{name} has the shape {v.shape}, not {np.shape(now)}"
+    if not np.all(np.isfinite(v)):
+        return f"{name} has non-finite values"
+    return ""
 
 
 class PlaningSlave(Fmi2Slave):
@@ -217,16 +234,7 @@ class PlaningSlave(Fmi2Slave):
             why = f"other variables ({sorted(map(str, state))[:8]}, not {sorted(self.STATE)})"
         else:
             for a in self.STATE:
-                now = getattr(self, a)
-                try:
-                    v = np.array(state[a], dtype=float)
-                except (TypeError, ValueError) as e:
-                    why = f"{a}: {e}"
-                    break
-                if v.shape != np.shape(now):
-                    why = f"{a} has the shape {v.shape}, not {np.shape(now)}"
-                elif not np.all(np.isfinite(v)):
-                    why = f"{a} has non-finite values"
+                why = _state_problem(a, getattr(self, a), state[a])
                 if why:
                     break
         if why:

@@ -51,7 +51,9 @@ class FuselageSlave(BodySlave):
         self.dofs = "surge-heave-pitch"
         self.rho = h.water.density
         self.nu = h.water.kinematic_viscosity
-        self.held = "none"
+        # the defaults are a meaningful case that runs the DefaultExperiment (10 s) to its end: the attitude
+        # held (as a pilot holds it; a bare fuselage has no tailplane), touching down from 2 m at 50 m/s
+        self.held = "pitch"
         self.h0 = 2.0
         self.xG_dot0 = 50.0
         self.zG_dot0 = 1.0

@@ -187,8 +187,11 @@ class Instance:
         return 1 if self.discarded else 0
 
     def terminate(self):
-        if self.phase not in (STEPPING, INITIALISING):
-            return self._refuse(ERROR, "fmi2Terminate in the %s state" % self.phase)
+        if self.phase == STARTED:      # nothing to end (hosts terminate before freeing, whatever happened)
+            self.phase = TERMINATED
+            return self._done(OK)
+        if self.phase == TERMINATED:
+            return self._done(OK)
         self.phase = TERMINATED
         _, st = self._call("terminate", self.slave.terminate)
         return self._done(st)
