@@ -11,6 +11,8 @@ $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
 	$(BIN)/python -m pip install -q -e ".[test]"
+	# ecospy's wheel installs its command-line binaries without the execute bit
+	d=$$($(BIN)/python -c "import importlib.util as u, os; print(os.path.dirname(u.find_spec('ecospy').origin))")/binaries && chmod +x $$d/ecos $$d/proxyfmu
 	touch $@
 
 run: $(BIN)/.installed

@@ -201,7 +201,8 @@ def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
     ssd = ET.parse(files["ssd"]).getroot()
     d, c = "{http://ssp-standard.org/SSP1/SystemStructureDescription}", "{http://ssp-standard.org/SSP1/SystemStructureCommon}"
     assert {u.get("name") for u in ssd.find(f"{d}Units")} >= {"m", "rad/s", "rad/m"}
-    assert [e.get("source") for e in ssd.find(f"{d}System/{d}Elements")] == ["RegularWave.fmu", "FridsmaB.fmu"]
+    # each component a copy of its FMU configured with its parameters (an importer that sets none runs them)
+    assert [e.get("source") for e in ssd.find(f"{d}System/{d}Elements")] == ["waves.fmu", "hull.fmu"]
     etree.XMLSchema(etree.fromstring(_libcosim_osp_schema())).assertValid(etree.parse(str(files["osp"])))
     osp = ET.parse(files["osp"]).getroot()
     ns = "{http://opensimulationplatform.com/MSMI/OSPSystemStructure}"
@@ -211,7 +212,7 @@ def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
     assert [[(e.get("simulator"), e.get("name")) for e in g] for g in groups] == \
         [[("waves", "wave_components"), ("hull", "wave_components")]]
     assert osp.findall(f"{ns}Connections/{ns}VariableConnection") == []
-    md = ET.parse(tmp_path / "osp" / "FridsmaB_OspModelDescription.xml").getroot()
+    md = ET.parse(tmp_path / "osp" / "hull_OspModelDescription.xml").getroot()
     groups = {g.get("name"): len(g) for g in md[0]}
     assert groups["wave_components"] == 1 + 5 * 64 and "water_force" in groups and "motion_linear_velocity" in groups
     moved = tmp_path / "elsewhere" / "system"
@@ -235,7 +236,62 @@ def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
         assert obs.last_real_values(waves, [a1])[0] == pytest.approx(0.5 * 0.111 * load_hull("FridsmaB").beam, rel=1e-12)
     assert last["ssp"] == last["osp"] and last["osp"][2] > 1.0
     with zipfile.ZipFile(moved / "system.ssp") as z:
-        assert sorted(z.namelist()) == ["SystemStructure.ssd", "resources/FridsmaB.fmu", "resources/RegularWave.fmu"]
+        assert sorted(z.namelist()) == ["SystemStructure.ssd", "resources/hull.fmu", "resources/waves.fmu"]
         inner = ET.fromstring(z.read("SystemStructure.ssd"))
-        assert [e.get("source") for e in inner.find(f"{d}System/{d}Elements")] == ["resources/RegularWave.fmu",
-                                                                                      "resources/FridsmaB.fmu"]
+        assert [e.get("source") for e in inner.find(f"{d}System/{d}Elements")] == ["resources/waves.fmu",
+                                                                                      "resources/hull.fmu"]
+
+
+def test_fmpy_libcosim_and_ecos_agree_on_the_exported_ssp(fmus, tmp_path):
+    """Three masters on one exported system: fmpy (Gauss-Seidel), libcosim from the OSP file and Ecos
+    running system.ssp with its plain init() (Jacobi both).  The sea drives the hull one way (no
+    output of the hull feeds the sea), so Jacobi and Gauss-Seidel exchange the same values: the
+    heave agrees to 1e-12.  Where the coupling goes both ways (the ditching), they differ by the
+    Jacobi lag (test_aircraft)."""
+    from planing.cosim.osp import run_ecos
+    sysm = _system(fmus, stop=0.3)
+    ref = run_fmpy(sysm)["hull.zG"].values[1:]          # fmpy records t = 0 too
+    for ds in (run_libcosim(sysm, tmp_path / "lc"), run_ecos(sysm, tmp_path / "ecos")):
+        z = ds["hull.zG"].values
+        assert len(z) == len(ref) == 30 and np.ptp(ref) > 1e-4
+        assert np.max(np.abs(z - ref)) <= 1e-12 * np.max(np.abs(ref)), ds.attrs["master"]
+
+
+def _ecos_cli():
+    import os
+    import shutil
+    from pathlib import Path
+    try:
+        import ecospy
+    except ImportError:
+        pytest.skip("ecospy is not installed")
+    exe = Path(ecospy.__file__).parent / "binaries" / "ecos"
+    if not os.access(exe, os.X_OK):      # (the wheel installs it without the execute bit: .ci/run sets it)
+        tmp = Path(shutil.copy2(exe, Path(os.environ.get("TMPDIR", "/tmp")) / f"ecos_{os.getpid()}"))
+        tmp.chmod(0o755)
+        return tmp
+    return exe
+
+
+def test_the_ecos_command_line_runs_the_exported_ssp_and_exits_cleanly(fmus, tmp_path):
+    """Ecos's command line, a C++ host without Python: the FMUs start their Python themselves (no
+    PYTHONHOME or PYTHONPATH), run the configured components, and the process exits 0, three times."""
+    import csv
+    import os
+    import subprocess
+    from planing.cosim.osp import export_bundle
+    sysm = _system(fmus, stop=0.3)
+    files = export_bundle(sysm, tmp_path / "bundle")
+    ref = run_fmpy(sysm)
+    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON")}
+    for k in range(3):
+        run = tmp_path / f"run{k}"
+        run.mkdir()
+        p = subprocess.run([str(_ecos_cli()), "simulate", "--path", str(files["ssp"]), "--stepSize", "0.01",
+                            "--stopTime", "0.3"], cwd=run, env=env, capture_output=True, text=True, timeout=600)
+        assert p.returncode == 0, (p.returncode, p.stdout[-2000:], p.stderr[-2000:])
+    rows = list(csv.reader(open(next(run.glob("*.csv")))))
+    head = [h.strip() for h in rows[0]]
+    t, z = head.index("time"), head.index("hull::zG[REAL]")
+    for row in rows[5::5]:       # (the CSV holds 6 decimals)
+        assert float(row[z]) == pytest.approx(float(ref["hull.zG"].sel(time=float(row[t]), method="nearest")), abs=2e-6)

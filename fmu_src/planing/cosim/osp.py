@@ -24,6 +24,7 @@ import numpy as np
 import xarray as xr
 from fmpy import read_model_description
 
+from ..checks import DefinitionError
 from .master import CosimError, ensure_fmus
 from .system import System
 
@@ -94,6 +95,9 @@ def export_osp(system: System, out_dir: Path, sources: dict | None = None, group
     return path
 
 
+PARAMETER_SET = "initialValues"   # one name for every component's set: an importer applies them together
+
+
 def export_ssd(system: System, out_dir: Path, sources: dict | None = None) -> Path:
     """Write out_dir/SystemStructure.ssd (SSP 1.0): components, connectors, connections,
     parameter values as ssv bindings, the units used (ssd:Units), the default experiment."""
@@ -127,7 +131,7 @@ def export_ssd(system: System, out_dir: Path, sources: dict | None = None) -> Pa
         if comp.parameters:
             pb = ET.SubElement(ET.SubElement(ce, f"{d}ParameterBindings"), f"{d}ParameterBinding")
             pv = ET.SubElement(ET.SubElement(pb, f"{d}ParameterValues"), f"{v_}ParameterSet", version="1.0",
-                               name=f"{comp.name}-parameters")
+                               name=PARAMETER_SET)
             ps = ET.SubElement(pv, f"{v_}Parameters")
             for k, val in comp.parameters.items():
                 pe = ET.SubElement(ps, f"{v_}Parameter", name=k)
@@ -229,7 +233,38 @@ def export_osp_model_description(fmu: Path, dest: Path) -> Path:
     ET.indent(root)
     path = Path(dest) / f"{Path(fmu).stem}_OspModelDescription.xml"
     ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
+    if md.modelName != Path(fmu).stem:    # (libcosim looks for it under the model's name: a configured copy)
+        ET.ElementTree(root).write(Path(dest) / f"{md.modelName}_OspModelDescription.xml", encoding="utf-8",
+                                   xml_declaration=True)
     return path
+
+
+def configured_fmu(src: Path, dst: Path, parameters: dict) -> Path:
+    """A copy of the FMU src at dst whose parameters default to ``parameters``: their start values in
+    modelDescription.xml, and resources/start_values.json, which the FMU applies at every
+    instantiation.  An importer that sets no start values (Ecos applies an SSD's parameter set only
+    when named at init) then runs the configured case; one that sets them sets the same values."""
+    import json
+    import zipfile
+    with zipfile.ZipFile(src) as z:
+        entries = {n: z.read(n) for n in z.namelist()}
+    root = ET.fromstring(entries["modelDescription.xml"])
+    by_name = {sv.get("name"): sv for sv in root.find("ModelVariables")}
+    for name, value in parameters.items():
+        sv = by_name.get(name)
+        if sv is None:
+            raise DefinitionError(f"{src.name}: no variable {name!r} to configure")
+        t = sv[0]
+        t.set("start", ("true" if value else "false") if t.tag == "Boolean" else
+              repr(float(value)) if t.tag == "Real" else str(int(value)) if t.tag == "Integer" else str(value))
+    entries["modelDescription.xml"] = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+    entries["resources/start_values.json"] = json.dumps(parameters, indent=1).encode()
+    tmp = Path(str(dst) + ".tmp")
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        for n, data in entries.items():
+            z.writestr(n, data)
+    tmp.replace(dst)
+    return dst
 
 
 def export_bundle(system: System, out_dir: Path) -> dict:
@@ -244,9 +279,12 @@ def export_bundle(system: System, out_dir: Path) -> dict:
     sources, files = {}, {}
     for c in system.components:
         src = system.fmu_path(c)
-        dst = out_dir / src.name
-        if src.resolve() != dst.resolve():
-            shutil.copy2(src, dst)
+        if c.parameters:      # a copy configured with the component's values: every importer runs them
+            dst = configured_fmu(src, out_dir / f"{c.name}.fmu", c.parameters)
+        else:
+            dst = out_dir / src.name
+            if src.resolve() != dst.resolve():
+                shutil.copy2(src, dst)
         sources[c.name] = dst.name
         export_osp_model_description(dst, out_dir)
     files["osp"] = export_osp(system, out_dir, sources, groups=True)
@@ -317,3 +355,35 @@ def _run_libcosim(system: System, work_dir: Path):
         return ds, (f"libcosim stopped at t = {done * system.step:.6g} s (a component refused the step; "
                     "see the FMU's log)")
     return ds, None
+
+
+def run_ecos(system: System, work_dir: Path) -> xr.Dataset:
+    """Export the system as a self-contained folder (:func:`export_bundle`) in work_dir and run its
+    system.ssp in Ecos (NTNU's co-simulation engine, ``ecospy``), in this process, with Ecos's plain
+    ``init()``: the configured FMUs of the bundle carry the components' parameters.  Ecos's master
+    is a fixed-step Jacobi exchange, as libcosim's."""
+    from ecospy import EcosSimulation
+    files = export_bundle(system, Path(work_dir))
+    plan = []
+    for full in system.record:
+        comp, _, var = full.partition(".")
+        plan.append((f"{comp}::{var}", full))
+    n = int(round(system.stop_time / system.step))
+    data = np.full((n, len(plan)), np.nan)
+    done = 0
+    with EcosSimulation(ssp_path=str(files["ssp"]), step_size=system.step) as sim:
+        sim.init()
+        t0 = _time.perf_counter()
+        for k in range(n):
+            sim.step()
+            for j, (ident, _) in enumerate(plan):
+                data[k, j] = sim.get_real(ident)
+            done = k + 1
+        wall = _time.perf_counter() - t0
+        sim.terminate()
+    times = np.arange(1, done + 1) * system.step
+    ds = xr.Dataset(coords={"time": ("time", times, {"units": "s"})})
+    for j, (_, full) in enumerate(plan):
+        ds[full] = ("time", data[:done, j])
+    ds.attrs.update({"master": "ecos", "algorithm": "fixedStep (Jacobi)", "step_s": system.step, "wall_s": wall})
+    return ds

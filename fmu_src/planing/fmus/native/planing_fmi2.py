@@ -80,11 +80,33 @@ class Instance:
             self.cls = _slave_class(resources, about["module"])
             self.slave = self.cls(**self.kwargs)
             self._collect()
+            self._apply_start_values()
         except Exception as e:   # the reason reaches the host; fmi2Instantiate returns NULL
             self.failed = "%s could not be instantiated: %s" % (instance_name, _text(e))
             self._log(ERROR, "logStatusError", self.failed)
             if self.logging_on:
                 self._log(OK, "logAll", traceback.format_exc())
+
+    def _apply_start_values(self):
+        """resources/start_values.json (a configured copy of the FMU, e.g. a component of an exported
+        co-simulation): its {variable: value} set through the slave's setters at every instantiation,
+        so that a host that sets no start values (Ecos's plain init) runs the configured case.  A
+        refused value fails the instantiation with the slave's reason."""
+        path = os.path.join(self.resources, "start_values.json")
+        if not os.path.exists(path):
+            return
+        with open(path) as f:
+            values = json.load(f)
+        by_name = {v.name: v for v in self.slave.vars.values()}
+        for name, value in values.items():
+            var = by_name.get(name)
+            if var is None:
+                raise ValueError("start_values.json names %r, not a variable of this FMU" % name)
+            kind = type(var).__name__.lower()        # Real, Integer, Boolean, String (pythonfmu's classes)
+            convert = {"real": float, "integer": int, "boolean": bool, "string": str}[kind]
+            getattr(self.slave, "set_" + kind)([var.value_reference], [convert(value)])
+            if self._collect() >= ERROR:
+                raise ValueError("start_values.json: %s = %r refused (%s)" % (name, value, self.logs[-1][2]))
 
     # --- messages -----------------------------------------------------------------------------------
     def _log(self, status, category, msg):
