@@ -32,7 +32,8 @@ def _run(args) -> int:
     except (SimulationInvalid, CosimError) as e:
         print(f"planing: {e}", file=sys.stderr)
         return 3
-    print(json.dumps({k: summary[k] for k in summary if k in ("kind", "hull", "speed_mps", "running_attitude")}, indent=1))
+    print(json.dumps({k: summary[k] for k in summary if k in ("kind", "hull", "speed_mps", "running_attitude",
+                                                              "masters", "masters_spread")}, indent=1))
     print(f"results in {out}/ (summary.json, data .nc/.csv, plots .png)")
     return 0
 

@@ -12,7 +12,7 @@ Schema (every table optional except [scenario]; unknown keys are refused, naming
             periods (20), settle_periods (5)
 [calm]      v_over_sqrtL (list) or speeds (list, m/s), porpoising (true), porpoising_duration (30 s)
 [run]       duration (s) of a single regular / irregular run, settle (s, irregular statistics start)
-[cosim]     kind = "cosim": a system of FMUs (planing.cosim.system), master = "fmpy" | "libcosim" | "both",
+[cosim]     kind = "cosim": a system of FMUs (planing.cosim.system), master = "fmpy" | "libcosim" | "ecos" | "both" | "all",
             stop_speed (m/s, 0.5: a ditching's stop, the forward speed at or below which it counts as stopped)
 [verify]    kind = "verify" (planing verify): ns, dt (lists), integrator, step (communication, 0.01 s),
             duration (100 s), steady_after (s), target_rmse (1e-3), integrators (comparison study),
@@ -273,13 +273,18 @@ def _check_verify_table(v: dict):
         finite_number(v, "merson_tolerance", "verify", lo=0.0, lo_open=False, hi=1.0)
 
 
+# cosim.master: which masters run a co-simulation
+MASTERS = {"fmpy": ("fmpy",), "libcosim": ("libcosim",), "ecos": ("ecos",), "both": ("fmpy", "libcosim"),
+           "all": ("fmpy", "libcosim", "ecos")}
+
+
 @dataclass
 class CosimScenario:
     """A co-simulation scenario: a system of FMUs (see planing.cosim.system) and the master."""
     raw: dict
     path: Path | None
     system: object
-    master: str          # "fmpy" | "libcosim" | "both"
+    master: str          # "fmpy" | "libcosim" | "ecos" | "both" (fmpy and libcosim) | "all" (the three)
     stop_speed: float = 0.5      # m/s: a ditching counts as stopped at or below this forward speed
     kind: str = "cosim"
 
@@ -291,7 +296,7 @@ def cosim_scenario(d: dict, path: Path | None) -> CosimScenario:
                 "model options, sea and numerics as the components' parameters ([[cosim.components]] parameters)")
     c = dict(d.get("cosim", {}))
     master = c.pop("master", "fmpy")
-    require(master in ("fmpy", "libcosim", "both"), "cosim.master", master, "one of ['both', 'fmpy', 'libcosim']")
+    require(master in MASTERS, "cosim.master", master, f"one of {sorted(MASTERS)}")
     stop_speed = finite_number(c, "stop_speed", "cosim", default=0.5, lo=0.0)    # m/s
     c.pop("stop_speed", None)
     base = path.parent.parent if path is not None else None   # scenarios/x.toml -> project root

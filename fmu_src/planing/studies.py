@@ -248,8 +248,10 @@ def study_cosim(sc, out: Path) -> dict:
     the record up to the last good communication point is written and summarised with the reason
     (``stopped``), then the refusal is raised (the command line's exit 3)."""
     from .cosim.master import CosimError, run_fmpy
-    from .cosim.osp import export_bundle, run_libcosim
+    from .cosim.osp import export_bundle, run_ecos, run_libcosim
+    from .scenario import MASTERS
     system = sc.system
+    masters = MASTERS[sc.master]
     summary = {"kind": "cosim", "step_s": system.step, "stop_time_s": system.stop_time,
                "components": {c.name: {"fmu": c.fmu, "parameters": c.parameters} for c in system.components},
                "files": {}}
@@ -263,11 +265,13 @@ def study_cosim(sc, out: Path) -> dict:
                 raise
             runs[name], stops[name] = e.dataset, e
 
-    if sc.master in ("fmpy", "both"):
+    if "fmpy" in masters:
         attempt("fmpy", lambda: run_fmpy(system))
     bundle = export_bundle(system, out / "osp")     # self-contained: the FMUs copied in, movable
-    if sc.master in ("libcosim", "both"):
+    if "libcosim" in masters:
         attempt("libcosim", lambda: run_libcosim(system, out / "libcosim"))
+    if "ecos" in masters:
+        attempt("ecos", lambda: run_ecos(system, out / "ecos"))
     summary["files"].update({k: str(v) for k, v in bundle.items()})
     for name, ds in runs.items():
         stem = out / ("time_history" if len(runs) == 1 else f"time_history_{name}")
@@ -284,7 +288,21 @@ def study_cosim(sc, out: Path) -> dict:
         summary[name].update(figures)
         if figures:
             plots.ditching_cosim(ds, out / f"ditching_{name}.png", f"ditching co-simulation ({name})")
-    first = summary.get("fmpy") or summary.get("libcosim") or {}
+    # each master's figures side by side: fmpy exchanges Gauss-Seidel, libcosim and Ecos Jacobi (the
+    # motion a communication step late), so with a two-way coupling their peaks differ
+    figure_keys = ("peak_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "touchdown_time_s", "touchdown_speed_mps",
+                   "time_to_stop_s", "stop_distance_m")
+    summary["masters"] = {name: {"algorithm": "Gauss-Seidel" if name == "fmpy" else "Jacobi",
+                                 **{k: summary[name][k] for k in figure_keys if k in summary[name]}} for name in runs}
+    if len(runs) > 1:
+        spread = {}
+        for k in ("peak_load_factor_g", "peak_Fz_N", "peak_pitch_deg"):
+            vals = [m[k] for m in summary["masters"].values() if m.get(k) is not None]
+            if len(vals) > 1 and min(vals) > 0:
+                spread[k] = (max(vals) - min(vals)) / min(vals)
+        if spread:
+            summary["masters_spread"] = spread    # (max - min) / min over the masters
+    first = summary.get("fmpy") or summary.get("libcosim") or summary.get("ecos") or {}
     for k in ("peak_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "touchdown_time_s", "touchdown_speed_mps",
               "stop_speed_mps", "time_to_stop_s", "stop_distance_m", "stopped"):
         if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
