@@ -211,3 +211,50 @@ def test_the_host_check_names_an_old_python_or_package(monkeypatch):
     with pytest.raises(ImportError, match="X.fmu cannot start .* older than the 1.26 needed"):
         host.check("X", {"numpy": "1.26"})
     assert "the package no_such_package_here (>= 1) is not installed" in host.problems({"no_such_package_here": "1"})[0]
+
+
+ANNOUNCE = r"""
+import json, sys
+import fmpy
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+from planing.cosim.master import _logger_callbacks
+md = read_model_description(sys.argv[1])
+log = []
+s = FMU2Slave(guid=md.guid, unzipDirectory=extract(sys.argv[1]), modelIdentifier=md.coSimulation.modelIdentifier,
+              instanceName="x")
+s.instantiate(callbacks=_logger_callbacks(log), loggingOn=False)
+s.freeInstance()
+print("RESULT " + json.dumps(log), flush=True)
+"""
+
+
+def test_a_first_use_on_a_machine_is_announced_at_instantiation(fmus, tmp_path):
+    """With an empty compile cache (a new machine), the instantiation warns, with logging off, that the
+    initialisation will compile the kernel; with the cache filled it says nothing."""
+    import os
+    from planing.fmus.build import prepare
+    for cache, expected in ((tmp_path / "empty", True), (None, False)):
+        if cache is None:
+            prepare([fmus["FridsmaB"]], echo=lambda *_: None)     # (this machine's cache, filled)
+        env = dict(os.environ)
+        env.pop("NUMBA_CACHE_DIR", None)
+        if cache is not None:
+            env["XDG_CACHE_HOME"] = str(cache)
+        p = subprocess.run([sys.executable, "-c", ANNOUNCE, str(fmus["FridsmaB"])], capture_output=True, text=True,
+                           env=env, timeout=600)
+        log = json.loads(next(x for x in p.stdout.splitlines() if x.startswith("RESULT "))[len("RESULT "):])
+        warned = any(st == 1 and "compiles it once" in m for st, _, m in log)
+        assert warned == expected, log
+
+
+def test_fmu_prepare_runs_the_body_fmus_and_refuses_what_is_not_an_fmu(fmus, tmp_path):
+    from planing.checks import DefinitionError
+    from planing.fmus.build import prepare, prepare_main
+    ready = prepare([fmus["FridsmaB"], fmus["RegularWave"]], echo=lambda *_: None)
+    assert list(ready) == ["FridsmaB"] and ready["FridsmaB"] < 120      # (the cache filled by the session)
+    (tmp_path / "x.fmu").write_text("not a zip")
+    with pytest.raises(DefinitionError, match="is not an FMU or a folder holding FMUs"):
+        prepare_main([str(tmp_path / "x.fmu")])
+    with pytest.raises(DefinitionError, match="is not an FMU or a folder holding FMUs"):
+        prepare_main([str(tmp_path / "nothing-here")])

@@ -49,6 +49,15 @@ def numba_cache_dir() -> Path:
     return base / "planing" / "numba" / KERNEL_HASH / __name__
 
 
+def kernel_cached() -> bool:
+    """Has this copy's compiled kernel been cached on this machine (by an earlier run, or by
+    ``planing fmu prepare``)?  False: the first model built will compile it (40-60 s here)."""
+    try:
+        return any(numba_cache_dir().rglob("*.nbi"))
+    except OSError:
+        return False
+
+
 def _register_cache_locator(cache: Path) -> bool:
     """A numba cache locator for the functions of this package's files: the cache path is the
     file's directory inside the package under ``cache``, the freshness stamp the sources' hash.

@@ -87,8 +87,9 @@ def _experiment(args) -> int:
 
 def _fmu(args) -> int:
     from .fmus.build import main as build_main
+    from .fmus.build import prepare_main
 
-    build_main(args.rest)
+    (prepare_main if args.action == "prepare" else build_main)(args.rest)
     return 0
 
 
@@ -142,8 +143,9 @@ def main(argv=None) -> int:
     e.add_argument("--smooth", type=float, default=0.01, help="moving average of the derived velocity (s)")
     e.add_argument("-o", "--output", help="output directory (default out/<signals name>)")
     e.set_defaults(func=_experiment)
-    f = sub.add_parser("fmu", help="FMU tools: planing fmu build [-o DIR] [--sections K] [--only NAME ...]")
-    f.add_argument("action", choices=["build"])
+    f = sub.add_parser("fmu", help="FMU tools: planing fmu build [-o DIR] [--sections K] [--only NAME ...] "
+                       "[--no-prepare]; planing fmu prepare DIR|FMU ...")
+    f.add_argument("action", choices=["build", "prepare"])
     f.add_argument("rest", nargs=argparse.REMAINDER)
     f.set_defaults(func=_fmu)
     b = sub.add_parser("bench", help="benchmark the standard case; prints JSON")

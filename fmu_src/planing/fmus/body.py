@@ -85,6 +85,16 @@ class BodySlave(PlaningSlave):
         self._inputs_dirty = True     # inputs must be pushed into the model before the next step
         self._waves_dirty = True
         self._sections_dirty = True
+        self._announce_compile()
+
+    def _announce_compile(self):
+        """At instantiation, before the host's long initialisation call: say that this build's kernel
+        is not compiled on this machine yet (a warning: it reaches the host with logging off)."""
+        from .. import kernel_cached
+        if self.resources and not kernel_cached():
+            self.log(f"{self.instance_name}: the compiled kernel of this FMU build is not cached on this machine: "
+                     "the initialisation compiles it once (about 40-60 s on 2 cores; later instantiations load it "
+                     "in about 1 s). `planing fmu prepare DIR` compiles it ahead.", Fmi2Status.warning)
 
     # --- what a body subclass provides --------------------------------------------------------------
     def make_model(self) -> Model:  # pragma: no cover - abstract
