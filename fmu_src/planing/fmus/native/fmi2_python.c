@@ -375,11 +375,10 @@ static PyObject *view(const void *p, size_t bytes, int writable) {
                                     writable ? PyBUF_WRITE : PyBUF_READ);
 }
 
+/* A view is made for one call and dropped after it: the adapter keeps no reference to it (it only
+   unpacks from and packs into it), so the host's array is not read after the call returns. */
 static void release(PyObject *mv) {
-    if (!mv) return;
-    PyObject *r = py.Object_CallMethod(mv, "release", NULL);
-    if (r) py.DecRef(r); else py.Err_Clear();
-    py.DecRef(mv);
+    if (mv) py.DecRef(mv);
 }
 
 /* a call with the value references and a buffer of values */

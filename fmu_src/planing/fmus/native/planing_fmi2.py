@@ -26,6 +26,14 @@ OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 HAS_LOGS = 8
 STARTED, INITIALISING, STEPPING, TERMINATED = "instantiated", "initialisation mode", "stepping", "terminated"
 _FORMATS = {}
+_UINT, _INT, _DOUBLE = {}, {}, {}     # struct.Struct of n values, per type
+
+
+def _struct(cache, code, n):
+    f = cache.get(n)
+    if f is None:
+        f = cache[n] = struct.Struct("=%d%s" % (n, code))
+    return f
 
 
 def _fmt(code, n):
@@ -184,22 +192,31 @@ class Instance:
         return self._done(st)
 
     def do_step(self, t, h):
-        if self.phase != STEPPING:
+        if self.phase is not STEPPING:
             return self._refuse(ERROR, "fmi2DoStep in the %s state (only after fmi2ExitInitializationMode and before "
                                 "fmi2Terminate)" % self.phase)
-        if not (math.isfinite(t) and math.isfinite(h)) or h <= 0.0:
+        if not (0.0 < h < math.inf and -math.inf < t < math.inf):
             return self._refuse(ERROR, "fmi2DoStep at t = %r with a step of %r: the time must be finite and the step "
                                 "finite and positive" % (t, h))
-        if self.time is not None and abs(t - self.time) > 1e-9 * max(1.0, abs(self.time)):
+        last = self.time
+        if last is not None and abs(t - last) > 1e-9 * max(1.0, abs(last)):
             return self._refuse(ERROR, "fmi2DoStep at t = %r: the last step ended at %r (FMI 2.0: a step starts where "
-                                "the last one ended, unless a state was set)" % (t, self.time))
-        ok, st = self._call("doStep", self.slave.do_step, t, h)
-        if st == OK and ok:
+                                "the last one ended, unless a state was set)" % (t, last))
+        slave = self.slave
+        try:
+            ok = slave.do_step(t, h)
+        except Exception as e:
+            self.discarded = True
+            self._log(ERROR, "logStatusError", "%s: doStep failed: %s" % (self.name, _text(e)))
+            if self.logging_on:
+                self._log(OK, "logAll", traceback.format_exc())
+            return self._done(ERROR)
+        if ok:
             self.time = self.last_good = t + h
             self.discarded = False
-            return self._done(OK)
+            return self._done(OK) if (slave.log_queue or self.logs) else OK
         self.discarded = True
-        return self._done(max(st, DISCARD))
+        return self._done(DISCARD)
 
     def last_successful_time(self):
         return self.last_good
@@ -240,17 +257,19 @@ class Instance:
         bad = [r for r in refs if r not in known]
         return refs, bad
 
-    def _get(self, kind, code, vrs, out):
-        refs, bad = self._vrs(vrs)
-        if bad:
-            return self._refuse(ERROR, "fmi2Get%s: value references %s are not variables of this FMU" % (kind, bad[:5]))
-        values, st = self._call("fmi2Get" + kind, getattr(self.slave, "get_" + kind.lower()), refs)
-        if st == OK:
-            try:
-                _fmt(code, len(refs)).pack_into(out, 0, *values)
-            except (struct.error, TypeError) as e:
-                return self._refuse(ERROR, "fmi2Get%s: a value that is not a %s (%s)" % (kind, kind, e))
-        return self._done(st)
+    def _get(self, kind, getter, cache, code, vrs, out):
+        n = len(vrs) >> 2
+        try:      # the hot path: no check before the call, the reason found when it fails
+            refs = _struct(_UINT, "I", n).unpack_from(vrs)
+            _struct(cache, code, n).pack_into(out, 0, *getter(refs))
+        except Exception as e:
+            refs = _struct(_UINT, "I", n).unpack_from(vrs)
+            bad = [r for r in refs if r not in self.slave.vars]
+            if bad:
+                return self._refuse(ERROR, "fmi2Get%s: value references %s are not variables of this FMU"
+                                    % (kind, bad[:5]))
+            return self._refuse(ERROR, "fmi2Get%s failed: %s" % (kind, _text(e)))
+        return self._done(OK) if (self.slave.log_queue or self.logs) else OK
 
     def _set(self, kind, code, vrs, values, convert):
         refs, bad = self._vrs(vrs)
@@ -261,10 +280,10 @@ class Instance:
         return self._done(st)
 
     def get_real(self, vrs, out):
-        return self._get("Real", "d", vrs, out)
+        return self._get("Real", self.slave.get_real, _DOUBLE, "d", vrs, out)
 
     def get_integer(self, vrs, out):
-        return self._get("Integer", "i", vrs, out)
+        return self._get("Integer", self.slave.get_integer, _INT, "i", vrs, out)
 
     def get_boolean(self, vrs, out):
         refs, bad = self._vrs(vrs)
