@@ -149,14 +149,35 @@ def test_libcosims_coupling_error_shrinks_with_the_step(fmus, tmp_path):
     ("Aircraft", {}, 0.2, "communication step 0.2"),                               # longer than the exchange holds
     ("RigidAircraft", {}, 0.1, "communication step 0.1"),
     ("Aircraft", {"coupling": "implicit"}, 0.01, "coupling = 'implicit' refused"),
+    ("RigidAircraft", {"g": 0.0}, 0.01, "g = 0.0 refused: must be > 0.0"),         # n_z = 1 - z_ddot/g needs one
+    ("Aircraft", {"aircraft": "ball"}, 0.01, "not an aircraft this model can fly"),  # (JSBSim crashed flying it)
+    ("Aircraft", {"aircraft": "mk82"}, 0.01, "not an aircraft this model can fly"),
+    ("Aircraft", {"aircraft": "weather-balloon"}, 0.01, "not an aircraft this model can fly"),
 ])
 def test_bad_aircraft_input_is_refused_with_the_reason(fmus, fmu, params, step, needle):
     sl = Slave(fmus[fmu], "bad", **params)
-    if params:                   # a refused parameter: fmi2Error when set, and at initialisation
-        assert set(sl.set_status.values()) == {3} and sl.try_init() == 3
+    if params:                   # a refused parameter: fmi2Error when set or at initialisation
+        assert 3 in set(sl.set_status.values()) | {sl.try_init()}
     else:
         sl.init()
     with pytest.raises(FMICallException):
         sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=step)
     assert any(needle in m for _, _, m in sl.log), sl.log
+    sl.free()
+
+
+@pytest.mark.parametrize("fmu", ["RigidAircraft", "Aircraft"])
+def test_an_added_mass_that_takes_inertia_away_refuses_the_step(fmus, fmu):
+    """Interface inputs whose added-mass matrix makes M + A singular (A_zz = -m: unbounded
+    accelerations) refuse the step with fmi2Error and the reason; the motion stays where it was."""
+    sl = Slave(fmus[fmu], "sing", **({"altitude0": 30.0, "airspeed0": 60.0} if fmu == "Aircraft" else {}))
+    sl.init()
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    z = sl.get("motion.zG")
+    sl.set("interface.A_zz", -1e9)
+    with pytest.raises(FMICallException) as e:
+        sl.s.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01)
+    assert e.value.status == 3
+    assert any("makes M + A singular or indefinite" in m for _, _, m in sl.log), sl.log
+    assert sl.get("motion.zG") == z
     sl.free()

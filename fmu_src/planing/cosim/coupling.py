@@ -38,6 +38,28 @@ def generalised(Fx: float, Fz_up: float, My: float) -> np.ndarray:
     return np.array([Fx, -Fz_up, My])
 
 
+def interface_problem(M: np.ndarray, v: dict, free=(True, True, True)) -> str:
+    """Why the interface values ``v`` cannot be solved with the mass matrix M ('' when they can):
+    non-finite values, or an added-mass matrix that takes inertia away.  A water's added mass is
+    positive semi-definite (its kinetic energy cannot be negative), so M + A of a real coupling has
+    no eigenvalue below M's smallest; one below half of it (a singular or indefinite M + A, which
+    would give unbounded accelerations) is refused."""
+    vals = np.array([float(v[name]) for name, _ in INTERFACE])
+    if not np.all(np.isfinite(vals)):
+        return "the interface inputs are not all finite"
+    f = np.flatnonzero(free)
+    if f.size == 0:
+        return ""
+    A = added_mass_matrix(v)
+    sym = 0.5 * ((M + A) + (M + A).T)[np.ix_(f, f)]
+    lowest = float(np.linalg.eigvalsh(sym)[0])
+    floor = 0.5 * float(np.linalg.eigvalsh(M[np.ix_(f, f)])[0])
+    if not lowest >= floor:
+        return (f"the interface's added-mass matrix makes M + A singular or indefinite (its smallest eigenvalue "
+                f"{lowest:.6g} against the body's {2 * floor:.6g}): an added mass cannot take inertia away")
+    return ""
+
+
 def interface_solve(M: np.ndarray, Q_other: np.ndarray, v: dict, coupling: str,
                     free=(True, True, True)) -> tuple[np.ndarray, np.ndarray]:
     """(q_ddot, Q_water): the aircraft's accelerations and the water's generalised force it applies,

@@ -50,6 +50,26 @@ def available_aircraft() -> list[str]:
     return sorted(p.name for p in root.iterdir() if (p / f"{p.name}.xml").exists())
 
 
+def flyable_aircraft() -> list[str]:
+    """The installed aircraft this model can fly into the water: a definition with at least one
+    engine, a lift (or body Z) aerodynamic axis and a wing area.  The others (a ball, a bomb, a
+    balloon, gliders, the Shuttle, a drone without aerodynamics) are refused by name before JSBSim
+    loads them (several crash the process when flown as an aircraft)."""
+    from xml.etree import ElementTree as ET
+    root = installed_root() / "aircraft"
+    out = []
+    for name in available_aircraft():
+        try:
+            d = ET.parse(root / name / f"{name}.xml").getroot()
+        except (ET.ParseError, OSError):
+            continue
+        engines = d.findall("propulsion/engine")
+        lift = [a for a in d.findall("aerodynamics/axis") if a.get("name") in ("LIFT", "Z")]
+        if engines and lift and d.find("metrics/wingarea") is not None:
+            out.append(name)
+    return out
+
+
 def _cache_base() -> Path:
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
     return base / "planing" / "jsbsim"
@@ -68,9 +88,11 @@ def _fdm(root: Path):
 def derived_root(name: str) -> Path:
     """A JSBSim root (in the cache) whose aircraft ``name`` carries the water's external reactions
     at its CG (located from the installed definition's mass balance)."""
-    if name not in available_aircraft():
-        raise DefinitionError(f"aircraft = {name!r}: must be one of the JSBSim aircraft installed "
-                              f"({', '.join(available_aircraft())})")
+    if name not in flyable_aircraft():
+        why = "installed but not an aircraft this model can fly (no engine, lift axis or wing)" \
+            if name in available_aircraft() else "not installed"
+        raise DefinitionError(f"aircraft = {name!r}: {why}; must be one of the powered, winged JSBSim aircraft "
+                              f"installed ({', '.join(flyable_aircraft())})")
     src_root = installed_root()
     import jsbsim
     root = _cache_base() / jsbsim.__version__
@@ -88,10 +110,14 @@ def derived_root(name: str) -> Path:
     shutil.copytree(src_root / "aircraft" / name, dst)
     # the CG of the original, in the structural frame (inches), after its initial conditions
     fdm = _fdm(src_root)
-    fdm.load_model(name)
-    fdm["ic/h-sl-ft"] = 1000.0
-    fdm["ic/vc-kts"] = 150.0
-    fdm.run_ic()
+    try:
+        fdm.load_model(name)
+        fdm["ic/h-sl-ft"] = 1000.0
+        fdm["ic/vc-kts"] = 150.0
+        fdm.run_ic()
+    except Exception as e:        # JSBSim's own exceptions (a definition that does not run)
+        shutil.rmtree(dst, ignore_errors=True)
+        raise DefinitionError(f"aircraft = {name!r}: JSBSim cannot run its definition ({e})") from None
     cg = [fdm[f"inertia/cg-{a}-in"] for a in "xyz"]
     xml = dst / f"{name}.xml"
     tree = ET.parse(xml)

@@ -20,9 +20,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from pythonfmu.enums import Fmi2Status
 
 from ..constants import PITCH_LIMIT
-from ..cosim.coupling import COUPLINGS, interface_solve
+from ..cosim.coupling import COUPLINGS, interface_problem, interface_solve
 from ..flight.jsbsim_model import FT, LBF, JSBSimAircraft
 from .rigid_aircraft import AircraftSideSlave
 
@@ -125,6 +126,10 @@ class AircraftSlave(AircraftSideSlave):
                 ac.fdm["propulsion/cutoff_cmd"] = 1
             self.log(f"{self.instance_name}: t = {current_time:.6g} s: water contact"
                      + (", engines cut off" if self.engines_off_at_contact else ""))
+        why = interface_problem(ac.mass_matrix, self.v) if self.coupling == "added_mass" else ""
+        if why:                     # (the inputs are held over the step: checked once, before JSBSim moves)
+            self.log(f"{self.instance_name}: t = {current_time:.6g} s: step refused: {why}", Fmi2Status.error)
+            return False
         try:
             for _ in range(n):
                 if self.pitch_hold:

@@ -16,9 +16,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from pythonfmu.enums import Fmi2Status
 
 from ..constants import G_STANDARD, PITCH_LIMIT
-from ..cosim.coupling import COUPLINGS, INTERFACE, generalised, interface_solve
+from ..cosim.coupling import COUPLINGS, INTERFACE, generalised, interface_problem, interface_solve
 from .base import PlaningSlave
 
 MOTION = [("xG", "m"), ("zG", "m"), ("theta", "rad"), ("xG_dot", "m/s"), ("zG_dot", "m/s"), ("theta_dot", "rad/s"),
@@ -99,7 +100,8 @@ class RigidAircraftSlave(AircraftSideSlave):
         P("real", "iyy", "iyy", unit="kg.m2", lo=0.0, lo_open=True, description="pitch inertia about the CG")
         P("real", "lift", "lift", unit="N", description="aerodynamic lift, up + (constant)")
         P("real", "thrust", "thrust", unit="N", description="thrust minus drag, forward + (constant)")
-        P("real", "g", "g", unit="m/s2", lo=0.0, description="gravity")
+        P("real", "g", "g", unit="m/s2", lo=0.0, lo_open=True, hi=100.0,
+          description="gravity (> 0: the load factor 1 - z_ddot/g needs one)")
         P("real", "h0", "h0", unit="m", description="CG height above the calm water at the start")
         P("real", "xG_dot0", "xG_dot0", unit="m/s", lo=0.0, description="forward speed at the start")
         P("real", "zG_dot0", "zG_dot0", unit="m/s", description="sink rate at the start, + down")
@@ -138,6 +140,11 @@ class RigidAircraftSlave(AircraftSideSlave):
         why = self.step_refused(current_time, step_size)
         if why:
             return self.discard(why)
+        M = np.diag([self.mass, self.mass, self.iyy])
+        why = interface_problem(M, self.v, (True, True, not self.hold_pitch)) if self.coupling == "added_mass" else ""
+        if why:
+            self.log(f"{self.instance_name}: t = {current_time:.6g} s: step refused: {why}", Fmi2Status.error)
+            return False
         qdd, Qw = self._accelerations()
         if not np.all(np.isfinite(qdd)):
             return self.discard(f"t = {current_time:.6g} s: the interface gives non-finite accelerations")
