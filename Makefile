@@ -1,11 +1,12 @@
 # The two commands of the README:
 #   make run    set up .venv, install the project, run the default scenario (Fridsma B RAO)
 #   make test   set up .venv, install the project with its test tools, run the tests
+#   make hosts  an FMU built here run by hosts on CPython 3.12 and 3.13 (tools/other_pythons.py)
 PYTHON ?= python3
 VENV   ?= .venv
 BIN     = $(VENV)/bin
 
-.PHONY: run test bench clean
+.PHONY: run test hosts bench clean
 
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +21,9 @@ run: $(BIN)/.installed
 
 test: $(BIN)/.installed
 	$(BIN)/python -m pytest
+
+hosts: $(BIN)/.installed
+	$(BIN)/python tools/other_pythons.py
 
 bench: $(BIN)/.installed
 	$(BIN)/python tools/bench.py
