@@ -52,6 +52,12 @@ def test_a_summary_with_a_quantity_that_does_not_exist_is_strict_json(tmp_path):
 
 # (scenario tables to merge into a valid regular scenario, the field the refusal must name)
 BAD_SCENARIOS = [
+    # two keys that say the same thing, given together: refused, neither silently wins
+    ({"model": {"speed": 4.0, "v_over_sqrtL": 4.0}}, "model.speed = 4.0 and model.v_over_sqrtL = 4.0: both given"),
+    ({"sea": {"height": 0.03}}, "sea.height = 0.03 and sea.height_over_beam = 0.1: both given"),
+    ({"sea": {"wavelength": 2.0}}, "sea.wavelength = 2.0 and sea.wavelength_over_length = 3.0: both given"),
+    ({"rao": {"height": 0.03, "height_over_beam": 0.1}}, "rao.height = 0.03 and rao.height_over_beam = 0.1"),
+    ({"calm": {"speeds": [4.0], "v_over_sqrtL": [4.0]}}, "calm.v_over_sqrtL = [4.0] and calm.speeds = [4.0]"),
     ({"run": {"duration": 1.0}}, "run.duration = 1.0"),
     ({"run": {"duration": "x"}}, "run.duration = 'x': must be a number"),
     ({"model": {"record_dt": 1e6}}, "model.record_dt = 1000000.0"),
@@ -74,7 +80,7 @@ BAD_SCENARIOS = [
     ({"sea": {"height_over_beam": "x"}}, "sea.height_over_beam = 'x': must be a number"),
     ({"sea": {"height_over_beam": -0.1}}, "sea.height_over_beam = -0.1: must be > 0.0"),
     ({"sea": {"height_over_beam": 3.0}}, "sea.height_over_beam = 3.0: must be a wave of steepness"),
-    ({"sea": {"height": "x"}}, "sea.height = 'x': must be a number"),
+    ({"rao": {"height": "x"}}, "rao.height = 'x': must be a number"),
     ({"sea": {"wavelength_over_length": 0.0}}, "sea.wavelength_over_length = 0.0: must be > 0.0"),
     ({"sea": {"phase_deg": "x"}}, "sea.phase_deg = 'x': must be a number"),
     ({"sea": {"heading_deg": "x"}}, "sea.heading_deg = 'x': must be a number"),

@@ -242,7 +242,17 @@ def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
                                                                                       "resources/hull.fmu"]
 
 
-def test_fmpy_libcosim_and_ecos_agree_on_the_exported_ssp(fmus, tmp_path):
+@pytest.fixture
+def ecos():
+    """ecospy, or a skip naming why it cannot load (Debian needs libtbb12: .ci/run installs it)."""
+    try:
+        import ecospy
+    except (ImportError, OSError) as e:
+        pytest.skip(f"Ecos cannot load here: {e}")
+    return ecospy
+
+
+def test_fmpy_libcosim_and_ecos_agree_on_the_exported_ssp(fmus, tmp_path, ecos):
     """Three masters on one exported system: fmpy (Gauss-Seidel), libcosim from the OSP file and Ecos
     running system.ssp with its plain init() (Jacobi both).  The sea drives the hull one way (no
     output of the hull feeds the sea), so Jacobi and Gauss-Seidel exchange the same values: the
@@ -257,14 +267,10 @@ def test_fmpy_libcosim_and_ecos_agree_on_the_exported_ssp(fmus, tmp_path):
         assert np.max(np.abs(z - ref)) <= 1e-12 * np.max(np.abs(ref)), ds.attrs["master"]
 
 
-def _ecos_cli():
+def _ecos_cli(ecospy):
     import os
     import shutil
     from pathlib import Path
-    try:
-        import ecospy
-    except ImportError:
-        pytest.skip("ecospy is not installed")
     exe = Path(ecospy.__file__).parent / "binaries" / "ecos"
     if not os.access(exe, os.X_OK):      # (the wheel installs it without the execute bit: .ci/run sets it)
         tmp = Path(shutil.copy2(exe, Path(os.environ.get("TMPDIR", "/tmp")) / f"ecos_{os.getpid()}"))
@@ -273,7 +279,7 @@ def _ecos_cli():
     return exe
 
 
-def test_the_ecos_command_line_runs_the_exported_ssp_and_exits_cleanly(fmus, tmp_path):
+def test_the_ecos_command_line_runs_the_exported_ssp_and_exits_cleanly(fmus, tmp_path, ecos):
     """Ecos's command line, a C++ host without Python: the FMUs start their Python themselves (no
     PYTHONHOME or PYTHONPATH), run the configured components, and the process exits 0, three times."""
     import csv
@@ -287,7 +293,7 @@ def test_the_ecos_command_line_runs_the_exported_ssp_and_exits_cleanly(fmus, tmp
     for k in range(3):
         run = tmp_path / f"run{k}"
         run.mkdir()
-        p = subprocess.run([str(_ecos_cli()), "simulate", "--path", str(files["ssp"]), "--stepSize", "0.01",
+        p = subprocess.run([str(_ecos_cli(ecos)), "simulate", "--path", str(files["ssp"]), "--stepSize", "0.01",
                             "--stopTime", "0.3"], cwd=run, env=env, capture_output=True, text=True, timeout=600)
         assert p.returncode == 0, (p.returncode, p.stdout[-2000:], p.stderr[-2000:])
     rows = list(csv.reader(open(next(run.glob("*.csv")))))

@@ -24,7 +24,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from .checks import finite_number, read_toml, require
+from .checks import DefinitionError, finite_number, read_toml, require
 from .constants import speed_from_v_over_sqrtL
 from .dynamics.model import Model
 from .geometry import Hull, load_hull, path_exists
@@ -49,6 +49,12 @@ ALLOWED = {
     "drop": None,
     "water": None,
 }
+# keys of one table that say the same thing: given together, they are refused (neither silently wins)
+SAME_THING = {"model": [("speed", "v_over_sqrtL")],
+              "sea": [("height", "height_over_beam"), ("wavelength", "wavelength_over_length"),
+                      ("significant_height", "h13_over_beam")],
+              "rao": [("height", "height_over_beam")],
+              "calm": [("v_over_sqrtL", "speeds")]}
 KINDS = ("rao", "calm_sweep", "regular", "irregular", "run", "cosim", "verify", "ditching", "section_drop")
 
 
@@ -95,6 +101,10 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
         for k in t:
             if ALLOWED[tname] is not None:
                 require(k in ALLOWED[tname], f"{tname}.{k}", t[k], f"a known key of [{tname}]: {sorted(ALLOWED[tname])}")
+        for a, b in SAME_THING.get(tname, []):
+            if isinstance(t, dict) and a in t and b in t:
+                raise DefinitionError(f"{tname}.{a} = {t[a]!r} and {tname}.{b} = {t[b]!r}: both given, and they say "
+                                      f"the same thing; give one")
     sc = d.get("scenario", {})
     kind = sc.get("kind")
     require(kind in KINDS, "scenario.kind", kind, f"one of {list(KINDS)}")
