@@ -305,3 +305,38 @@ def test_a_speed_without_a_planing_equilibrium_is_named():
     with pytest.raises(DefinitionError, match=r"speed = 0.05 m/s \(V/sqrt\(L\) = 0.0\d+\): must be a speed at which "
                                               r"the hull planes"):
         running_attitude(Model(h, 20, 0.05, WaveComponents.calm()), t_settle=2.0)
+
+
+def _output_cases(tmp_path):
+    """(command line, the text of the refusal): output folders that cannot be, or would lose a file."""
+    scen = ROOT / "scenarios" / "fridsma_b_rao.toml"
+    named_like_output = tmp_path / "summary.json"          # a scenario file named like an output
+    named_like_output.write_text(scen.read_text())
+    (tmp_path / "afile").write_text("x")
+    (tmp_path / "dangling").symlink_to(tmp_path / "nowhere")
+    user = tmp_path / "mine"
+    user.mkdir()
+    (user / "notes.txt").write_text("mine")
+    signals = tmp_path / "run010.csv"
+    signals.write_text("t,a\n0,1\n")
+    return [
+        (["run", str(named_like_output), "-o", str(tmp_path)], "holds the input 'summary.json'"),
+        (["run", str(scen), "-o", str(tmp_path / "afile" / "out")], "a part of the path is a file"),
+        (["run", str(scen), "-o", str(tmp_path / "afile")], "must be a folder"),
+        (["run", str(scen), "-o", str(tmp_path / "dangling")], "which does not exist"),
+        (["run", str(scen), "-o", str(tmp_path / ("x" * 300))], "a name too long"),
+        (["run", str(scen), "-o", str(user)], "files this program did not write (notes.txt)"),
+        (["experiment", str(signals), "--model-mass", "9.3", "-o", str(tmp_path)], "holds the input 'run010.csv'"),
+        (["fmu", "build", "-o", str(tmp_path / "afile")], "must be a folder"),
+    ]
+
+
+def test_output_folders_that_cannot_be_or_would_lose_a_file_are_refused_before_any_work(tmp_path):
+    """One place prepares every output folder: exit 2 with the path and the reason, no traceback, and
+    the user's files as they were."""
+    for args, text in _output_cases(tmp_path):
+        before = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
+        p = subprocess.run([sys.executable, "-m", "planing.cli", *args], capture_output=True, text=True,
+                           cwd=tmp_path, timeout=300)
+        assert p.returncode == 2 and text in p.stderr and "Traceback" not in p.stderr, (args, p.stderr[-2000:])
+        assert {p_: p_.read_bytes() for p_ in tmp_path.rglob("*") if p_.is_file()} == before, args

@@ -10,13 +10,39 @@ from pathlib import Path
 from .geometry import DefinitionError
 
 
-def _output_dir(args) -> Path:
-    """The output folder (-o, default out/<scenario name>): refused when it names a file."""
+def _input_files(scenario_path, sc=None) -> list[Path]:
+    """The files a run reads: its scenario, the body file, and every file a table names (a motion
+    table, a component's table file), found beside the scenario or as given."""
+    base = Path(scenario_path).parent
+    found = [Path(scenario_path)]
+    hull = getattr(sc, "hull", None)
+    if getattr(hull, "source_file", None):
+        found.append(Path(hull.source_file))
+
+    def walk(v):
+        if isinstance(v, dict):
+            for x in v.values():
+                walk(x)
+        elif isinstance(v, list):
+            for x in v:
+                walk(x)
+        elif isinstance(v, str) and 0 < len(v) < 4096 and "\0" not in v:
+            for cand in (Path(v), base / v):
+                try:
+                    if cand.is_file():
+                        found.append(cand)
+                except OSError:
+                    pass
+    walk(getattr(sc, "raw", {}))
+    return found
+
+
+def _output_dir(args, sc=None) -> Path:
+    """The output folder (-o, default out/<scenario name>), prepared before any work starts
+    (planing.outputs: never one holding the run's inputs or files this program did not write)."""
+    from .outputs import prepare_output
     out = Path(args.output) if args.output else Path("out") / Path(args.scenario).stem
-    if out.exists() and not out.is_dir():
-        raise DefinitionError(f"-o {str(out)!r}: must be a folder (it names an existing file, which is not "
-                              "overwritten)")
-    return out
+    return prepare_output(out, _input_files(args.scenario, sc))
 
 
 def _run(args) -> int:
@@ -25,7 +51,7 @@ def _run(args) -> int:
     from .studies import run_scenario
 
     sc = load_scenario(args.scenario)
-    out = _output_dir(args)
+    out = _output_dir(args, sc)
     from .cosim.master import CosimError
     try:
         summary = run_scenario(sc, out)
@@ -49,7 +75,7 @@ def _verify(args) -> int:
         raise DefinitionError(f"--workers {args.workers}: must be an integer in [1, 256]")
     if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
         raise DefinitionError(f"--scheduler {args.scheduler!r}: must be a Dask scheduler address, tcp://host:port")
-    out = _output_dir(args)
+    out = _output_dir(args, sc)
     s = verify(sc, out, scheduler=args.scheduler, workers=args.workers)
     print(json.dumps({"recommendation": s["recommendation"], "grid_wall_s": s["grid_wall_s"]}, indent=1))
     print(f"results in {out}/ (summary.json, verification.nc, table_*.csv, error_pareto_*.png)")
@@ -74,9 +100,8 @@ def _experiment(args) -> int:
                                   f"{hi:g}]")
     rig = E.Rig(args.model_mass, args.post_mass, args.h0, args.keel_below_cg, args.tail_lever,
                 math.radians(args.trim_deg), args.window)
-    out = Path(args.output) if args.output else Path("out") / Path(args.signals).stem
-    if out.exists() and not out.is_dir():
-        raise DefinitionError(f"-o {str(out)!r}: must be a folder (it names an existing file, which is not overwritten)")
+    from .outputs import prepare_output
+    out = prepare_output(Path(args.output) if args.output else Path("out") / Path(args.signals).stem, [args.signals])
     r = E.process(E.read_signals(Path(args.signals)), rig, args.envelope_window, args.smooth)
     s = E.write_outputs(r, out, f"{Path(args.signals).name}: trim {args.trim_deg:g} deg")
     print(json.dumps({k: s[k] for k in ("cutoff_Hz", "first_impact_time_s", "max_derived_g", "max_filtered_g",
