@@ -168,6 +168,9 @@ BAD_COSIM = [
     ({"stop_time": "x"}, "cosim.stop_time = 'x': must be a number > 0 s"),
     ({"step": 1e-6, "stop_time": 1e3}, "cosim.stop_time = 1000.0: must be at most 1e+07 communication steps"),
     ({"master": "matlab"}, "cosim.master = 'matlab'"),
+    # a record refused by its size before anything runs: 1e6 points x 321 wave variables = 2.4 GiB
+    ({"step": 1e-5, "stop_time": 10.0, "record": [f"waves.wave.a[{i % 64 + 1}]" for i in range(321)]},
+     "GiB before the first step"),
     ({"algorithm": "newton"}, "cosim.algorithm = 'newton'"),
     ({"connections": [{"from": "waves", "to": "nobody", "variables": "wave.*"}]}, "cosim.connections[0]"),
     ({"nonsense": 1}, "cosim.nonsense = 1: must be a known key of [cosim]"),

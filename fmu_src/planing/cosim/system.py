@@ -29,6 +29,8 @@ from ..checks import require
 
 ALGORITHMS = ("gauss_seidel", "jacobi")
 MAX_COMMUNICATION_STEPS = 10_000_000   # stop_time / step: the records are kept in memory
+MAX_RECORD_BYTES = 2 * 1024 ** 3        # one master's record (steps x recorded variables x 8 bytes), as a native run's
+DEFAULT_RECORDED = 50                   # variables recorded when cosim.record is empty (the first 50 Real outputs)
 
 
 @dataclass
@@ -111,4 +113,9 @@ def system_from_dict(d: dict, base: Path | None = None) -> System:
         fmu_dir = (base / fmu_dir) if (base / fmu_dir).exists() else fmu_dir
     rec = d.get("record", [])
     require(isinstance(rec, list), "cosim.record", rec, "a list of 'component.variable'")
+    size = (int(stop / step) + 1) * max(len(rec) or DEFAULT_RECORDED, 1) * 8
+    require(size <= MAX_RECORD_BYTES, "cosim.record", f"{len(rec) or DEFAULT_RECORDED} variables x "
+            f"{int(stop / step) + 1} communication points", f"a record of at most {MAX_RECORD_BYTES / 1024 ** 3:g} GiB "
+            f"(this one would take {size / 1024 ** 3:.3g} GiB before the first step): record fewer variables or "
+            "take longer steps")
     return System(comps, conns, float(step), float(stop), alg, fmu_dir, list(rec))
