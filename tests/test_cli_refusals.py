@@ -1,6 +1,7 @@
 """Bad command-line input: exit 2 with the field named and no traceback; summaries that strict JSON
 parsers read (no NaN).  Table-driven."""
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -343,3 +344,19 @@ def test_output_folders_that_cannot_be_or_would_lose_a_file_are_refused_before_a
                            cwd=tmp_path, timeout=300)
         assert p.returncode == 2 and text in p.stderr and "Traceback" not in p.stderr, (args, p.stderr[-2000:])
         assert {p_: p_.read_bytes() for p_ in tmp_path.rglob("*") if p_.is_file()} == before, args
+
+
+@pytest.mark.parametrize("make, text", [
+    (lambda p: p.write_text("not an FMU"), "must be an FMU (a zip archive)"),
+    (lambda p: __import__("zipfile").ZipFile(p, "w").writestr("x.txt", "x"), "has no modelDescription.xml"),
+    (lambda p: p.mkdir(), "this is a folder"),
+])
+def test_a_component_that_is_not_an_fmu_is_refused_naming_it(tmp_path, make, text):
+    from planing.checks import DefinitionError
+    from planing.cosim.master import ensure_fmus
+    from planing.cosim.system import system_from_dict
+    make(tmp_path / "x.fmu")
+    sysm = system_from_dict({"step": 0.01, "stop_time": 0.1, "fmu_dir": str(tmp_path),
+                             "components": [{"name": "x", "fmu": str(tmp_path / "x.fmu")}]})
+    with pytest.raises(DefinitionError, match=re.escape(text)):
+        ensure_fmus(sysm)
