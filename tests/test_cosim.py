@@ -161,6 +161,7 @@ def test_a_stale_project_fmu_is_rebuilt_and_a_foreign_one_left_alone(fmus, tmp_p
     foreign = tmp_path / "RegularWave.fmu"
     with zipfile.ZipFile(foreign, "w") as z:
         z.writestr("modelDescription.xml", "<fmiModelDescription/>")
+        z.writestr("binaries/linux64/RegularWave.so", b"")
     before = foreign.read_bytes()
     assert built_from(stale) == "other sources" and built_from(foreign) == "elsewhere"
     assert built_from(fmus["FridsmaB"]) == "these sources"

@@ -70,10 +70,14 @@ def check_fmu(path: Path, field: str = "FMU"):
 
 
 def _extract(path: Path) -> str:
+    """The FMU unpacked once per process and per content: a file rebuilt at the same path (a new
+    GUID) is unpacked again."""
     path = path.resolve()
-    if path not in _EXTRACTED:
-        _EXTRACTED[path] = extract(str(path))
-    return _EXTRACTED[path]
+    st = path.stat()
+    key = (path, st.st_mtime_ns, st.st_size)
+    if key not in _EXTRACTED:
+        _EXTRACTED[key] = extract(str(path))
+    return _EXTRACTED[key]
 
 
 @dataclass
