@@ -10,3 +10,12 @@ def hang_case(params):
         f.write(f"{os.getpid()}\n")
     threading.Event().wait()
     return {"x": 0.0}
+
+
+def square_case(params):
+    """x = n^2; the case n == params["interrupt_at"] is interrupted as a Ctrl-C would (KeyboardInterrupt)."""
+    if params["n"] == params.get("interrupt_at"):
+        raise KeyboardInterrupt
+    if params["n"] == params.get("die_at"):
+        os._exit(9)                       # a worker killed mid-case
+    return {"x": float(params["n"]) ** 2}

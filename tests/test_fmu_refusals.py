@@ -240,3 +240,23 @@ def test_fmpy_simulate_fmu_with_a_bad_start_value_raises_with_the_reason(fmus, s
                           logger=lambda c, i, status, cat, msg: log.append((status, msg.decode())))
     assert e.value.status == 3
     assert any(status == 3 and reason in m for status, m in log), log
+
+
+def test_a_ctrl_c_inside_a_step_reaches_the_host_and_is_not_a_failed_step(fmus):
+    """A KeyboardInterrupt raised inside the slave (a Ctrl-C while the FMU computes) makes the call
+    fmi2Error, and the binary hands it back to the host's Python: fmpy's call raises KeyboardInterrupt
+    (not FMICallException), so a sweep never stores an interrupted case as a diverged one."""
+    import gc
+    sl = Slave(fmus["RegularWave"], "intr")
+    sl.init()
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    slaves = [o for o in gc.get_objects() if type(o).__name__ == "RegularWave" and getattr(o, "instance_name", "") == "intr"]
+    assert len(slaves) == 1
+
+    def interrupted(t, h):
+        raise KeyboardInterrupt
+    slaves[0].do_step = interrupted
+    with pytest.raises(KeyboardInterrupt):
+        sl.s.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01)
+    assert _logged(sl, "doStep interrupted (SIGINT)")
+    sl.free()

@@ -123,3 +123,30 @@ def test_an_unreachable_scheduler_is_reported_quickly(tmp_path):
     with pytest.raises(DefinitionError, match=r"--scheduler 'tcp://127.0.0.1:1': no Dask scheduler answered"):
         run_sweep(native_case, _cases(1, 1.0), tmp_path, scheduler="tcp://127.0.0.1:1", progress=False)
     assert time.monotonic() - t0 < SCHEDULER_TIMEOUT_S + 10.0
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_ctrl_c_stores_no_interrupted_case_and_says_how_to_resume(tmp_path, workers):
+    """A case interrupted (KeyboardInterrupt in the case, as a Ctrl-C to the process group raises it)
+    is never stored; the sweep stops with what is stored and how to resume; the resume runs only the
+    missing cases, to the right values."""
+    from planing.verification.sweep import SweepInterrupted, case_path, run_sweep
+    from sweep_cases import square_case
+    cases = {f"n{n}": {"n": n, "interrupt_at": 2} for n in range(4)}
+    with pytest.raises(SweepInterrupted, match=r"cases are stored in .*run the same command again to resume"):
+        run_sweep(square_case, cases, tmp_path, workers=workers, progress=False)
+    assert not case_path(tmp_path, "n2").exists()
+    again = {k: dict(p, interrupt_at=None) for k, p in cases.items()}
+    out = run_sweep(square_case, again, tmp_path, workers=workers, progress=False)
+    assert [float(out[f"n{n}"]["x"]) for n in range(4)] == [0.0, 1.0, 4.0, 9.0]
+
+
+def test_a_worker_killed_mid_sweep_keeps_the_rest_and_says_so(tmp_path):
+    from planing.verification.sweep import SweepWorkerDied, run_sweep
+    from sweep_cases import square_case
+    cases = {f"n{n}": {"n": n, "die_at": 3} for n in range(4)}
+    with pytest.raises(SweepWorkerDied, match="a worker process died while running a case"):
+        run_sweep(square_case, cases, tmp_path, workers=2, progress=False)
+    out = run_sweep(square_case, {k: dict(p, die_at=None) for k, p in cases.items()}, tmp_path, workers=2,
+                    progress=False)
+    assert float(out["n3"]["x"]) == 9.0

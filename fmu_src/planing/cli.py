@@ -76,7 +76,15 @@ def _verify(args) -> int:
     if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
         raise DefinitionError(f"--scheduler {args.scheduler!r}: must be a Dask scheduler address, tcp://host:port")
     out = _output_dir(args, sc)
-    s = verify(sc, out, scheduler=args.scheduler, workers=args.workers)
+    from .verification.sweep import SweepInterrupted, SweepWorkerDied
+    try:
+        s = verify(sc, out, scheduler=args.scheduler, workers=args.workers)
+    except SweepInterrupted as e:
+        print(f"planing: {e}", file=sys.stderr)
+        return 130
+    except SweepWorkerDied as e:
+        print(f"planing: {e}", file=sys.stderr)
+        return 3
     print(json.dumps({"recommendation": s["recommendation"], "grid_wall_s": s["grid_wall_s"]}, indent=1))
     print(f"results in {out}/ (summary.json, verification.nc, table_*.csv, error_pareto_*.png)")
     return 0

@@ -39,6 +39,14 @@ RESERVED = (MARKER, FINGERPRINT, CHECKSUM)
 SCHEDULER_TIMEOUT_S = 5.0   # a Dask scheduler that does not answer within this is reported, not waited for
 
 
+class SweepInterrupted(Exception):
+    """A sweep stopped by the user (Ctrl-C): what is stored is kept, the rest reruns next time."""
+
+
+class SweepWorkerDied(Exception):
+    """A local worker process died while running a case: the other stored cases are kept."""
+
+
 class SchedulerUnreachable(DefinitionError):
     """The Dask scheduler named by --scheduler did not answer (bad input: exit 2, the flag named)."""
 
@@ -142,6 +150,7 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
             results[key] = r
     bar = tqdm(total=len(cases), initial=len(results), desc=desc, unit="case", file=sys.stderr,
                disable=None if progress else True)
+    from concurrent.futures.process import BrokenProcessPool
     try:
         if todo and scheduler:
             from distributed import Client, as_completed as dask_completed
@@ -172,6 +181,19 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
                         k = f.result()
                         results[k] = load_case(case_path(store, k))
                         bar.update(1)
+    except KeyboardInterrupt:
+        raise SweepInterrupted(f"interrupted: {_stored(store, cases)} of {len(cases)} cases are stored in {store} "
+                               "(an interrupted case is never stored); run the same command again to resume: only the "
+                               "missing cases run") from None
+    except BrokenProcessPool:
+        raise SweepWorkerDied(f"a worker process died while running a case; {_stored(store, cases)} of {len(cases)} "
+                              f"cases are stored in {store} and kept: run the same command again to retry the rest"
+                              ) from None
     finally:
         bar.close()
     return {k: results[k] for k in cases}
+
+
+def _stored(store, cases) -> int:
+    """How many of the cases have a complete, current file in the store."""
+    return sum(load_case(case_path(store, k), fingerprint(p)) is not None for k, p in cases.items())

@@ -86,6 +86,7 @@ static struct {
     const char *(*Unicode_AsUTF8AndSize)(PyObject *, Py_ssize_t_ *);
     void (*Err_Print)(void);
     int (*Run_SimpleString)(const char *);
+    void (*Err_SetInterrupt)(void);
 } py;
 static int py_ready = 0;
 static pthread_mutex_t py_lock = PTHREAD_MUTEX_INITIALIZER;
@@ -158,6 +159,7 @@ static int resolve(void *h, char *why, size_t nwhy) {
     SYM(Unicode_AsUTF8AndSize, "PyUnicode_AsUTF8AndSize");
     SYM(Err_Print, "PyErr_Print");
     SYM(Run_SimpleString, "PyRun_SimpleString");
+    SYM(Err_SetInterrupt, "PyErr_SetInterrupt");
 #undef SYM
     return 1;
 }
@@ -362,6 +364,10 @@ static long finish(Instance *c, PyObject *r, const char *call) {
     py.DecRef(r);
     if (v == -1 && py.Err_Occurred()) { py.Err_Clear(); return fmi2Error; }
     if (v >= 0 && (v & 8)) { drain_logs(c); v &= ~8L; }
+    if (v >= 0 && ((v >> 40) & 1)) {   /* a KeyboardInterrupt inside the call: the host raises it on return */
+        v &= ~(1L << 40);
+        py.Err_SetInterrupt();
+    }
     return v;
 }
 

@@ -24,6 +24,7 @@ import traceback
 
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 HAS_LOGS = 8
+INTERRUPTED = 1 << 40     # the binary hands a KeyboardInterrupt back to the host (PyErr_SetInterrupt)
 STARTED, INITIALISING, STEPPING, TERMINATED = "instantiated", "initialisation mode", "stepping", "terminated"
 _FORMATS = {}
 _UINT, _INT, _DOUBLE = {}, {}, {}     # struct.Struct of n values, per type
@@ -75,6 +76,7 @@ class Instance:
         self.last_good = 0.0
         self.failed = ""
         self.discarded = False
+        self.interrupt = False
         self.resources = resources
         self.name = instance_name
         self.slave = None
@@ -134,16 +136,31 @@ class Instance:
 
     def _done(self, status):
         status = max(int(status), self._collect()) if self.slave is not None else int(status)
-        return min(status, FATAL) | (HAS_LOGS if self.logs else 0)
+        out = min(status, FATAL) | (HAS_LOGS if self.logs else 0)
+        if self.interrupt:
+            self.interrupt = False
+            out |= INTERRUPTED
+        return out
 
     def _refuse(self, status, msg):
         self._log(status, "logStatusError" if status >= ERROR else "logStatusDiscard", "%s: %s" % (self.name, msg))
         return self._done(status)
 
+    def _interrupted(self, what):
+        """A SIGINT (KeyboardInterrupt) raised inside the slave: the call did not finish.  It is
+        fmi2Error, and the binary hands the interrupt back to the host's Python once the call has
+        returned (PyErr_SetInterrupt: the host raises KeyboardInterrupt), so that a host's Ctrl-C stops
+        the host instead of being taken for a failed step (a sweep would store the case)."""
+        self.interrupt = True
+        self._log(ERROR, "logStatusError", "%s: %s interrupted (SIGINT): the call did not finish" % (self.name, what))
+        return ERROR
+
     def _call(self, what, fn, *args):
         """Run a slave call; an exception is fmi2Error with its message."""
         try:
             return fn(*args), OK
+        except KeyboardInterrupt:
+            return None, self._interrupted(what)
         except Exception as e:
             self._log(ERROR, "logStatusError", "%s: %s failed: %s" % (self.name, what, _text(e)))
             if self.logging_on:
@@ -205,6 +222,9 @@ class Instance:
         slave = self.slave
         try:
             ok = slave.do_step(t, h)
+        except KeyboardInterrupt:
+            self.discarded = True
+            return self._done(self._interrupted("doStep"))
         except Exception as e:
             self.discarded = True
             self._log(ERROR, "logStatusError", "%s: doStep failed: %s" % (self.name, _text(e)))
@@ -262,6 +282,8 @@ class Instance:
         try:      # the hot path: no check before the call, the reason found when it fails
             refs = _struct(_UINT, "I", n).unpack_from(vrs)
             _struct(cache, code, n).pack_into(out, 0, *getter(refs))
+        except KeyboardInterrupt:
+            return self._done(self._interrupted("fmi2Get" + kind))
         except Exception as e:
             refs = _struct(_UINT, "I", n).unpack_from(vrs)
             bad = [r for r in refs if r not in self.slave.vars]
