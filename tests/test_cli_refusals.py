@@ -169,6 +169,7 @@ BAD_COSIM = [
     ({"stop_time": "x"}, "cosim.stop_time = 'x': must be a number > 0 s"),
     ({"step": 1e-6, "stop_time": 1e3}, "cosim.stop_time = 1000.0: must be at most 1e+07 communication steps"),
     ({"master": "matlab"}, "cosim.master = 'matlab'"),
+    ({"step": 0.3, "stop_time": 1.0}, "cosim.stop_time = 1.0: must be a whole number of communication steps of 0.3 s"),
     # a record refused by its size before anything runs: 1e6 points x 321 wave variables = 2.4 GiB
     ({"step": 1e-5, "stop_time": 10.0, "record": [f"waves.wave.a[{i % 64 + 1}]" for i in range(321)]},
      "GiB before the first step"),
@@ -360,3 +361,17 @@ def test_a_component_that_is_not_an_fmu_is_refused_naming_it(tmp_path, make, tex
                              "components": [{"name": "x", "fmu": str(tmp_path / "x.fmu")}]})
     with pytest.raises(DefinitionError, match=re.escape(text)):
         ensure_fmus(sysm)
+
+
+@pytest.mark.parametrize("table", ["sea", "run", "rao", "calm"])
+def test_a_table_a_ditching_never_reads_is_refused_by_name(table):
+    """A [sea], [run], [rao] or [calm] in a ditching would run silently without being applied."""
+    from planing.checks import DefinitionError
+    from planing.scenario import load_scenario, scenario_from_dict
+    import tomllib
+    d = tomllib.loads((ROOT / "scenarios" / "ditching" / "rig_theta8_u3.toml").read_text())
+    d[table] = {"duration": 1.0} if table == "run" else {"kind": "regular"} if table == "sea" else {}
+    with pytest.raises(DefinitionError, match=re.escape(f"[{table}] = 'a table': must be absent from a kind = "
+                                                        "'ditching' scenario of a fuselage")):
+        scenario_from_dict(d, ROOT / "scenarios" / "ditching" / "rig_theta8_u3.toml")
+    load_scenario(ROOT / "scenarios" / "ditching" / "rig_theta8_u3.toml")      # (the shipped one loads)

@@ -116,6 +116,9 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
         return cosim_scenario(d, path)
     if kind == "section_drop":
         from .ditching.section_drop import section_drop_from_dict
+        for t in d:
+            require(t in ("scenario", "section", "drop", "water"), f"[{t}]", "a table", "absent from a kind = "
+                    "'section_drop' scenario (it reads [section], [drop] and [water])")
         return SectionDropScenario(d, path, section_drop_from_dict(d))
     for t in ("motion", "section", "drop", "water"):
         require(t not in d or (t == "motion" and kind in ("ditching", "verify")), f"[{t}]", "a table",
@@ -157,6 +160,11 @@ def _ditching_scenario(d, path, hull, m, num, rdt, kind="ditching"):
         require(key not in m, f"model.{key}", m.get(key), "absent in a ditching scenario (the [motion] gives the speed)")
     require("dofs" not in m, "model.dofs", m.get("dofs"), "absent in a ditching scenario (surge, heave and pitch; the "
             "[motion] kind holds what is prescribed)")
+    # the tables a ditching reads: a [sea], [run], [rao], [calm] would run silently without being applied
+    for t in ("sea", "run", "rao", "calm", "cosim", "section", "drop", "water") + (("verify",) if kind == "ditching"
+                                                                                   else ()):
+        require(t not in d, f"[{t}]", "a table", f"absent from a kind = {kind!r} scenario of a fuselage (it reads "
+                "[model], [motion]" + (" and [verify]" if kind == "verify" else "") + "; a ditching is in calm water)")
     opts = options_from_table({**{k: v for k, v in FUSELAGE_DEFAULTS.items()}, **m}, "model")
     motion = motion_from_dict(d.get("motion", {}), path.parent if path is not None else None)
     dt = num["dt"]

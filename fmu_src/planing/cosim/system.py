@@ -91,6 +91,9 @@ def system_from_dict(d: dict, base: Path | None = None) -> System:
     require(step <= stop, "cosim.step", step, f"<= cosim.stop_time = {stop} s (at least one communication step)")
     require(stop / step <= MAX_COMMUNICATION_STEPS, "cosim.stop_time", stop,
             f"at most {MAX_COMMUNICATION_STEPS:.0e} communication steps of {step} s (the record is kept in memory)")
+    n = round(stop / step)
+    require(abs(n * step - stop) <= 1e-9 * stop, "cosim.stop_time", stop,
+            f"a whole number of communication steps of {step} s (the run would end at {n * step:.12g} s, not at it)")
     alg = d.get("algorithm", "gauss_seidel")
     require(alg in ALGORITHMS, "cosim.algorithm", alg, f"one of {list(ALGORITHMS)}")
     comps = []
