@@ -375,3 +375,15 @@ def test_a_table_a_ditching_never_reads_is_refused_by_name(table):
                                                         "'ditching' scenario of a fuselage")):
         scenario_from_dict(d, ROOT / "scenarios" / "ditching" / "rig_theta8_u3.toml")
     load_scenario(ROOT / "scenarios" / "ditching" / "rig_theta8_u3.toml")      # (the shipped one loads)
+
+
+@pytest.mark.parametrize("make, text", [
+    (lambda d: (d / "deep.toml").write_text("x = " + "[" * 5000 + "]" * 5000 + "\n") and d / "deep.toml",
+     "nested too deep to be a scenario or body file"),
+    (lambda d: Path("/proc/self/mem"), "cannot be read: Input/output error"),      # a read that fails (EIO)
+])
+def test_a_scenario_file_that_cannot_be_read_or_is_nested_too_deep_is_refused(tmp_path, make, text):
+    f = make(tmp_path)
+    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(f), "-o", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2 and text in p.stderr and "Traceback" not in p.stderr, p.stderr[-2000:]

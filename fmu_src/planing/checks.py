@@ -25,7 +25,15 @@ def read_toml(path, what: str) -> dict:
     if not p.is_file():
         raise DefinitionError(f"{what} {str(p)!r}: must be a file (it is a directory or a device)")
     try:
-        return tomllib.loads(p.read_bytes().decode("utf-8"))
+        data = p.read_bytes()
+    except OSError as e:        # (EIO, EACCES, ...): the read failed
+        raise DefinitionError(f"{what} {str(p)!r}: cannot be read: {e.strerror or e}") from None
+    if len(data) > 16 * 1024 ** 2:
+        raise DefinitionError(f"{what} {str(p)!r}: {len(data)} bytes: must be at most 16 MiB of TOML")
+    try:
+        return tomllib.loads(data.decode("utf-8"))
+    except RecursionError:       # tables or arrays nested thousands deep
+        raise DefinitionError(f"{what} {str(p)!r}: nested too deep to be a scenario or body file") from None
     except UnicodeDecodeError:
         raise DefinitionError(f"{what} {str(p)!r}: must be UTF-8 text (TOML); it is binary or another encoding") from None
     except tomllib.TOMLDecodeError as e:
