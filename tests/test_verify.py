@@ -71,3 +71,11 @@ def test_verify_cli_end_to_end_and_resume(tmp_path):
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr[-3000:]
     assert {q.name: q.stat().st_mtime_ns for q in (out / "cases").glob("*.npz")} == stamps
+
+
+def test_case_keys_are_exact():
+    """Distinct inputs never share a case: 1.0001e-3 and 1.0002e-3 s are two cases (a key rounded to
+    6 decimals made them one, and the grid's RMSE between them 0)."""
+    assert case_key(40, 0.0010001, "rk4") != case_key(40, 0.0010002, "rk4")
+    assert case_key(40, 0.002, "rk4") == case_key(40, 2e-3, "rk4")
+    assert case_key(40, 0.01, "rkm", 1e-9) != case_key(40, 0.01, "rkm", 1.1e-9)

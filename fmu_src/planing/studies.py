@@ -56,7 +56,8 @@ def study_rao(sc: Scenario, out: Path) -> dict:
     for hd in headings:
         mu = math.radians(hd)
         if sc.path is not None:
-            cases = {f"lam{x:07.4f}" + (f"_mu{hd:+07.2f}" if hd else ""): {
+            # (exact keys: the shortest repr of each number, so that distinct inputs never share a case)
+            cases = {f"lam{x!r}" + (f"_mu{hd!r}" if hd else ""): {
                 "scenario": str(sc.path), "lam": x, "height": H, "periods": periods, "settle_periods": settle,
                 "zG0": att.zG, "theta0": att.theta, "heading": mu} for x in lam}
             res = run_sweep(rao_case, cases, out / "cases", desc=f"RAO {hd:g} deg")

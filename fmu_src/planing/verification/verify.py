@@ -98,7 +98,9 @@ class Grid:
 
 
 def case_key(ns, dt, integrator, tol=0.0) -> str:
-    return f"Ns{int(ns):04d}_dt{dt:.6f}_{integrator}" + (f"_tol{tol:g}" if tol else "")
+    """A sweep case's key, exact: the shortest repr of each number (a rounded key would let two
+    distinct time steps share one case's results)."""
+    return f"Ns{int(ns):04d}_dt{float(dt)!r}_{integrator}" + (f"_tol{float(tol)!r}" if tol else "")
 
 
 def rmse(a, b):
