@@ -26,22 +26,14 @@ OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 HAS_LOGS = 8
 INTERRUPTED = 1 << 40     # the binary hands a KeyboardInterrupt back to the host (PyErr_SetInterrupt)
 STARTED, INITIALISING, STEPPING, TERMINATED = "instantiated", "initialisation mode", "stepping", "terminated"
-_FORMATS = {}
-_UINT, _INT, _DOUBLE = {}, {}, {}     # struct.Struct of n values, per type
-
-
-def _struct(cache, code, n):
-    f = cache.get(n)
-    if f is None:
-        f = cache[n] = struct.Struct("=%d%s" % (n, code))
-    return f
+_STRUCTS = {"I": {}, "i": {}, "d": {}}   # struct.Struct of n values, per type code and count
 
 
 def _fmt(code, n):
-    key = (code, n)
-    f = _FORMATS.get(key)
+    cache = _STRUCTS[code]
+    f = cache.get(n)
     if f is None:
-        f = _FORMATS[key] = struct.Struct("=%d%s" % (n, code))
+        f = cache[n] = struct.Struct("=%d%s" % (n, code))
     return f
 
 
@@ -277,15 +269,15 @@ class Instance:
         bad = [r for r in refs if r not in known]
         return refs, bad
 
-    def _get(self, kind, getter, cache, code, vrs, out):
+    def _get(self, kind, getter, code, vrs, out):
         n = len(vrs) >> 2
         try:      # the hot path: no check before the call, the reason found when it fails
-            refs = _struct(_UINT, "I", n).unpack_from(vrs)
-            _struct(cache, code, n).pack_into(out, 0, *getter(refs))
+            refs = _fmt("I", n).unpack_from(vrs)
+            _fmt(code, n).pack_into(out, 0, *getter(refs))
         except KeyboardInterrupt:
             return self._done(self._interrupted("fmi2Get" + kind))
         except Exception as e:
-            refs = _struct(_UINT, "I", n).unpack_from(vrs)
+            refs = _fmt("I", n).unpack_from(vrs)
             bad = [r for r in refs if r not in self.slave.vars]
             if bad:
                 return self._refuse(ERROR, "fmi2Get%s: value references %s are not variables of this FMU"
@@ -302,19 +294,13 @@ class Instance:
         return self._done(st)
 
     def get_real(self, vrs, out):
-        return self._get("Real", self.slave.get_real, _DOUBLE, "d", vrs, out)
+        return self._get("Real", self.slave.get_real, "d", vrs, out)
 
     def get_integer(self, vrs, out):
-        return self._get("Integer", self.slave.get_integer, _INT, "i", vrs, out)
+        return self._get("Integer", self.slave.get_integer, "i", vrs, out)
 
-    def get_boolean(self, vrs, out):
-        refs, bad = self._vrs(vrs)
-        if bad:
-            return self._refuse(ERROR, "fmi2GetBoolean: value references %s are not variables of this FMU" % bad[:5])
-        values, st = self._call("fmi2GetBoolean", self.slave.get_boolean, refs)
-        if st == OK:
-            _fmt("i", len(refs)).pack_into(out, 0, *[1 if v else 0 for v in values])
-        return self._done(st)
+    def get_boolean(self, vrs, out):     # (fmi2Boolean is a C int: 1 or 0)
+        return self._get("Boolean", lambda refs: [1 if v else 0 for v in self.slave.get_boolean(refs)], "i", vrs, out)
 
     def set_real(self, vrs, values):
         return self._set("Real", "d", vrs, values, float)
