@@ -78,6 +78,33 @@ def test_fmu_agrees_with_the_native_runner(fmus, wave_b):
     assert np.allclose(ds.a_bow.values * 9.80665, fm[:, 2], rtol=0, atol=1e-8)
 
 
+def test_an_fmu_beside_the_native_kernel_keeps_the_fast_dispatch(fmus, wave_b, monkeypatch):
+    """A Python host that has run the native kernel (the same namedtuple types under another
+    package name) and then steps the FMU's bundled copy: no doStep falls back to numba's
+    Python-side type resolution (_compile_for_args), which cost ~300 us per doStep when the
+    two copies' namedtuples shared numba fingerprints (planing.dynamics.layout.kernel_tuple)."""
+    from numba.core import dispatcher
+    from numba._dispatcher import compute_fingerprint
+    from planing.dynamics.eom import Body
+    h, w = wave_b
+    m = Model(h, 20, h.design_speed, w, ModelOptions(ramp_time=1.5))
+    run(m, 0.05, dt=0.002, record_dt=0.01)            # the native kernel typed in this process
+    sl = Slave(fmus["FridsmaB"], "fast", ramp_time=1.5)
+    set_wave(sl, w)
+    sl.init()
+    for k in range(3):
+        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+    calls = []
+    orig = dispatcher._DispatcherBase._compile_for_args
+    monkeypatch.setattr(dispatcher._DispatcherBase, "_compile_for_args",
+                        lambda self, *a, **k: calls.append(self.py_func.__module__) or orig(self, *a, **k))
+    for k in range(3, 23):
+        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+    sl.free()
+    assert calls == [], f"{len(calls)} slow dispatches in 20 doSteps: {sorted(set(calls))}"
+    assert compute_fingerprint(m.m).startswith(f"{Body.__name__}(".encode())   # the class's own name
+
+
 @pytest.mark.parametrize("integrator", ["rk4", "pca"])
 def test_results_do_not_depend_on_the_communication_step(fmus, wave_b, integrator):
     h, w = wave_b

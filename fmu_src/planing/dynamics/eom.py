@@ -14,7 +14,6 @@ at the CG; the friction D acts along -x' at x_d below the CG (generalised force
 from __future__ import annotations
 
 import math
-from collections import namedtuple
 
 import numpy as np
 from numba import njit
@@ -24,7 +23,7 @@ from ..hydro.forces import (along_keel_gradient, apply_section_law, friction, se
                             sectional_load_distribution, wetted_keel_length)
 from ..hydro.kinematics import constant_jacobian_rows, forward_motion, heel_of, ramp, station_kinematics, wave_at
 from .assembly import acceleration_force, assemble, assemble_halves, by_parts_generalised, by_parts_totals
-from .layout import (K_DJ, K_DQ, K_H, K_J, K_Q, K_WMA, N_O, O_AXT, O_AXX, O_AXZ, O_FX, O_FZ, O_MY, O_VSUB, P_ABF,
+from .layout import (kernel_tuple, K_DJ, K_DQ, K_H, K_J, K_Q, K_WMA, N_O, O_AXT, O_AXX, O_AXZ, O_FX, O_FZ, O_MY, O_VSUB, P_ABF,
                      P_FIXED, P_FUSELAGE, P_FX_EXT, N_WK, O_A11, O_A12, O_A22, O_ABOW, O_ACG, O_AH,
                      O_APP, O_D, O_DIRR, O_ETA, O_FB, O_FCFD, O_FH, O_FH_REST, O_LK, O_MB, O_MCFD, O_MH, O_MH_REST,
                      O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X, O_DECK_STEPS, O_DECK_WET, O_MROLL,
@@ -38,7 +37,7 @@ from .layout import (K_DJ, K_DQ, K_H, K_J, K_Q, K_WMA, N_O, O_AXT, O_AXX, O_AXZ,
 # per-station work, scalar outputs (with the hydrodynamic mass matrix and the assembled right side
 # kept for the outputs), the n x n mass matrix and right side (solved in place), and the state
 # derivative scratch ydot.  Passed by value through every call of the march: keep it small.
-Body = namedtuple("Body", ["law", "aux", "dofs", "st", "wv", "wl", "p", "wk", "o", "Am", "Bv", "ydot"])
+Body = kernel_tuple("Body", ["law", "aux", "dofs", "st", "wv", "wl", "p", "wk", "o", "Am", "Bv", "ydot"], __name__)
 
 # the o-slots of the recorded outputs, after the state and its accelerations (a compile-time constant)
 OUT_SLOTS = np.array(OUTPUT_SLOTS, dtype=np.int64)

@@ -37,7 +37,29 @@ SURGE_HEAVE_PITCH = ("surge", "heave", "pitch")
 DOF_SETS = {"heave-pitch": HEAVE_PITCH, "heave-roll-pitch": HEAVE_ROLL_PITCH,
             "surge-heave-pitch": SURGE_HEAVE_PITCH}   # FMU parameter values
 
-Dofs = namedtuple("Dofs", ["n", "heave", "pitch", "roll", "surge"])
+
+
+def fingerprinted_apart(cls: type) -> type:
+    """Give a namedtuple class that the compiled kernel receives a ``__name__`` unique to its
+    module (``Body[planing.dynamics.eom]``; its ``__qualname__``, which pickling uses, stays).
+
+    numba's dispatcher recognises an argument's type from a fingerprint, and a namedtuple's
+    fingerprint is its class ``__name__``, field names and field types only (numba 0.68,
+    _typeof.cpp); the first type seen with a fingerprint is the one every later equal
+    fingerprint maps to.  Two copies of this package in one process, a Python host that runs the
+    model natively and an FMU's bundled copy of it, would otherwise share fingerprints: the
+    second copy's calls miss the fast dispatch and re-type every argument in Python, about
+    300 us per call (an FMU doStep of 18 us took 320 us).  Returns ``cls``."""
+    cls.__name__ = f"{cls.__qualname__}[{cls.__module__}]"
+    return cls
+
+
+def kernel_tuple(name: str, fields, module: str) -> type:
+    """A namedtuple class for the compiled kernel (defined in ``module``), fingerprinted apart."""
+    return fingerprinted_apart(namedtuple(name, fields, module=module))
+
+
+Dofs = kernel_tuple("Dofs", ["n", "heave", "pitch", "roll", "surge"], __name__)
 
 
 class StateLayout:

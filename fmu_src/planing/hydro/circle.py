@@ -48,12 +48,11 @@ R_z^2)/2)`` (exact on a circle, the mean radius on an ellipse).
 from __future__ import annotations
 
 import math
-from collections import namedtuple
 
 import numpy as np
 from numba import njit
 
-from ..dynamics.layout import S_BC, S_RADIUS
+from ..dynamics.layout import S_BC, S_RADIUS, kernel_tuple
 from .fast import FAST
 from .sections import SectionLaw, register_section_law
 
@@ -195,7 +194,7 @@ def _buoyancy_area(mode, h, Ry, Rz, t, separated):
 # --- the seed's circular-section law ------------------------------------------------------------
 # cdc, abf: cross-flow drag and buoyancy coefficients; cpu_mode, cm_mode: water_entry (above);
 # buoyancy: CIRCLE_BUOYANCY
-CircleSection = namedtuple("CircleSection", ["cdc", "abf", "cpu_mode", "cm_mode", "buoyancy"])
+CircleSection = kernel_tuple("CircleSection", ["cdc", "abf", "cpu_mode", "cm_mode", "buoyancy"], __name__)
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
@@ -253,7 +252,7 @@ CIRCLE = register_section_law(SectionLaw(
 
 
 # --- Korobkin (2004), seed appendix C -------------------------------------------------------------
-KorobkinSection = namedtuple("KorobkinSection", ["cdc", "abf", "buoyancy"])
+KorobkinSection = kernel_tuple("KorobkinSection", ["cdc", "abf", "buoyancy"], __name__)
 
 
 @njit(cache=True, fastmath=FAST, inline="always")

@@ -25,7 +25,6 @@ parameters.  A body file names its law (``[geometry] section_law``; default ``we
 from __future__ import annotations
 
 import math
-from collections import namedtuple
 from dataclasses import dataclass
 from typing import Callable
 
@@ -34,7 +33,7 @@ from numba import njit
 from numba.extending import overload
 
 from ..checks import require
-from ..dynamics.layout import S_A, S_BC, S_BETA, S_CM, S_CMT, S_COSB, S_CPU, S_SIDE, S_SINB, S_TANB
+from ..dynamics.layout import S_A, fingerprinted_apart, kernel_tuple, S_BC, S_BETA, S_CM, S_CMT, S_COSB, S_CPU, S_SIDE, S_SINB, S_TANB
 from .fast import FAST
 from .laws import CM_LAWS, added_mass_coefficient, pile_up_factor
 
@@ -65,6 +64,8 @@ def register_section_law(law: SectionLaw) -> SectionLaw:
     taken = [n for n, other in SECTION_LAWS.items() if other.params is law.params and n != law.name]
     require(not taken, f"section law {law.name!r} parameters", law.params.__name__,
             f"a namedtuple class of its own (already used by {taken})")
+    if "[" not in law.params.__name__:
+        fingerprinted_apart(law.params)
     SECTION_LAWS[law.name] = law
     _IMPLEMENTATIONS[law.params] = law.impl
     require((law.half is None) == (law.heel is None), f"section law {law.name!r} half and heel", "one of them",
@@ -182,7 +183,7 @@ def centre_of_pressure(k):
 # cdc, abf: cross-flow drag and buoyancy coefficients; larger_pile_up: 1 = the seed's 5.25 (both halves
 # take the pile-up of the larger effective deadrise), 0 = each half its own.  Its aux array: the Cm
 # law on N_CM points of beta in [0, pi/2) (the heeled halves' Cm and dCm/dbeta)
-WedgeSection = namedtuple("WedgeSection", ["cdc", "abf", "larger_pile_up"])
+WedgeSection = kernel_tuple("WedgeSection", ["cdc", "abf", "larger_pile_up"], __name__)
 N_CM = 2001
 CM_DBETA = 0.5 * math.pi / (N_CM - 1)
 
