@@ -87,6 +87,11 @@ def test_jacobi_equals_gauss_seidel_for_one_way_coupling(fmus, three_paths):
     jac = run_fmpy(_system(fmus, "jacobi", stop=2.0))
     n = jac.time.size
     assert np.max(np.abs(jac["hull.zG"].values - fm["hull.zG"].values[:n])) < 1e-9
+    # the stepping loop's time is split into each component's doStep time and the master's own
+    for ds in (jac, fm):
+        parts = [ds.attrs[f"doStep_wall_s_{c}"] for c in ("waves", "hull")]
+        assert all(p > 0 for p in parts) and ds.attrs["master_overhead_s"] > 0
+        assert abs(sum(parts) + ds.attrs["master_overhead_s"] - ds.attrs["wall_s"]) < 1e-9
 
 
 def test_osp_and_ssp_exports(fmus, tmp_path):

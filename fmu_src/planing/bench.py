@@ -178,7 +178,10 @@ def verify_grid_bench(workers: int | None = None, scheduler: str | None = None) 
     return {"case": "5 x 5 grid (Ns 40..200, dt 0.01..0.0002 s), FridsmaB, lambda/L=3, H/B=0.111, 100 s, RK4, "
                     "hull FMU in fmpy", "grid_wall_s": s["grid_wall_s"], "total_wall_s_with_build_and_analysis": total,
             "cases": s["cases"], "recommendation": s["recommendation"],
-            "rmse_heave": s["tables"]["heave"], "tcs": s["tcs"]}
+            "rmse_heave": s["tables"]["heave"], "tcs": s["tcs"], "tc_s": s["tc_s"],
+            "master_overhead_s": s["master_overhead_s"],
+            "tcs_ratio_finest_to_coarsest": s["tcs"][-1][-1] / s["tcs"][0][0],
+            "tcs_grows_as_dt_shrinks_in_every_row": all(all(b > a for a, b in zip(r, r[1:])) for r in s["tcs"])}
 
 
 def _timed(f) -> float:

@@ -221,7 +221,9 @@ class FmpyMaster:
         out = np.full((n + 1, len(rec)), np.nan)
         times = np.arange(n + 1) * sysm.step
         self._sample(rec, out[0])
-        t0 = _time.perf_counter()
+        clock = _time.perf_counter
+        in_step = [0.0] * len(self.instances)   # wall time inside each component's doStep calls
+        t0 = clock()
         done = n
         error = None
         for k in range(n):
@@ -230,21 +232,29 @@ class FmpyMaster:
                 snap = [(link, self._get(link[0], link[2], link[3])) for link in self.links]
                 for link, vals in snap:
                     self._transfer(link, vals)
-            for inst in self.instances:
+            for j, inst in enumerate(self.instances):
                 if sysm.algorithm == "gauss_seidel":
                     self._transfer_into(inst)
+                c0 = clock()
                 try:
                     inst.slave.fmi2DoStep(inst.slave.component, t, sysm.step, 1)   # raises on non-OK
                 except Exception:
                     error = CosimError(f"{inst.name} refused the step at t = {t:.6g} s: {_last(inst)}")
                     break
+                finally:
+                    in_step[j] += clock() - c0
             if error:
                 done = k
                 break
             self._sample(rec, out[k + 1])
-        wall = _time.perf_counter() - t0
+        wall = clock() - t0
         ds = self._dataset(rec, times[: done + 1], out[: done + 1])
-        ds.attrs.update({"master": "fmpy", "algorithm": sysm.algorithm, "step_s": sysm.step, "wall_s": wall})
+        # wall_s: the stepping loop; doStep_wall_s_<component>: the time inside that component's
+        # doStep calls (its model's computation time); master_overhead_s: the rest (transfers,
+        # records, the loop itself)
+        ds.attrs.update({"master": "fmpy", "algorithm": sysm.algorithm, "step_s": sysm.step, "wall_s": wall,
+                         "master_overhead_s": wall - sum(in_step),
+                         **{f"doStep_wall_s_{inst.name}": w for inst, w in zip(self.instances, in_step)}})
         if error:
             error.dataset = ds
             raise error

@@ -4,8 +4,9 @@ The hull FMU is run through the fmpy master for every pair of (Ns, dt) of a grid
 seed's: Ns 40 .. 200, dt 0.01 .. 0.0002 s), regular or irregular sea, any integrator.  For every
 pair: the RMSE of normalised heave (/H, or /H1/3), pitch (/(2 pi H/lambda), lambda the wave
 length or, irregular, the peak wave length), CG and bow accelerations (/g) against the finest
-pair on the common communication grid over the steady part of the record, the wall time Tc
-and Tcs = Tc/Tc_min.  A run that diverges or leaves the model's validity is kept, marked
+pair on the common communication grid over the steady part of the record, the computation
+time Tc (the wall time inside the hull FMU's doStep calls: the model's cost, as the seed
+measures it; the master's own time is reported beside it) and Tcs = Tc/Tc_min.  A run that diverges or leaves the model's validity is kept, marked
 ``diverged`` with its reason, and has no RMSE.  The Pareto front of (Tcs, RMSE) and the
 recommended pair (the cheapest pair on the heave front whose RMSE is below ``target_rmse``)
 complete the study, with the seed's tables, error-metric and Pareto plots.
@@ -28,24 +29,8 @@ from .sweep import run_sweep
 QUANTITIES = ("heave", "pitch", "a_cg", "a_bow")
 SEED_NS = [40, 80, 120, 160, 200]
 SEED_DT = [0.01, 0.002, 0.001, 0.0005, 0.0002]
-
-
-_WARM = []
-
-
-def _warm_up():
-    """Load the compiled kernel and integrators once per worker process, so that no case's
-    wall time includes loading them from numba's cache (that would distort Tcs)."""
-    if _WARM:
-        return
-    from ..dynamics.model import Model, integrate
-    from ..geometry import load_hull
-    from ..sea import regular_wave
-    h = load_hull("FridsmaB")
-    m = Model(h, 20, h.design_speed, regular_wave(0.01, wavelength=2.0))
-    for method in ("pce", "pca", "rk4", "rkm", "rkf45"):
-        integrate(m, m.layout.state(zG=-0.03, theta=0.07), 0.0, 0.002, 2, method=method, rec_every=1)
-    _WARM.append(True)
+# what a case's Tc measures, part of every case's parameters (a stored case measured otherwise reruns)
+TC_MEASURE = "doStep wall time of the body FMU"
 
 
 def fmu_case_parameters(p: dict) -> dict:
@@ -69,7 +54,6 @@ def fmu_case(p: dict) -> dict:
     from ..cosim.master import CosimError, FmpyMaster
     from ..cosim.system import system_from_dict
 
-    _warm_up()
     params = fmu_case_parameters(p)
     rec = ["hull.zG", "hull.theta", "hull.a_cg", "hull.a_bow", "hull.steps_taken"]
     sysm = system_from_dict({"step": p["step"], "stop_time": p["duration"], "fmu_dir": p["fmu_dir"], "record": rec,
@@ -82,11 +66,13 @@ def fmu_case(p: dict) -> dict:
             ds = m.run()
         except CosimError as e:
             ds, status, message = e.dataset, "diverged", str(e)
-        wall = ds.attrs["wall_s"]   # the stepping loop only (not set-up, not building the Dataset)
     finally:
         m.terminate()
     out = {k.split(".")[1]: ds[k].values for k in rec}
-    out.update({"time": ds.time.values, "wall_s": wall, "status": status, "message": message})
+    # Tc, the seed's computation time, is the model's: the time inside the hull's doStep calls
+    # (not the master's transfers and records, not set-up: the FMU loads its kernel when initialised)
+    out.update({"time": ds.time.values, "wall_s": ds.attrs["doStep_wall_s_hull"],
+                "master_overhead_s": ds.attrs["master_overhead_s"], "status": status, "message": message})
     return out
 
 
@@ -136,6 +122,10 @@ def analyse(results: dict, grid: Grid, *, H: float, lam: float, t_steady: float,
     ds = xr.Dataset(coords={"Ns": ("Ns", np.array(ns)), "dt": ("dt", np.array(dts), {"units": "s"})})
     ds["wall_s"] = (("Ns", "dt"), walls, {"units": "s"})
     ds["tcs"] = (("Ns", "dt"), walls / walls.min(), {"long_name": "Tc / Tc_min"})
+    over = np.array([[results[case_key(n, d, grid.integrator)].get("master_overhead_s", np.nan) for d in dts]
+                     for n in ns])
+    ds["master_overhead_s"] = (("Ns", "dt"), over, {"units": "s", "long_name": "the master's time beside Tc "
+                                                    "(transfers, records, its loop)"})
     status = np.array([[results[case_key(n, d, grid.integrator)]["status"] for d in dts] for n in ns])
     ds["diverged"] = (("Ns", "dt"), (status != "ok").astype(int))
     for q in QUANTITIES:
@@ -286,7 +276,7 @@ def plan(sc, fmu_dir: Path) -> Plan:
     ramp = float(v.get("ramp_time", sc.options.ramp_time if sc.ramp_given else
                        3 * 2 * math.pi / float(np.min(we[we > 0]))))
     t_steady = float(v.get("steady_after", max(ramp + 5.0, 0.2 * duration)))
-    base = {"fmu": sc.hull.name, "fmu_dir": str(fmu_dir), "speed": sc.speed, "ramp_time": ramp, "step": step,
+    base = {"tc": TC_MEASURE, "fmu": sc.hull.name, "fmu_dir": str(fmu_dir), "speed": sc.speed, "ramp_time": ramp, "step": step,
             "duration": duration, "a": waves.a.tolist(), "omega": waves.omega.tolist(), "k": waves.k.tolist(),
             "phase": waves.phase.tolist(), "heading": waves.heading.tolist(), "tolerance": sc.tolerance,
             "dofs": fmu_dofs(sc.dofs),
@@ -319,7 +309,7 @@ def _fuselage_plan(sc, fmu_dir, v, grid, step, duration, target) -> Plan:
             "motion", mo.kind, "without lift, thrust or rig post and friction in a verification study (the Fuselage "
             "FMU takes those as inputs from a flight model)")
     R = sc.hull.beam / 2
-    base = {"body": "fuselage", "fmu": sc.hull.name, "fmu_dir": str(fmu_dir), "step": step, "duration": duration,
+    base = {"tc": TC_MEASURE, "body": "fuselage", "fmu": sc.hull.name, "fmu_dir": str(fmu_dir), "step": step, "duration": duration,
             "tolerance": sc.tolerance, "options": fmu_parameters(sc.options),
             "start": {"held": held, "h0": mo.h0, "xG_dot0": mo.xG_dot, "zG_dot0": mo.zG_dot, "theta0": mo.theta}}
     cases = {case_key(n, d, grid.integrator): dict(base, ns=n, dt=d, integrator=grid.integrator)
@@ -358,7 +348,8 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
                     "heave / H, pitch / (2 pi H / lambda), accelerations / g",
                     "H_m": H, "lambda_m": lam, "duration_s": duration, "step_s": step, "grid_wall_s": wall,
                     "cases": len(cases), "tables": {q: ds[f"rmse_{q}"].values.tolist() for q in QUANTITIES},
-                    "tcs": ds.tcs.values.tolist(), "Ns": grid.ns, "dt_s": sorted(grid.dt, reverse=True)})
+                    "tcs": ds.tcs.values.tolist(), "tc_s": ds.wall_s.values.tolist(), "tc_measures": TC_MEASURE,
+                    "master_overhead_s": ds.master_overhead_s.values.tolist(), "Ns": grid.ns, "dt_s": sorted(grid.dt, reverse=True)})
     if integrators:
         st = integrator_study(results, integrators, ins, grid.dt, H=H, lam=lam, t_steady=t_steady, g=g)
         st.to_netcdf(out / "integrators.nc", engine="scipy")
