@@ -179,25 +179,6 @@ def _pack_toy(options, stations, st):
 register_section_law(SectionLaw("toy_plate", ToyPlate, toy_plate, _pack_toy, "a test-only flat plate"))
 
 
-def _register_in_the_fmus_copy():
-    """The toy law in the package copy the FMUs of this build import (planing_<hash>), loaded here
-    from the sources when no FMU has loaded it yet: the FMUs this process runs then know the law."""
-    import importlib
-    import importlib.util
-    import sys
-    from planing.fmus.build import PACKAGE, bundled_name
-    name = bundled_name()
-    if name not in sys.modules:
-        spec = importlib.util.spec_from_file_location(name, PACKAGE / "__init__.py",
-                                                      submodule_search_locations=[str(PACKAGE)])
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        spec.loader.exec_module(mod)
-    sec = importlib.import_module(name + ".hydro.sections")
-    if "toy_plate" not in sec.SECTION_LAWS:
-        sec.register_section_law(sec.SectionLaw("toy_plate", ToyPlate, toy_plate, _pack_toy, "a test-only flat plate"))
-
-
 def _toy_hull_dict():
     d = wedge_hull_dict(20.0)
     d["name"] = "ToyPlate"
@@ -235,9 +216,8 @@ def test_a_toy_section_law_runs_natively_and_in_an_fmu(tmp_path):
     assert ds.A_zz.values == pytest.approx(A, rel=1e-12)
     assert np.max(np.abs(ds.zG.values - (zG0 + 0.5 * a * t * t))) < 1e-12
     assert np.max(np.abs(ds.theta.values)) < 1e-12
-    # the same body as an FMU (its file names the law): the FMU runs its own copy of the package, so
-    # the law is registered in that copy's registry
-    _register_in_the_fmus_copy()
+    # the same body as an FMU (its file names the law): in this process, which runs the sources the
+    # FMU is built from, the FMU shares this copy of the package and so its registry of laws
     from planing.fmus.build import build_body
     toml = tmp_path / "ToyPlate.toml"
     toml.write_text(_toml(_toy_hull_dict()))

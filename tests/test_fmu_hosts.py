@@ -80,9 +80,11 @@ def test_the_fmus_bundle_their_own_copy_under_a_name_of_the_build(fmus):
     with zipfile.ZipFile(fmus["FridsmaB"]) as z:
         script = z.read("resources/FridsmaB.py").decode()
         assert f"resources/vendor/{name}/fmus/hull.py" in z.namelist()
-    assert f"from {name}.fmus.hull import HullSlave" in script
+    assert f'_PKG = "{name}"' in script and 'importlib.import_module(_PKG + ".fmus.hull").HullSlave' in script
     import re
-    assert not re.search(r"\b(from|import) planing\b(?!_)", script)      # never an installed planing
+    assert not re.search(r"\b(from|import) planing\b(?!_)", script)      # never imports an installed planing
+    from planing import SOURCE_HASH      # it shares a host's copy only when that is these very sources
+    assert f'getattr(_HOST, "SOURCE_HASH", None) == "{SOURCE_HASH}"' in script
 
 
 def _c_host(tmp_path):

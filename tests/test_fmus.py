@@ -78,31 +78,41 @@ def test_fmu_agrees_with_the_native_runner(fmus, wave_b):
     assert np.allclose(ds.a_bow.values * 9.80665, fm[:, 2], rtol=0, atol=1e-8)
 
 
-def test_an_fmu_beside_the_native_kernel_keeps_the_fast_dispatch(fmus, wave_b, monkeypatch):
-    """A Python host that has run the native kernel (the same namedtuple types under another
-    package name) and then steps the FMU's bundled copy: no doStep falls back to numba's
-    Python-side type resolution (_compile_for_args), which cost ~300 us per doStep when the
-    two copies' namedtuples shared numba fingerprints (planing.dynamics.layout.kernel_tuple)."""
-    from numba.core import dispatcher
+def test_two_copies_of_the_kernel_types_keep_the_fast_dispatch(monkeypatch):
+    """The kernel's namedtuples of two copies of the package in one process (a host's and an FMU's
+    bundled one) have distinct numba fingerprints, so calls with the second copy's types stay on
+    numba's fast dispatch: with equal fingerprints each call fell back to re-typing every argument
+    in Python (_compile_for_args), ~300 us per FMU doStep (planing.dynamics.layout.kernel_tuple)."""
+    from numba import njit
     from numba._dispatcher import compute_fingerprint
-    from planing.dynamics.eom import Body
-    h, w = wave_b
-    m = Model(h, 20, h.design_speed, w, ModelOptions(ramp_time=1.5))
-    run(m, 0.05, dt=0.002, record_dt=0.01)            # the native kernel typed in this process
-    sl = Slave(fmus["FridsmaB"], "fast", ramp_time=1.5)
-    set_wave(sl, w)
-    sl.init()
-    for k in range(3):
-        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+    from numba.core import dispatcher
+    from planing.dynamics.layout import kernel_tuple
+    one = kernel_tuple("Probe", ["x"], "copy_one.dynamics.eom")
+    two = kernel_tuple("Probe", ["x"], "copy_two.dynamics.eom")
+    assert compute_fingerprint(one(1.0)) != compute_fingerprint(two(1.0))
+    f = njit(lambda p: p.x + 1.0)
+    assert f(one(1.0)) == 2.0 and f(two(2.0)) == 3.0
     calls = []
     orig = dispatcher._DispatcherBase._compile_for_args
     monkeypatch.setattr(dispatcher._DispatcherBase, "_compile_for_args",
-                        lambda self, *a, **k: calls.append(self.py_func.__module__) or orig(self, *a, **k))
-    for k in range(3, 23):
-        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
-    sl.free()
-    assert calls == [], f"{len(calls)} slow dispatches in 20 doSteps: {sorted(set(calls))}"
-    assert compute_fingerprint(m.m).startswith(f"{Body.__name__}(".encode())   # the class's own name
+                        lambda self, *a, **k: calls.append(1) or orig(self, *a, **k))
+    for k in range(10):
+        f(two(float(k)))
+    assert calls == []
+
+
+def test_an_fmu_shares_the_copy_of_a_host_that_runs_the_same_sources(fmus, monkeypatch):
+    """In this process (planing imported, the FMUs built from it) an FMU runs on the host's copy and
+    its compiled kernel; with PLANING_FMU_BUNDLED it imports its bundled copy."""
+    import sys
+    from planing.fmus.build import bundled_name
+    sl = Slave(fmus["RegularWave"], "shared")
+    assert sys.modules["RegularWave"]._PKG == "planing"
+    sl.s.fmi2FreeInstance(sl.s.component)
+    monkeypatch.setenv("PLANING_FMU_BUNDLED", "1")
+    sl = Slave(fmus["RegularWave"], "bundled")
+    assert sys.modules["RegularWave"]._PKG == bundled_name() and bundled_name() in sys.modules
+    sl.s.fmi2FreeInstance(sl.s.component)
 
 
 @pytest.mark.parametrize("integrator", ["rk4", "pca"])
