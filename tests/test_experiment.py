@@ -3,37 +3,21 @@ answer: a simulated rig drop (the FuselageRig under its sliding post, with frict
 the rig's four signals, with string-pot spikes, accelerometer noise and the carriage motor's hum,
 and load-cell noise."""
 import json
-import math
 
 import numpy as np
 import pytest
 
 from planing.cli import main as cli
 from planing.ditching import experiment as E
-from planing.ditching import fuselage as F
-from planing.geometry import load_hull
-from planing.options import ModelOptions
 
 FS = 10240.0          # the seed's sampling rate
 POST, FRICTION = 3.0, 8.0
-TRIM = math.radians(8.0)
 G = 9.80665
 
 
 @pytest.fixture(scope="module")
 def run():
-    hull = load_hull("FuselageRig")
-    mo = F.Motion("rig", TRIM, 3.0, 0.0, 0.0, 0.42, 0.42, rig_post_mass=POST, rig_friction=FRICTION)
-    model = F.ditching_model(hull, 60, ModelOptions(**F.FUSELAGE_DEFAULTS), mo)
-    ds = F.to_dataset(F.run_ditching(model, mo, 1 / FS, 1 / FS), model, mo, 1 / FS, "rk4")
-    t = np.arange(ds.time.size) / FS
-    a = ds.zG_ddot.values                      # the model's acceleration, + down
-    rng = np.random.default_rng(3)
-    spikes = np.where(rng.random(t.size) < 200 / FS, -rng.uniform(0.2, 1.0, t.size) * 0.004, 0.0)
-    signals = {"time_s": t, "displacement_m": ds.zG.values - ds.zG.values[0] + spikes,
-               "acceleration_mps2": a + rng.normal(0.0, 2.0, t.size) + 3.0 * np.sin(2 * math.pi * 300.0 * t),
-               "load_cell_N": POST * G - FRICTION - POST * a + rng.normal(0.0, 1.0, t.size)}     # (7.2)
-    rig = E.Rig(model_mass=hull.mass, post_mass=POST, h0=0.42, keel_below_cg=hull.vcg, tail_lever=0.225, trim=TRIM)
+    signals, ds, rig = E.synthetic_signals(trim_deg=8.0, carriage=3.0, post_mass=POST, friction=FRICTION, fs=FS)
     return ds, signals, rig
 
 
@@ -66,9 +50,7 @@ def test_the_processing_recovers_the_known_answer(run):
 def test_the_command_writes_its_results(run, tmp_path):
     ds, signals, rig = run
     f = tmp_path / "run010.csv"
-    cols = E.COLUMNS
-    np.savetxt(f, np.column_stack([signals[c] for c in cols]), delimiter=",", header=",".join(cols), comments="",
-               fmt="%.10g")
+    E.write_signals(signals, f, "a synthetic run\nmade by the test")
     args = ["experiment", str(f), "--model-mass", str(rig.model_mass), "--post-mass", str(POST), "--h0", "0.42",
             "--keel-below-cg", str(rig.keel_below_cg), "--tail-lever", "0.225", "--trim-deg", "8", "-o",
             str(tmp_path / "out")]

@@ -75,6 +75,16 @@ def _verify(args) -> int:
         raise DefinitionError(f"--workers {args.workers}: must be an integer in [1, 256]")
     if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
         raise DefinitionError(f"--scheduler {args.scheduler!r}: must be a Dask scheduler address, tcp://host:port")
+    if args.duration is not None:     # a quick look at the whole grid: every case shorter
+        v = dict(sc.table("verify"))
+        full = float(v.get("duration", 100.0))
+        if not (math.isfinite(args.duration) and 0.0 < args.duration <= full):
+            raise DefinitionError(f"--duration {args.duration!r}: must be in (0, {full:g}] s (the scenario's "
+                                  "[verify] duration)")
+        v["duration"] = float(args.duration)
+        if float(v.get("steady_after", math.inf)) >= args.duration:
+            v["steady_after"] = 0.2 * args.duration
+        sc.raw["verify"] = v
     out = _output_dir(args, sc)
     from .verification.sweep import SweepInterrupted, SweepWorkerDied
     try:
@@ -161,6 +171,9 @@ def main(argv=None) -> int:
     v.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
     v.add_argument("--scheduler", help="Dask scheduler address, tcp://host:port (default: a local process pool)")
     v.add_argument("--workers", type=int, help="local worker processes (default: the number of cores)")
+    v.add_argument("--duration", type=float, help="simulate this many seconds per case instead of [verify] duration "
+                   "(a quick look at the whole grid; the steady part then starts at a fifth of it, unless [verify] "
+                   "steady_after is earlier)")
     v.set_defaults(func=_verify)
     e = sub.add_parser("experiment", help="process a ditching-rig run's signals (seed ch. 7.3): envelope, "
                        "Butterworth low-pass with an FFT-chosen cut-off, impact instants, force balance")

@@ -64,7 +64,13 @@ def read_signals(path: Path) -> dict[str, np.ndarray]:
     p = Path(path)
     require(path_exists(p) and p.is_file(), "SIGNALS.csv", str(p), "an existing CSV file")
     try:
-        data = np.genfromtxt(p, delimiter=",", names=True, comments="#")
+        with open(p, errors="replace") as f:     # the # comment lines before the header line
+            skip = 0
+            for line in f:
+                if not line.lstrip().startswith("#"):
+                    break
+                skip += 1
+        data = np.genfromtxt(p, delimiter=",", names=True, comments="#", skip_header=skip)
     except ValueError as e:
         raise DefinitionError(f"SIGNALS.csv {str(p)!r}: must be a CSV table ({e})") from None
     names = data.dtype.names or ()
@@ -178,6 +184,49 @@ def process(signals: dict, rig: Rig, envelope_window: float = 0.005, smooth: flo
             "peak_F_h_N": float(np.max(F_h[i_first:i1 + 1])),
             "mean_friction_before_impact_N": float(np.mean(F_f[max(0, i_first - int(0.05 * fs)):i_first + 1])),
         }}
+
+
+def synthetic_signals(*, trim_deg: float = 10.0, carriage: float = 0.0, h0: float = 0.42, post_mass: float = 3.0,
+                      friction: float = 8.0, duration: float = 0.42, fs: float = 10240.0, ns: int = 60,
+                      seed: int = 3):
+    """A rig run's four signals made by the model itself, with a known answer: the FuselageRig
+    dropped under its sliding post (mass ``post_mass``, friction ``friction`` N; pitch held at
+    ``trim_deg``, towed at ``carriage`` m/s, released from rest with the CG ``h0`` above the water),
+    sampled at ``fs`` Hz, and the rig's noise on top (a documented noise model, not a measured one):
+
+    - string pot: downward spikes (negative), 200 per second, 0.8-4 mm;
+    - accelerometer: white noise of 2 m/s^2 and the carriage motor's hum, 3 m/s^2 at 300 Hz;
+    - load cell: the post's balance (7.2) ``T = m g - F_f - m a`` and white noise of 1 N.
+
+    Returns (signals as :data:`COLUMNS`, the simulated Dataset, the :class:`Rig`)."""
+    from ..geometry import load_hull
+    from ..options import ModelOptions
+    from . import fuselage as F
+    hull = load_hull("FuselageRig")
+    trim = math.radians(trim_deg)
+    mo = F.Motion("rig", trim, carriage, 0.0, 0.0, h0, duration, rig_post_mass=post_mass, rig_friction=friction)
+    model = F.ditching_model(hull, ns, ModelOptions(**F.FUSELAGE_DEFAULTS), mo)
+    ds = F.to_dataset(F.run_ditching(model, mo, 1 / fs, 1 / fs), model, mo, 1 / fs, "rk4")
+    t = np.arange(ds.time.size) / fs
+    a = ds.zG_ddot.values                      # the model's acceleration, + down
+    g = hull.water.gravity
+    rng = np.random.default_rng(seed)
+    spikes = np.where(rng.random(t.size) < 200 / fs, -rng.uniform(0.2, 1.0, t.size) * 0.004, 0.0)
+    signals = {"time_s": t, "displacement_m": ds.zG.values - ds.zG.values[0] + spikes,
+               "acceleration_mps2": a + rng.normal(0.0, 2.0, t.size) + 3.0 * np.sin(2 * math.pi * 300.0 * t),
+               "load_cell_N": post_mass * g - friction - post_mass * a + rng.normal(0.0, 1.0, t.size)}
+    rig = Rig(model_mass=hull.mass, post_mass=post_mass, h0=h0, keel_below_cg=hull.vcg, tail_lever=0.225, trim=trim,
+              g=g)
+    return signals, ds, rig
+
+
+def write_signals(signals: dict, path: Path, header: str = ""):
+    """The signals as the CSV :func:`read_signals` reads (``header``: # comment lines first)."""
+    lines = "".join(f"# {h}\n" for h in header.splitlines())
+    with open(path, "w") as f:
+        f.write(lines)
+        np.savetxt(f, np.column_stack([signals[c] for c in COLUMNS]), delimiter=",", header=",".join(COLUMNS),
+                   comments="", fmt="%.10g")
 
 
 def write_outputs(r: dict, out: Path, title: str = "") -> dict:

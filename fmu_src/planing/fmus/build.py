@@ -382,10 +382,12 @@ def build_all(dest: Path | str = "build/fmus", *, sections: int = 9, only: list[
 PREPARE = r"""
 import sys, time
 from fmpy import read_model_description, simulate_fmu
-t0 = time.perf_counter()
-md = read_model_description(sys.argv[1])
-simulate_fmu(sys.argv[1], stop_time=2 * float(md.defaultExperiment.stepSize), output_interval=float(md.defaultExperiment.stepSize))
-print(time.perf_counter() - t0)
+for path in sys.argv[1:]:
+    t0 = time.perf_counter()
+    md = read_model_description(path)
+    step = float(md.defaultExperiment.stepSize)
+    simulate_fmu(path, stop_time=2 * step, output_interval=step)
+    print("planing-prepare-seconds", time.perf_counter() - t0, flush=True)
 """
 
 
@@ -398,17 +400,23 @@ def has_kernel(fmu: Path) -> bool:
 def prepare(fmus: list[Path], echo=print) -> dict[str, float]:
     """Compile (or load) the kernel of each body FMU on this machine ahead of its first use, in a
     fresh process as a host would (its defaults, two steps): the compiled cache it writes is the
-    one every later instantiation of that build loads.  Returns the wall time per FMU."""
+    one every later instantiation of that build loads.  One process runs them all, one after the
+    other (the FMUs of a build share its copy of the package: each section law compiles once).
+    Returns the wall time per FMU."""
     import subprocess
+    bodies = [f for f in fmus if has_kernel(f)]
+    if not bodies:
+        return {}
+    r = subprocess.run([sys.executable, "-c", PREPARE, *map(str, bodies)], capture_output=True, text=True,
+                       timeout=1800)
+    times = [line.split()[1] for line in r.stdout.splitlines() if line.startswith("planing-prepare-seconds ")]
+    if r.returncode != 0:
+        from ..checks import DefinitionError
+        raise DefinitionError(f"fmu prepare: {bodies[len(times)] if len(times) < len(bodies) else bodies[-1]} did not "
+                              f"run: {r.stderr.strip()[-1500:]}")
     out = {}
-    for f in fmus:
-        if not has_kernel(f):
-            continue
-        r = subprocess.run([sys.executable, "-c", PREPARE, str(f)], capture_output=True, text=True, timeout=1800)
-        if r.returncode != 0:
-            from ..checks import DefinitionError
-            raise DefinitionError(f"fmu prepare: {f} did not run: {r.stderr.strip()[-1500:]}")
-        out[f.stem] = float(r.stdout.strip().splitlines()[-1])
+    for f, t in zip(bodies, times):
+        out[f.stem] = float(t)
         echo(f"{f}: kernel ready ({out[f.stem]:.1f} s)")
     return out
 

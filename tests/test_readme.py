@@ -1,0 +1,61 @@
+"""Every example command of the README runs as written, in a copy of the checkout: each
+``.venv/bin/planing run|experiment|fmu|verify`` line of its shell blocks exits 0, and a ``run``
+leaves a plot.  (The README's ``bench`` lines print timings and are benchmarks, not examples.)"""
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SUBCOMMANDS = ("run", "experiment", "fmu", "verify")
+
+
+def readme_commands() -> list[str]:
+    """The README's example command lines (continuations joined, comments dropped), in order."""
+    text = (ROOT / "README.md").read_text()
+    out = []
+    for block in re.findall(r"```sh\n(.*?)```", text, re.S):
+        for line in block.replace("\\\n", " ").splitlines():
+            line = line.split(" #")[0].strip()
+            words = line.split()
+            if len(words) > 1 and words[0] == ".venv/bin/planing" and words[1] in SUBCOMMANDS:
+                out.append(" ".join(words))
+    return out
+
+
+def test_the_readme_has_its_examples():
+    cmds = readme_commands()
+    assert len(cmds) >= 10 and any(c.startswith(".venv/bin/planing experiment data/samples/") for c in cmds)
+    for c in cmds:     # every file an example names is in the checkout
+        for w in shlex.split(c)[2:]:
+            if re.match(r"^(scenarios|data)/", w):
+                assert (ROOT / w).is_file(), (c, w)
+
+
+@pytest.fixture(scope="module")
+def checkout(tmp_path_factory):
+    """A copy of the checkout's user-facing folders (the package is the installed one)."""
+    d = tmp_path_factory.mktemp("checkout")
+    for name in ("scenarios", "data", "models"):
+        shutil.copytree(ROOT / name, d / name)
+    return d
+
+
+# the long lines, shortened by a documented option (README, "Verification"): seconds per case
+SHORTER = {"scenarios/verify_fridsma_b_regular.toml": ["--duration", "4"]}
+
+
+@pytest.mark.parametrize("cmd", readme_commands())
+def test_a_readme_example_runs_as_written(cmd, checkout):
+    args = shlex.split(cmd)[1:]
+    args += SHORTER.get(args[1], []) if args[0] == "verify" else []
+    p = subprocess.run([sys.executable, "-m", "planing.cli", *args], cwd=checkout, capture_output=True, text=True,
+                       timeout=900)
+    assert p.returncode == 0, f"{cmd}\n{p.stdout[-2000:]}\n{p.stderr[-3000:]}"
+    if args[0] == "run":
+        out = Path(args[args.index("-o") + 1]) if "-o" in args else Path("out") / Path(args[1]).stem
+        assert list((checkout / out).glob("*.png")), f"{cmd}: no plot in {out}"
