@@ -1,6 +1,7 @@
 import math
 """The command line and the scenarios end to end."""
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -39,6 +40,12 @@ def test_default_scenario_end_to_end(tmp_path):
     assert rao[6.0]["heave_rao"] == pytest.approx(1.266, rel=0.02)
     assert rao[1.0]["heave_rao"] == pytest.approx(0.221, rel=0.05)   # short waves: the hull does not follow
     assert s["running_attitude"]["trim_deg"] == pytest.approx(4.376, abs=0.01)
+    # what it prints is the headline: the running trim and each RAO's peak with its wavelength
+    best = max(rao.values(), key=lambda r: r["heave_rao"])
+    assert re.search(rf"running trim\s+{s['running_attitude']['trim_deg']:.4g} deg", p.stdout), p.stdout
+    assert re.search(rf"heave RAO peak\s+{best['heave_rao']:.4g} at lambda/L {best['wavelength_over_length']:g}\n",
+                     p.stdout), p.stdout
+    assert "bow acceleration peak" in p.stdout and f"results in {out}/" in p.stdout
 
 
 def test_bad_scenario_exits_2_naming_the_field(tmp_path):

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from .geometry import DefinitionError
+from .headline import headline
 
 
 def _input_files(scenario_path, sc=None) -> list[Path]:
@@ -58,8 +59,7 @@ def _run(args) -> int:
     except (SimulationInvalid, CosimError) as e:
         print(f"planing: {e}", file=sys.stderr)
         return 3
-    print(json.dumps({k: summary[k] for k in summary if k in ("kind", "hull", "speed_mps", "running_attitude",
-                                                              "masters", "masters_spread")}, indent=1))
+    print(headline(summary))
     print(f"results in {out}/ (summary.json, data .nc/.csv, plots .png)")
     return 0
 
@@ -95,7 +95,7 @@ def _verify(args) -> int:
     except SweepWorkerDied as e:
         print(f"planing: {e}", file=sys.stderr)
         return 3
-    print(json.dumps({"recommendation": s["recommendation"], "grid_wall_s": s["grid_wall_s"]}, indent=1))
+    print(headline(s))
     print(f"results in {out}/ (summary.json, verification.nc, table_*.csv, error_pareto_*.png)")
     return 0
 
@@ -122,8 +122,7 @@ def _experiment(args) -> int:
     out = prepare_output(Path(args.output) if args.output else Path("out") / Path(args.signals).stem, [args.signals])
     r = E.process(E.read_signals(Path(args.signals)), rig, args.envelope_window, args.smooth)
     s = E.write_outputs(r, out, f"{Path(args.signals).name}: trim {args.trim_deg:g} deg")
-    print(json.dumps({k: s[k] for k in ("cutoff_Hz", "first_impact_time_s", "max_derived_g", "max_filtered_g",
-                                        "peak_F_h_N")}, indent=1))
+    print(headline(s))
     print(f"results in {out}/ (summary.json, experiment.csv, fft.csv, experiment.png)")
     return 0
 
