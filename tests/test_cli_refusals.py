@@ -21,6 +21,14 @@ BAD_COMMANDS = [
     (["verify", str(ROOT / "scenarios" / "verify_fridsma_b_regular.toml"), "--scheduler", "localhost"],
      "--scheduler 'localhost': must be a Dask scheduler address, tcp://host:port"),
     (["verify", str(ROOT / "scenarios" / "fridsma_b_rao.toml")], "planing verify needs kind = \"verify\""),
+    (["verify", str(ROOT / "scenarios" / "verify_fridsma_b_regular.toml"), "--duration", "0"],
+     "--duration 0.0: must be in (0, 100] s (the scenario's [verify] duration)"),
+    (["verify", str(ROOT / "scenarios" / "verify_fridsma_b_regular.toml"), "--duration", "nan"],
+     "--duration nan: must be in (0, 100] s"),
+    (["verify", str(ROOT / "scenarios" / "verify_fridsma_b_regular.toml"), "--duration", "1e9"],
+     "--duration 1000000000.0: must be in (0, 100] s"),
+    (["experiment", str(ROOT / "data" / "samples" / "rig_drop_synthetic.csv"), "--model-mass", "-1"],
+     "--model-mass"),
 ]
 
 
