@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from planing.checks import DefinitionError
@@ -134,3 +135,25 @@ def test_every_shipped_scenario_is_runnable(name):
         return
     att = running_attitude(sc.model())
     assert 0.0 < att.theta < math.radians(20.0) and att.residual < 1e-6
+
+
+def test_a_run_that_stops_still_plots_what_it_has(tmp_path):
+    """A regular-wave run stopped by water over a low deck (stop_on_deck_wetting): exit 3 through the
+    command line, and the record up to the stop is written and plotted (the stop marked), with the
+    reason and the time in summary.json."""
+    body = re.sub(r"\ndepth = [0-9.]+", "\ndepth = 0.075", (ROOT / "models" / "FridsmaB.toml").read_text())
+    (tmp_path / "LowDeck.toml").write_text(body.replace('name = "FridsmaB"', 'name = "LowDeck"'))
+    sc = tmp_path / "low.toml"
+    sc.write_text(f'[scenario]\nkind = "regular"\nhull = "{tmp_path / "LowDeck.toml"}"\n[model]\nns = 40\n'
+                  'stop_on_deck_wetting = true\nramp_time = 1.0\n[sea]\nkind = "regular"\nheight_over_beam = 0.2\n'
+                  'wavelength_over_length = 3.0\n[run]\nduration = 8.0\n')
+    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(sc), "-o", str(tmp_path / "out")],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 3, p.stderr
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert "water over the deck" in s["stopped"] and 0.0 < s["stopped_at_s"] < 8.0
+    assert (tmp_path / "out" / "time_history.png").stat().st_size > 0
+    import xarray as xr
+    with xr.open_dataset(tmp_path / "out" / "time_history.nc") as ds:   # the record ends before the stop
+        t = ds.time.values
+        assert np.all(np.diff(t) > 0) and s["stopped_at_s"] - 0.01 < t[-1] < s["stopped_at_s"]

@@ -111,6 +111,7 @@ def test_a_prescribed_drop_under_water_stops_with_the_reason(tmp_path):
     assert "fully submerged" in s["stopped"] and 2.5 < s["stopped_at_s"] < 3.0
     ds_csv = (tmp_path / "out" / "ditching.csv").read_text().splitlines()
     assert len(ds_csv) > 100 and "nan" not in "".join(ds_csv).lower()
+    assert (tmp_path / "out" / "ditching.png").stat().st_size > 0      # what it has is plotted, the stop marked
 
 
 def test_the_seeds_table_6_4_case_runs(tmp_path):

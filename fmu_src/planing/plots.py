@@ -13,32 +13,50 @@ import numpy as np  # noqa: E402
 def _save(fig, path: Path, title: str = ""):
     fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")    # (legends outside the axes included)
     plt.close(fig)
 
 
-def time_history(ds, path: Path, title: str = ""):
-    fig, ax = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
+def _legend(ax, **kw):
+    """The legend beside the axes, on the right, never over the data."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8, **kw)
+
+
+def _mark_stop(axes, stop):
+    """A run that stopped (``stop`` = (time s, reason)): a line at the stop on every panel, the
+    reason under the title."""
+    if not stop:
+        return
+    t, why = stop
+    for a in np.ravel(axes):
+        a.axvline(t, color="red", ls="--", lw=1.0)
+    axes = np.ravel(axes)
+    axes[0].set_title(f"stopped at t = {t:.4g} s: {why}", color="red", fontsize=8, loc="left")
+
+
+def time_history(ds, path: Path, title: str = "", stop=None):
+    fig, ax = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
     t = ds.time.values
     ax[0].plot(t, ds.heave.values * 1e3, label="CG heave (up)")
     ax[0].plot(t, ds.eta_cg.values * 1e3, lw=0.8, alpha=0.7, label="wave at CG")
-    ax[0].set_ylabel("mm")
-    ax[0].legend(loc="upper right", fontsize=8)
+    ax[0].set_ylabel("elevation (mm)")
+    _legend(ax[0])
     ax[1].plot(t, ds.theta_deg.values)
     ax[1].set_ylabel("trim (deg)")
     ax[2].plot(t, ds.a_cg.values, label="CG")
     ax[2].plot(t, ds.a_bow.values, lw=0.8, label="bow")
-    ax[2].set_ylabel("vertical acc. (g)")
-    ax[2].legend(loc="upper right", fontsize=8)
+    ax[2].set_ylabel("vertical acceleration (g)")
+    _legend(ax[2])
     ax[3].plot(t, ds.F_h.values, label="F_h")
     ax[3].plot(t, ds.F_cfd.values, label="F_cfd")
     ax[3].plot(t, ds.F_b.values, label="F_b")
     ax[3].plot(t, ds.R.values, label="resistance")
-    ax[3].set_ylabel("N")
+    ax[3].set_ylabel("force (N)")
     ax[3].set_xlabel("time (s)")
-    ax[3].legend(loc="upper right", fontsize=8, ncol=4)
+    _legend(ax[3])
     for a in ax:
         a.grid(alpha=0.3)
+    _mark_stop(ax, stop)
     _save(fig, path, title)
 
 
@@ -62,7 +80,7 @@ def rao(datasets, path: Path, title: str = ""):
             a.set_ylabel(ylab)
             a.grid(alpha=0.3)
     if len(datasets) > 1:
-        ax.flat[0].legend(fontsize=8)
+        _legend(ax.flat[1])
     for a in ax[-1]:
         a.set_xlabel("lambda / L")
     _save(fig, path, title)
@@ -71,20 +89,20 @@ def rao(datasets, path: Path, title: str = ""):
 def calm_water(ds, path: Path, title: str = ""):
     x = ds.v_over_sqrtL.values
     fig, ax = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
-    for a, (k, s, lab) in zip(ax, [("trim_deg", "savitsky_trim_deg", "trim (deg)"),
-                                   ("zG_m", "savitsky_zG_m", "CG below water (m)"),
-                                   ("resistance_N", "savitsky_resistance_N", "resistance (N)")]):
-        a.plot(x, ds[k].values, "o-", label="strip theory")
+    for a, (k, s, lab, sign) in zip(ax, [("trim_deg", "savitsky_trim_deg", "running trim (deg)", 1.0),
+                                         ("zG_m", "savitsky_zG_m", "CG height above calm water (m)", -1.0),
+                                         ("resistance_N", "savitsky_resistance_N", "resistance (N)", 1.0)]):
+        a.plot(x, sign * ds[k].values, "o-", label="strip theory")
         if s in ds:
-            a.plot(x, ds[s].values, "s--", label="Savitsky (1964)")
+            a.plot(x, sign * ds[s].values, "s--", label="Savitsky (1964)")
         a.set_ylabel(lab)
         a.grid(alpha=0.3)
-        a.legend(fontsize=8)
     if "porpoising" in ds:
         pp = ds.porpoising.values > 0.5
         if pp.any():
             ax[0].plot(x[pp], ds.trim_deg.values[pp], "rx", ms=12, label="porpoising")
-            ax[0].legend(fontsize=8)
+    for a in ax:
+        _legend(a)
     ax[-1].set_xlabel("V / sqrt(L) (knot/ft^0.5)")
     _save(fig, path, title)
 
@@ -98,10 +116,10 @@ def load_distribution(x, loads, path: Path, title: str = "", labels=None):
     ax.set_ylabel("sectional force f_h C_tr (N/m)")
     ax.grid(alpha=0.3)
     if labels is not None:
-        ax.legend(fontsize=8)
+        _legend(ax)
     ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -131,7 +149,7 @@ def probability_paper(stats: dict, path: Path, title: str = ""):
         a.set_xlabel("CLH variate y")
         a.set_ylabel(lab)
         a.grid(alpha=0.3)
-        a.legend(fontsize=8)
+        _legend(a)
     for key, mk in (("a_cg_g", "o"), ("a_bow_g", "s")):
         f = stats[key]
         if f["n"]:
@@ -143,32 +161,36 @@ def probability_paper(stats: dict, path: Path, title: str = ""):
     ax[2].set_xlabel("impact peak (g)")
     ax[2].set_ylabel("1 - P (probability of exceeding)")
     ax[2].grid(alpha=0.3, which="both")
-    ax[2].legend(fontsize=8)
+    _legend(ax[2])
     _save(fig, path, title)
 
 
-def ditching(ds, path: Path, title: str = ""):
-    """A fuselage's motion and loads (seed Figures 6.9-6.18): CG height and pitch, the earth-frame
-    loads, the wetted length, the 9 segment loads."""
-    fig, ax = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+def ditching(ds, path: Path, title: str = "", stop=None):
+    """A fuselage's motion and loads (seed Figures 6.9-6.18), one quantity per axis: CG height,
+    pitch, the earth-frame forces, the pitching moment, the 9 segment loads, the wetted length."""
+    fig, ax = plt.subplots(6, 1, figsize=(10, 13), sharex=True)
     t = ds.time.values
-    ax[0].plot(t, ds.h_cg.values, label="CG height (m)")
-    ax[0].plot(t, ds.theta_deg.values, label="pitch (deg)")
-    ax[0].legend(loc="upper right", fontsize=8)
-    ax[1].plot(t, ds.F_z.values / 1e3, label="F_z (up)")
-    ax[1].plot(t, ds.F_x.values / 1e3, label="F_x (forward)")
-    ax[1].plot(t, ds.M_y.values / 1e3, label="M_y (bow-up, kN m)")
-    ax[1].set_ylabel("kN")
-    ax[1].legend(loc="upper right", fontsize=8)
+    ax[0].plot(t, ds.h_cg.values)
+    ax[0].set_ylabel("CG height above\nthe water (m)")
+    ax[1].plot(t, ds.theta_deg.values)
+    ax[1].set_ylabel("pitch (deg)")
+    ax[2].plot(t, ds.F_z.values / 1e3, label="F_z (up)")
+    ax[2].plot(t, ds.F_x.values / 1e3, label="F_x (forward)")
+    ax[2].set_ylabel("water force (kN)")
+    _legend(ax[2])
+    ax[3].plot(t, ds.M_y.values / 1e3, label="M_y (bow-up)")
+    ax[3].set_ylabel("water moment\nabout the CG (kN m)")
+    _legend(ax[3])
     for k in range(9):
-        ax[2].plot(t, ds[f"F_seg{k + 1}"].values / 1e3, lw=0.9, label=f"{k + 1}")
-    ax[2].set_ylabel("segment force (kN)")
-    ax[2].legend(loc="upper right", fontsize=7, ncol=9, title="segment, 1 nose .. 9 tail", title_fontsize=7)
-    ax[3].plot(t, ds.L_wet.values)
-    ax[3].set_ylabel("wetted length (m)")
-    ax[3].set_xlabel("time (s)")
+        ax[4].plot(t, ds[f"F_seg{k + 1}"].values / 1e3, lw=0.9, label=f"{k + 1}")
+    ax[4].set_ylabel("segment force (kN)")
+    _legend(ax[4], title="segment\n1 nose .. 9 tail", title_fontsize=7)
+    ax[5].plot(t, ds.L_wet.values)
+    ax[5].set_ylabel("wetted length (m)")
+    ax[5].set_xlabel("time (s)")
     for a in ax:
         a.grid(alpha=0.3)
+    _mark_stop(ax, stop)
     _save(fig, path, title)
 
 
@@ -200,7 +222,7 @@ def section_drop(curves: dict, path: Path, title: str = "", reference=None):
     ax.set_ylim(0, 7)
     ax.set_xlabel("h/R")
     ax.set_ylabel("slamming coefficient F / (rho V^2 R)")
-    ax.legend(fontsize=8)
+    _legend(ax)
     ax.grid(alpha=0.3)
     _save(fig, path, title)
 
@@ -230,7 +252,7 @@ def experiment(r: dict, path: Path, title: str = ""):
     for a in ax:
         a.grid(alpha=0.3)
         if a is not ax[3]:
-            a.legend(loc="upper left", fontsize=8)
+            _legend(a)
     _save(fig, path, title)
 
 
@@ -260,5 +282,5 @@ def ditching_cosim(ds, path: Path, title: str = ""):
     for a in ax:
         a.grid(alpha=0.3)
         if a.get_legend_handles_labels()[0]:
-            a.legend(loc="upper right", fontsize=7)
+            _legend(a)
     _save(fig, path, title)

@@ -20,6 +20,7 @@ from .analysis.statistics import (all_positive_maxima, impact_statistics, impact
                                   peak_encounter_period)
 from .constants import speed_from_v_over_sqrtL, v_over_sqrtL
 from .scenario import Scenario
+from .dynamics.model import SimulationInvalid
 from .simulate import deck_wetting_summary, run, running_attitude, write_dataset
 
 
@@ -109,10 +110,20 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
     att = running_attitude(model)
     dur = float(sc.table("run").get("duration", 100.0 if regular else 300.0))
     _check_duration(sc, model, waves, dur, mode)
-    ds = run(model, dur, dt=sc.dt, method=sc.integrator, tol=sc.tolerance, record_dt=sc.record_dt, attitude=att,
-             progress=True)
+    title = f"{sc.hull.name}  U = {sc.speed:.2f} m/s"
+    try:
+        ds = run(model, dur, dt=sc.dt, method=sc.integrator, tol=sc.tolerance, record_dt=sc.record_dt, attitude=att,
+                 progress=True)
+    except SimulationInvalid as e:      # keep and plot what was computed, then report the stop (exit 3)
+        part = getattr(e, "dataset", None)
+        e.summary = dict(_common(sc), running_attitude=_attitude_summary(att), duration_s=dur, stopped=str(e))
+        if part is not None and part.time.size:
+            write_dataset(part, out / "time_history")
+            plots.time_history(part, out / "time_history.png", title, stop=(e.t, str(e)))
+        e.summary["stopped_at_s"] = e.t
+        raise
     write_dataset(ds, out / "time_history")
-    plots.time_history(ds, out / "time_history.png", f"{sc.hull.name}  U = {sc.speed:.2f} m/s")
+    plots.time_history(ds, out / "time_history.png", title)
     # sectional load distribution at a few instants of the last encounter period (seed Fig. 3.4)
     t_last = ds.time.values[-1]
     idx = [int(np.argmin(abs(ds.time.values - (t_last - f)))) for f in (0.3, 0.2, 0.1, 0.0)]

@@ -19,13 +19,15 @@ def study_ditching(sc, out: Path) -> dict:
     """A fuselage under the scenario's [motion]: time histories of the loads, the 9 segment loads,
     the summary (peaks; for a free run the load factor and the stop)."""
     model = F.ditching_model(sc.hull, sc.ns, sc.options, sc.motion)
+    title = f"{sc.hull.name}  {sc.motion.kind}  theta {math.degrees(sc.motion.theta):g} deg  U {sc.motion.xG_dot:g} m/s"
     try:
         r = F.run_ditching(model, sc.motion, sc.dt, sc.record_dt, sc.integrator)
-    except SimulationInvalid as e:      # keep what was computed, then report the stop (exit 3)
+    except SimulationInvalid as e:      # keep and plot what was computed, then report the stop (exit 3)
         s = {"kind": "ditching", "hull": sc.hull.name, "stopped": str(e), "stopped_at_s": e.t}
         if len(e.record.rows):
             ds = F.to_dataset(e.record, model, sc.motion, sc.dt, sc.integrator)
             write_dataset(ds, out / "ditching")
+            plots.ditching(ds, out / "ditching.png", title, stop=(e.t, str(e)))
             s.update(F.summary(ds, sc.motion, model))
             s["stopped"] = str(e)
         e.summary = s                   # written by run_scenario
@@ -33,7 +35,6 @@ def study_ditching(sc, out: Path) -> dict:
     ds = F.to_dataset(r, model, sc.motion, sc.dt, sc.integrator)
     ds.attrs["stopped"] = r.stopped
     write_dataset(ds, out / "ditching")
-    title = f"{sc.hull.name}  {sc.motion.kind}  theta {math.degrees(sc.motion.theta):g} deg  U {sc.motion.xG_dot:g} m/s"
     plots.ditching(ds, out / "ditching.png", title)
     s = {"kind": "ditching", "hull": sc.hull.name, "Ns": sc.ns, "dt_s": sc.dt, "integrator": sc.integrator,
          "options": vars(sc.options).copy(), "water_density": sc.hull.water.density, "speed_mps": sc.motion.xG_dot}

@@ -448,7 +448,9 @@ def integrate(model: Model, y0, t0: float, dt: float, n_steps: int, *, method: s
     if status != I.OK:
         t_fail = t_start + done * marcher.dt
         err = SimulationInvalid(f"run stopped at t = {t_fail:.4f} s: {failure_reason(status, code)}")
-        err.records = rec[: (done // rec_every + 1) if rec_every > 0 else 0]
+        # the rows recorded: the initial one and every rec_every-th step before the failing one (the
+        # step that left the validity, step ``done``, is not recorded: its row is still empty)
+        err.records = rec[: (1 + (done - 1) // rec_every) if rec_every > 0 else 0]
         err.t = t_fail
         raise err
     return (rec[:n_rec] if rec_every > 0 else rec[:0]), marcher.y.copy(), marcher.counter
