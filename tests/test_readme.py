@@ -1,5 +1,5 @@
 """Every example command of the README runs as written, in a copy of the checkout: each
-``.venv/bin/planing run|experiment|fmu|verify`` line of its shell blocks exits 0, and a ``run``
+``.venv/bin/planing run|animate|experiment|fmu|verify`` line of its shell blocks exits 0, and a ``run``
 leaves a plot.  (The README's ``bench`` lines print timings and are benchmarks, not examples.)"""
 import re
 import shlex
@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-SUBCOMMANDS = ("run", "experiment", "fmu", "verify")
+SUBCOMMANDS = ("run", "animate", "experiment", "fmu", "verify")
 
 
 def readme_commands() -> list[str]:

@@ -127,6 +127,13 @@ def _experiment(args) -> int:
     return 0
 
 
+def _animate(args) -> int:
+    from .animate import animate
+    p = animate(Path(args.output_dir), frames=args.frames)
+    print(f"animation in {p}")
+    return 0
+
+
 def _fmu(args) -> int:
     from .fmus.build import main as build_main
     from .fmus.build import prepare_main
@@ -174,6 +181,11 @@ def main(argv=None) -> int:
                    "(a quick look at the whole grid; the steady part then starts at a fifth of it, unless [verify] "
                    "steady_after is earlier)")
     v.set_defaults(func=_verify)
+    a = sub.add_parser("animate", help="a GIF of a run from its output folder: the body on the water, its wetted "
+                       "keel and sectional loads, the accelerations (a co-simulation: the aircraft's path)")
+    a.add_argument("output_dir", help="the folder a run wrote (summary.json and its NetCDF)")
+    a.add_argument("--frames", type=int, default=100, help="at most this many frames (default 100, 12 per second)")
+    a.set_defaults(func=_animate)
     e = sub.add_parser("experiment", help="process a ditching-rig run's signals (seed ch. 7.3): envelope, "
                        "Butterworth low-pass with an FFT-chosen cut-off, impact instants, force balance")
     e.add_argument("signals", help="CSV: time_s, displacement_m (+ down), acceleration_mps2 (+ down), load_cell_N")
