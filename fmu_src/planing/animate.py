@@ -191,8 +191,8 @@ def _cosim(out_dir, s, path, frames):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter
-    nc = sorted(out_dir.glob("time_history_*.nc"))
-    require(bool(nc), "OUT_DIR", str(out_dir), "a co-simulation's time_history_<master>.nc")
+    nc = sorted(out_dir.glob("time_history*.nc"), key=lambda p: (p.stem != "time_history_fmpy", p.name))
+    require(bool(nc), "OUT_DIR", str(out_dir), "a co-simulation's time_history.nc (or time_history_<master>.nc)")
     ds = _load(nc[0])
     xs = [k for k in ds.data_vars if k.endswith("motion.xG")]
     zs = [k for k in ds.data_vars if k.endswith("motion.zG")]
@@ -203,7 +203,8 @@ def _cosim(out_dir, s, path, frames):
     n = ds[nz[0]].values if nz else np.full(t.size, np.nan)
     idx = np.unique(np.linspace(0, t.size - 1, min(frames, t.size)).astype(int))
     fig, (ax, axn) = plt.subplots(2, 1, figsize=(9, 6), gridspec_kw={"height_ratios": [3, 2]})
-    fig.suptitle(f"ditching co-simulation ({nc[0].stem.split('_')[-1]}): the aircraft's path")
+    master = nc[0].stem.replace("time_history", "").strip("_") or s.get("master") or "fmpy"
+    fig.suptitle(f"ditching co-simulation ({master}): the aircraft's path")
     ax.plot(x, h, color="0.7", lw=0.8, label="path")
     ax.axhline(0.0, color="c", lw=1.2, label="water surface")
     dot, = ax.plot([], [], "ko", label="CG")
