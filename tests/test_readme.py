@@ -1,6 +1,7 @@
 """Every example command of the README runs as written, in a copy of the checkout: each
-``.venv/bin/planing run|animate|experiment|fmu|verify`` line of its shell blocks exits 0, and a ``run``
-leaves a plot.  (The README's ``bench`` lines print timings and are benchmarks, not examples.)"""
+``.venv/bin/planing run|animate|experiment|fmu|verify|bench`` line of its shell blocks exits 0, and a
+``run`` leaves a plot.  The long ones are shortened by their documented options (README): the
+Fridsma B verification by ``--duration 4``, the benchmarks by ``--duration 4 --no-cold``."""
 import re
 import shlex
 import shutil
@@ -11,7 +12,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-SUBCOMMANDS = ("run", "animate", "experiment", "fmu", "verify")
+SUBCOMMANDS = ("run", "animate", "experiment", "fmu", "verify", "bench")
 
 
 def readme_commands() -> list[str]:
@@ -53,6 +54,7 @@ SHORTER = {"scenarios/verify_fridsma_b_regular.toml": ["--duration", "4"]}
 def test_a_readme_example_runs_as_written(cmd, checkout):
     args = shlex.split(cmd)[1:]
     args += SHORTER.get(args[1], []) if args[0] == "verify" else []
+    args += ["--duration", "4", "--no-cold"] if args[0] == "bench" else []
     p = subprocess.run([sys.executable, "-m", "planing.cli", *args], cwd=checkout, capture_output=True, text=True,
                        timeout=900)
     assert p.returncode == 0, f"{cmd}\n{p.stdout[-2000:]}\n{p.stderr[-3000:]}"

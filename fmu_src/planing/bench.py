@@ -46,7 +46,7 @@ def _cold(cache_dir: str | None) -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def main(duration: float = 100.0, dofs: int = 2) -> dict:
+def main(duration: float = 100.0, dofs: int = 2, cold: bool = True) -> dict:
     """dofs 2: heave and pitch; 3: heave, roll and pitch (the same case, port and starboard half
     sections, Fridsma B's roll gyradius as its file assumes)."""
     from .dynamics.eom import rhs
@@ -58,7 +58,7 @@ def main(duration: float = 100.0, dofs: int = 2) -> dict:
     names = ("heave", "roll", "pitch") if dofs == 3 else ("heave", "pitch")
     res = {"case": f"FridsmaB, lambda/L=3, H/B=0.111, Ns=80, dt=0.002 s, RK4, DoFs {'-'.join(names)}",
            "simulated_s": duration}
-    if dofs == 2:
+    if dofs == 2 and cold:
         with tempfile.TemporaryDirectory() as d:
             res["cold_start_empty_cache_s"] = _cold(d)
         res["cold_start_warm_cache_s"] = _cold(None)
@@ -104,7 +104,7 @@ def _fmu_cold(fmu: str, cache_dir: str) -> float:
     return float(r.stdout.strip().splitlines()[-1])
 
 
-def fmu_bench(duration: float = 100.0, step: float = 0.01) -> dict:
+def fmu_bench(duration: float = 100.0, step: float = 0.01, cold: bool = True) -> dict:
     """The standard case through the hull FMU in the fmpy master (communication step 0.01 s)
     against the same run natively; the difference per communication step is the FMU overhead."""
     from .cosim.master import FmpyMaster
@@ -143,10 +143,11 @@ def fmu_bench(duration: float = 100.0, step: float = 0.01) -> dict:
             out[key] = {"wall_s": best[0], "setup_s": best[1]}
         # cold start of a fresh unpack (fmpy's simulate_fmu unpacks into a new folder each time), in
         # fresh processes: with an empty compile cache (a new machine), then with the cache it wrote
-        with tempfile.TemporaryDirectory() as cache:
-            fmu = str(Path(d) / "FridsmaB.fmu")
-            res["cold_start_empty_cache_s"] = _fmu_cold(fmu, cache)
-            res["cold_start_fresh_unpack_cached_s"] = _fmu_cold(fmu, cache)
+        if cold:
+            with tempfile.TemporaryDirectory() as cache:
+                fmu = str(Path(d) / "FridsmaB.fmu")
+                res["cold_start_empty_cache_s"] = _fmu_cold(fmu, cache)
+                res["cold_start_fresh_unpack_cached_s"] = _fmu_cold(fmu, cache)
     model = Model(h, 80, h.design_speed, w, ModelOptions(ramp_time=2.0))
     y0 = running_attitude(model).state(model)
     n = int(round(duration / 0.002))
@@ -163,19 +164,20 @@ def fmu_bench(duration: float = 100.0, step: float = 0.01) -> dict:
     return res
 
 
-def verify_grid_bench(workers: int | None = None, scheduler: str | None = None) -> dict:
-    """Wall time of the full 5 x 5 verification grid of the standard case (100 s simulated)."""
+def verify_grid_bench(workers: int | None = None, scheduler: str | None = None, duration: float = 100.0) -> dict:
+    """Wall time of the full 5 x 5 verification grid of the standard case (100 s simulated per case;
+    ``duration``: fewer, the steady part from a fifth of it)."""
     from .scenario import scenario_from_dict
     from .verification.verify import verify
 
     d = {"scenario": {"kind": "verify", "hull": "FridsmaB"},
          "sea": {"kind": "regular", "height_over_beam": 0.111, "wavelength_over_length": 3.0},
-         "verify": {"duration": 100.0, "steady_after": 20.0}}
+         "verify": {"duration": float(duration), "steady_after": 0.2 * float(duration)}}
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
         s = verify(scenario_from_dict(d), out, workers=workers, scheduler=scheduler)
         total = time.perf_counter() - t0
-    return {"case": "5 x 5 grid (Ns 40..200, dt 0.01..0.0002 s), FridsmaB, lambda/L=3, H/B=0.111, 100 s, RK4, "
+    return {"case": f"5 x 5 grid (Ns 40..200, dt 0.01..0.0002 s), FridsmaB, lambda/L=3, H/B=0.111, {duration:g} s, RK4, "
                     "hull FMU in fmpy", "grid_wall_s": s["grid_wall_s"], "total_wall_s_with_build_and_analysis": total,
             "cases": s["cases"], "recommendation": s["recommendation"],
             "rmse_heave": s["tables"]["heave"], "tcs": s["tcs"], "tc_s": s["tc_s"],

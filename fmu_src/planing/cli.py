@@ -151,7 +151,7 @@ def _bench(args) -> int:
     from .bench import verify_grid_bench
 
     if args.verify_grid:
-        r = verify_grid_bench()
+        r = verify_grid_bench(duration=args.duration)
     elif args.ditching_cosim:
         from .bench import ditching_cosim_bench
         r = ditching_cosim_bench()
@@ -159,7 +159,8 @@ def _bench(args) -> int:
         from .bench import ditching_bench, ditching_fmu_bench
         r = ditching_fmu_bench() if args.fmu else ditching_bench()
     else:
-        r = fmu_bench(duration=args.duration) if args.fmu else bench_main(duration=args.duration, dofs=args.dofs)
+        r = (fmu_bench(duration=args.duration, cold=not args.no_cold) if args.fmu else
+             bench_main(duration=args.duration, dofs=args.dofs, cold=not args.no_cold))
     print(json.dumps(r, indent=2))
     return 0
 
@@ -206,7 +207,10 @@ def main(argv=None) -> int:
     f.add_argument("rest", nargs=argparse.REMAINDER)
     f.set_defaults(func=_fmu)
     b = sub.add_parser("bench", help="benchmark the standard case; prints JSON")
-    b.add_argument("--duration", type=float, default=100.0, help="simulated seconds (default 100)")
+    b.add_argument("--duration", type=float, default=100.0, help="simulated seconds (default 100; with --verify-grid, "
+                   "per case)")
+    b.add_argument("--no-cold", action="store_true", help="skip the cold-start measures (fresh processes with an "
+                   "empty and a filled compile cache)")
     b.add_argument("--fmu", action="store_true", help="the standard case through the hull FMU in fmpy")
     b.add_argument("--verify-grid", action="store_true", help="the full 5 x 5 verification grid of the standard case")
     b.add_argument("--dofs", type=int, choices=(2, 3), default=2, help="2: heave-pitch; 3: heave-roll-pitch")
