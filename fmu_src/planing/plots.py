@@ -35,8 +35,15 @@ def _mark_stop(axes, stop):
 
 
 def time_history(ds, path: Path, title: str = "", stop=None):
-    fig, ax = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
+    """Heave and the wave at the CG, trim, the accelerations, the forces; and roll, when the body
+    rolls or is heeled."""
+    roll = "phi" in ds
+    fig, ax = plt.subplots(5 if roll else 4, 1, figsize=(10, 11 if roll else 9), sharex=True)
     t = ds.time.values
+    if roll:
+        ax[4].plot(t, np.degrees(ds.phi.values))
+        ax[4].set_ylabel("roll (deg),\nstarboard down +")
+        ax[4].set_xlabel("time (s)")
     ax[0].plot(t, ds.heave.values * 1e3, label="CG heave (up)")
     ax[0].plot(t, ds.eta_cg.values * 1e3, lw=0.8, alpha=0.7, label="wave at CG")
     ax[0].set_ylabel("elevation (mm)")
@@ -52,7 +59,8 @@ def time_history(ds, path: Path, title: str = "", stop=None):
     ax[3].plot(t, ds.F_b.values, label="F_b")
     ax[3].plot(t, ds.R.values, label="resistance")
     ax[3].set_ylabel("force (N)")
-    ax[3].set_xlabel("time (s)")
+    if not roll:
+        ax[3].set_xlabel("time (s)")
     _legend(ax[3])
     for a in ax:
         a.grid(alpha=0.3)
@@ -243,7 +251,7 @@ def experiment(r: dict, path: Path, title: str = ""):
     ax[1].set_ylabel("acceleration, down + (g)")
     ax[2].plot(t, r["F_h_N"], label="F_h (7.3)")
     ax[2].plot(t, r["F_f_N"], label="friction F_f (7.2)")
-    ax[2].set_ylabel("N")
+    ax[2].set_ylabel("force (N)")
     ax[2].set_xlabel("time (s)")
     ax[3].loglog(r["fft_frequency_Hz"][1:], r["fft_amplitude"][1:], lw=0.7)
     ax[3].axvline(s["cutoff_Hz"], color="r", lw=0.8)

@@ -136,7 +136,8 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
         loads = [f[k] for f in sides for k in (0, 1)]
         labels = [f"{lab} {side}" for lab in labels for side in ("port", "starboard")]
     header = ",".join(f"f_h_N_per_m at {lab}" for lab in labels)
-    plots.load_distribution(model.x, loads, out / "load_distribution.png", "sectional hydrodynamic load", labels)
+    plots.load_distribution(model.x, loads, out / "load_distribution.png",
+                            f"{title}: sectional hydrodynamic load at the end of the run", labels)
     np.savetxt(out / "load_distribution.csv", np.column_stack([model.x] + loads), delimiter=",", fmt="%.8g",
                header="x_from_transom_m," + header, comments="")
     s = _common(sc)

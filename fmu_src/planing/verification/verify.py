@@ -199,10 +199,10 @@ def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
         ax[1].set_xlabel("Tcs = Tc / Tc_min")
         for a in ax:
             a.grid(alpha=0.3, which="both")
-            a.legend(fontsize=7)
+        ax[1].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=7)   # beside the data
         fig.suptitle(f"{title}: {q}")
         fig.tight_layout()
-        fig.savefig(out / f"error_pareto_{q}.png", dpi=110)
+        fig.savefig(out / f"error_pareto_{q}.png", dpi=110, bbox_inches="tight")
         plt.close(fig)
 
 
@@ -355,7 +355,7 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
         st.to_netcdf(out / "integrators.nc", engine="scipy")
         summary["integrators"] = {m: {f"{d:g}": float(x) for d, x in zip(st.dt.values, st.rmse_heave.values[i])}
                                   for i, m in enumerate(st.integrator.values)}
-        _plot_integrators(st, out / "integrators.png")
+        _plot_integrators(st, out / "integrators.png", f"{sc.hull.name}: integrators against RK4 at Ns {ins}")
     if mtol > 0:
         r = results[case_key(ins, 0.01, "rkm", mtol)]
         steps = float(np.asarray(r["steps_taken"])[-1]) if np.size(r["steps_taken"]) else float("nan")
@@ -368,7 +368,7 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
     return summary
 
 
-def _plot_integrators(st, path):
+def _plot_integrators(st, path, title=""):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -378,7 +378,8 @@ def _plot_integrators(st, path):
     ax.set_xlabel("dt (s)")
     ax.set_ylabel("RMSE of heave / H against RK4 at the finest dt")
     ax.grid(alpha=0.3, which="both")
-    ax.legend()
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
+    ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
