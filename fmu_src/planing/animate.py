@@ -9,7 +9,7 @@ current position.  An RAO study has no time history: the regular run at the wave
 heave-RAO peak is simulated again (a few encounter periods after the ramp) and animated.
 
 Geometry and waves come from the scenario file named in summary.json; the motion from the record.
-matplotlib's Pillow writer; at most 100 frames.
+Each frame redraws only what moves; at most 100 frames, written by Pillow.
 """
 from __future__ import annotations
 
@@ -46,6 +46,28 @@ def _profile(model, xG, zG, theta, top):
     def line(zb):
         return xG + xp * c + zb * s, -(zG + zb * c - xp * s)
     return line(zk), line(zk - top)
+
+
+def _write_gif(fig, artists, update, n: int, path: Path):
+    """Draw the figure's static parts once, then each frame's moving ``artists`` over them (after
+    ``update(j)``), and write the frames as a GIF at FPS frames per second.  (matplotlib's own
+    animation redraws every axis and tick three times a frame: ten times slower here.)"""
+    from PIL import Image
+    for a in artists:
+        a.set_animated(True)
+    fig.tight_layout()
+    fig.canvas.draw()
+    background = fig.canvas.copy_from_bbox(fig.bbox)
+    size = fig.canvas.get_width_height()
+    frames = []
+    for j in range(n):
+        update(j)
+        fig.canvas.restore_region(background)
+        for a in artists:
+            fig.draw_artist(a)
+        rgba = Image.frombuffer("RGBA", size, bytes(fig.canvas.buffer_rgba()), "raw", "RGBA", 0, 1)
+        frames.append(rgba.convert("RGB").quantize(colors=128, method=Image.Quantize.MEDIANCUT))
+    frames[0].save(path, save_all=True, append_images=frames[1:], duration=int(round(1000 / FPS)), loop=0)
 
 
 def _load(path: Path):
@@ -103,7 +125,6 @@ def _body(ds, model, waves, T_ramp, path, s, frames, fuselage=False):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation, PillowWriter
     from .dynamics.layout import S_RADIUS, S_X, S_ZK
     t = ds.time.values
     idx = np.unique(np.linspace(0, t.size - 1, min(frames, t.size)).astype(int))
@@ -116,7 +137,7 @@ def _body(ds, model, waves, T_ramp, path, s, frames, fuselage=False):
     speed = float(s.get("speed_mps") or 0.0)
     xG = ds.xG.values if "xG" in ds else speed * t     # a towed hull moves at its speed
     states = model.layout.state_names
-    fig, (ax, axl) = plt.subplots(2, 1, figsize=(9, 6.5), gridspec_kw={"height_ratios": [3, 2]})
+    fig, (ax, axl) = plt.subplots(2, 1, figsize=(9, 6.5), dpi=72, gridspec_kw={"height_ratios": [3, 2]})
     title = f"{hull.name}: {s.get('title') or s.get('kind')}" + (f", U = {speed:.3g} m/s" if speed else "")
     fig.suptitle(title)
     x_rel = np.linspace(-0.9 * L, 0.9 * L, 300)
@@ -177,11 +198,9 @@ def _body(ds, model, waves, T_ramp, path, s, frames, fuselage=False):
             txt = (f"t = {t[i]:7.3f} s\nCG acceleration  {ds.a_cg.values[i]:6.2f} g\n"
                    f"bow acceleration {ds.a_bow.values[i]:6.2f} g\nwetted keel {ds.L_k.values[i]:6.3f} m")
         text.set_text(txt)
-        return keel, wet, topl, sea, text
 
-    anim = FuncAnimation(fig, frame, frames=len(idx), blit=False)
-    fig.tight_layout()
-    anim.save(path, writer=PillowWriter(fps=FPS), dpi=72)
+    moving = [keel, wet, topl, sea, text] + (list(bars) if fuselage else [line_l])
+    _write_gif(fig, moving, frame, len(idx), path)
     plt.close(fig)
     return path
 
@@ -190,7 +209,6 @@ def _cosim(out_dir, s, path, frames):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation, PillowWriter
     nc = sorted(out_dir.glob("time_history*.nc"), key=lambda p: (p.stem != "time_history_fmpy", p.name))
     require(bool(nc), "OUT_DIR", str(out_dir), "a co-simulation's time_history.nc (or time_history_<master>.nc)")
     ds = _load(nc[0])
@@ -202,7 +220,7 @@ def _cosim(out_dir, s, path, frames):
     nz = [k for k in ds.data_vars if k.endswith("load_factor")]
     n = ds[nz[0]].values if nz else np.full(t.size, np.nan)
     idx = np.unique(np.linspace(0, t.size - 1, min(frames, t.size)).astype(int))
-    fig, (ax, axn) = plt.subplots(2, 1, figsize=(9, 6), gridspec_kw={"height_ratios": [3, 2]})
+    fig, (ax, axn) = plt.subplots(2, 1, figsize=(9, 6), dpi=72, gridspec_kw={"height_ratios": [3, 2]})
     master = nc[0].stem.replace("time_history", "").strip("_") or s.get("master") or "fmpy"
     fig.suptitle(f"ditching co-simulation ({master}): the aircraft's path")
     ax.plot(x, h, color="0.7", lw=0.8, label="path")
@@ -224,10 +242,7 @@ def _cosim(out_dir, s, path, frames):
         dot.set_data([x[i]], [h[i]])
         cur.set_data(t[: i + 1], n[: i + 1])
         text.set_text(f"t = {t[i]:7.3f} s\nload factor {n[i]:6.2f} g\nheight {h[i]:7.2f} m")
-        return dot, cur, text
 
-    anim = FuncAnimation(fig, frame, frames=len(idx), blit=False)
-    fig.tight_layout()
-    anim.save(path, writer=PillowWriter(fps=FPS), dpi=72)
+    _write_gif(fig, [dot, cur, text], frame, len(idx), path)
     plt.close(fig)
     return path
