@@ -25,17 +25,12 @@ FRAMES = 100
 FPS = 12
 
 
-def _ramp(t, T):
-    return 1.0 if T <= 0.0 or t >= T else (0.0 if t <= 0.0 else 0.5 * (1.0 - math.cos(math.pi * t / T)))
-
-
 def _surface(x, t, waves, T_ramp):
-    """The wave surface's height (up +) at earth x (MODEL-NOTES 3: r = R sum a cos(k cos(mu) x + omega t
-    + eps), z down, so the height is -r)."""
-    if waves is None or waves.n == 0:
+    """The wave surface's height (up +) at earth x, with the run's amplitude ramp."""
+    if waves is None:
         return np.zeros_like(x)
-    ph = np.outer(x, waves.k * np.cos(waves.heading)) + waves.omega * t + waves.phase
-    return -_ramp(t, T_ramp) * (np.cos(ph) @ waves.a)
+    from .hydro.kinematics import ramp
+    return ramp(t, T_ramp)[0] * waves.elevation(x, t)
 
 
 def _profile(model, xG, zG, theta, top):
@@ -122,8 +117,7 @@ def _rao(sc, s, path, frames):
 
 
 def _body(ds, model, waves, T_ramp, path, s, frames, fuselage=False):
-    import matplotlib
-    matplotlib.use("Agg")
+    from .plots import legend_beside     # (it selects the Agg backend)
     import matplotlib.pyplot as plt
     from .dynamics.layout import S_RADIUS, S_X, S_ZK
     t = ds.time.values
@@ -154,7 +148,7 @@ def _body(ds, model, waves, T_ramp, path, s, frames, fuselage=False):
     ax.set_xlabel("x relative to the CG (m), forward +")
     ax.set_ylabel("height (m)")
     ax.grid(alpha=0.3)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, borderaxespad=0.0)
+    legend_beside(ax)
     if fuselage:
         segs = np.array([[float(ds[f"F_seg{k}"].values[i]) for k in range(1, 10)] for i in idx]) / 1e3
         nose = float(xp.max())                 # segments of equal length, 1 at the nose .. 9 at the tail
@@ -206,8 +200,7 @@ def _body(ds, model, waves, T_ramp, path, s, frames, fuselage=False):
 
 
 def _cosim(out_dir, s, path, frames):
-    import matplotlib
-    matplotlib.use("Agg")
+    from .plots import legend_beside     # (it selects the Agg backend)
     import matplotlib.pyplot as plt
     nc = sorted(out_dir.glob("time_history*.nc"), key=lambda p: (p.stem != "time_history_fmpy", p.name))
     require(bool(nc), "OUT_DIR", str(out_dir), "a co-simulation's time_history.nc (or time_history_<master>.nc)")
@@ -229,7 +222,7 @@ def _cosim(out_dir, s, path, frames):
     ax.set_xlabel("x (m)")
     ax.set_ylabel("CG height (m)")
     ax.grid(alpha=0.3)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, borderaxespad=0.0)
+    legend_beside(ax)
     axn.plot(t, n, color="0.7", lw=0.8)
     cur, = axn.plot([], [], "r-")
     axn.set_xlabel("time (s)")

@@ -17,9 +17,9 @@ def _save(fig, path: Path, title: str = ""):
     plt.close(fig)
 
 
-def _legend(ax, **kw):
-    """The legend beside the axes, on the right, never over the data."""
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8, **kw)
+def legend_beside(ax, fontsize=8, **kw):
+    """The legend beside the axes, on the right, never over the data (save with bbox_inches="tight")."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=fontsize, **kw)
 
 
 def _mark_stop(axes, stop):
@@ -28,9 +28,9 @@ def _mark_stop(axes, stop):
     if not stop:
         return
     t, why = stop
-    for a in np.ravel(axes):
-        a.axvline(t, color="red", ls="--", lw=1.0)
     axes = np.ravel(axes)
+    for a in axes:
+        a.axvline(t, color="red", ls="--", lw=1.0)
     axes[0].set_title(f"stopped at t = {t:.4g} s: {why}", color="red", fontsize=8, loc="left")
 
 
@@ -47,13 +47,13 @@ def time_history(ds, path: Path, title: str = "", stop=None):
     ax[0].plot(t, ds.heave.values * 1e3, label="CG heave (up)")
     ax[0].plot(t, ds.eta_cg.values * 1e3, lw=0.8, alpha=0.7, label="wave at CG")
     ax[0].set_ylabel("elevation (mm)")
-    _legend(ax[0])
+    legend_beside(ax[0])
     ax[1].plot(t, ds.theta_deg.values)
     ax[1].set_ylabel("trim (deg)")
     ax[2].plot(t, ds.a_cg.values, label="CG")
     ax[2].plot(t, ds.a_bow.values, lw=0.8, label="bow")
     ax[2].set_ylabel("vertical acceleration (g)")
-    _legend(ax[2])
+    legend_beside(ax[2])
     ax[3].plot(t, ds.F_h.values, label="F_h")
     ax[3].plot(t, ds.F_cfd.values, label="F_cfd")
     ax[3].plot(t, ds.F_b.values, label="F_b")
@@ -61,7 +61,7 @@ def time_history(ds, path: Path, title: str = "", stop=None):
     ax[3].set_ylabel("force (N)")
     if not roll:
         ax[3].set_xlabel("time (s)")
-    _legend(ax[3])
+    legend_beside(ax[3])
     for a in ax:
         a.grid(alpha=0.3)
     _mark_stop(ax, stop)
@@ -88,7 +88,7 @@ def rao(datasets, path: Path, title: str = ""):
             a.set_ylabel(ylab)
             a.grid(alpha=0.3)
     if len(datasets) > 1:
-        _legend(ax.flat[1])
+        legend_beside(ax.flat[1])
     for a in ax[-1]:
         a.set_xlabel("lambda / L")
     _save(fig, path, title)
@@ -110,7 +110,7 @@ def calm_water(ds, path: Path, title: str = ""):
         if pp.any():
             ax[0].plot(x[pp], ds.trim_deg.values[pp], "rx", ms=12, label="porpoising")
     for a in ax:
-        _legend(a)
+        legend_beside(a)
     ax[-1].set_xlabel("V / sqrt(L) (knot/ft^0.5)")
     _save(fig, path, title)
 
@@ -124,7 +124,7 @@ def load_distribution(x, loads, path: Path, title: str = "", labels=None):
     ax.set_ylabel("sectional force f_h C_tr (N/m)")
     ax.grid(alpha=0.3)
     if labels is not None:
-        _legend(ax)
+        legend_beside(ax)
     ax.set_title(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110, bbox_inches="tight")
@@ -157,7 +157,7 @@ def probability_paper(stats: dict, path: Path, title: str = ""):
         a.set_xlabel("CLH variate y")
         a.set_ylabel(lab)
         a.grid(alpha=0.3)
-        _legend(a)
+        legend_beside(a)
     for key, mk in (("a_cg_g", "o"), ("a_bow_g", "s")):
         f = stats[key]
         if f["n"]:
@@ -169,7 +169,7 @@ def probability_paper(stats: dict, path: Path, title: str = ""):
     ax[2].set_xlabel("impact peak (g)")
     ax[2].set_ylabel("1 - P (probability of exceeding)")
     ax[2].grid(alpha=0.3, which="both")
-    _legend(ax[2])
+    legend_beside(ax[2])
     _save(fig, path, title)
 
 
@@ -185,14 +185,14 @@ def ditching(ds, path: Path, title: str = "", stop=None):
     ax[2].plot(t, ds.F_z.values / 1e3, label="F_z (up)")
     ax[2].plot(t, ds.F_x.values / 1e3, label="F_x (forward)")
     ax[2].set_ylabel("water force (kN)")
-    _legend(ax[2])
+    legend_beside(ax[2])
     ax[3].plot(t, ds.M_y.values / 1e3, label="M_y (bow-up)")
     ax[3].set_ylabel("water moment\nabout the CG (kN m)")
-    _legend(ax[3])
+    legend_beside(ax[3])
     for k in range(9):
         ax[4].plot(t, ds[f"F_seg{k + 1}"].values / 1e3, lw=0.9, label=f"{k + 1}")
     ax[4].set_ylabel("segment force (kN)")
-    _legend(ax[4], title="segment\n1 nose .. 9 tail", title_fontsize=7)
+    legend_beside(ax[4], title="segment\n1 nose .. 9 tail", title_fontsize=7)
     ax[5].plot(t, ds.L_wet.values)
     ax[5].set_ylabel("wetted length (m)")
     ax[5].set_xlabel("time (s)")
@@ -230,7 +230,7 @@ def section_drop(curves: dict, path: Path, title: str = "", reference=None):
     ax.set_ylim(0, 7)
     ax.set_xlabel("h/R")
     ax.set_ylabel("slamming coefficient F / (rho V^2 R)")
-    _legend(ax)
+    legend_beside(ax)
     ax.grid(alpha=0.3)
     _save(fig, path, title)
 
@@ -260,7 +260,7 @@ def experiment(r: dict, path: Path, title: str = ""):
     for a in ax:
         a.grid(alpha=0.3)
         if a is not ax[3]:
-            _legend(a)
+            legend_beside(a)
     _save(fig, path, title)
 
 
@@ -290,5 +290,5 @@ def ditching_cosim(ds, path: Path, title: str = ""):
     for a in ax:
         a.grid(alpha=0.3)
         if a.get_legend_handles_labels()[0]:
-            _legend(a)
+            legend_beside(a)
     _save(fig, path, title)

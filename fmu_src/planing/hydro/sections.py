@@ -64,8 +64,7 @@ def register_section_law(law: SectionLaw) -> SectionLaw:
     taken = [n for n, other in SECTION_LAWS.items() if other.params is law.params and n != law.name]
     require(not taken, f"section law {law.name!r} parameters", law.params.__name__,
             f"a namedtuple class of its own (already used by {taken})")
-    if "[" not in law.params.__name__:
-        fingerprinted_apart(law.params)
+    fingerprinted_apart(law.params)          # (idempotent: the kernel's own laws are already)
     SECTION_LAWS[law.name] = law
     _IMPLEMENTATIONS[law.params] = law.impl
     require((law.half is None) == (law.heel is None), f"section law {law.name!r} half and heel", "one of them",

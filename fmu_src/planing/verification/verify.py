@@ -174,8 +174,7 @@ def write_tables(ds: xr.Dataset, out: Path):
 
 
 def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
-    import matplotlib
-    matplotlib.use("Agg")
+    from ..plots import legend_beside     # (it selects the Agg backend)
     import matplotlib.pyplot as plt
     for q in QUANTITIES:
         fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
@@ -199,7 +198,7 @@ def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
         ax[1].set_xlabel("Tcs = Tc / Tc_min")
         for a in ax:
             a.grid(alpha=0.3, which="both")
-        ax[1].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=7)   # beside the data
+        legend_beside(ax[1], fontsize=7)
         fig.suptitle(f"{title}: {q}")
         fig.tight_layout()
         fig.savefig(out / f"error_pareto_{q}.png", dpi=110, bbox_inches="tight")
@@ -369,8 +368,7 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
 
 
 def _plot_integrators(st, path, title=""):
-    import matplotlib
-    matplotlib.use("Agg")
+    from ..plots import legend_beside     # (it selects the Agg backend)
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6, 4))
     for i, m in enumerate(st.integrator.values):
@@ -378,7 +376,7 @@ def _plot_integrators(st, path, title=""):
     ax.set_xlabel("dt (s)")
     ax.set_ylabel("RMSE of heave / H against RK4 at the finest dt")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
+    legend_beside(ax)
     ax.set_title(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110, bbox_inches="tight")
