@@ -26,25 +26,13 @@ import math
 
 import numpy as np
 from numba import njit
-from numba.extending import overload
 
 from ..hydro.fast import FAST
 
 from .eom import record, rhs, valid
-from .layout import kernel_tuple
 
 PCE, PCA, RK4, RKM, RKF45 = 0, 1, 2, 3, 4
 METHODS = {"pce": PCE, "pca": PCA, "rk4": RK4, "rkm": RKM, "rkf45": RKF45}
-# Each method is a type of its own for the compiled march (an instance carries its code): numba
-# compiles march once per method a run uses, with only that method's steps in it.  A method code
-# branched on at run time compiled all five into every march, about half of a first compile.
-Pce, Pca, Rk4, Rkm, Rkf45 = (kernel_tuple(n, ["code"], __name__) for n in ("Pce", "Pca", "Rk4", "Rkm", "Rkf45"))
-_KINDS = {PCE: Pce, PCA: Pca, RK4: Rk4, RKM: Rkm, RKF45: Rkf45}
-
-
-def integrator(code: int):
-    """The compiled march's argument for a method code of :data:`METHODS`."""
-    return _KINDS[code](code)
 ORDER = {"pce": 2, "pca": 4, "rk4": 4, "rkm": 4, "rkf45": 5}
 
 ATOL = 1e-9  # absolute floor of the error scaling of the adaptive methods
@@ -55,7 +43,7 @@ NOT_FINITE = 1
 INVALID = 2  # the model's own validity check (see the valid function's codes)
 
 
-@njit(cache=True, fastmath=FAST, inline="always")
+@njit(cache=True, fastmath=FAST)
 def _first_stage(m, t, y, k1, k1_ready):
     """k1 = f(t, y): the kernel's, or, with k1_ready, the one the record just made at (t, y)
     (m.ydot; the same evaluation, so the march is unchanged bit for bit, one evaluation less)."""
@@ -66,13 +54,13 @@ def _first_stage(m, t, y, k1, k1_ready):
         rhs(t, y, k1, m)
 
 
-@njit(cache=True, fastmath=FAST, inline="always")
+@njit(cache=True, fastmath=FAST)
 def _axpy(out, y, dt, k, c):
     for i in range(y.size):
         out[i] = y[i] + dt * c * k[i]
 
 
-@njit(cache=True, fastmath=FAST, inline="always")
+@njit(cache=True, fastmath=FAST)
 def step_pce(m, t, y, dt, s, k1_ready):
     k1, k2, yt = s[0], s[1], s[2]
     _first_stage(m, t, y, k1, k1_ready)
@@ -82,7 +70,7 @@ def step_pce(m, t, y, dt, s, k1_ready):
         y[i] += 0.5 * dt * (k1[i] + k2[i])
 
 
-@njit(cache=True, fastmath=FAST, inline="always")
+@njit(cache=True, fastmath=FAST)
 def step_rk4(m, t, y, dt, s, k1_ready):
     k1, k2, k3, k4, yt = s[0], s[1], s[2], s[3], s[6]
     _first_stage(m, t, y, k1, k1_ready)
@@ -96,7 +84,7 @@ def step_rk4(m, t, y, dt, s, k1_ready):
         y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@njit(cache=True, fastmath=FAST, inline="always")
+@njit(cache=True, fastmath=FAST)
 def _err_norm(e, y, tol):
     err = 0.0
     for i in range(y.size):
@@ -107,7 +95,7 @@ def _err_norm(e, y, tol):
     return err
 
 
-@njit(cache=True, fastmath=FAST, inline="always")
+@njit(cache=True, fastmath=FAST)
 def try_rkm(m, t, y, dt, s, ynew, tol, k1_ready):
     """One Merson step from (t, y) into ynew; returns the scaled error estimate."""
     k1, k2, k3, k4, k5, yt = s[0], s[1], s[2], s[3], s[4], s[6]
@@ -131,7 +119,7 @@ def try_rkm(m, t, y, dt, s, ynew, tol, k1_ready):
     return _err_norm(yt, ynew, tol if tol > 0 else 1.0)
 
 
-@njit(cache=True, fastmath=FAST, inline="always")
+@njit(cache=True, fastmath=FAST)
 def try_rkf45(m, t, y, dt, s, ynew, tol, k1_ready):
     """One Fehlberg 4(5) step into ynew (5th-order solution); returns the scaled error."""
     k1, k2, k3, k4, k5, k6, yt = s[0], s[1], s[2], s[3], s[4], s[5], s[6]
@@ -163,7 +151,7 @@ def try_rkf45(m, t, y, dt, s, ynew, tol, k1_ready):
     return _err_norm(yt, ynew, tol if tol > 0 else 1.0)
 
 
-@njit(cache=True, fastmath=FAST, inline="always")
+@njit(cache=True, fastmath=FAST)
 def step_embedded(m, t, y, dt, s, tol, which, counter, k1_ready):
     """Advance y by dt with an embedded method; with tol > 0 subdivide by halving (Zarnick).
 
@@ -202,7 +190,7 @@ def step_embedded(m, t, y, dt, s, tol, which, counter, k1_ready):
             counter[1] += 1
 
 
-@njit(cache=True, fastmath=FAST, inline="always")
+@njit(cache=True, fastmath=FAST)
 def step_pca(m, t, y, dt, s, hist, nhist):
     """Adams-Bashforth-Moulton 4 (PECE).  hist[0..3] hold f_n, f_{n-1}, f_{n-2}, f_{n-3};
     nhist[0] counts the valid entries (restart: set it to 0).  RK4 starts the history."""
@@ -227,41 +215,26 @@ def step_pca(m, t, y, dt, s, hist, nhist):
     rhs(t + dt, y, hist[0], m)
 
 
-def step(m, method, t, y, dt, s, tol, hist, nhist, counter, k1_ready):  # pragma: no cover - compiled
-    """Advance (t, y) by one nominal step dt with the method (an :func:`integrator`; k1_ready:
-    m.ydot holds f(t, y), the record's evaluation).  Compiled callers dispatch on its type."""
-    raise TypeError("step is called from compiled code only")
-
-
-@overload(step, jit_options={"cache": True, "fastmath": FAST}, inline="always")
-def _step(m, method, t, y, dt, s, tol, hist, nhist, counter, k1_ready):
-    kind = getattr(method, "instance_class", None)
-    if kind is Pce:
-        def step_with_pce(m, method, t, y, dt, s, tol, hist, nhist, counter, k1_ready):
-            step_pce(m, t, y, dt, s, k1_ready)
-            counter[0] += 1
-        return step_with_pce
-    if kind is Pca:
-        def step_with_pca(m, method, t, y, dt, s, tol, hist, nhist, counter, k1_ready):
-            step_pca(m, t, y, dt, s, hist, nhist)
-            counter[0] += 1
-        return step_with_pca
-    if kind is Rk4:
-        def step_with_rk4(m, method, t, y, dt, s, tol, hist, nhist, counter, k1_ready):
-            step_rk4(m, t, y, dt, s, k1_ready)
-            counter[0] += 1
-        return step_with_rk4
-    if kind is Rkm or kind is Rkf45:
-        def step_with_embedded(m, method, t, y, dt, s, tol, hist, nhist, counter, k1_ready):
-            step_embedded(m, t, y, dt, s, tol, method.code, counter, k1_ready)
-        return step_with_embedded
-    return None
+@njit(cache=True, fastmath=FAST)
+def step(m, method, t, y, dt, s, tol, hist, nhist, counter, k1_ready):
+    """Advance (t, y) by one nominal step dt with the method code (k1_ready: m.ydot holds f(t, y),
+    the record's evaluation)."""
+    if method == PCE:
+        step_pce(m, t, y, dt, s, k1_ready)
+        counter[0] += 1
+    elif method == PCA:
+        step_pca(m, t, y, dt, s, hist, nhist)
+        counter[0] += 1
+    elif method == RK4:
+        step_rk4(m, t, y, dt, s, k1_ready)
+        counter[0] += 1
+    else:
+        step_embedded(m, t, y, dt, s, tol, method, counter, k1_ready)
 
 
 @njit(cache=True, fastmath=FAST)
 def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, counter, rec_first=True):
-    """March n_steps of dt from (t0, y) in place with the method (an :func:`integrator`),
-    recording every rec_every steps.
+    """March n_steps of dt from (t0, y) in place, recording every rec_every steps.
 
     ``record(t, y, m, row)`` fills one row of rec (rec[0] is the initial state unless
     rec_first is False);

@@ -347,7 +347,6 @@ class Marcher:
         self.dt = float(dt)
         self.method = method
         self.code = I.METHODS[method]
-        self.integrator = I.integrator(self.code)    # the compiled march's method argument
         self.tol = float(tol)
         self.hist, self.nhist, self.counter = I.new_integrator_state(self.y.size)
         self._y_prev = np.zeros_like(self.y)
@@ -364,7 +363,7 @@ class Marcher:
 
     def march(self, n_steps: int, rec_every: int, rec, rec_first: bool = True):
         """March n_steps of dt, recording every rec_every steps into rec; (status, done, code)."""
-        status, done, code = I.march(self.model.m, self.integrator, self.t, self.y, self.dt, int(n_steps), self.tol,
+        status, done, code = I.march(self.model.m, self.code, self.t, self.y, self.dt, int(n_steps), self.tol,
                                      int(rec_every), rec, self.hist, self.nhist, self.counter, rec_first)
         self.t = self.t + done * self.dt
         return status, done, code
@@ -379,11 +378,11 @@ class Marcher:
         n = int(step / self.dt + 1e-9)
         rem = step - n * self.dt
         last = rem <= 1e-12 * self.dt
-        status, _, code = I.march(self.model.m, self.integrator, t0, self.y, self.dt, n, self.tol, n if last else 0, row2d,
+        status, _, code = I.march(self.model.m, self.code, t0, self.y, self.dt, n, self.tol, n if last else 0, row2d,
                                   self.hist, self.nhist, self.counter, False)
         if status == I.OK and not last:
             self.nhist[0] = 0
-            status, _, code = I.march(self.model.m, self.integrator, t0 + n * self.dt, self.y, rem, 1, self.tol, 1, row2d,
+            status, _, code = I.march(self.model.m, self.code, t0 + n * self.dt, self.y, rem, 1, self.tol, 1, row2d,
                                       self.hist, self.nhist, self.counter, False)
         if status != I.OK:
             self.y[:] = self._y_prev
