@@ -150,3 +150,22 @@ def test_a_worker_killed_mid_sweep_keeps_the_rest_and_says_so(tmp_path):
     out = run_sweep(square_case, {k: dict(p, die_at=None) for k, p in cases.items()}, tmp_path, workers=2,
                     progress=False)
     assert float(out["n3"]["x"]) == 9.0
+
+
+def _never(p):
+    raise AssertionError("a refused store runs no case")
+
+
+def test_a_case_store_that_is_a_file_or_a_case_file_that_is_a_folder_is_refused(tmp_path):
+    """Refused naming the path, before any case runs, and nothing is removed."""
+    from planing.checks import DefinitionError
+    store = tmp_path / "cases"
+    store.write_text("a user's file")
+    with pytest.raises(DefinitionError, match=r"case store .*cases': must be a folder \(it is a file"):
+        run_sweep(_never, {"a": {}}, store, progress=False)
+    assert store.read_text() == "a user's file"
+    store = tmp_path / "store"
+    case_path(store, "a").mkdir(parents=True)
+    with pytest.raises(DefinitionError, match=r"case file .*a.npz': must be a file \(it is a folder"):
+        run_sweep(_never, {"a": {}}, store, progress=False)
+    assert case_path(store, "a").is_dir()

@@ -2,8 +2,10 @@
 recommendation, diverged runs marked, resumption."""
 import json
 import math
+import re
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -51,9 +53,16 @@ def test_verify_cli_end_to_end_and_resume(tmp_path):
                  'wavelength_over_length = 3.0\n[verify]\nns = [40, 80]\ndt = [0.01, 0.002]\nduration = 6.0\n'
                  'steady_after = 3.0\nintegrators = ["pce", "rk4"]\nintegrator_ns = 40\nmerson_tolerance = 0.01\n')
     out = tmp_path / "out"
+    # a garbage file where the body FMU is kept (a partial write of an earlier run): built again
+    from planing.fmus.build import body_fmu_path
+    fmu = body_fmu_path(ROOT / "models" / "FridsmaB.toml", out / "fmus")
+    fmu.parent.mkdir(parents=True)
+    fmu.write_text("not an FMU")
+    (out / ".planing-output").write_text("")
     cmd = [sys.executable, "-m", "planing.cli", "verify", str(f), "-o", str(out), "--workers", "2"]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr[-3000:]
+    assert "building FridsmaB.fmu again" in p.stderr and zipfile.is_zipfile(fmu)
     s = json.loads((out / "summary.json").read_text())
     assert s["reference"] == {"Ns": 80, "dt_s": 0.002, "integrator": "rk4"}
     h = np.array(s["tables"]["heave"], dtype=float)
@@ -76,6 +85,25 @@ def test_verify_cli_end_to_end_and_resume(tmp_path):
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr[-3000:]
     assert {q.name: q.stat().st_mtime_ns for q in (out / "cases").glob("*.npz")} == stamps
+
+
+def test_a_body_fmu_is_keyed_by_its_file_content_not_its_name(tmp_path):
+    """An edited body file that keeps a shipped body's name (deadrise 30 in a copy of FridsmaB.toml)
+    gets an FMU of its own; the same bytes elsewhere, the same key; a stem that cannot be a model
+    identifier is refused naming the file."""
+    from planing.checks import DefinitionError
+    from planing.fmus.build import body_fmu_path
+    shipped = ROOT / "models" / "FridsmaB.toml"
+    copy = tmp_path / "FridsmaB.toml"
+    copy.write_bytes(shipped.read_bytes())
+    assert body_fmu_path(copy, tmp_path / "s") == body_fmu_path(shipped, tmp_path / "s")
+    copy.write_text(re.sub(r"deadrise_deg = [0-9.]+", "deadrise_deg = 30.0", shipped.read_text()))
+    assert body_fmu_path(copy, tmp_path / "s") != body_fmu_path(shipped, tmp_path / "s")
+    assert body_fmu_path(copy, tmp_path / "s").name == "FridsmaB.fmu"
+    bad = tmp_path / "my-hull.toml"
+    bad.write_bytes(shipped.read_bytes())
+    with pytest.raises(DefinitionError, match="body file = .*my-hull.toml.*named like a Python identifier"):
+        body_fmu_path(bad, tmp_path / "s")
 
 
 def test_case_keys_are_exact():

@@ -348,6 +348,45 @@ def build_body(toml: Path, dest: Path | str, *, sections: int = 9) -> Path:
     return build_one(name, text, [Path(toml)], Path(dest), handle_state=True)
 
 
+def body_fmu_path(source: Path | str, store: Path | str) -> Path:
+    """Where :func:`body_fmu` keeps the FMU of a body file: ``store/<name>-<sha256 of the file's
+    bytes, 12 hex>/<name>.fmu``, ``name`` the file's stem.  The key is the content, never the
+    name: an edited body file (or another file with a shipped body's name) gets its own FMU."""
+    from ..checks import require
+    import hashlib
+    source = Path(source)
+    name = source.stem
+    require(name.isidentifier() and name.isascii(), "body file", str(source),
+            "named like a Python identifier (letters, digits, _; the FMU's model identifier is the file's stem)")
+    key = hashlib.sha256(source.read_bytes()).hexdigest()[:12]
+    return Path(store) / f"{name}-{key}" / f"{name}.fmu"
+
+
+def body_fmu(source: Path | str, store: Path | str, *, sections: int = 9, echo=None) -> Path:
+    """The FMU of a body file, built into :func:`body_fmu_path` unless a good build of these
+    sources is there already.  A file there that is not one (garbage, a partial write, another
+    build's) is built again; a folder of that name is refused (it is not removed)."""
+    from ..checks import DefinitionError
+    from ..cosim.master import check_fmu
+    fmu = body_fmu_path(source, store)
+    if fmu.exists() or fmu.is_symlink():
+        if not fmu.is_file():
+            raise DefinitionError(f"body FMU {str(fmu)!r}: must be a file (it is a folder or a dangling link, which "
+                                  "is not removed): remove it and the FMU is built again")
+        try:
+            check_fmu(fmu)
+            good = built_from(fmu) == "these sources"
+        except DefinitionError:
+            good = False
+        if good:
+            return fmu
+        (echo or (lambda m: print(m, file=sys.stderr)))(
+            f"planing: building {fmu.name} again in {fmu.parent}: the file there is not an FMU of these sources")
+        fmu.unlink()
+    fmu.parent.mkdir(parents=True, exist_ok=True)
+    return build_body(Path(source), fmu.parent, sections=sections)
+
+
 def project_fmus() -> list[str]:
     """The names of the FMUs this project builds: one per body file, and the others."""
     return sorted([p.stem for p in models_dir().glob("*.toml")] + list(OTHERS))

@@ -138,8 +138,7 @@ def _run_and_store(fn, key, params, store):
 def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str | None = None,
               workers: int | None = None, progress: bool = True, desc: str = "cases") -> dict[str, dict]:
     """Run every case not already stored; return all results by key."""
-    store = Path(store)
-    store.mkdir(parents=True, exist_ok=True)
+    store = _case_store(Path(store), cases)
     results = {}
     todo = {}
     for key, params in cases.items():
@@ -192,6 +191,24 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
     finally:
         bar.close()
     return {k: results[k] for k in cases}
+
+
+def _case_store(store: Path, cases: dict) -> Path:
+    """The store, made if missing; a store that is a file, or a case file that is a folder (or
+    anything but a file), is refused naming it (DefinitionError, exit 2): nothing is deleted."""
+    if store.exists() and not store.is_dir():
+        raise DefinitionError(f"case store {str(store)!r}: must be a folder (it is a file, which is not replaced): "
+                              "move it away to run the sweep")
+    try:
+        store.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise DefinitionError(f"case store {str(store)!r}: the folder cannot be made ({e.strerror})") from None
+    for key in cases:
+        p = case_path(store, key)
+        if (p.exists() or p.is_symlink()) and not p.is_file():
+            raise DefinitionError(f"case file {str(p)!r}: must be a file (it is a folder or a dangling link, which is "
+                                  "not removed): remove it and the case runs again")
+    return store
 
 
 def _stored(store, cases) -> int:

@@ -243,12 +243,18 @@ class Plan:
     g: float
 
 
-def plan(sc, fmu_dir: Path) -> Plan:
+def plan(sc, fmu_store: Path) -> Plan:
     """The cases of a ``kind = "verify"`` scenario: every (Ns, dt) of the grid, the integrator
     study and the variable-step Merson run, each a set of hull-FMU parameters (the options of
-    the scenario's [model] table mapped through the options table, planing.options)."""
+    the scenario's [model] table mapped through the options table, planing.options).  The body
+    FMU is the one of the scenario's body file, kept in ``fmu_store`` under its content's key
+    (fmus.build.body_fmu_path): a case of an edited body file is another case."""
+    from ..fmus.build import body_fmu_path
     from ..options import fmu_dofs, fmu_parameters
     from ..sea import encounter_frequency, pm_peak_frequency
+
+    fmu = body_fmu_path(sc.hull.source_file, fmu_store)
+    fmu_dir, fmu_name = fmu.parent, fmu.stem
 
     v = sc.table("verify")      # its types and ranges were checked when the scenario was read
     grid = Grid(list(v.get("ns", SEED_NS)), [float(d) for d in v.get("dt", SEED_DT)],
@@ -259,7 +265,7 @@ def plan(sc, fmu_dir: Path) -> Plan:
     duration = float(v.get("duration", 100.0))
     target = float(v.get("target_rmse", 1e-3))
     if sc.hull.is_fuselage:
-        return _fuselage_plan(sc, fmu_dir, v, grid, step, duration, target)
+        return _fuselage_plan(sc, fmu_dir, fmu_name, v, grid, step, duration, target)
     waves = sc.waves()
     g = sc.hull.water.gravity
     irregular = waves.n > 1
@@ -275,7 +281,7 @@ def plan(sc, fmu_dir: Path) -> Plan:
     ramp = float(v.get("ramp_time", sc.options.ramp_time if sc.ramp_given else
                        3 * 2 * math.pi / float(np.min(we[we > 0]))))
     t_steady = float(v.get("steady_after", max(ramp + 5.0, 0.2 * duration)))
-    base = {"tc": TC_MEASURE, "fmu": sc.hull.name, "fmu_dir": str(fmu_dir), "speed": sc.speed, "ramp_time": ramp, "step": step,
+    base = {"tc": TC_MEASURE, "fmu": fmu_name, "fmu_dir": str(fmu_dir), "speed": sc.speed, "ramp_time": ramp, "step": step,
             "duration": duration, "a": waves.a.tolist(), "omega": waves.omega.tolist(), "k": waves.k.tolist(),
             "phase": waves.phase.tolist(), "heading": waves.heading.tolist(), "tolerance": sc.tolerance,
             "dofs": fmu_dofs(sc.dofs),
@@ -295,7 +301,7 @@ def plan(sc, fmu_dir: Path) -> Plan:
     return Plan(grid, cases, H, lam, t_steady, step, duration, target, list(integrators), ins, mtol, irregular, g)
 
 
-def _fuselage_plan(sc, fmu_dir, v, grid, step, duration, target) -> Plan:
+def _fuselage_plan(sc, fmu_dir, fmu_name, v, grid, step, duration, target) -> Plan:
     """A fuselage's verification: its free or rig motion through the Fuselage FMU at every (Ns, dt).
     The measures normalise heave by the fuselage's radius R (H = R) and pitch by 1 rad (lambda =
     2 pi R); the accelerations by g.  The whole record counts (the impact is the point), unless
@@ -308,7 +314,7 @@ def _fuselage_plan(sc, fmu_dir, v, grid, step, duration, target) -> Plan:
             "motion", mo.kind, "without lift, thrust or rig post and friction in a verification study (the Fuselage "
             "FMU takes those as inputs from a flight model)")
     R = sc.hull.beam / 2
-    base = {"tc": TC_MEASURE, "body": "fuselage", "fmu": sc.hull.name, "fmu_dir": str(fmu_dir), "step": step, "duration": duration,
+    base = {"tc": TC_MEASURE, "body": "fuselage", "fmu": fmu_name, "fmu_dir": str(fmu_dir), "step": step, "duration": duration,
             "tolerance": sc.tolerance, "options": fmu_parameters(sc.options),
             "start": {"held": held, "h0": mo.h0, "xG_dot0": mo.xG_dot, "zG_dot0": mo.zG_dot, "theta0": mo.theta}}
     cases = {case_key(n, d, grid.integrator): dict(base, ns=n, dt=d, integrator=grid.integrator)
@@ -320,14 +326,12 @@ def _fuselage_plan(sc, fmu_dir, v, grid, step, duration, target) -> Plan:
 
 def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None = None) -> dict:
     """Run the verification study of a ``kind = "verify"`` scenario into out/."""
-    from ..fmus.build import build_all
+    from ..fmus.build import body_fmu
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    fmu_dir = out / "fmus"
-    pl = plan(sc, fmu_dir)
-    if not (fmu_dir / f"{sc.hull.name}.fmu").exists():
-        build_all(fmu_dir, only=[sc.hull.name])
+    pl = plan(sc, out / "fmus")
+    body_fmu(sc.hull.source_file, out / "fmus")
     grid, cases, H, lam, t_steady, g = pl.grid, pl.cases, pl.H, pl.lam, pl.t_steady, pl.g
     step, duration, target, integrators, ins, mtol = (pl.step, pl.duration, pl.target, pl.integrators,
                                                        pl.integrator_ns, pl.merson_tolerance)
