@@ -395,3 +395,60 @@ def test_a_scenario_file_that_cannot_be_read_or_is_nested_too_deep_is_refused(tm
     p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(f), "-o", str(tmp_path / "o")],
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 2 and text in p.stderr and "Traceback" not in p.stderr, p.stderr[-2000:]
+
+
+SIGNALS_HEADER = "time_s,displacement_m,acceleration_mps2,load_cell_N\n"
+MOTION_HEADER = "time_s,xG_dot_mps,zG_m,theta_deg\n"
+FMU_MOTION_HEADER = "time,zG,theta\n"
+
+
+def _rows(header, n, dt=1e-4):
+    return header + "".join(f"{k * dt:.6g}" + ",0" * (header.count(",")) + "\n" for k in range(n))
+
+
+# (reader, file content: text or bytes, the text of the refusal): empty, one-row or malformed tables
+BAD_CSVS = [
+    ("signals", "", "must be a CSV table with a header line time_s,displacement_m"),
+    ("signals", "\n# a comment\n\n", "the file has none"),
+    ("signals", SIGNALS_HEADER, "SIGNALS.csv rows = 0: must be >= 64"),
+    ("signals", _rows(SIGNALS_HEADER, 1), "SIGNALS.csv rows = 1: must be >= 64"),
+    ("signals", "time_s,displacement_m\n0,1\n", "SIGNALS.csv columns = ['time_s', 'displacement_m']: must be holding"),
+    ("signals", _rows(SIGNALS_HEADER, 80) + "1,2\n", "SIGNALS.csv line 82 = '1,2': must be 4 comma-separated values"),
+    ("signals", _rows(SIGNALS_HEADER, 80).replace("0.0001,0,0,0", "0.0001,0,x,0"), "line 3 = '0.0001,0,x,0': must be numbers"),
+    ("signals", _rows(SIGNALS_HEADER, 80).replace("0.0001,0,0,0", "0.0001,0,nan,0"),
+     "SIGNALS.csv acceleration_mps2, line 3 = '0.0001,0,nan,0': must be finite numbers"),
+    ("signals", b"\x89PNG\r\n\x1a\n\x00\x00binary", "must be a CSV table of UTF-8 text"),
+    ("signals", _rows(SIGNALS_HEADER, 200, dt=0.5), "SIGNALS.csv sampling rate = '2 Hz': must be >= 40 Hz"),
+    ("motion", "", "motion.file = "),
+    ("motion", MOTION_HEADER + "0,1,0,0\n", "motion.file rows = 1: must be >= 4"),
+    ("motion", MOTION_HEADER + "0,1,0,0\n0.1,1,0\n", "motion.file line 3 = '0.1,1,0': must be 4 comma-separated"),
+    ("motion", MOTION_HEADER + "0,1,0,deg\n" * 4, "motion.file line 2 = '0,1,0,deg': must be numbers"),
+    ("fmu_motion", "", "table_file = "),
+    ("fmu_motion", FMU_MOTION_HEADER + "0,0,0\n", "table_file rows = 1: must be >= 4"),
+    ("fmu_motion", "time,zG\n0,0\n", "table_file columns = ['time', 'zG']"),
+    ("fmu_motion", b"\xff\xfe\x00t", "must be a CSV table of UTF-8 text"),
+]
+
+
+@pytest.mark.parametrize("reader, content, text", BAD_CSVS)
+def test_empty_one_row_or_malformed_tables_are_refused_naming_the_file_and_line(tmp_path, reader, content, text):
+    from planing.checks import DefinitionError
+    from planing.ditching.experiment import read_signals
+    from planing.ditching.fuselage import _motion_table
+    from planing.fmus.motion import read_motion_table
+    f = tmp_path / "table.csv"
+    f.write_bytes(content if isinstance(content, bytes) else content.encode())
+    read = {"signals": read_signals, "motion": _motion_table, "fmu_motion": read_motion_table}[reader]
+    with pytest.raises(DefinitionError, match=re.escape(text)):
+        read(f)
+    with pytest.raises(DefinitionError, match="must be a CSV file .it is a folder"):
+        read(tmp_path)
+
+
+def test_the_seeds_of_an_irregular_study_are_estimated_before_they_run():
+    """10,000 seeds of 1e4 s at 2.5 ms of wall time per simulated second on 2 workers: 34.7 h, said
+    before the first seed runs."""
+    from planing.studies import seeds_estimate
+    assert seeds_estimate(10000, 1e4, 2.5e-3, 2).startswith("planing: 10000 seeds of 10000 s each: about 34 h 43 min "
+                                                            "on 2 workers")
+    assert "about 1.5 min on 1 worker " in seeds_estimate(10, 300.0, 0.03, 1)

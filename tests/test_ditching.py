@@ -3,6 +3,7 @@ load paths, the model's validity, and the rig beside the measured accelerations 
 import csv
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -166,6 +167,13 @@ BAD_SECTION_DROPS = [
     ({"drop": {"mode": "constant_velocity", "velocity": 2.0, "duration": 5.0}}, "drop.duration"),
     ({"drop": {"mode": "constant_velocity", "velocity": 2.0, "duration": 0.1, "gravity": "on"}}, "drop.gravity"),
     ({"water": {"density": 0.0}}, "water.density"),
+    # numbers at the edges: the slamming coefficient divides by V^2; sections from 1 mm to 1 km
+    ({"drop": {"mode": "constant_velocity", "velocity": 1e-200, "duration": 0.1}}, "drop.velocity = 1e-200: must be >= 0.001"),
+    ({"drop": {"mode": "free_fall", "velocity": 1e-200, "mass_per_length": 100.0, "duration": 0.1}}, "drop.velocity"),
+    ({"section": {"shape": "circle", "radius": 1e200}}, "section.radius = 1e+200: must be <= 1000.0"),
+    ({"section": {"shape": "circle", "radius": 1e-200}}, "section.radius = 1e-200: must be >= 0.001"),
+    ({"section": {"shape": "wedge", "deadrise_deg": 20.0, "beam": 1e200}}, "section.beam = 1e+200: must be <= 2000.0"),
+    ({"drop": {"mode": "free_fall", "velocity": 2.0, "mass_per_length": 1e300, "duration": 0.1}}, "drop.mass_per_length"),
 ]
 
 
@@ -174,8 +182,32 @@ def test_bad_section_drop_input_is_refused_naming_the_field(patch, field):
     d = {"scenario": {"kind": "section_drop"}, "section": {"shape": "circle", "radius": 1.0},
          "drop": {"mode": "constant_velocity", "velocity": 2.0, "duration": 0.1}}
     d.update(patch)
-    with pytest.raises(DefinitionError, match=field.replace(".", r"\.")):
+    with pytest.raises(DefinitionError, match=re.escape(field)):
         scenario_from_dict(d)
+
+
+@pytest.mark.parametrize("duration, dt", [(0.7, 0.007), (0.3, 0.001), (0.1, 0.03)])
+def test_a_free_fall_is_output_at_every_dt_up_to_its_duration(duration, dt):
+    """The output instants k dt end at the duration (0.7 / 0.007 puts arange's last one past the
+    integration span: solve_ivp refused it with a ValueError)."""
+    from planing.ditching.section_drop import section_drop_from_dict, simulate
+    r = simulate(section_drop_from_dict({"section": {"shape": "circle", "radius": 1.0}, "drop": {
+        "mode": "free_fall", "velocity": 3.0, "mass_per_length": 100.0, "gravity": False, "duration": duration,
+        "dt": dt}}))
+    t = r["time_s"]
+    assert np.allclose(np.diff(t), dt, rtol=1e-9) and t[0] == 0.0 and duration - dt < t[-1] <= duration * (1 + 1e-12)
+    assert r["ended"] == "" and np.all(np.isfinite(r["slamming_coefficient"]))
+
+
+def test_a_free_fall_that_comes_to_rest_ends_there_and_says_so():
+    """A light section at 0.5 m/s with weight and buoyancy stops sinking within a second: its water
+    entry is over (V = 0; the slamming coefficient F / (rho V^2 R) has no meaning past it)."""
+    from planing.ditching.section_drop import section_drop_from_dict, simulate
+    r = simulate(section_drop_from_dict({"section": {"shape": "circle", "radius": 5.5}, "drop": {
+        "mode": "free_fall", "velocity": 0.5, "mass_per_length": 100.0, "gravity": True, "duration": 5.0,
+        "dt": 0.01}}))
+    assert r["ended"].startswith("the section is at rest (V = 0") and r["time_s"][-1] < 1.0
+    assert np.all(r["velocity_mps"] > 0) and np.all(np.isfinite(r["slamming_coefficient"]))
 
 
 BAD_FUSELAGES = [
@@ -267,3 +299,18 @@ def test_a_free_ditching_that_pitches_beyond_the_limit_stops_with_the_reason(tmp
     assert "pitch left the model's limit" in s["stopped"] and 0.0 < s["stopped_at_s"] < 3.0
     text = (tmp_path / "out" / "ditching.csv").read_text().lower()
     assert "nan" not in text and len(text.splitlines()) > 5
+
+
+def test_a_free_ditching_driven_beyond_a_ditchings_speed_stops_with_the_reason(tmp_path):
+    """A thrust of 1e7 N on the 36 t Global 5000 fuselage (27 g forward) went on to 907 m/s and
+    293 g: the run stops where the forward speed passes 150 m/s, exit 3, the record kept."""
+    sc = tmp_path / "thrust.toml"
+    sc.write_text('[scenario]\nkind = "ditching"\nhull = "FuselageGlobal5000"\n[model]\nns = 20\ndt = 0.001\n'
+                  'record_dt = 0.01\n[motion]\nkind = "free"\ntheta_deg = 8\nxG_dot = 65\nzG_dot = 1.5\nh0 = 1.8\n'
+                  'lift_fraction = 0.9\nhold_pitch = true\nthrust = 1e7\nduration = 20\n')
+    assert cli(["run", str(sc), "-o", str(tmp_path / "out")]) == 3
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert "beyond a ditching's 150 m/s (motion.thrust = 1e+07 N)" in s["stopped"] and 0.2 < s["stopped_at_s"] < 0.5
+    with open(tmp_path / "out" / "ditching.csv") as f:
+        speeds = [float(r["xG_dot"]) for r in csv.DictReader(line for line in f if not line.startswith("#"))]
+    assert 65.0 < max(speeds) <= 150.0

@@ -74,3 +74,54 @@ def finite_number(table: dict, key: str, where: str, *, default=None, lo=None, h
     if hi is not None:
         require(v < hi if hi_open else v <= hi, name, v, f"{'<' if hi_open else '<='} {hi}")
     return v
+
+
+def read_csv_table(path, field: str, columns, *, optional=(), min_rows: int = 1) -> dict:
+    """The named columns of a CSV table as float arrays: a header line of names, then rows of
+    numbers separated by commas; lines starting with # and blank lines are skipped.  Refused with
+    DefinitionError naming ``field`` (and the line) when the file is missing, a folder, unreadable,
+    not UTF-8 text, empty, short of a column of ``columns``, ragged, not numbers, not finite, or
+    shorter than ``min_rows`` rows.  ``optional`` columns are returned when present."""
+    from pathlib import Path
+    import numpy as np
+    p = Path(path)
+    shown = f"{field} = {str(p)!r}"
+    try:
+        exists, is_file = p.exists(), p.is_file()
+    except (OSError, ValueError):
+        exists = is_file = False
+    if not exists:
+        raise DefinitionError(f"{shown}: must be an existing CSV file (it was not found)")
+    if not is_file:
+        raise DefinitionError(f"{shown}: must be a CSV file (it is a folder or a device)")
+    try:
+        text = p.read_bytes().decode("utf-8")
+    except OSError as e:
+        raise DefinitionError(f"{shown}: cannot be read: {e.strerror or e}") from None
+    except UnicodeDecodeError:
+        raise DefinitionError(f"{shown}: must be a CSV table of UTF-8 text (it is binary or another encoding)") \
+            from None
+    lines = [(n, line) for n, line in enumerate(text.splitlines(), 1)
+             if line.strip() and not line.lstrip().startswith("#")]
+    if not lines:
+        raise DefinitionError(f"{shown}: must be a CSV table with a header line {','.join(columns)} (the file "
+                              "has none)")
+    header = [h.strip() for h in lines[0][1].split(",")]
+    missing = [c for c in columns if c not in header]
+    require(not missing, f"{field} columns", header, f"holding {list(columns)} (missing {missing})")
+    rows = []
+    for n, line in lines[1:]:
+        cells = line.split(",")
+        require(len(cells) == len(header), f"{field} line {n}", line[:80],
+                f"{len(header)} comma-separated values, as many as the header's names")
+        try:
+            rows.append([float(c) for c in cells])
+        except ValueError:
+            raise DefinitionError(f"{field} line {n} = {line[:80]!r}: must be numbers") from None
+    require(len(rows) >= min_rows, f"{field} rows", len(rows), f">= {min_rows}")
+    a = np.array(rows, dtype=float)
+    bad = np.argwhere(~np.isfinite(a))
+    if bad.size:
+        n, line = lines[1 + int(bad[0][0])]
+        raise DefinitionError(f"{field} {header[int(bad[0][1])]}, line {n} = {line[:80]!r}: must be finite numbers")
+    return {c: a[:, header.index(c)] for c in (*columns, *optional) if c in header}

@@ -7,7 +7,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -111,6 +113,7 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
     dur = float(sc.table("run").get("duration", 100.0 if regular else 300.0))
     _check_duration(sc, model, waves, dur, mode)
     title = f"{sc.hull.name}  U = {sc.speed:.2f} m/s"
+    wall0 = time.perf_counter()
     try:
         ds = run(model, dur, dt=sc.dt, method=sc.integrator, tol=sc.tolerance, record_dt=sc.record_dt, attitude=att,
                  progress=True)
@@ -167,7 +170,7 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
         sel = ds.where(ds.time >= t0, drop=True)
         Te = peak_encounter_period(waves, sc.speed, sc.hull.water.gravity)
         s["statistics"] = peak_statistics(sel, Te)
-        s["seed_statistics"] = irregular_study(sc, out, ds, t0, att, Te)
+        s["seed_statistics"] = irregular_study(sc, out, ds, t0, att, Te, (time.perf_counter() - wall0) / dur)
     return s
 
 
@@ -190,10 +193,12 @@ def _check_duration(sc, model, waves, dur: float, mode: str):
             "time, then enough encounter periods for its statistics)")
 
 
-def irregular_study(sc, out: Path, ds, t0: float, att, Te: float) -> dict:
+def irregular_study(sc, out: Path, ds, t0: float, att, Te: float, wall_per_s: float = 0.0) -> dict:
     """The seed's irregular-sea statistics (CLH fits of the motions, exponential fits of the
     impacts) for the run's seed and, in parallel, for every seed of [run] seeds; the
-    seed-to-seed scatter; Savitsky & Brown (1976) beside them."""
+    seed-to-seed scatter; Savitsky & Brown (1976) beside them.  Before the seeds run, their
+    time is estimated from the first run's (``wall_per_s``: its wall time per simulated second)
+    and printed; the progress bar then counts the cases."""
     from .analysis.statistics import irregular_statistics, savitsky_brown
     from .verification.cases import native_case
     from .verification.sweep import run_sweep
@@ -206,6 +211,8 @@ def irregular_study(sc, out: Path, ds, t0: float, att, Te: float) -> dict:
         dur = float(sc.table("run").get("duration", 300.0))
         cases = {f"seed{x:04d}": {"scenario": str(sc.path), "seed": x, "duration": dur, "record_dt": sc.record_dt}
                  for x in seeds}
+        if wall_per_s > 0:
+            print(seeds_estimate(len(seeds), dur, wall_per_s, min(len(seeds), os.cpu_count() or 1)), file=sys.stderr)
         for key, r in run_sweep(native_case, cases, out / "cases", desc="seeds").items():
             import xarray as xr
             d = xr.Dataset({k: ("time", r[k]) for k in ("zG", "theta", "a_cg", "a_bow")},
@@ -230,6 +237,17 @@ def irregular_study(sc, out: Path, ds, t0: float, att, Te: float) -> dict:
     first = next(iter(stats.values()))
     plots.probability_paper(first, out / "probability_paper.png", f"{h.name}: irregular-sea statistics")
     return {"per_seed": stats, "scatter": scatter, "savitsky_brown_1976": sb}
+
+
+def seeds_estimate(n: int, duration: float, wall_per_s: float, workers: int) -> str:
+    """The line printed before the seeds of an irregular study run: how long they will take at
+    the first run's speed (seeds already stored are loaded, not run: an upper bound)."""
+    total = n * duration * wall_per_s / max(workers, 1)
+    h, rest = divmod(total, 3600.0)
+    when = f"{int(h)} h {rest / 60:.0f} min" if h else f"{rest / 60:.1f} min" if rest >= 60 else f"{rest:.0f} s"
+    return (f"planing: {n} seeds of {duration:g} s each: about {when} on {workers} worker{'s' if workers > 1 else ''} "
+            f"at the first run's {wall_per_s * 1e3:.3g} ms of wall time per simulated second (stored seeds are "
+            "loaded, not run; Ctrl-C keeps what is stored)")
 
 
 def peak_statistics(ds, encounter_period: float) -> dict:

@@ -39,7 +39,7 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 from scipy.signal import butter, filtfilt
 
-from ..checks import DefinitionError, require
+from ..checks import DefinitionError, read_csv_table, require
 from ..constants import G_STANDARD
 
 COLUMNS = ("time_s", "displacement_m", "acceleration_mps2", "load_cell_N")
@@ -58,32 +58,20 @@ class Rig:
     g: float = G_STANDARD
 
 
+MIN_SAMPLING_HZ = 40.0
+
+
 def read_signals(path: Path) -> dict[str, np.ndarray]:
     """The run's CSV (the columns above; # comments), refused naming what is wrong."""
-    from ..geometry import path_exists
-    p = Path(path)
-    require(path_exists(p) and p.is_file(), "SIGNALS.csv", str(p), "an existing CSV file")
-    try:
-        with open(p, errors="replace") as f:     # the # comment lines before the header line
-            skip = 0
-            for line in f:
-                if not line.lstrip().startswith("#"):
-                    break
-                skip += 1
-        data = np.genfromtxt(p, delimiter=",", names=True, comments="#", skip_header=skip)
-    except ValueError as e:
-        raise DefinitionError(f"SIGNALS.csv {str(p)!r}: must be a CSV table ({e})") from None
-    names = data.dtype.names or ()
-    missing = [c for c in COLUMNS if c not in names]
-    require(not missing, "SIGNALS.csv columns", list(names), f"holding {list(COLUMNS)} (missing {missing})")
-    out = {c: np.atleast_1d(np.asarray(data[c], dtype=float)) for c in COLUMNS}
+    out = read_csv_table(path, "SIGNALS.csv", COLUMNS, min_rows=64)
     t = out["time_s"]
-    require(t.size >= 64, "SIGNALS.csv rows", t.size, ">= 64 samples")
-    for c in COLUMNS:
-        require(bool(np.all(np.isfinite(out[c]))), f"SIGNALS.csv {c}", "a non-finite value", "finite numbers")
     dt = np.diff(t)
     require(bool(np.all(dt > 0)) and float(np.ptp(dt)) <= 1e-3 * float(dt.mean()), "SIGNALS.csv time_s",
             f"steps {dt.min():.6g}..{dt.max():.6g} s", "increasing, uniformly sampled to 0.1 %")
+    fs = 1.0 / float(dt.mean())
+    require(fs >= MIN_SAMPLING_HZ, "SIGNALS.csv sampling rate", f"{fs:.6g} Hz",
+            f">= {MIN_SAMPLING_HZ:g} Hz (the cut-off search runs from 1 Hz to a quarter of the sampling rate: a "
+            "decade at least; the seed's rig samples at 10 kHz)")
     return out
 
 

@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..checks import DefinitionError, finite_number, require
+from ..checks import DefinitionError, finite_number, read_csv_table, require
 from ..dynamics.layout import K_H, SURGE_HEAVE_PITCH
 from ..dynamics.model import Marcher, Model, SimulationInvalid, failure_reason
 from ..dynamics import integrators as I
@@ -46,6 +46,9 @@ from ..options import ModelOptions
 from ..sea import WaveComponents
 
 N_SEGMENTS = 9
+# m/s: the fastest forward speed of a ditching (a touchdown at up to ~290 kn; the seed's cases run
+# at 10-65 m/s); a free run that goes faster (a thrust beyond a ditching's) stops there
+MAX_SPEED = 150.0
 MOTION_KINDS = ("steady", "constant_drop", "accelerated_drop", "accelerated_drop_forward", "table", "free", "rig")
 MOTION_KEYS = {"kind", "theta_deg", "xG_dot", "zG_dot", "zG_ddot", "h0", "duration", "file", "lift_fraction",
                "thrust", "stop_speed", "hold_pitch", "rig_post_mass", "rig_friction", "lift_law"}
@@ -103,7 +106,7 @@ def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
     require(kind in MOTION_KINDS, "motion.kind", kind, f"one of {list(MOTION_KINDS)}")
     num = lambda key, **kw: finite_number(m, key, "motion", **kw)
     theta = math.radians(num("theta_deg", default=0.0, lo=-30.0, hi=30.0, lo_open=False, hi_open=False))
-    xd = num("xG_dot", default=0.0, lo=0.0, lo_open=False, hi=150.0)
+    xd = num("xG_dot", default=0.0, lo=0.0, lo_open=False, hi=MAX_SPEED)
     zd = num("zG_dot", default=0.0, lo=-50.0, hi=50.0)
     zdd = num("zG_ddot", default=0.0, lo=-50.0, hi=50.0)
     h0 = num("h0", default=0.0, lo=-100.0, hi=1000.0)
@@ -156,18 +159,9 @@ def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
 
 def _motion_table(path: Path) -> dict:
     from scipy.interpolate import CubicSpline
-    from ..geometry import path_exists
-    require(path_exists(path) and path.is_file(), "motion.file", str(path), "an existing CSV file")
-    try:
-        data = np.genfromtxt(path, delimiter=",", names=True, comments="#")
-    except ValueError as e:
-        raise DefinitionError(f"motion.file = {str(path)!r}: must be a CSV table ({e})") from None
     cols = ("time_s", "xG_dot_mps", "zG_m", "theta_deg")
-    names = data.dtype.names or ()
-    require(all(c in names for c in cols), "motion.file", str(path), f"a CSV with the columns {list(cols)}")
-    t = np.atleast_1d(data["time_s"])
-    require(t.size >= 4 and bool(np.all(np.isfinite([data[c] for c in cols]))), "motion.file", str(path),
-            "at least 4 rows of finite numbers")
+    data = read_csv_table(path, "motion.file", cols, min_rows=4)
+    t = data["time_s"]
     require(abs(t[0]) < 1e-12 and bool(np.all(np.diff(t) > 0)), "motion.file time_s", t[:5].tolist(),
             "starting at 0 and strictly increasing")
     xd = CubicSpline(t, data["xG_dot_mps"])
@@ -288,6 +282,12 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
         t, y = marcher.t, marcher.y.copy()
         model.record_row(t, y, rec[0])      # (the outputs at t, accelerations solved)
         qdd = rec[0][1 + 2 * lay.n: 1 + 3 * lay.n].copy()
+        if abs(y[lay.index("xG_dot")]) > MAX_SPEED:      # (thrust beyond a ditching's): outside the model
+            err = SimulationInvalid(f"run stopped at t = {t:.4f} s: forward speed {y[lay.index('xG_dot')]:.4g} m/s "
+                                    f"beyond a ditching's {MAX_SPEED:g} m/s (motion.thrust = {motion.thrust:g} N)")
+            err.record = DitchingRecord(cols, np.array(rows), stopped=str(err))   # (up to the last good point)
+            err.t = t
+            raise err
         rows.append(np.concatenate([rec[0], _derived_row(model, t, y, qdd, edges)]))
         if motion.kind == "free" and y[lay.index("xG_dot")] <= motion.stop_speed:
             stopped = f"forward speed fell to {motion.stop_speed:g} m/s"

@@ -41,6 +41,8 @@ from ..dynamics.layout import N_ST, S_BC
 from ..hydro.sections import SECTION_LAWS, section_law
 from ..options import ModelOptions, OPTIONS
 
+MIN_SIZE, MAX_SIZE = 1e-3, 1e3   # m: the radius or half-beam of a section, from a model's to a ship's
+MIN_VELOCITY = 1e-3              # m/s: the slowest entry (the slamming coefficient divides by V^2)
 SHAPE_LAWS = {"circle": ("circle", "korobkin"), "wedge": ("wedge",)}
 ALLOWED = {
     "scenario": {"kind", "title", "description"},
@@ -105,13 +107,13 @@ def section_drop_from_dict(raw: dict) -> SectionDrop:
     st = np.zeros((N_ST, 1))
     deadrise = 0.0
     if shape == "circle":
-        R = finite_number(s, "radius", "section", lo=0.0)
+        R = finite_number(s, "radius", "section", lo=MIN_SIZE, hi=MAX_SIZE, lo_open=False, hi_open=False)
         stations = {"radius": np.array([R]), "half_beam": np.array([R]), "x": np.zeros(1)}
         st[S_BC] = R
         size = R
     else:
         deadrise = math.radians(finite_number(s, "deadrise_deg", "section", lo=0.0, hi=60.0))
-        B = finite_number(s, "beam", "section", lo=0.0)
+        B = finite_number(s, "beam", "section", lo=2 * MIN_SIZE, hi=2 * MAX_SIZE, lo_open=False, hi_open=False)
         stations = {"beta": np.array([deadrise]), "half_beam": np.array([B / 2]), "x": np.zeros(1)}
         st[S_BC] = B / 2
         size = B / 2
@@ -120,9 +122,10 @@ def section_drop_from_dict(raw: dict) -> SectionDrop:
     d = raw.get("drop", {})
     mode = d.get("mode")
     require(mode in ("constant_velocity", "free_fall"), "drop.mode", mode, "one of ['constant_velocity', 'free_fall']")
-    V = finite_number(d, "velocity", "drop", lo=0.0, hi=1000.0)
+    # (the slamming coefficient F / (rho V^2 R) divides by V^2: a speed of at least 1 mm/s)
+    V = finite_number(d, "velocity", "drop", lo=MIN_VELOCITY, hi=1000.0, lo_open=False)
     # the mass: needed for a free fall; at constant velocity it only turns the force into a deceleration
-    mpl = finite_number(d, "mass_per_length", "drop", lo=0.0) if (mode == "free_fall" or "mass_per_length" in d) \
+    mpl = finite_number(d, "mass_per_length", "drop", lo=0.0, hi=1e9) if (mode == "free_fall" or "mass_per_length" in d) \
         else None
     grav = d.get("gravity", True)
     require(isinstance(grav, bool), "drop.gravity", grav, "true or false")
@@ -147,8 +150,12 @@ def force(d: SectionDrop, h: float, V: float, Vdot: float) -> float:
 
 def simulate(d: SectionDrop) -> dict:
     """The drop's time history (arrays: time, penetration, velocity, force, deceleration, m_a,
-    the momentum (M + m_a) V of a free fall)."""
-    t = np.arange(0.0, d.duration + 0.5 * d.dt, d.dt)
+    the momentum (M + m_a) V of a free fall; ``ended``: why a free fall ended before its duration,
+    '' if it did not).  The output instants are k dt up to the duration (the last one at most a
+    rounding error past it, and the integration span ends there)."""
+    n = int(math.floor(d.duration / d.dt * (1.0 + 1e-12)))
+    t = d.dt * np.arange(n + 1)
+    ended = ""
     if d.mode == "constant_velocity":
         h = d.velocity * t
         V = np.full_like(t, d.velocity)
@@ -167,9 +174,16 @@ def simulate(d: SectionDrop) -> dict:
             return y[0] - (2.0 * d.size if d.shape == "circle" else 4.0 * d.size * math.tan(d.deadrise))
         submerged.terminal = True
 
-        sol = solve_ivp(rhs, (0.0, d.duration), [0.0, d.velocity], method="DOP853", t_eval=t, rtol=1e-11,
-                        atol=1e-13, events=submerged)
+        def at_rest(_, y):          # stop when the section stops sinking: its water entry is over
+            return y[1]
+        at_rest.terminal, at_rest.direction = True, -1
+
+        sol = solve_ivp(rhs, (0.0, float(t[-1])), [0.0, d.velocity], method="DOP853", t_eval=t, rtol=1e-11,
+                        atol=1e-13, events=[submerged, at_rest])
         require(sol.success, "drop", d.mode, f"a motion the integrator can follow ({sol.message})")
+        if sol.status == 1:
+            which = "fully submerged" if sol.t_events[0].size else "at rest (V = 0: the water entry is over)"
+            ended = f"the section is {which} at t = {float(np.concatenate(sol.t_events)[0]):.6g} s"
         t = sol.t
         h, V = sol.y
         Vdot = np.array([rhs(0.0, [a, b])[1] for a, b in zip(h, V)])
@@ -185,4 +199,5 @@ def simulate(d: SectionDrop) -> dict:
         out["slamming_coefficient"] = f / (d.rho * V * V * d.size)
     if d.mass_per_length is not None and d.mode == "free_fall":
         out["momentum_N_s_per_m"] = (d.mass_per_length + ma) * V
+    out["ended"] = ended
     return out

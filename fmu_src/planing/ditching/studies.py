@@ -54,6 +54,7 @@ def study_section_drop(sc, out: Path) -> dict:
     r = S.simulate(d)
     units = {"penetration_m": "m", "velocity_mps": "m/s", "force_N_per_m": "N/m", "added_mass_kg_per_m": "kg/m",
              "deceleration_g": "g", "slamming_coefficient": "1", "momentum_N_s_per_m": "N s/m"}
+    ended = r.pop("ended")
     ds = xr.Dataset({k: ("time_s", v, {"units": units[k]}) for k, v in r.items() if k != "time_s"},
                     coords={"time_s": ("time_s", r["time_s"], {"units": "s"})})
     ds.attrs.update({"shape": d.shape, "law": d.law_name, "drop_mode": d.mode, "water_density": d.rho})  # (not "mode": scipy's netCDF writer keeps global attributes on its file object)
@@ -64,7 +65,7 @@ def study_section_drop(sc, out: Path) -> dict:
     s = {"kind": "section_drop", "shape": d.shape, "law": d.law_name, "mode": d.mode, "water_density": d.rho,
          "peak_force_N_per_m": float(np.max(r["force_N_per_m"])),
          "peak_force_time_s": float(r["time_s"][int(np.argmax(r["force_N_per_m"]))]),
-         "final_penetration_m": float(r["penetration_m"][-1])}
+         "final_penetration_m": float(r["penetration_m"][-1]), "ended_early": ended or None}
     if d.mode == "free_fall":
         s["peak_deceleration_g"] = float(np.max(r["deceleration_g"]))
     elif d.mass_per_length:

@@ -12,13 +12,12 @@ from __future__ import annotations
 
 import math
 
-import csv
 from pathlib import Path
 
 import numpy as np
 from scipy.interpolate import CubicSpline, make_smoothing_spline
 
-from ..checks import DefinitionError
+from ..checks import DefinitionError, read_csv_table
 from ..constants import PITCH_LIMIT
 from ..dynamics.layout import HEAVE_PITCH_LAYOUT as LAYOUT
 from .base import PlaningSlave
@@ -34,23 +33,10 @@ KINDS = {"steady", "constant_velocity", "constant_acceleration", "table"}
 
 def read_motion_table(path: Path) -> dict[str, np.ndarray]:
     """Read a motion CSV (header: time, zG, theta[, xG_dot]); lines starting with # are comments."""
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(line for line in f if not line.lstrip().startswith("#")))
-    if not rows:
-        raise DefinitionError(f"table_file {str(path)!r}: no rows")
-    cols = {}
-    for key in ("time", "zG", "theta", "xG_dot"):
-        if key in rows[0]:
-            try:
-                cols[key] = np.array([float(r[key]) for r in rows])
-            except ValueError as e:
-                raise DefinitionError(f"table_file {str(path)!r}: column {key}: {e}") from None
-    for key in ("time", "zG", "theta"):
-        if key not in cols:
-            raise DefinitionError(f"table_file {str(path)!r}: column {key!r} missing (need time, zG, theta)")
+    cols = read_csv_table(path, "table_file", ("time", "zG", "theta"), optional=("xG_dot",), min_rows=4)
     t = cols["time"]
-    if t.size < 4 or not np.all(np.diff(t) > 0) or not all(np.all(np.isfinite(c)) for c in cols.values()):
-        raise DefinitionError(f"table_file {str(path)!r}: time must be >= 4 strictly increasing finite values")
+    if not np.all(np.diff(t) > 0):
+        raise DefinitionError(f"table_file {str(path)!r}: time must be strictly increasing")
     return cols
 
 
