@@ -97,6 +97,9 @@ BAD_SCENARIOS = [
     ({"model": {"speed": "x"}}, "model.speed = 'x': must be a number"),
     ({"model": {"heel_deg": 40.0}}, "model.heel_deg = 40.0"),
     ({"model": {"dofs": ["heave", "yaw"]}}, "model.dofs = ['heave', 'yaw']"),
+    # a wave whose response is lost in round-off (its RAO came out exactly 0)
+    ({"sea": {"height_over_beam": 1e-200}}, "sea.height_over_beam = 1e-200: must be a height of at least 0.001 of"),
+    ({"sea": {"height": 1e-9, "height_over_beam": None}}, "sea.height = 1e-09: must be a height of at least 0.001"),
 ]
 
 
@@ -213,9 +216,41 @@ def test_bad_scenarios_are_refused_naming_the_field(tmp_path, extra, text):
     d = {"scenario": {"kind": "regular", "hull": "FridsmaB"}, "model": {"ns": 40},
          "sea": {"kind": "regular", "height_over_beam": 0.1, "wavelength_over_length": 3.0}}
     for k, v in extra.items():
-        d[k] = dict(d.get(k, {}), **v)
+        d[k] = {kk: vv for kk, vv in dict(d.get(k, {}), **v).items() if vv is not None}
     with pytest.raises(DefinitionError, match=_pattern(text)):
         run_scenario(scenario_from_dict(d), tmp_path)
+
+
+# (kind, a table it never reads): refused by name (each ran silently without it)
+UNREAD_TABLES = [("regular", "verify"), ("regular", "rao"), ("regular", "calm"), ("regular", "cosim"),
+                 ("irregular", "calm"), ("rao", "run"), ("rao", "verify"), ("calm_sweep", "sea"), ("calm_sweep", "run"),
+                 ("run", "rao"), ("verify", "run"), ("verify", "rao")]
+
+
+@pytest.mark.parametrize("kind, table", UNREAD_TABLES)
+def test_a_table_its_kind_never_reads_is_refused_by_name(kind, table):
+    from planing.checks import DefinitionError
+    from planing.scenario import scenario_from_dict
+    d = {"scenario": {"kind": kind, "hull": "FridsmaB"}, "model": {"ns": 40}}
+    if kind in ("regular", "run", "verify"):
+        d["sea"] = {"kind": "regular", "height_over_beam": 0.1, "wavelength_over_length": 3.0}
+    if kind == "irregular":
+        d["sea"] = {"kind": "zarnick10", "h13_over_beam": 0.2}
+    d[table] = {"kind": "regular"} if table == "sea" else {"step": 0.01} if table == "cosim" else {}
+    with pytest.raises(DefinitionError, match=re.escape(f"[{table}] = 'a table': must be absent from a kind = {kind!r} "
+                                                        "scenario (it reads [scenario], [model]")):
+        scenario_from_dict(d)
+
+
+def test_an_rao_refuses_a_sea_key_other_than_the_heading():
+    from planing.checks import DefinitionError
+    from planing.scenario import scenario_from_dict
+    d = {"scenario": {"kind": "rao", "hull": "FridsmaB"}, "model": {"ns": 40}, "sea": {"heading_deg": 0.0}}
+    scenario_from_dict(d)
+    d["sea"]["height_over_beam"] = 0.2
+    with pytest.raises(DefinitionError, match=re.escape("sea.height_over_beam = 0.2: must be absent from a kind = "
+                                                        "'rao' scenario: its waves are the [rao] table's")):
+        scenario_from_dict(d)
 
 
 def test_bad_files_are_refused_naming_them(tmp_path):

@@ -138,6 +138,12 @@ BAD_DITCHING = [
     ({"model": {"speed": 3.0}}, "model.speed"),
     ({"model": {"water_entry": "newton"}}, "model.water_entry"),
     ({"scenario": {"kind": "ditching", "hull": "FridsmaB"}}, "scenario.hull"),
+    # durations too short for one step, or for the fall to the water
+    ({"motion": {"kind": "rig", "h0": 0.5, "duration": 1e-9}}, "motion.duration = 1e-09: must be >= model.record_dt"),
+    ({"motion": {"kind": "rig", "h0": 999.0, "duration": 0.45}},
+     "motion.duration = 0.45: must be longer than the fall to the water, at least 14."),
+    ({"motion": {"kind": "free", "xG_dot": 60.0, "zG_dot": 1.0, "h0": 50.0, "hold_pitch": True, "duration": 1.0}},
+     "motion.duration = 1.0: must be longer than the fall to the water"),
 ]
 
 

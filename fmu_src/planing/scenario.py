@@ -149,7 +149,27 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
                 f"given in the body file {hull.source_file or hull.name} for a run with roll")
     require(rdt >= dt * (1 - 1e-9) and rdt <= 1.0, "model.record_dt", rdt, f"in [dt = {dt:g} s, 1 s]")
     _check_study_tables(d, kind)
+    _check_tables_read(d, kind)
     return Scenario(d, path, kind, hull, ns, dt, integ, tol, rdt, U, opts, "ramp_time" in m, dofs)
+
+
+# the tables each kind of a hull's scenario reads: any other would run silently without being applied
+READS = {"rao": ("scenario", "model", "rao", "sea"), "calm_sweep": ("scenario", "model", "calm"),
+         "regular": ("scenario", "model", "sea", "run"), "irregular": ("scenario", "model", "sea", "run"),
+         "run": ("scenario", "model", "sea", "run"), "verify": ("scenario", "model", "sea", "verify")}
+
+
+def _check_tables_read(d: dict, kind: str):
+    """Refuse, by name, a table the kind never reads (a [verify] in a regular run, a [run] in an
+    RAO) and, in an RAO, a [sea] key other than the heading (the RAO's waves are its [rao]'s)."""
+    reads = READS[kind]
+    for t in d:
+        require(t in reads, f"[{t}]", "a table", f"absent from a kind = {kind!r} scenario (it reads "
+                + ", ".join(f"[{r}]" for r in reads) + ")")
+    if kind == "rao":
+        for k in d.get("sea", {}):
+            require(k == "heading_deg", f"sea.{k}", d["sea"][k], "absent from a kind = 'rao' scenario: its waves are "
+                    "the [rao] table's (height, wavelengths_over_length); [sea] gives only heading_deg")
 
 
 def _ditching_scenario(d, path, hull, m, num, rdt, kind="ditching"):
@@ -170,6 +190,8 @@ def _ditching_scenario(d, path, hull, m, num, rdt, kind="ditching"):
     dt = num["dt"]
     require(rdt >= dt * (1 - 1e-9) and rdt <= 1.0, "model.record_dt", rdt, f"in [dt = {dt:g} s, 1 s]")
     require(motion.duration / rdt <= 1e6, "model.record_dt", rdt, f">= motion.duration / 1e6 s")
+    require(motion.duration >= rdt * (1 - 1e-9), "motion.duration", motion.duration,
+            f">= model.record_dt = {rdt:g} s (at least one step and one record after the start)")
     if kind == "verify":       # a fuselage's verification: a free or rig motion, no sea
         require(motion.is_free, "motion.kind", motion.kind, "'free' or 'rig' for a verification study (a prescribed "
                 "motion integrates nothing)")

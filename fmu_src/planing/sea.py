@@ -241,6 +241,21 @@ def sea_from_dict(d: dict, *, speed: float, length: float, beam: float, g: float
 
 
 MAX_STEEPNESS = 0.142   # the limiting steepness of a deep-water wave (Michell 1893)
+# the lowest wave height (or significant height) over the beam of a scenario's sea: far below
+# Fridsma's lowest (H/B 0.056), and its response (heave ~ 1e-5 B) stands well above the march's
+# round-off; a wave of 1e-200 m had a "response" of exactly 0 (an RAO of 0)
+MIN_HEIGHT_OVER_BEAM = 1e-3
+
+
+def checked_height(d: dict, table: str, key_m: str, key_b: str, default_b: float, beam: float) -> float:
+    """The wave height (m) a table gives in metres (``key_m``) or over the beam (``key_b``),
+    refused naming the key given when it is below MIN_HEIGHT_OVER_BEAM of the beam."""
+    key = key_m if key_m in d else key_b
+    H = float(d[key_m]) if key_m in d else float(d.get(key_b, default_b)) * beam
+    require(H >= MIN_HEIGHT_OVER_BEAM * beam * (1 - 1e-12), f"{table}.{key}", d.get(key, default_b),
+            f"a height of at least {MIN_HEIGHT_OVER_BEAM:g} of the beam ({MIN_HEIGHT_OVER_BEAM * beam:.3g} m): a "
+            "smaller wave's response is lost in the march's round-off")
+    return H
 
 # [sea] numbers: key -> (lo, hi, lo_open, hi_open)
 _SEA_NUMBERS = {
@@ -266,7 +281,7 @@ def _calm_sea(d, head, length, beam, g):
 
 
 def _regular_sea(d, head, length, beam, g):
-    H = float(d["height"]) if "height" in d else float(d.get("height_over_beam", 0.111)) * beam
+    H = checked_height(d, "sea", "height", "height_over_beam", 0.111, beam)
     lam = float(d["wavelength"]) if "wavelength" in d else float(d.get("wavelength_over_length", 3.0)) * length
     # a deep-water wave breaks beyond H/lambda = 0.142 (Michell 1893): no wave of that steepness exists
     require(H / lam <= MAX_STEEPNESS, "sea.height" if "height" in d else "sea.height_over_beam",
@@ -277,7 +292,7 @@ def _regular_sea(d, head, length, beam, g):
 
 
 def _significant_height(d, beam):
-    return float(d["significant_height"]) if "significant_height" in d else float(d.get("h13_over_beam", 0.444)) * beam
+    return checked_height(d, "sea", "significant_height", "h13_over_beam", 0.444, beam)
 
 
 def _zarnick_sea(d, head, length, beam, g):

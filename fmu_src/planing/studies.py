@@ -22,6 +22,7 @@ from .analysis.statistics import (all_positive_maxima, impact_statistics, impact
                                   peak_encounter_period)
 from .constants import speed_from_v_over_sqrtL, v_over_sqrtL
 from .scenario import Scenario
+from .sea import checked_height
 from .dynamics.model import SimulationInvalid
 from .simulate import deck_wetting_summary, run, running_attitude, write_dataset
 
@@ -50,7 +51,7 @@ def study_rao(sc: Scenario, out: Path) -> dict:
 
     r = sc.table("rao")
     lam = [float(x) for x in r.get("wavelengths_over_length", [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0])]
-    H = float(r["height"]) if "height" in r else float(r.get("height_over_beam", 0.111)) * sc.hull.beam
+    H = checked_height(r, "rao", "height", "height_over_beam", 0.111, sc.hull.beam)
     periods, settle = int(r.get("periods", 20)), int(r.get("settle_periods", 5))
     headings = [float(x) for x in r.get("headings_deg", [float(sc.table("sea").get("heading_deg", 0.0))])]
     calm = sc.model()

@@ -228,11 +228,23 @@ class DitchingRecord:
 
 
 def _check_start(model: Model, motion: Motion, y0):
+    """Refuse a start fully under water, and a free or rig run (pitch held) that cannot reach the
+    water within its duration: before the first contact no force but gravity pulls it down (lift,
+    rig friction and a nose-up thrust only slow it), so the fall of the vertical gap between the
+    lowest keel point and the water takes at least t = (sqrt(v0^2 + 2 g gap) - v0) / g."""
     model.derivatives(0.0, y0)
     from ..dynamics import eom
     if eom.fully_submerged(model.m):
         raise DefinitionError(f"motion.h0 = {motion.h0!r}: the fuselage starts fully submerged (every section under "
                               "water); start with the CG higher")
+    gap = -float(np.max(model.wk[K_H])) * math.cos(float(y0[2]))   # (h is normal to the keel: vertical gap)
+    if motion.is_free and (motion.kind == "rig" or motion.hold_pitch) and gap > 0.0:
+        g, v0 = model.hull.water.gravity, float(y0[4])
+        t_min = (math.sqrt(max(v0 * v0 + 2.0 * g * gap, 0.0)) - v0) / g if (v0 > 0 or g > 0) else math.inf
+        if not t_min < motion.duration:
+            raise DefinitionError(f"motion.duration = {motion.duration!r}: must be longer than the fall to the water, "
+                                  f"at least {t_min:.4g} s from motion.h0 = {motion.h0:g} m (the lowest keel point "
+                                  f"{gap:.4g} m above the water): the fuselage would not touch it")
 
 
 def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, method: str = "rk4") -> DitchingRecord:

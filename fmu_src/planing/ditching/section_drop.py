@@ -125,7 +125,7 @@ def section_drop_from_dict(raw: dict) -> SectionDrop:
     # (the slamming coefficient F / (rho V^2 R) divides by V^2: a speed of at least 1 mm/s)
     V = finite_number(d, "velocity", "drop", lo=MIN_VELOCITY, hi=1000.0, lo_open=False)
     # the mass: needed for a free fall; at constant velocity it only turns the force into a deceleration
-    mpl = finite_number(d, "mass_per_length", "drop", lo=0.0, hi=1e9) if (mode == "free_fall" or "mass_per_length" in d) \
+    mpl = finite_number(d, "mass_per_length", "drop", lo=1e-3, hi=1e9, lo_open=False) if (mode == "free_fall" or "mass_per_length" in d) \
         else None
     grav = d.get("gravity", True)
     require(isinstance(grav, bool), "drop.gravity", grav, "true or false")
