@@ -260,3 +260,74 @@ def test_a_ctrl_c_inside_a_step_reaches_the_host_and_is_not_a_failed_step(fmus):
         sl.s.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01)
     assert _logged(sl, "doStep interrupted (SIGINT)")
     sl.free()
+
+
+# (FMU, parameter, a value no run can have): refused by the call that sets it (fmi2Error)
+BAD_PARAMETERS = [("RigidAircraft", "mass", 1e-300), ("RigidAircraft", "mass", 1e300), ("RigidAircraft", "iyy", 1e-300),
+                  ("RigidAircraft", "lift", 1e300), ("RigidAircraft", "thrust", 1e300), ("RigidAircraft", "h0", 1e300),
+                  ("RigidAircraft", "xG_dot0", 1e300), ("RigidAircraft", "zG_dot0", -1e300),
+                  ("RegularWave", "probe_x", 1e300), ("IrregularSea", "peak_period", 1e-300),
+                  ("PrescribedMotion", "zG_ddot0", 1e300), ("PrescribedMotion", "zG_dot0", 1e300),
+                  ("PrescribedMotion", "zG0", -1e300), ("PrescribedMotion", "xG_dot", 1e300)]
+
+
+@pytest.mark.parametrize("name, param, value", BAD_PARAMETERS, ids=[f"{n}.{p}={v:g}" for n, p, v in BAD_PARAMETERS])
+def test_parameters_no_run_can_have_are_refused_when_set(fmus, name, param, value):
+    sl = Slave(fmus[name], "p")
+    assert _error(lambda: sl.set(param, value))
+    assert _logged(sl, f"{param} = {value!r} refused")
+    sl.free()
+
+
+def test_a_regular_wave_steeper_than_michells_limit_is_refused_at_initialisation(fmus):
+    """A 1e-300 m long wave of 2.5 cm (the generator's default height) cannot exist (H/lambda > 0.142)."""
+    sl = Slave(fmus["RegularWave"], "steep", wavelength=1e-300)
+    assert _error(lambda: sl.init())
+    assert _logged(sl, "Michell's limit")
+    sl.s.fmi2FreeInstance(sl.s.component)
+
+
+def test_a_serialised_state_of_another_fmu_is_refused(fmus, wave_b):
+    """FridsmaA's state set into FridsmaB (the same variables, another hull): refused, not stepped."""
+    a = Slave(fmus["FridsmaA"], "a", ramp_time=1.0)
+    b = Slave(fmus["FridsmaB"], "b", ramp_time=1.0)
+    for x in (a, b):
+        set_wave(x, wave_b)
+        x.init()
+        x.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    z = b.get("zG")
+    state = b.s.deSerializeFMUstate(a.s.serializeFMUstate(a.s.getFMUstate()))
+    assert _error(lambda: b.s.setFMUstate(state))
+    assert _logged(b, "a serialised state of the FMU 'FridsmaA', not of this FMU 'FridsmaB'") and b.get("zG") == z
+    a.free()
+    b.free()
+
+
+def test_a_time_beyond_a_billion_seconds_is_refused(fmus):
+    """A wave phase omega t at t = 1e300 s has no digits left: the start and the steps stay within 1e9 s."""
+    sl = Slave(fmus["RegularWave"], "t")
+    assert _error(lambda: sl.s.setupExperiment(startTime=1e300))
+    sl.init()
+    assert _error(lambda: sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=2e9))
+    assert _logged(sl, "within +-1e+09 s")
+    sl.free()
+
+
+def test_a_force_beyond_a_ditchings_is_a_discarded_step_at_the_last_good_point(fmus):
+    """1e12 N forward on the Fuselage23 (free, 30 m/s): the step that would pass 150 m/s is
+    discarded and the outputs stay at the last good point; the same for the RigidAircraft under a
+    lift of 1e9 N on 1 kg."""
+    sl = Slave(fmus["Fuselage23"], "f", mode="free", h0=1.0, xG_dot0=30.0, zG_dot0=1.0, theta0=0.1, held="pitch")
+    sl.init()
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    u = sl.get("xG_dot")
+    sl.set("Fx_ext", 1e12)
+    assert _step_discarded(sl, 0.01, 0.01)
+    assert _logged(sl, "beyond the model's 150 m/s") and sl.get("xG_dot") == u
+    sl.free()
+    ra = Slave(fmus["RigidAircraft"], "r", mass=1.0, iyy=1.0, lift=1e9, h0=2.0, xG_dot0=50.0)
+    ra.init()
+    h = ra.get("h")
+    assert _step_discarded(ra, 0.0, 0.01)
+    assert _logged(ra, "beyond a ditching's 150 m/s") and ra.get("h") == h
+    ra.free()

@@ -11,6 +11,10 @@ FOOT = 0.3048                 # m
 # 0.6 rad = 34.4 deg.
 PITCH_LIMIT = 0.6
 
+# The fastest forward speed of a ditching (m/s): a touchdown at up to ~290 kn; the seed's cases run at
+# 10-65 m/s.  A free run that goes faster (a thrust or force beyond a ditching's) stops there.
+DITCHING_MAX_SPEED = 150.0
+
 
 def speed_from_v_over_sqrtL(v: float, length: float) -> float:
     """Froude-type speed coefficient V/sqrt(L) in knot/ft^0.5 (length in m) -> speed in m/s."""

@@ -73,6 +73,12 @@ def regular_wave(height: float, *, wavelength: float | None = None, omega: float
         require(omega is not None and math.isfinite(omega) and omega > 0, "wave.omega", omega, "> 0 rad/s")
         om = float(omega)
         k = om * om / g
+    # a deep-water wave breaks beyond H/lambda = 0.142 (Michell 1893): no wave of that steepness exists
+    require(height * k / (2 * math.pi) <= MAX_STEEPNESS, "wave.height", height,
+            f"a wave of steepness H/lambda <= {MAX_STEEPNESS} (Michell's limit; here lambda = {2 * math.pi / k:.4g} m)")
+    require(math.isfinite(phase) and abs(phase) <= 1e6, "wave.phase", phase, "a finite phase within [-1e6, 1e6] rad")
+    require(math.isfinite(heading) and abs(heading) <= 2 * math.pi, "wave.heading", heading,
+            "a finite heading within [-2 pi, 2 pi] rad")
     return WaveComponents([0.5 * height], [om], [k], [phase], [heading])
 
 
@@ -257,12 +263,14 @@ def checked_height(d: dict, table: str, key_m: str, key_b: str, default_b: float
             "smaller wave's response is lost in the march's round-off")
     return H
 
+# s: a spectrum's peak period, from a towing tank's shortest waves (0.1 s: 1.6 cm) to swell
+PEAK_PERIOD = (0.1, 100.0)
 # [sea] numbers: key -> (lo, hi, lo_open, hi_open)
 _SEA_NUMBERS = {
     "height": (0.0, 100.0, True, False), "height_over_beam": (0.0, 100.0, True, False),
     "wavelength": (0.0, 1e5, True, False), "wavelength_over_length": (0.0, 1e4, True, False),
     "significant_height": (0.0, 100.0, True, False), "h13_over_beam": (0.0, 100.0, True, False),
-    "peak_period": (0.0, 100.0, True, False), "phase_deg": (-360.0, 360.0, False, False),
+    "peak_period": (*PEAK_PERIOD, False, False), "phase_deg": (-360.0, 360.0, False, False),
     "heading_deg": (-180.0, 180.0, False, False),
     # JONSWAP peak enhancement: 1 (Pierson-Moskowitz) to 7 in the literature (DNV-RP-C205 3.5.5); 10 allowed
     "gamma": (1.0, 10.0, False, False), "perturbation": (0.0, 1.0, False, True),

@@ -38,6 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from ..checks import DefinitionError, finite_number, read_csv_table, require
+from ..constants import DITCHING_MAX_SPEED
 from ..dynamics.layout import K_H, SURGE_HEAVE_PITCH
 from ..dynamics.model import Marcher, Model, SimulationInvalid, failure_reason
 from ..dynamics import integrators as I
@@ -46,9 +47,7 @@ from ..options import ModelOptions
 from ..sea import WaveComponents
 
 N_SEGMENTS = 9
-# m/s: the fastest forward speed of a ditching (a touchdown at up to ~290 kn; the seed's cases run
-# at 10-65 m/s); a free run that goes faster (a thrust beyond a ditching's) stops there
-MAX_SPEED = 150.0
+MAX_SPEED = DITCHING_MAX_SPEED      # m/s (planing.constants)
 MOTION_KINDS = ("steady", "constant_drop", "accelerated_drop", "accelerated_drop_forward", "table", "free", "rig")
 MOTION_KEYS = {"kind", "theta_deg", "xG_dot", "zG_dot", "zG_ddot", "h0", "duration", "file", "lift_fraction",
                "thrust", "stop_speed", "hold_pitch", "rig_post_mass", "rig_friction", "lift_law"}

@@ -351,6 +351,10 @@ class Marcher:
         self.hist, self.nhist, self.counter = I.new_integrator_state(self.y.size)
         self._y_prev = np.zeros_like(self.y)
         model.m.o[O_DECK_STEPS:O_DECK_WET + 1] = 0.0     # a new run: no deck wetting yet
+        # a body free in surge: the fastest forward speed its model serves (advance stops beyond it;
+        # a fuselage sets a ditching's, planing.ditching.fuselage.MAX_SPEED)
+        self.max_forward_speed = math.inf
+        self._i_speed = model.layout.index("xG_dot") if model.layout.has_surge else -1
 
     def deck_wetting(self) -> dict:
         """The deck wettings of this run so far: count of separate wettings, steps wet, first time,
@@ -384,10 +388,14 @@ class Marcher:
             self.nhist[0] = 0
             status, _, code = I.march(self.model.m, self.code, t0 + n * self.dt, self.y, rem, 1, self.tol, 1, row2d,
                                       self.hist, self.nhist, self.counter, False)
-        if status != I.OK:
+        why = failure_reason(status, code) if status != I.OK else ""
+        if not why and self._i_speed >= 0 and abs(self.y[self._i_speed]) > self.max_forward_speed:
+            why = (f"forward speed {self.y[self._i_speed]:.4g} m/s beyond the model's {self.max_forward_speed:g} m/s "
+                   "(a thrust or external force beyond a ditching's)")
+        if why:
             self.y[:] = self._y_prev
             self.nhist[0] = 0
-            return failure_reason(status, code)
+            return why
         self.t = t0 + step
         return ""
 

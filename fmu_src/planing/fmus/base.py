@@ -245,8 +245,8 @@ class PlaningSlave(Fmi2Slave):
             now = getattr(self, a)
             setattr(self, a, np.array(state[a], dtype=float) if isinstance(now, np.ndarray) else copy.deepcopy(state[a]))
 
-    @staticmethod
-    def _fmu_state_to_bytes(state):
+    def _fmu_state_to_bytes(self, state):
+        """The state as JSON, marked with this FMU's model identifier (``__fmu__``)."""
         import json
         import numpy as np
 
@@ -256,12 +256,20 @@ class PlaningSlave(Fmi2Slave):
             if isinstance(v, dict):
                 return {k: plain(x) for k, x in v.items()}
             return v
-        return json.dumps(plain(state)).encode()
+        return json.dumps(dict(plain(state), __fmu__=type(self).__name__)).encode()
 
-    @staticmethod
-    def _fmu_state_from_bytes(data):
+    def _fmu_state_from_bytes(self, data):
+        """The state of :meth:`_fmu_state_to_bytes`; bytes that are not JSON, or a state another FMU
+        serialised (another model identifier: FridsmaA's state set into FridsmaB), come back marked
+        ``__bad__`` and setting them is refused."""
         import json
         try:
-            return json.loads(bytes(data).decode())
-        except (ValueError, UnicodeDecodeError, TypeError):
+            state = json.loads(bytes(data).decode())
+        except (ValueError, UnicodeDecodeError, TypeError, RecursionError):
             return {"__bad__": "a serialised state that is not this FMU's (not its JSON)"}
+        if not isinstance(state, dict):
+            return {"__bad__": "a serialised state that is not this FMU's (not a JSON object)"}
+        owner = state.pop("__fmu__", None)
+        if owner != type(self).__name__:
+            return {"__bad__": f"a serialised state of the FMU {owner!r}, not of this FMU {type(self).__name__!r}"}
+        return state

@@ -50,6 +50,7 @@ class BodySlave(PlaningSlave):
 
     n_sections = N_SECTIONS
     variables: StateLayout = HEAVE_ROLL_PITCH_LAYOUT
+    MAX_FORWARD_SPEED = math.inf      # a body free in surge: a step beyond this speed is discarded
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -235,6 +236,7 @@ class BodySlave(PlaningSlave):
         self._load_kernel(y0)
         if self.mode == "free":
             self.marcher = Marcher(self.model, y0, t0=self.time, dt=self.dt, method=self.integrator, tol=self.tolerance)
+            self.marcher.max_forward_speed = self.MAX_FORWARD_SPEED
 
     def _load_kernel(self, y0):
         """Load (or, on a machine without the compile cache, compile) the kernel functions this

@@ -40,6 +40,7 @@ class FuselageSlave(BodySlave):
 
     hull_file = "fuselage.toml"          # resource file, set by each fuselage's subclass
     variables = StateLayout(SURGE_HEAVE_PITCH)
+    MAX_FORWARD_SPEED = F.MAX_SPEED      # a ditching's fastest (the native run's limit too)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

@@ -62,11 +62,12 @@ class PrescribedMotionSlave(PlaningSlave):
         self.splines = None
         P = self.param
         P("string", "kind", "kind", choices=KINDS, description="steady | constant_velocity | constant_acceleration | table")
-        P("real", "zG0", "zG0", unit="m", description="initial CG position, z down")
+        # the ranges of a ditching's [motion] (planing.ditching.fuselage): up to 1000 m, 50 m/s, 50 m/s^2
+        P("real", "zG0", "zG0", unit="m", lo=-1000.0, hi=100.0, description="initial CG position, z down")
         P("real", "theta0", "theta0", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT, description="trim")
-        P("real", "zG_dot0", "zG_dot0", unit="m/s", description="initial vertical velocity, + down")
-        P("real", "zG_ddot0", "zG_ddot0", unit="m/s2", description="vertical acceleration, + down")
-        P("real", "xG_dot", "xG_dot", unit="m/s", description="forward speed, required (>= 0 m/s; 0 for a vertical "
+        P("real", "zG_dot0", "zG_dot0", unit="m/s", lo=-50.0, hi=50.0, description="initial vertical velocity, + down")
+        P("real", "zG_ddot0", "zG_ddot0", unit="m/s2", lo=-50.0, hi=50.0, description="vertical acceleration, + down")
+        P("real", "xG_dot", "xG_dot", unit="m/s", lo=SPEED_NOT_SET, hi=200.0, description="forward speed, required (>= 0 m/s; 0 for a vertical "
           "drop): the start value -1 refuses initialisation, so that a wiring that forgets it does not run the "
           "body at rest (kind = table with an xG_dot column: not needed)")
         P("string", "table_file", "table_file", description="CSV: time, zG, theta[, xG_dot] (kind = table)")

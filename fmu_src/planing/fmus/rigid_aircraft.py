@@ -18,7 +18,7 @@ import math
 import numpy as np
 from pythonfmu.enums import Fmi2Status
 
-from ..constants import G_STANDARD, PITCH_LIMIT
+from ..constants import DITCHING_MAX_SPEED, G_STANDARD, PITCH_LIMIT
 from ..cosim.coupling import COUPLINGS, INTERFACE, generalised, interface_problem, interface_solve
 from .base import PlaningSlave
 
@@ -96,15 +96,16 @@ class RigidAircraftSlave(AircraftSideSlave):
         self.qd = np.zeros(3)
         self.qdd = np.zeros(3)
         P = self.param
-        P("real", "mass", "mass", unit="kg", lo=0.0, lo_open=True, description="aircraft mass")
-        P("real", "iyy", "iyy", unit="kg.m2", lo=0.0, lo_open=True, description="pitch inertia about the CG")
-        P("real", "lift", "lift", unit="N", description="aerodynamic lift, up + (constant)")
-        P("real", "thrust", "thrust", unit="N", description="thrust minus drag, forward + (constant)")
+        # the ranges: from a model's (1 kg) to beyond the heaviest aircraft (A380: 5.8e5 kg, 1.1e8 kg m2 in pitch)
+        P("real", "mass", "mass", unit="kg", lo=1.0, hi=1e7, description="aircraft mass")
+        P("real", "iyy", "iyy", unit="kg.m2", lo=1e-3, hi=1e11, description="pitch inertia about the CG")
+        P("real", "lift", "lift", unit="N", lo=-1e9, hi=1e9, description="aerodynamic lift, up + (constant)")
+        P("real", "thrust", "thrust", unit="N", lo=-1e8, hi=1e8, description="thrust minus drag, forward + (constant)")
         P("real", "g", "g", unit="m/s2", lo=0.0, lo_open=True, hi=100.0,
           description="gravity (> 0: the load factor 1 - z_ddot/g needs one)")
-        P("real", "h0", "h0", unit="m", description="CG height above the calm water at the start")
-        P("real", "xG_dot0", "xG_dot0", unit="m/s", lo=0.0, description="forward speed at the start")
-        P("real", "zG_dot0", "zG_dot0", unit="m/s", description="sink rate at the start, + down")
+        P("real", "h0", "h0", unit="m", lo=-100.0, hi=1000.0, description="CG height above the calm water at the start")
+        P("real", "xG_dot0", "xG_dot0", unit="m/s", lo=0.0, hi=DITCHING_MAX_SPEED, description="forward speed at the start")
+        P("real", "zG_dot0", "zG_dot0", unit="m/s", lo=-50.0, hi=50.0, description="sink rate at the start, + down")
         P("real", "theta0", "theta0", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT, description="pitch at the start")
         P("string", "coupling", "coupling", choices=set(COUPLINGS),
           description="added_mass (solve (M + A) q_ddot = Q_other + Q_rest) | explicit (apply the total loads)")
@@ -149,8 +150,12 @@ class RigidAircraftSlave(AircraftSideSlave):
         if not np.all(np.isfinite(qdd)):
             return self.discard(f"t = {current_time:.6g} s: the interface gives non-finite accelerations")
         h = step_size
+        qd = self.qd + qdd * h
+        if math.hypot(qd[0], qd[1]) > DITCHING_MAX_SPEED:     # (a lift or force beyond an aircraft's)
+            return self.discard(f"t = {current_time:.6g} s: the speed would reach {math.hypot(qd[0], qd[1]):.4g} m/s, "
+                                f"beyond a ditching's {DITCHING_MAX_SPEED:g} m/s")
         self.q += self.qd * h + 0.5 * qdd * h * h
-        self.qd += qdd * h
+        self.qd[:] = qd
         self.qdd[:] = qdd
         self._Qw = Qw
         self.time = current_time + h

@@ -12,7 +12,7 @@ import numpy as np
 from ..checks import DefinitionError
 from ..constants import G_STANDARD
 from ..hydro.kinematics import ramp
-from ..sea import SPECTRA, WaveComponents, regular_wave, spectrum_components, zarnick_ten_component
+from ..sea import PEAK_PERIOD, SPECTRA, WaveComponents, regular_wave, spectrum_components, zarnick_ten_component
 from .base import NMAX_WAVES, WAVE_FIELDS, PlaningSlave
 
 
@@ -34,7 +34,7 @@ class WaveSlave(PlaningSlave):
         self.n = 0
 
     def declare_outputs(self):
-        self.param("real", "probe_x", "probe_x", unit="m", description="earth x of the elevation probe")
+        self.param("real", "probe_x", "probe_x", unit="m", lo=-1e6, hi=1e6, description="earth x of the elevation probe")
         self.param("real", "ramp_time", "ramp_time", unit="s", lo=0.0,
                    description="ramp of the probe elevation (give the hull the same ramp_time)")
         self.param("real", "gravity", "gravity", unit="m/s2", lo=0.0, lo_open=True, description="gravity")
@@ -110,7 +110,7 @@ class IrregularSeaSlave(WaveSlave):
                    description="zarnick10 | pierson_moskowitz | bretschneider | ittc | jonswap")
         self.param("real", "significant_height", "significant_height", unit="m", lo=0.0, lo_open=True,
                    description="significant wave height H1/3")
-        self.param("real", "peak_period", "peak_period", unit="s", lo=0.0, lo_open=True,
+        self.param("real", "peak_period", "peak_period", unit="s", lo=PEAK_PERIOD[0], hi=PEAK_PERIOD[1],
                    description="peak period (not used by the PM spectra, which follow from H1/3)")
         self.param("integer", "components", "components", lo=1, hi=NMAX_WAVES, description="number of components")
         self.param("integer", "seed", "seed", lo=0, description="random-phase seed")

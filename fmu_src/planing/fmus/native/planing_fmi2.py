@@ -24,6 +24,7 @@ import traceback
 
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 HAS_LOGS = 8
+MAX_TIME = 1e9            # s (32 years): a simulation time beyond it leaves a wave's phase omega t without digits
 INTERRUPTED = 1 << 40     # the binary hands a KeyboardInterrupt back to the host (PyErr_SetInterrupt)
 STARTED, INITIALISING, STEPPING, TERMINATED = "instantiated", "initialisation mode", "stepping", "terminated"
 _STRUCTS = {"I": {}, "i": {}, "d": {}}   # struct.Struct of n values, per type code and count
@@ -176,9 +177,10 @@ class Instance:
     def setup_experiment(self, tol_defined, tol, start, stop_defined, stop):
         if self.phase != STARTED:
             return self._refuse(ERROR, "fmi2SetupExperiment after initialisation (FMI 2.0: instantiated state only)")
-        if not math.isfinite(start) or (stop_defined and not (math.isfinite(stop) and stop >= start)):
+        if not abs(start) <= MAX_TIME or (stop_defined and not (abs(stop) <= MAX_TIME and stop >= start)):
             return self._refuse(ERROR, "fmi2SetupExperiment: start time %r, stop time %r: the start must be finite "
-                                "and the stop, when defined, finite and not before it" % (start, stop))
+                                "and the stop, when defined, finite and not before it, both within +-%g s"
+                                % (start, stop, MAX_TIME))
         self.time = self.last_good = float(start)
         _, st = self._call("setup_experiment", self.slave.setup_experiment, start, stop if stop_defined else None,
                            tol if tol_defined else None)
@@ -204,9 +206,9 @@ class Instance:
         if self.phase is not STEPPING:
             return self._refuse(ERROR, "fmi2DoStep in the %s state (only after fmi2ExitInitializationMode and before "
                                 "fmi2Terminate)" % self.phase)
-        if not (0.0 < h < math.inf and -math.inf < t < math.inf):
+        if not (0.0 < h < math.inf and abs(t) <= MAX_TIME and abs(t + h) <= MAX_TIME):
             return self._refuse(ERROR, "fmi2DoStep at t = %r with a step of %r: the time must be finite and the step "
-                                "finite and positive" % (t, h))
+                                "finite and positive, both within +-%g s" % (t, h, MAX_TIME))
         last = self.time
         if last is not None and abs(t - last) > 1e-9 * max(1.0, abs(last)):
             return self._refuse(ERROR, "fmi2DoStep at t = %r: the last step ended at %r (FMI 2.0: a step starts where "
