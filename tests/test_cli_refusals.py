@@ -110,7 +110,8 @@ BAD_IRREGULAR_SEAS = [
     ({"gamma": "x"}, "sea.gamma = 'x': must be a number"),
     ({"gamma": 50.0}, "sea.gamma = 50.0: must be <= 10.0"),
     ({"peak_period": "x"}, "sea.peak_period = 'x': must be a number"),
-    ({"peak_period": -1.0}, "sea.peak_period = -1.0: must be > 0.0"),
+    ({"peak_period": -1.0}, "sea.peak_period = -1.0: must be >= 0.1"),
+    ({"peak_period": 1e-300}, "sea.peak_period = 1e-300: must be >= 0.1"),
     ({"significant_height": "x"}, "sea.significant_height = 'x': must be a number"),
     ({"significant_height": 0.0}, "sea.significant_height = 0.0: must be > 0.0"),
     ({"perturbation": 5.0}, "sea.perturbation = 5.0: must be < 1.0"),
@@ -367,6 +368,12 @@ def _output_cases(tmp_path):
     (user / "notes.txt").write_text("mine")
     signals = tmp_path / "run010.csv"
     signals.write_text("t,a\n0,1\n")
+    fmus = tmp_path / "my_fmus"             # a user's own FMU of a project name (not a build of this project)
+    fmus.mkdir()
+    (fmus / "FridsmaB.fmu").write_text("my hand-edited FMU")
+    foreign = tmp_path / "theirs"           # a folder with a summary.json this program did not write
+    foreign.mkdir()
+    (foreign / "summary.json").write_text("{}")
     return [
         (["run", str(named_like_output), "-o", str(tmp_path)], "holds the input 'summary.json'"),
         (["run", str(scen), "-o", str(tmp_path / "afile" / "out")], "a part of the path is a file"),
@@ -376,6 +383,9 @@ def _output_cases(tmp_path):
         (["run", str(scen), "-o", str(user)], "files this program did not write (notes.txt)"),
         (["experiment", str(signals), "--model-mass", "9.3", "-o", str(tmp_path)], "holds the input 'run010.csv'"),
         (["fmu", "build", "-o", str(tmp_path / "afile")], "must be a folder"),
+        (["fmu", "build", "-o", str(user)], "files this program did not write (notes.txt)"),
+        (["fmu", "build", "-o", str(fmus)], "files this program did not write (FridsmaB.fmu)"),
+        (["animate", str(foreign)], "files this program did not write (summary.json)"),
     ]
 
 

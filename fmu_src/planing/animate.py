@@ -75,8 +75,11 @@ def animate(out_dir: Path, path: Path | None = None, frames: int = FRAMES) -> Pa
     """Write OUT_DIR/animation.gif (or ``path``) for the run in OUT_DIR, at most ``frames`` frames;
     returns its path."""
     require(isinstance(frames, int) and 2 <= frames <= 2000, "--frames", frames, "an integer in [2, 2000]")
+    from .outputs import prepare_output
     out_dir = Path(out_dir)
     require((out_dir / "summary.json").is_file(), "OUT_DIR", str(out_dir), "a folder a run wrote (with summary.json)")
+    if path is None:       # (the GIF goes beside the run's files: a folder of this program's, not the user's)
+        prepare_output(out_dir, flag="OUT_DIR")
     s = json.loads((out_dir / "summary.json").read_text())
     kind = s.get("kind")
     path = Path(path) if path else out_dir / "animation.gif"

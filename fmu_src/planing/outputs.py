@@ -18,8 +18,10 @@ from .checks import DefinitionError
 MARKER = ".planing-output"
 
 
-def prepare_output(out: Path | str, inputs=(), flag: str = "-o") -> Path:
-    """Make ``out`` ready for a run whose input files are ``inputs``; returns it."""
+def prepare_output(out: Path | str, inputs=(), flag: str = "-o", ours=None) -> Path:
+    """Make ``out`` ready for a run whose input files are ``inputs``; returns it.  ``ours(path)``
+    (optional) tells a file this program wrote before the marker existed (an FMU of this project
+    in a build folder), which does not count as the user's."""
     out = Path(out)
     shown = f"{flag} {str(out)!r}"
     try:
@@ -44,7 +46,7 @@ def prepare_output(out: Path | str, inputs=(), flag: str = "-o") -> Path:
     marker = out / MARKER
     if not marker.exists():
         try:
-            others = sorted(p.name for p in out.iterdir())
+            others = sorted(p.name for p in out.iterdir() if not (ours and p.is_file() and ours(p)))
         except OSError as e:
             raise DefinitionError(f"{shown}: the folder cannot be read: {_reason(e)}") from None
         if others:

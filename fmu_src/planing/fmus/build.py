@@ -468,16 +468,10 @@ def main(argv=None):
     ap.add_argument("--no-prepare", action="store_true",
                     help="do not compile the kernel now (the FMUs' first initialisation on a machine then does)")
     a = ap.parse_args(argv)
-    out = Path(a.output)
-    if out.exists() and not out.is_dir():
-        from ..checks import DefinitionError
-        raise DefinitionError(f"fmu build -o {str(out)!r}: must be a folder (it names an existing file, which is not "
-                              "overwritten)")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        from ..checks import DefinitionError
-        raise DefinitionError(f"fmu build -o {str(out)!r}: the folder cannot be made: {e.strerror or e}") from None
+    from ..outputs import prepare_output
+    # (a folder of an earlier build holds only FMUs of this project: those are replaced, nothing else is)
+    out = prepare_output(Path(a.output), flag="fmu build -o",
+                         ours=lambda p: p.suffix == ".fmu" and built_from(p) != "elsewhere")
     built = build_all(out, sections=a.sections, only=a.only)
     for p in built:
         print(p)
