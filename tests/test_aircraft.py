@@ -24,8 +24,8 @@ def test_an_unknown_aircraft_is_refused_naming_the_installed_ones(fmus):
 
 def test_the_pitch_hold_in_flight(fmus):
     """Clear of the water (the interface inputs 0) at 60 m/s and 30 m: the elevator holds 9 deg."""
-    sl = Slave(fmus["Aircraft"], "fly", altitude0=30.0, airspeed0=60.0, gamma0=0.0, theta0=math.radians(6.0),
-               theta_hold=math.radians(9.0)).init()
+    sl = Slave(fmus["Aircraft"], "fly", approach="given", altitude0=30.0, airspeed0=60.0, gamma0=0.0,
+               theta0=math.radians(6.0), theta_hold=math.radians(9.0)).init()
     for k in range(500):
         sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
     assert sl.get("motion.theta") == pytest.approx(math.radians(9.0), abs=math.radians(1.0))
@@ -40,7 +40,8 @@ def _ditching(fmus, step, stop, **aircraft):
         "record": ["aircraft.motion.zG", "aircraft.motion.xG_dot", "aircraft.load_factor", "aircraft.thrust",
                    "aircraft.contact_time", "fuselage.F_z", "fuselage.L_wet"],
         "components": [{"name": "aircraft", "fmu": "Aircraft",
-                        "parameters": {"altitude0": 3.0, "airspeed0": 50.0, "gamma0": math.radians(-2.0),
+                        "parameters": {"approach": "given", "altitude0": 3.0, "airspeed0": 50.0,
+                                       "gamma0": math.radians(-2.0),
                                        "theta0": math.radians(8.0), "theta_hold": math.radians(8.0), **aircraft}},
                        {"name": "fuselage", "fmu": "FuselageGlobal5000", "parameters": {"mode": "prescribed", "Ns": 100}}],
         "connections": [{"from": "aircraft", "to": "fuselage", "variables": "motion.*"},
@@ -77,7 +78,7 @@ def test_the_engines_are_cut_off_at_the_first_water_contact(fmus):
 def test_the_aircraft_sides_output_their_start_motion_in_the_initialisation(fmus):
     """Before exitInitializationMode the motion outputs are the start parameters' (a host that
     propagates values in the initialisation, libcosim, hands them to the fuselage)."""
-    a = Slave(fmus["Aircraft"], "init", altitude0=7.0, airspeed0=60.0, gamma0=-0.05, theta0=0.1)
+    a = Slave(fmus["Aircraft"], "init", approach="given", altitude0=7.0, airspeed0=60.0, gamma0=-0.05, theta0=0.1)
     a.s.enterInitializationMode()
     want = {"motion.zG": -7.0, "motion.theta": 0.1, "motion.xG_dot": 60.0 * math.cos(0.05),
             "motion.zG_dot": 60.0 * math.sin(0.05), "motion.theta_dot": 0.0}
@@ -170,7 +171,8 @@ def test_bad_aircraft_input_is_refused_with_the_reason(fmus, fmu, params, step, 
 def test_an_added_mass_that_takes_inertia_away_refuses_the_step(fmus, fmu):
     """Interface inputs whose added-mass matrix makes M + A singular (A_zz = -m: unbounded
     accelerations) refuse the step with fmi2Error and the reason; the motion stays where it was."""
-    sl = Slave(fmus[fmu], "sing", **({"altitude0": 30.0, "airspeed0": 60.0} if fmu == "Aircraft" else {}))
+    sl = Slave(fmus[fmu], "sing", **({"approach": "given", "altitude0": 30.0, "airspeed0": 60.0} if fmu == "Aircraft"
+                                     else {}))
     sl.init()
     sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
     z = sl.get("motion.zG")
@@ -180,4 +182,69 @@ def test_an_added_mass_that_takes_inertia_away_refuses_the_step(fmus, fmu):
     assert e.value.status == 3
     assert any("makes M + A singular or indefinite" in m for _, _, m in sl.log), sl.log
     assert sl.get("motion.zG") == z
+    sl.free()
+
+
+def test_a_trimmed_approach_holds_its_path_for_10_s_in_flight(fmus):
+    """approach = attitude (the default): JSBSim's trim finds the speed at which the Global 5000 flies
+    steadily at 8 deg nose-up on a 1.5 m/s sink path, flaps full; clear of the water for 10 s the load
+    factor stays at its trimmed value (about cos gamma), the sink rate at the path's, the pitch and speed
+    at the trim's."""
+    sl = Slave(fmus["Aircraft"], "trim", approach="attitude", altitude0=200.0, theta0=math.radians(8.0),
+               sink_rate0=1.5).init()
+    V, th, vs = sl.get("approach.airspeed"), sl.get("approach.theta"), sl.get("approach.stall_speed")
+    assert th == pytest.approx(math.radians(8.0), abs=1e-3) and vs < V < 1.2 * vs
+    assert sl.get("approach.sink_rate") == pytest.approx(1.5, rel=1e-6) and 0.0 < sl.get("approach.throttle") < 1.0
+    nz, sink = [], []
+    for k in range(1000):
+        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+        nz.append(sl.get("load_factor"))
+        sink.append(sl.get("motion.zG_dot"))
+    gamma = math.asin(1.5 / V)
+    assert np.allclose(nz, math.cos(gamma), atol=0.02), (min(nz), max(nz))
+    assert np.allclose(sink, 1.5, rtol=0.05), (min(sink), max(sink))
+    assert sl.get("motion.theta") == pytest.approx(th, abs=math.radians(0.25))
+    assert sl.get("airspeed") == pytest.approx(V, rel=0.01)
+    sl.free()
+
+
+def test_the_reference_speed_approach_is_1_23_times_the_stall_speed(fmus):
+    sl = Slave(fmus["Aircraft"], "vref", approach="speed", airspeed0=0.0, altitude0=200.0, sink_rate0=1.5).init()
+    assert sl.get("approach.airspeed") == pytest.approx(1.23 * sl.get("approach.stall_speed"), rel=1e-9)
+    assert sl.get("approach.sink_rate") == pytest.approx(1.5, rel=1e-6)
+    sl.free()
+
+
+@pytest.mark.parametrize("params, reason", [({"theta0": math.radians(20.0)}, "must be at most"),
+                                            ({"approach": "speed", "airspeed0": 20.0}, "no steady flight at 20 m/s"),
+                                            ({"approach": "given", "airspeed0": 0.0}, "must be > 0 m/s")])
+def test_an_approach_the_aircraft_cannot_fly_is_refused_with_the_reason(fmus, params, reason):
+    """20 deg nose-up needs a speed below the stall speed; 20 m/s is below it: refused at the
+    initialisation (fmi2Error), the reason logged."""
+    sl = Slave(fmus["Aircraft"], "untrimmable", altitude0=200.0, **params)
+    assert sl.try_init() == 3
+    assert any(reason in m for _, _, m in sl.log), sl.log
+    sl.s.fmi2FreeInstance(sl.s.component)
+
+
+@pytest.mark.parametrize("after", ["hold", "release", "neutral"])
+def test_the_pilot_after_the_first_contact_is_a_choice(fmus, after):
+    """A contact (the interface's added mass > 0) at 0.5 s: hold keeps flying the elevator, release
+    freezes it where it was, neutral returns it to 0."""
+    sl = Slave(fmus["Aircraft"], "pilot", approach="given", altitude0=200.0, airspeed0=60.0, gamma0=0.0,
+               theta0=math.radians(5.0), theta_hold=math.radians(9.0), after_contact=after).init()
+    elev = []
+    for k in range(100):
+        if k == 50:
+            sl.set("interface.A_zz", 1.0)
+        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+        elev.append(sl.get("elevator"))
+    assert sl.get("contact_time") == pytest.approx(0.5)
+    after_contact = np.array(elev[51:])
+    if after == "hold":
+        assert np.ptp(after_contact) > 1e-6
+    elif after == "release":
+        assert np.ptp(after_contact) == 0.0 and after_contact[0] != 0.0
+    else:
+        assert np.all(after_contact == 0.0)
     sl.free()

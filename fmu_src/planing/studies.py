@@ -372,6 +372,17 @@ def ditching_figures(ds, stop_speed: float = 0.5) -> dict:
         out["peak_Fz_N"] = float(np.nanmax(ds[fz[0]].values[:end]))
     out["touchdown_time_s"] = float(t[i0]) if i0 is not None else None
     out["touchdown_speed_mps"] = float(u[i0]) if i0 is not None else None
+    if i0 is not None and i0 > 0:       # the approach: its load factor and, recorded, the sink rate at touchdown
+        nz = ds[keys["load_factor"]].values[:i0]
+        out["approach_load_factor_min_g"], out["approach_load_factor_max_g"] = float(np.min(nz)), float(np.max(nz))
+        if "motion.zG_dot" in keys:
+            out["touchdown_sink_rate_mps"] = float(ds[keys["motion.zG_dot"]].values[i0])
+    trim = {k.split(".", 2)[2]: k for k in ds.data_vars if k.split(".", 1)[1].startswith("approach.")}
+    if trim:        # the trimmed approach (the aircraft's approach.* outputs, constant)
+        deg = ("alpha", "theta", "gamma")
+        out["trimmed_approach"] = {(f"{n}_deg" if n in deg else f"{n}_mps" if n in ("airspeed", "sink_rate",
+                                   "stall_speed") else n): float(np.degrees(ds[k].values[0]) if n in deg
+                                                                 else ds[k].values[0]) for n, k in trim.items()}
     out["stop_speed_mps"] = float(stop_speed)
     out["time_to_stop_s"] = float(t[stopped[0]] - t[i0]) if stopped.size else None
     out["stop_distance_m"] = float(x[stopped[0]] - x[i0]) if stopped.size else None

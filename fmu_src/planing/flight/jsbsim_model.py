@@ -70,6 +70,25 @@ def flyable_aircraft() -> list[str]:
     return out
 
 
+class _QuietStdout:
+    """File descriptor 1 sent to /dev/null while JSBSim's trim runs: its failures of a bisection's
+    trial speeds print ("Sorry, wdot doesn't appear to be trimmable") to C's stdout whatever the debug
+    level, and a host's stdout is its data stream."""
+
+    def __enter__(self):
+        import sys
+        sys.stdout.flush()
+        self.saved = os.dup(1)
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 1)
+        os.close(null)
+
+    def __exit__(self, *exc):
+        os.dup2(self.saved, 1)
+        os.close(self.saved)
+        return False
+
+
 def _cache_base() -> Path:
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
     return base / "planing" / "jsbsim"
@@ -152,17 +171,64 @@ def derived_root(name: str) -> Path:
     return root
 
 
-class JSBSimAircraft:
-    """One JSBSim aircraft flying over calm water, with the water's loads as inputs."""
+# how the aircraft starts: "given" (pitch, path and throttle as given), "speed" (trimmed at the
+# airspeed on the sink rate's path; airspeed 0: VREF), "attitude" (trimmed at the speed whose pitch is
+# the given one on that path: the ditching attitude)
+APPROACHES = ("attitude", "speed", "given")
+VREF_OVER_VS = 1.23      # the reference landing speed over the 1-g stall speed (CS/FAR 25.125: VREF >= 1.23 VSR)
 
-    def __init__(self, name: str, *, altitude: float, airspeed: float, gamma: float, theta: float,
-                 flaps: float = 1.0, throttle: float = 0.0, rate: float = 120.0):
+
+class JSBSimAircraft:
+    """One JSBSim aircraft flying over calm water, with the water's loads as inputs.
+
+    Started either at the given pitch, path and throttle (``trim = False``: JSBSim's initial
+    conditions as given; whether it flies steadily is up to them), or trimmed (``trim = True``):
+    flaps and gear set and deployed first, then JSBSim's own full trim (``simulation/do_simple_trim``)
+    for steady flight at the airspeed on the path angle gamma, which solves for the angle of attack
+    (so the pitch, theta = alpha + gamma), the pitch trim and the throttle.  :attr:`trim` holds what
+    it found.  A flight the aircraft cannot trim (below its stall speed, a path steeper than its
+    drag allows at idle or steeper than it can climb at full thrust) is refused with the reason."""
+
+    def __init__(self, name: str, *, altitude: float, airspeed: float, gamma: float = 0.0, theta: float = 0.0,
+                 flaps: float = 1.0, throttle: float = 0.0, rate: float = 120.0, approach: str = "given",
+                 sink_rate: float = 1.5):
+        self.name = name
         self.fdm = _fdm(derived_root(name))
         if not self.fdm.load_model(name):
             raise DefinitionError(f"aircraft = {name!r}: JSBSim could not load it")
         f = self.fdm
         f.set_dt(1.0 / rate)
         f["ic/terrain-elevation-ft"] = -1000.0          # no gear contact: the water is the fuselage model's
+        # one-step integrators: a force set before a step acts in that step (JSBSim's default
+        # Adams-Bashforth rates spread it over the following steps, which a coupling cannot follow)
+        for k in ("rate/rotational", "rate/translational"):
+            f[f"simulation/integrator/{k}"] = 1            # rectangular Euler
+        for k in ("position/rotational", "position/translational"):
+            f[f"simulation/integrator/{k}"] = 2            # trapezoidal
+        self.n_engines = 0
+        self.flaps = flaps
+        self.trim: dict = {}
+        self.v_stall = float("nan")
+        if approach not in APPROACHES:
+            raise DefinitionError(f"approach = {approach!r}: must be one of {list(APPROACHES)}")
+        if approach == "given":
+            self._initial_conditions(altitude, airspeed, gamma, theta)
+            self._configure_controls(throttle)
+        else:
+            self._configure(altitude, max(airspeed, 60.0))
+            if approach == "attitude":
+                self.trim_at_attitude(altitude, theta, sink_rate)
+            else:
+                if airspeed <= 0.0:       # the aircraft's own: VREF = 1.23 V_S1g at its weight
+                    self.v_stall = self.stall_speed(altitude)
+                    airspeed = VREF_OVER_VS * self.v_stall
+                self.trim = self._trim(altitude, airspeed, -math.asin(min(sink_rate / airspeed, 0.5)))
+            self.trim["stall_speed_mps"] = self.v_stall
+        self.x = 0.0
+        self.qdd = np.zeros(3)
+
+    def _initial_conditions(self, altitude, airspeed, gamma, theta):
+        f = self.fdm
         f["ic/h-sl-ft"] = altitude / FT
         alpha = theta - gamma      # the body velocities of the flight path gamma at the pitch theta
         f["ic/theta-deg"] = math.degrees(theta)
@@ -171,22 +237,122 @@ class JSBSimAircraft:
         f["ic/u-fps"] = airspeed * math.cos(alpha) / FT
         f["ic/w-fps"] = airspeed * math.sin(alpha) / FT
         f["ic/v-fps"] = 0.0
-        # one-step integrators: a force set before a step acts in that step (JSBSim's default
-        # Adams-Bashforth rates spread it over the following steps, which a coupling cannot follow)
-        for k in ("rate/rotational", "rate/translational"):
-            f[f"simulation/integrator/{k}"] = 1            # rectangular Euler
-        for k in ("position/rotational", "position/translational"):
-            f[f"simulation/integrator/{k}"] = 2            # trapezoidal
+        f["ic/q-rad_sec"] = 0.0
         if not f.run_ic():
-            raise DefinitionError(f"aircraft {name!r}: JSBSim refused the initial conditions")
+            raise DefinitionError(f"aircraft {self.name!r}: JSBSim refused the initial conditions")
+
+    def _configure_controls(self, throttle=None):
+        f = self.fdm
         f["propulsion/set-running"] = -1
         self.n_engines = f.get_propulsion().get_num_engines()
-        for i in range(self.n_engines):
-            f[f"fcs/throttle-cmd-norm[{i}]"] = throttle
-        f["fcs/flap-cmd-norm"] = flaps
+        if throttle is not None:
+            for i in range(self.n_engines):
+                f[f"fcs/throttle-cmd-norm[{i}]"] = throttle
+        f["fcs/flap-cmd-norm"] = self.flaps
         f["gear/gear-cmd-norm"] = 0.0
-        self.x = 0.0
-        self.qdd = np.zeros(3)
+
+    def _configure(self, altitude, airspeed):
+        """Engines running, flaps commanded and deployed (JSBSim moves them at its actuators' rates:
+        flown level until they are there, at most 60 s), gear up: the configuration a trim holds."""
+        f = self.fdm
+        self._initial_conditions(altitude, airspeed, 0.0, 0.0)
+        self._configure_controls(0.5)
+        for _ in range(int(60.0 / f.get_delta_t())):     # (the flight meanwhile does not matter: re-set after)
+            if abs(f["fcs/flap-pos-norm"] - self.flaps) < 1e-3 and f["gear/gear-pos-norm"] < 1e-3:
+                break
+            f.run()
+
+    def _trim(self, altitude: float, airspeed: float, gamma: float) -> dict:
+        """JSBSim's full trim at the airspeed on the path gamma; the found attitude, controls and the
+        residual accelerations (a converged trim leaves n_z = cos gamma)."""
+        import jsbsim
+        f = self.fdm
+        f["ic/h-sl-ft"] = altitude / FT
+        f["ic/vt-fps"] = airspeed / FT
+        f["ic/gamma-deg"] = math.degrees(gamma)
+        f["ic/psi-true-deg"] = 0.0
+        f["ic/phi-deg"] = 0.0
+        f["ic/q-rad_sec"] = 0.0
+        if not f.run_ic():
+            raise DefinitionError(f"aircraft {self.name!r}: JSBSim refused the initial conditions")
+        try:
+            with _QuietStdout():
+                f["simulation/do_simple_trim"] = 1     # JSBSim's full trim: alpha, pitch trim, throttle
+        except jsbsim.TrimFailureError:
+            raise DefinitionError(
+                f"aircraft = {self.name!r}: no steady flight at {airspeed:.4g} m/s on a {math.degrees(gamma):.3g} deg "
+                f"path with flaps {self.flaps:g} (JSBSim's trim failed: below the stall speed, or a path the "
+                "thrust and drag cannot hold)") from None
+        nz = f["accelerations/Nz"]
+        if abs(nz - math.cos(gamma)) > 0.02:
+            raise DefinitionError(f"aircraft = {self.name!r}: JSBSim's trim at {airspeed:.4g} m/s on a "
+                                  f"{math.degrees(gamma):.3g} deg path left n_z = {nz:.4g} (not cos gamma)")
+        thr = [float(f[f"fcs/throttle-cmd-norm[{i}]"]) for i in range(self.n_engines)]
+        return {"airspeed_mps": airspeed, "gamma_deg": math.degrees(gamma), "alpha_deg": f["aero/alpha-deg"],
+                "theta_deg": f["attitude/theta-deg"], "pitch_trim": f["fcs/pitch-trim-cmd-norm"],
+                "elevator": f["fcs/elevator-cmd-norm"], "throttle": float(np.mean(thr)) if thr else 0.0,
+                "load_factor": nz, "sink_rate_mps": f["velocities/v-down-fps"] * FT,
+                "mass_kg": f["inertia/mass-slugs"] * SLUG}
+
+    def trim_at_attitude(self, altitude: float, theta: float, sink_rate: float, tol: float = 1e-4) -> dict:
+        """The steady approach whose pitch is ``theta`` on a path of ``sink_rate`` (m/s): the
+        airspeed found by bisection between the stall speed (the highest trimmed pitch) and 120 m/s
+        (the trimmed pitch falls as the speed rises), to ``tol`` rad of pitch.  Refused when the
+        attitude needs a speed below the stall speed or above 120 m/s."""
+        vs = self.stall_speed(altitude)
+        self.v_stall = vs
+
+        def pitch(v):
+            self.trim = self._trim(altitude, v, -math.asin(min(sink_rate / v, 0.5)))
+            return math.radians(self.trim["theta_deg"])
+
+        def trims(v):
+            try:
+                pitch(v)
+                return True
+            except DefinitionError:
+                return False
+        # the fastest approach it trims on this path (flaps out: not beyond their speeds' drag)
+        hi = next((float(v) for v in range(120, int(vs), -5) if trims(float(v))), vs)
+        lo = vs
+        top = pitch(lo)
+        if theta > top:
+            raise DefinitionError(f"theta0 = {math.degrees(theta):.4g} deg: must be at most {math.degrees(top):.3g} deg, "
+                                  f"the pitch of {self.name}'s steady approach at its stall speed {vs:.3g} m/s (sink "
+                                  f"{sink_rate:g} m/s, flaps {self.flaps:g})")
+        if theta < pitch(hi):
+            raise DefinitionError(f"theta0 = {math.degrees(theta):.4g} deg: must be at least {self.trim['theta_deg']:.3g} "
+                                  f"deg, the pitch of {self.name}'s fastest steady approach, {hi:.3g} m/s")
+        while True:
+            mid = 0.5 * (lo + hi)
+            th = pitch(mid)
+            if abs(th - theta) <= tol or hi - lo < 1e-3:
+                break
+            lo, hi = (mid, hi) if th > theta else (lo, mid)
+        return self.trim
+
+    def stall_speed(self, altitude: float, lo: float = 10.0, tol: float = 0.05) -> float:
+        """V_S1g: the slowest airspeed (m/s) at which JSBSim trims this aircraft in level flight in
+        its current configuration (flaps, gear up) at its weight: the limit of its aerodynamic tables'
+        lift (the first trimmable speed from 120 m/s down in steps of 10, then a bisection to ``tol``
+        m/s).  Leaves the aircraft trimmed at that speed (trim again after)."""
+        def trims(v):
+            try:
+                self._trim(altitude, v, 0.0)
+                return True
+            except DefinitionError:
+                return False
+        hi = next((v for v in range(120, int(lo), -10) if trims(float(v))), None)
+        if hi is None:
+            raise DefinitionError(f"aircraft = {self.name!r}: no level flight between {lo:g} and 120 m/s with flaps "
+                                  f"{self.flaps:g} (JSBSim's trim)")
+        hi = float(hi)
+        if trims(lo):
+            return lo
+        while hi - lo > tol:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (lo, mid) if trims(mid) else (mid, hi)
+        return hi
 
     # --- the CG's motion in the fuselage model's coordinates -----------------------------------
     @property

@@ -5,10 +5,22 @@ its steps the water's force is the interface solve's (planing.cosim.coupling: ``
 the water's added mass on the aircraft's side, ``explicit`` applies the fuselage's total loads), so
 the results depend on the communication step only through the coupling error.
 
-A pitch-attitude hold for the flare (the recommended ditching technique: the lowest safe speed,
-nose up about 8-12 deg, a low sink rate): ``pitch_hold`` drives the elevator by a PID on the
-pitch error, ``delta_e = k_p e + k_i int(e) + k_d q``, e = theta - theta_hold (saturated at +-1,
-the integral held while saturated; JSBSim's positive elevator is trailing edge down).
+The approach (``approach``): ``attitude`` (the default) trims the aircraft, with JSBSim's own trim,
+for steady flight on a path of ``sink_rate0`` at the speed whose pitch is ``theta0`` (the ditching
+attitude: the lowest practicable speed, nose up, a low sink rate); ``speed`` trims it at
+``airspeed0`` on that path (0: its reference landing speed VREF = 1.23 V_S1g, CS/FAR 25.125, V_S1g
+the slowest speed JSBSim trims it in level flight with these flaps at its weight); ``given`` starts
+it at ``theta0``, ``airspeed0``, ``gamma0`` and ``throttle`` as they are (untrimmed).  The trim's
+angle of attack, pitch, pitch trim, throttle, speed and the stall speed are the ``approach.*``
+outputs; a flight it cannot trim is refused at initialisation with the reason.
+
+The pilot: a pitch-attitude hold (``pitch_hold``) drives the elevator by a PID on the pitch error,
+``delta_e = k_p e + k_i int(e) + k_d q``, e = theta - the held pitch (saturated at +-1, the integral
+held while saturated; JSBSim's positive elevator is trailing edge down); the held pitch is the
+trimmed one (``attitude``, ``speed``) or ``theta_hold`` (``given``).  After the first water contact
+(``after_contact``): ``hold`` keeps holding the attitude (the ditching procedure's "maintain the
+attitude"), ``release`` freezes the elevator where it was at the contact, ``neutral`` returns it
+to 0 (the pitch trim stays).
 
 At the first water contact (the fuselage's interface reports a wetted added mass or a load) the
 engines are cut off (``engines_off_at_contact``): the ditching procedure's "at touchdown, engine
@@ -22,10 +34,20 @@ import math
 import numpy as np
 from pythonfmu.enums import Fmi2Status
 
+from ..checks import DefinitionError
 from ..constants import PITCH_LIMIT
 from ..cosim.coupling import COUPLINGS, interface_problem, interface_solve
-from ..flight.jsbsim_model import FT, LBF, JSBSimAircraft
+from ..flight.jsbsim_model import APPROACHES, FT, LBF, JSBSimAircraft
 from .rigid_aircraft import AircraftSideSlave
+
+
+# (the trim's key, the output's name, unit, description): the approach.* outputs
+TRIM_OUTPUTS = [("airspeed_mps", "airspeed", "m/s", "true airspeed"), ("alpha_deg", "alpha", "rad", "angle of attack"),
+                ("theta_deg", "theta", "rad", "pitch"), ("gamma_deg", "gamma", "rad", "flight-path angle"),
+                ("pitch_trim", "pitch_trim", "1", "pitch trim command"), ("throttle", "throttle", "1", "throttle"),
+                ("sink_rate_mps", "sink_rate", "m/s", "sink rate"),
+                ("stall_speed_mps", "stall_speed", "m/s", "stall speed V_S1g (level flight, these flaps; its own "
+                 "search: approach = attitude, or speed with airspeed0 = 0)")]
 
 
 class AircraftSlave(AircraftSideSlave):
@@ -43,6 +65,7 @@ class AircraftSlave(AircraftSideSlave):
         self.throttle = 0.0
         self.pitch_hold = True
         self.theta_hold = math.radians(8.0)
+        self._hold = self.theta_hold
         self.k_p = 4.0
         self.k_d = 1.5
         self.k_i = 2.0
@@ -50,6 +73,10 @@ class AircraftSlave(AircraftSideSlave):
         self.rate = 1000.0
         self.coupling = "added_mass"
         self.engines_off_at_contact = True
+        self.approach = "attitude"
+        self.sink_rate0 = 1.5
+        self.after_contact = "hold"
+        self._elevator_at_contact = None
         self.contact_time = -1.0
         self.ac: JSBSimAircraft | None = None
         self.time = 0.0
@@ -59,13 +86,27 @@ class AircraftSlave(AircraftSideSlave):
           "Boeing314, Short_S23, ...)")
         P("real", "altitude0", "altitude0", unit="m", lo=0.0, lo_open=True, hi=15000.0,
           description="the CG's height above the calm water at the start")
-        P("real", "airspeed0", "airspeed0", unit="m/s", lo=0.0, lo_open=True, hi=300.0, description="airspeed at the start")
-        P("real", "gamma0", "gamma0", unit="rad", lo=-0.5, hi=0.5, description="flight-path angle at the start, climb +")
-        P("real", "theta0", "theta0", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT, description="pitch at the start")
+        P("string", "approach", "approach", choices=set(APPROACHES),
+          description="attitude (trimmed on the sink_rate0 path at the speed whose pitch is theta0: the ditching "
+          "attitude) | speed (trimmed at airspeed0 on that path; 0: VREF = 1.23 V_S1g) | given (untrimmed: theta0, "
+          "airspeed0, gamma0, throttle)")
+        P("real", "sink_rate0", "sink_rate0", unit="m/s", lo=0.0, hi=10.0,
+          description="the trimmed approach's sink rate (approach = attitude or speed)")
+        P("real", "airspeed0", "airspeed0", unit="m/s", lo=0.0, hi=300.0,
+          description="airspeed at the start (approach = speed: 0 is VREF; given: > 0)")
+        P("real", "gamma0", "gamma0", unit="rad", lo=-0.5, hi=0.5,
+          description="flight-path angle at the start, climb + (approach = given)")
+        P("real", "theta0", "theta0", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT,
+          description="pitch at the start (approach = attitude: the trimmed pitch; given: as it is)")
         P("real", "flaps", "flaps", lo=0.0, hi=1.0, description="flap command (0 up .. 1 full)")
-        P("real", "throttle", "throttle", lo=0.0, hi=1.0, description="throttle of every engine")
-        P("boolean", "pitch_hold", "pitch_hold", description="pitch-attitude hold on the elevator (the flare)")
-        P("real", "theta_hold", "theta_hold", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT, description="the held pitch")
+        P("real", "throttle", "throttle", lo=0.0, hi=1.0, description="throttle of every engine (approach = given; "
+          "a trimmed approach's is the trim's)")
+        P("boolean", "pitch_hold", "pitch_hold", description="pitch-attitude hold on the elevator (the pilot)")
+        P("real", "theta_hold", "theta_hold", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT,
+          description="the held pitch (approach = given; a trimmed approach holds the trimmed pitch)")
+        P("string", "after_contact", "after_contact", choices={"hold", "release", "neutral"},
+          description="the pilot after the first water contact: hold (the attitude) | release (the elevator "
+          "frozen) | neutral (the elevator to 0)")
         P("real", "k_p", "k_p", unit="1/rad", lo=0.0, description="pitch hold: elevator per rad of pitch error")
         P("real", "k_d", "k_d", unit="s/rad", lo=0.0, description="pitch hold: elevator per rad/s of pitch rate")
         P("real", "k_i", "k_i", unit="1/(rad.s)", lo=0.0, description="pitch hold: elevator per rad s of integrated error")
@@ -88,6 +129,15 @@ class AircraftSlave(AircraftSideSlave):
                      description="the time of the first water contact (-1 before it)")
         self.declare("real", "elevator", "output", unit="1", getter=lambda: self._prop("fcs/elevator-cmd-norm"),
                      description="elevator command")
+        for key, name, unit, desc in TRIM_OUTPUTS:
+            self.declare("real", f"approach.{name}", "output", unit=unit, getter=lambda key=key: self._trimmed(key),
+                         description=f"the trimmed approach's {desc} (0 for approach = given)")
+
+    def _trimmed(self, key):
+        if self.ac is None or not self.ac.trim:
+            return 0.0
+        v = float(self.ac.trim.get(key, 0.0))
+        return math.radians(v) if key.endswith("_deg") else (v if math.isfinite(v) else 0.0)
 
     def _thrust(self):
         if self.ac is None:
@@ -107,11 +157,25 @@ class AircraftSlave(AircraftSideSlave):
 
     def exit_initialization_mode(self):
         def build():
+            if self.approach == "given" and not self.airspeed0 > 0.0:
+                raise DefinitionError(f"airspeed0 = {self.airspeed0!r}: must be > 0 m/s for approach = 'given'")
             self.ac = JSBSimAircraft(self.aircraft, altitude=self.altitude0, airspeed=self.airspeed0,
                                      gamma=self.gamma0, theta=self.theta0, flaps=self.flaps, throttle=self.throttle,
-                                     rate=self.rate)
+                                     rate=self.rate, approach=self.approach, sink_rate=self.sink_rate0)
+            self._hold = math.radians(self.ac.trim["theta_deg"]) if self.ac.trim else self.theta_hold
+            for k, v in self.ac.trim.items():
+                self.log(f"{self.instance_name}: trimmed approach: {k} = {v:.6g}")
             self.qdd[:] = np.linalg.solve(self.ac.mass_matrix, self.ac.other_forces())
         self.initialise(build)
+
+    def _pilot_holds(self, f) -> bool:
+        """Does the pitch hold fly this JSBSim step (after the contact: as ``after_contact`` says)?"""
+        if self.contact_time < 0.0 or self.after_contact == "hold":
+            return True
+        if self._elevator_at_contact is None:
+            self._elevator_at_contact = float(f["fcs/elevator-cmd-norm"])
+        f["fcs/elevator-cmd-norm"] = self._elevator_at_contact if self.after_contact == "release" else 0.0
+        return False
 
     def do_step(self, current_time, step_size):
         why = self.step_refused(current_time, step_size)
@@ -132,9 +196,9 @@ class AircraftSlave(AircraftSideSlave):
             return False
         try:
             for _ in range(n):
-                if self.pitch_hold:
+                if self.pitch_hold and self._pilot_holds(ac.fdm):
                     f = ac.fdm
-                    err = f["attitude/theta-rad"] - self.theta_hold
+                    err = f["attitude/theta-rad"] - self._hold
                     u = self.k_p * err + self.k_i * self._int + self.k_d * f["velocities/q-rad_sec"]
                     if abs(u) < 1.0:          # (anti-windup: no integration while saturated)
                         self._int += err * (step_size / n)
