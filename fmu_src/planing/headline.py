@@ -98,6 +98,23 @@ def _cosim(s):
         rows.append((f"{name} ({m.get('algorithm', '')})", ", ".join(figs) if figs else "ran to its end"))
     for k, v in s.get("masters_spread", {}).items():
         rows.append((f"spread of {k.replace('_', ' ')} over the masters", f"{100 * v:.2f} %"))
+    tr = s.get("trimmed_approach")
+    if tr:
+        rows.append(("trimmed approach", f"{_fmt(tr.get('airspeed_mps'), 'm/s')}, pitch {_fmt(tr.get('theta_deg'), 'deg')}, "
+                     f"alpha {_fmt(tr.get('alpha_deg'), 'deg')}, throttle {_fmt(tr.get('throttle'))} (stall speed "
+                     f"{_fmt(tr.get('stall_speed_mps'), 'm/s')})"))
+    if "approach_load_factor_min_g" in s:
+        rows.append(("load factor before the touchdown", f"{_fmt(s['approach_load_factor_min_g'])} .. "
+                     f"{_fmt(s['approach_load_factor_max_g'], 'g')}; sink at the touchdown "
+                     f"{_fmt(s.get('touchdown_sink_rate_mps'), 'm/s')}"))
+    seg = s.get("peak_segment_loads")
+    if seg:
+        k, v = max(seg.items(), key=lambda kv: abs(kv[1]["F_N"]))
+        rows.append(("highest segment load", f"{k}: {_fmt(v['F_N'], 'N')} at {_fmt(v['time_s'], 's')}"))
+    if "time_to_stop_s" in s:
+        rows.append(("run-out", f"stopped {_fmt(s['time_to_stop_s'], 's')} and {_fmt(s.get('stop_distance_m'), 'm')} after "
+                     "the touchdown" if s["time_to_stop_s"] is not None else
+                     f"not stopped within the run (stop speed {_fmt(s.get('stop_speed_mps'), 'm/s')})"))
     return rows
 
 

@@ -20,7 +20,7 @@ from .analysis.calm import calm_water_sweep
 from .analysis.response import rao_dataset, rao_sweep, steady_response
 from .analysis.statistics import (all_positive_maxima, impact_statistics, impacts_per_encounter,
                                   peak_encounter_period)
-from .constants import speed_from_v_over_sqrtL, v_over_sqrtL
+from .constants import G_STANDARD, speed_from_v_over_sqrtL, v_over_sqrtL
 from .scenario import Scenario
 from .sea import checked_height
 from .dynamics.model import SimulationInvalid
@@ -322,8 +322,9 @@ def study_cosim(sc, out: Path) -> dict:
             plots.ditching_cosim(ds, out / f"ditching_{name}.png", f"ditching co-simulation ({name})")
     # each master's figures side by side: fmpy exchanges Gauss-Seidel, libcosim and Ecos Jacobi (the
     # motion a communication step late), so with a two-way coupling their peaks differ
-    figure_keys = ("peak_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "touchdown_time_s", "touchdown_speed_mps",
-                   "time_to_stop_s", "stop_distance_m")
+    figure_keys = ("peak_load_factor_g", "peak_longitudinal_load_factor_g", "peak_pitch_deg", "peak_Fz_N",
+                   "touchdown_time_s", "touchdown_speed_mps", "touchdown_sink_rate_mps", "time_to_stop_s",
+                   "stop_distance_m")
     summary["masters"] = {name: {"algorithm": "Gauss-Seidel" if name == "fmpy" else "Jacobi",
                                  **{k: summary[name][k] for k in figure_keys if k in summary[name]}} for name in runs}
     if len(runs) > 1:
@@ -335,8 +336,10 @@ def study_cosim(sc, out: Path) -> dict:
         if spread:
             summary["masters_spread"] = spread    # (max - min) / min over the masters
     first = summary.get("fmpy") or summary.get("libcosim") or summary.get("ecos") or {}
-    for k in ("peak_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "touchdown_time_s", "touchdown_speed_mps",
-              "stop_speed_mps", "time_to_stop_s", "stop_distance_m", "stopped"):
+    for k in ("peak_load_factor_g", "peak_longitudinal_load_factor_g", "peak_pitch_deg", "peak_Fz_N",
+              "touchdown_time_s", "touchdown_speed_mps", "touchdown_sink_rate_mps", "approach_load_factor_min_g",
+              "approach_load_factor_max_g", "trimmed_approach", "peak_segment_loads", "stop_speed_mps",
+              "time_to_stop_s", "stop_distance_m", "stopped"):
         if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
             summary[k] = first[k]
     if stops:
@@ -377,6 +380,18 @@ def ditching_figures(ds, stop_speed: float = 0.5) -> dict:
         out["approach_load_factor_min_g"], out["approach_load_factor_max_g"] = float(np.min(nz)), float(np.max(nz))
         if "motion.zG_dot" in keys:
             out["touchdown_sink_rate_mps"] = float(ds[keys["motion.zG_dot"]].values[i0])
+    if "motion.xG_ddot" in keys:      # the longitudinal load factor, a deceleration +: n_x = -x_ddot / g
+        nx = -ds[keys["motion.xG_ddot"]].values[:end] / G_STANDARD
+        j = int(np.nanargmax(nx))
+        out["peak_longitudinal_load_factor_g"], out["peak_longitudinal_load_factor_time_s"] = float(nx[j]), float(t[j])
+    segs = sorted((k for k in ds.data_vars if ".segment.F[" in k), key=lambda k: int(k.split("[")[1].rstrip("]")))
+    if segs:                          # each recorded segment's highest load (normal to the centreline) and when
+        out["peak_segment_loads"] = {}
+        for k in segs:
+            v = ds[k].values[:end]
+            j = int(np.nanargmax(np.abs(v)))
+            out["peak_segment_loads"][f"segment {k.split('[')[1].rstrip(']')}"] = {"F_N": float(v[j]),
+                                                                                  "time_s": float(t[j])}
     trim = {k.split(".", 2)[2]: k for k in ds.data_vars if k.split(".", 1)[1].startswith("approach.")}
     if trim:        # the trimmed approach (the aircraft's approach.* outputs, constant)
         deg = ("alpha", "theta", "gamma")
