@@ -188,8 +188,9 @@ def test_an_added_mass_that_takes_inertia_away_refuses_the_step(fmus, fmu):
 def test_a_trimmed_approach_holds_its_path_for_10_s_in_flight(fmus):
     """approach = attitude (the default): JSBSim's trim finds the speed at which the Global 5000 flies
     steadily at 8 deg nose-up on a 1.5 m/s sink path, flaps full; clear of the water for 10 s the load
-    factor stays at its trimmed value (about cos gamma), the sink rate at the path's, the pitch and speed
-    at the trim's."""
+    factor stays at its steady value (the body-axis n_z of a steady flight is cos theta: the air's and
+    the thrust's forces together are the weight, upward), the sink rate at the path's, the pitch and
+    speed at the trim's."""
     sl = Slave(fmus["Aircraft"], "trim", approach="attitude", altitude0=200.0, theta0=math.radians(8.0),
                sink_rate0=1.5).init()
     V, th, vs = sl.get("approach.airspeed"), sl.get("approach.theta"), sl.get("approach.stall_speed")
@@ -200,8 +201,7 @@ def test_a_trimmed_approach_holds_its_path_for_10_s_in_flight(fmus):
         sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
         nz.append(sl.get("load_factor"))
         sink.append(sl.get("motion.zG_dot"))
-    gamma = math.asin(1.5 / V)
-    assert np.allclose(nz, math.cos(gamma), atol=0.02), (min(nz), max(nz))
+    assert np.allclose(nz, math.cos(th), atol=0.005), (min(nz), max(nz), math.cos(th))
     assert np.allclose(sink, 1.5, rtol=0.05), (min(sink), max(sink))
     assert sl.get("motion.theta") == pytest.approx(th, abs=math.radians(0.25))
     assert sl.get("airspeed") == pytest.approx(V, rel=0.01)

@@ -264,7 +264,8 @@ class JSBSimAircraft:
 
     def _trim(self, altitude: float, airspeed: float, gamma: float) -> dict:
         """JSBSim's full trim at the airspeed on the path gamma; the found attitude, controls and the
-        residual accelerations (a converged trim leaves n_z = cos gamma)."""
+        residual accelerations.  In a steady flight the aerodynamic and thrust forces together are the
+        weight, upward, so JSBSim's body-axis load factor n_z is cos theta: checked to 0.01."""
         import jsbsim
         f = self.fdm
         f["ic/h-sl-ft"] = altitude / FT
@@ -284,9 +285,11 @@ class JSBSimAircraft:
                 f"path with flaps {self.flaps:g} (JSBSim's trim failed: below the stall speed, or a path the "
                 "thrust and drag cannot hold)") from None
         nz = f["accelerations/Nz"]
-        if abs(nz - math.cos(gamma)) > 0.02:
+        theta = f["attitude/theta-rad"]
+        if abs(nz - math.cos(theta)) > 0.01:
             raise DefinitionError(f"aircraft = {self.name!r}: JSBSim's trim at {airspeed:.4g} m/s on a "
-                                  f"{math.degrees(gamma):.3g} deg path left n_z = {nz:.4g} (not cos gamma)")
+                                  f"{math.degrees(gamma):.3g} deg path left n_z = {nz:.4g} (not cos theta = "
+                                  f"{math.cos(theta):.4g}: not a steady flight)")
         thr = [float(f[f"fcs/throttle-cmd-norm[{i}]"]) for i in range(self.n_engines)]
         return {"airspeed_mps": airspeed, "gamma_deg": math.degrees(gamma), "alpha_deg": f["aero/alpha-deg"],
                 "theta_deg": f["attitude/theta-deg"], "pitch_trim": f["fcs/pitch-trim-cmd-norm"],
@@ -314,7 +317,11 @@ class JSBSimAircraft:
                 return False
         # the fastest approach it trims on this path (flaps out: not beyond their speeds' drag)
         hi = next((float(v) for v in range(120, int(vs), -5) if trims(float(v))), vs)
-        lo = vs
+        # the slowest approach it trims on this path: at or just above the level-flight stall speed
+        lo = next((vs + 0.05 * k for k in range(200) if trims(vs + 0.05 * k)), None)
+        if lo is None:
+            raise DefinitionError(f"aircraft = {self.name!r}: no steady approach on a {sink_rate:g} m/s sink path "
+                                  f"within 10 m/s of its stall speed {vs:.3g} m/s (flaps {self.flaps:g})")
         top = pitch(lo)
         if theta > top:
             raise DefinitionError(f"theta0 = {math.degrees(theta):.4g} deg: must be at most {math.degrees(top):.3g} deg, "
