@@ -113,6 +113,18 @@ def test_the_ditching_figures_of_a_cosim_summary():
     g = ditching_figures(ds, stop_speed=20.0)        # u <= 20 from t = 2.0 s
     assert g["time_to_stop_s"] == pytest.approx(1.5, abs=1e-9) and g["stop_speed_mps"] == 20.0
     assert ditching_figures(ds.isel(time=slice(0, 200)))["time_to_stop_s"] is None
+    # the first impact ends at its first skip (out of the water from 2.0 to 2.5 s); the approach's
+    # load factor before the touchdown; the longitudinal load factor and a segment's highest load
+    skip = ds.assign({"fuselage.F_z": ("time", np.where((t >= 2.0) & (t < 2.5), 0.0, fz)),
+                      "aircraft.motion.xG_ddot": ("time", -15.0 * (u > 0)),
+                      "fuselage.segment.F[3]": ("time", -2e4 * np.sin(t))})
+    h = ditching_figures(skip)
+    assert h["first_impact_end_s"] == pytest.approx(1.99) and h["first_impact_Fz_N"] == pytest.approx(1.99e5)
+    assert h["first_impact_load_factor_g"] == pytest.approx(2.0)
+    assert h["approach_load_factor_min_g"] == pytest.approx(1.0) and h["approach_load_factor_max_g"] < 1.0 + 1e-6
+    assert h["peak_longitudinal_load_factor_g"] == pytest.approx(15.0 / 9.80665)
+    assert h["peak_segment_loads"]["segment 3"]["F_N"] == pytest.approx(-2e4, rel=1e-4)
+    assert h["peak_segment_loads"]["segment 3"]["time_s"] == pytest.approx(math.pi / 2, abs=0.01)
 
 
 def test_the_ditching_runs_in_libcosim_too(fmus, tmp_path):

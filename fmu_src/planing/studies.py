@@ -322,22 +322,23 @@ def study_cosim(sc, out: Path) -> dict:
             plots.ditching_cosim(ds, out / f"ditching_{name}.png", f"ditching co-simulation ({name})")
     # each master's figures side by side: fmpy exchanges Gauss-Seidel, libcosim and Ecos Jacobi (the
     # motion a communication step late), so with a two-way coupling their peaks differ
-    figure_keys = ("peak_load_factor_g", "peak_longitudinal_load_factor_g", "peak_pitch_deg", "peak_Fz_N",
-                   "touchdown_time_s", "touchdown_speed_mps", "touchdown_sink_rate_mps", "time_to_stop_s",
-                   "stop_distance_m")
+    figure_keys = ("first_impact_load_factor_g", "first_impact_Fz_N", "peak_load_factor_g",
+                   "peak_longitudinal_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "touchdown_time_s",
+                   "touchdown_speed_mps", "touchdown_sink_rate_mps", "time_to_stop_s", "stop_distance_m")
     summary["masters"] = {name: {"algorithm": "Gauss-Seidel" if name == "fmpy" else "Jacobi",
                                  **{k: summary[name][k] for k in figure_keys if k in summary[name]}} for name in runs}
     if len(runs) > 1:
         spread = {}
-        for k in ("peak_load_factor_g", "peak_Fz_N", "peak_pitch_deg"):
+        for k in ("first_impact_load_factor_g", "first_impact_Fz_N", "peak_load_factor_g", "peak_Fz_N",
+                  "peak_pitch_deg"):
             vals = [m[k] for m in summary["masters"].values() if m.get(k) is not None]
             if len(vals) > 1 and min(vals) > 0:
                 spread[k] = (max(vals) - min(vals)) / min(vals)
         if spread:
             summary["masters_spread"] = spread    # (max - min) / min over the masters
     first = summary.get("fmpy") or summary.get("libcosim") or summary.get("ecos") or {}
-    for k in ("peak_load_factor_g", "peak_longitudinal_load_factor_g", "peak_pitch_deg", "peak_Fz_N",
-              "touchdown_time_s", "touchdown_speed_mps", "touchdown_sink_rate_mps", "approach_load_factor_min_g",
+    for k in ("first_impact_load_factor_g", "first_impact_Fz_N", "first_impact_end_s", "peak_load_factor_g",
+              "peak_longitudinal_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "touchdown_time_s", "touchdown_speed_mps", "touchdown_sink_rate_mps", "approach_load_factor_min_g",
               "approach_load_factor_max_g", "trimmed_approach", "peak_segment_loads", "stop_speed_mps",
               "time_to_stop_s", "stop_distance_m", "stopped"):
         if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
@@ -357,7 +358,10 @@ def ditching_figures(ds, stop_speed: float = 0.5) -> dict:
     none was recorded); the stop, the first record after it with the forward speed at or below
     ``stop_speed``.  ``time_to_stop_s`` and ``stop_distance_m`` count from the touchdown (null when the
     run ends before the stop).  The peaks (load factor, pitch, vertical water load) are taken up to the
-    stop: after it the aircraft floats, outside the strip theory's high-speed validity."""
+    stop: after it the aircraft floats, outside the strip theory's high-speed validity.  The first
+    impact's (``first_impact_*``) run from the touchdown to the first record with the fuselage out of
+    the water again (its first skip): the figure the masters and the communication step agree on (a
+    skipping run-out's later peaks follow its skips, which diverge between masters)."""
     keys = {k.split(".", 1)[1]: k for k in ds.data_vars}
     if not {"load_factor", "motion.theta", "motion.xG_dot", "motion.xG"} <= set(keys):
         return {}
@@ -375,6 +379,13 @@ def ditching_figures(ds, stop_speed: float = 0.5) -> dict:
         out["peak_Fz_N"] = float(np.nanmax(ds[fz[0]].values[:end]))
     out["touchdown_time_s"] = float(t[i0]) if i0 is not None else None
     out["touchdown_speed_mps"] = float(u[i0]) if i0 is not None else None
+    if i0 is not None and fz:           # the touchdown's impact: up to the first skip out of the water (F_z <= 0)
+        fzv = ds[fz[0]].values
+        dry = np.flatnonzero(fzv[i0:end] <= 0.0)
+        i1 = i0 + int(dry[0]) if dry.size else end
+        out["first_impact_end_s"] = float(t[i1 - 1])
+        out["first_impact_load_factor_g"] = float(np.nanmax(ds[keys["load_factor"]].values[i0:i1]))
+        out["first_impact_Fz_N"] = float(np.nanmax(fzv[i0:i1]))
     if i0 is not None and i0 > 0:       # the approach: its load factor and, recorded, the sink rate at touchdown
         nz = ds[keys["load_factor"]].values[:i0]
         out["approach_load_factor_min_g"], out["approach_load_factor_max_g"] = float(np.min(nz)), float(np.max(nz))
