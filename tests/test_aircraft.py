@@ -93,7 +93,7 @@ def test_the_aircraft_sides_output_their_start_motion_in_the_initialisation(fmus
     r.free()
 
 
-def test_the_ditching_figures_of_a_cosim_summary():
+def test_the_ditching_figures_of_a_cosim_summary(tmp_path):
     import xarray as xr
     from planing.studies import ditching_figures
     t = np.linspace(0.0, 4.0, 401)
@@ -125,6 +125,9 @@ def test_the_ditching_figures_of_a_cosim_summary():
     assert h["peak_longitudinal_load_factor_g"] == pytest.approx(15.0 / 9.80665)
     assert h["peak_segment_loads"]["segment 3"]["F_N"] == pytest.approx(-2e4, rel=1e-4)
     assert h["peak_segment_loads"]["segment 3"]["time_s"] == pytest.approx(math.pi / 2, abs=0.01)
+    from planing import plots        # the plot marks them (touchdown, first skip, stop) and writes them beside n_z
+    plots.ditching_cosim(skip.assign({"aircraft.motion.zG": ("time", -2.0 + 0 * t)}), tmp_path / "d.png", "t", h)
+    assert (tmp_path / "d.png").stat().st_size > 10000
 
 
 def test_the_ditching_runs_in_libcosim_too(fmus, tmp_path):

@@ -264,9 +264,11 @@ def experiment(r: dict, path: Path, title: str = ""):
     _save(fig, path, title)
 
 
-def ditching_cosim(ds, path: Path, title: str = ""):
+def ditching_cosim(ds, path: Path, title: str = "", figures: dict | None = None):
     """A ditching co-simulation (aircraft.* and fuselage.* records): the trajectory, pitch, vertical
-    load factor, the water's loads and the sectional (segment) loads recorded."""
+    load factor, the water's loads and the sectional (segment) loads recorded; with ``figures``
+    (studies.ditching_figures) the touchdown, the end of its impact and the stop marked, and the
+    figures of the approach and the impact written beside the load factor."""
     t = ds.time.values
     keys = {k.split(".", 1)[1]: k for k in ds.data_vars}
     fig, ax = plt.subplots(5, 1, figsize=(9, 12), sharex=True)
@@ -287,6 +289,29 @@ def ditching_cosim(ds, path: Path, title: str = ""):
             ax[4].plot(t, ds[k].values / 1e3, lw=0.9, label=k.split(".", 1)[1])
     ax[4].set_ylabel("segment load (kN)")
     ax[4].set_xlabel("time (s)")
+    f = figures or {}
+    marks = [(f.get("touchdown_time_s"), "touchdown", "k"), (f.get("first_impact_end_s"), "first skip", "0.5")]
+    if f.get("time_to_stop_s") is not None and f.get("touchdown_time_s") is not None:
+        marks.append((f["touchdown_time_s"] + f["time_to_stop_s"], "stop", "r"))
+    for x, label, colour in marks:
+        if x is not None:
+            for a in ax:
+                a.axvline(x, color=colour, lw=0.8, ls="--")
+            ax[0].annotate(label, (x, 1.0), xycoords=("data", "axes fraction"), fontsize=7, rotation=90,
+                           va="top", ha="right", color=colour)
+    lines = []
+    if "approach_load_factor_min_g" in f:
+        lines.append(f"approach n_z {f['approach_load_factor_min_g']:.3f}-{f['approach_load_factor_max_g']:.3f}")
+    if f.get("touchdown_time_s") is not None:
+        lines.append(f"touchdown {f['touchdown_time_s']:.3g} s, {f['touchdown_speed_mps']:.3g} m/s"
+                     + (f", sink {f['touchdown_sink_rate_mps']:.3g} m/s" if "touchdown_sink_rate_mps" in f else ""))
+    if "first_impact_load_factor_g" in f:
+        lines.append(f"first impact {f['first_impact_load_factor_g']:.3g} g, {f['first_impact_Fz_N'] / 1e3:.3g} kN")
+    lines.append(f"stopped {f['time_to_stop_s']:.3g} s, {f['stop_distance_m']:.3g} m after the touchdown"
+                 if f.get("time_to_stop_s") is not None else "not stopped within the run")
+    if f:
+        ax[2].text(0.01, 0.97, "\n".join(lines), transform=ax[2].transAxes, va="top", fontsize=7,
+                   bbox={"facecolor": "white", "alpha": 0.8, "lw": 0})
     for a in ax:
         a.grid(alpha=0.3)
         if a.get_legend_handles_labels()[0]:

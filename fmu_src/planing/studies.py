@@ -319,7 +319,7 @@ def study_cosim(sc, out: Path) -> dict:
         figures = ditching_figures(ds, sc.stop_speed)
         summary[name].update(figures)
         if figures:
-            plots.ditching_cosim(ds, out / f"ditching_{name}.png", f"ditching co-simulation ({name})")
+            plots.ditching_cosim(ds, out / f"ditching_{name}.png", f"ditching co-simulation ({name})", figures)
     # each master's figures side by side: fmpy exchanges Gauss-Seidel, libcosim and Ecos Jacobi (the
     # motion a communication step late), so with a two-way coupling their peaks differ
     figure_keys = ("first_impact_load_factor_g", "first_impact_Fz_N", "peak_load_factor_g",
