@@ -14,6 +14,9 @@ PITCH_LIMIT = 0.6
 # The fastest forward speed of a ditching (m/s): a touchdown at up to ~290 kn; the seed's cases run at
 # 10-65 m/s.  A free run that goes faster (a thrust or force beyond a ditching's) stops there.
 DITCHING_MAX_SPEED = 150.0
+# The forward speed (m/s) at or below which a ditching's run-out counts as stopped, unless the
+# scenario gives its own ([motion] stop_speed of a free ditching, [cosim] stop_speed).
+DEFAULT_STOP_SPEED = 0.5
 
 
 def speed_from_v_over_sqrtL(v: float, length: float) -> float:

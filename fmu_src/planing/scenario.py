@@ -2,8 +2,11 @@
 
 Schema (every table optional except [scenario]; unknown keys are refused, naming the key):
 
-[scenario]  kind = "rao" | "calm_sweep" | "regular" | "irregular";  hull = name in models/ or path;
-            title = free text
+[scenario]  kind = "rao" | "calm_sweep" | "regular" | "irregular" | "run" (any sea) | "verify" |
+            "cosim" | "ditching" (a fuselage, planing.ditching.fuselage) | "section_drop"
+            (planing.ditching.section_drop);  hull = name in models/ or path;  title = free text.
+            Each kind reads only its tables (READS below; a fuselage's ditching or verify: [model],
+            [motion], [verify]); any other table is refused by name
 [model]     the options table (planing.options: ns, dt, integrator, tolerance, cm_law, k_ar, cdc,
             abf, transom_correction, dmdx, ramp_time), record_dt (dt), speed (m/s) or v_over_sqrtL
             (knot/ft^0.5; default the hull's [condition] speed)
@@ -25,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .checks import DefinitionError, finite_number, read_toml, require
-from .constants import speed_from_v_over_sqrtL
+from .constants import DEFAULT_STOP_SPEED, speed_from_v_over_sqrtL
 from .dynamics.model import Model
 from .geometry import Hull, load_hull, path_exists
 from .options import NUMERICS, OPTIONS, ModelOptions, options_from_table
@@ -325,7 +328,7 @@ class CosimScenario:
     path: Path | None
     system: object
     master: str          # "fmpy" | "libcosim" | "ecos" | "both" (fmpy and libcosim) | "all" (the three)
-    stop_speed: float = 0.5      # m/s: a ditching counts as stopped at or below this forward speed
+    stop_speed: float = DEFAULT_STOP_SPEED    # m/s: a ditching counts as stopped at or below this forward speed
     kind: str = "cosim"
 
 
@@ -337,7 +340,7 @@ def cosim_scenario(d: dict, path: Path | None) -> CosimScenario:
     c = dict(d.get("cosim", {}))
     master = c.pop("master", "fmpy")
     require(master in MASTERS, "cosim.master", master, f"one of {sorted(MASTERS)}")
-    stop_speed = finite_number(c, "stop_speed", "cosim", default=0.5, lo=0.0)    # m/s
+    stop_speed = finite_number(c, "stop_speed", "cosim", default=DEFAULT_STOP_SPEED, lo=0.0)    # m/s
     c.pop("stop_speed", None)
     base = path.parent.parent if path is not None else None   # scenarios/x.toml -> project root
     return CosimScenario(d, path, system_from_dict(c, base), master, stop_speed)

@@ -20,7 +20,7 @@ from .analysis.calm import calm_water_sweep
 from .analysis.response import rao_dataset, rao_sweep, steady_response
 from .analysis.statistics import (all_positive_maxima, impact_statistics, impacts_per_encounter,
                                   peak_encounter_period)
-from .constants import G_STANDARD, speed_from_v_over_sqrtL, v_over_sqrtL
+from .constants import DEFAULT_STOP_SPEED, G_STANDARD, speed_from_v_over_sqrtL, v_over_sqrtL
 from .scenario import Scenario
 from .sea import checked_height
 from .dynamics.model import SimulationInvalid
@@ -350,7 +350,7 @@ def study_cosim(sc, out: Path) -> dict:
     return summary
 
 
-def ditching_figures(ds, stop_speed: float = 0.5) -> dict:
+def ditching_figures(ds, stop_speed: float = DEFAULT_STOP_SPEED) -> dict:
     """The figures of a ditching co-simulation, from the recorded aircraft.* and fuselage.* variables
     (empty when they were not recorded).
 

@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from ..checks import DefinitionError, finite_number, read_csv_table, require
-from ..constants import DITCHING_MAX_SPEED
+from ..constants import DEFAULT_STOP_SPEED, DITCHING_MAX_SPEED
 from ..dynamics.layout import K_H, SURGE_HEAVE_PITCH
 from ..dynamics.model import Marcher, Model, SimulationInvalid, failure_reason
 from ..dynamics import integrators as I
@@ -65,7 +65,7 @@ class Motion:
     duration: float          # s
     lift_fraction: float = 0.0
     thrust: float = 0.0
-    stop_speed: float = 0.5
+    stop_speed: float = DEFAULT_STOP_SPEED
     table: dict | None = None   # kind table: splines
     hold_pitch: bool = False    # free: the pitch held (the aerodynamic moments that would hold it are not modelled)
     rig_post_mass: float = 0.0  # rig: the sliding post's mass (kg), falling with the model
@@ -138,7 +138,7 @@ def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
     if kind == "free":
         mo.lift_fraction = num("lift_fraction", default=0.0, lo=0.0, lo_open=False, hi=1.5, hi_open=False)
         mo.thrust = num("thrust", default=0.0, lo=0.0, lo_open=False, hi=1e7, hi_open=False)
-        mo.stop_speed = num("stop_speed", default=0.5, lo=0.0, lo_open=False, hi=max(xd, 1e-9))
+        mo.stop_speed = num("stop_speed", default=DEFAULT_STOP_SPEED, lo=0.0, lo_open=False, hi=max(xd, 1e-9))
         mo.hold_pitch = m.get("hold_pitch", False)
         mo.lift_law = m.get("lift_law", "speed_squared")
         require(mo.lift_law in ("speed_squared", "constant"), "motion.lift_law", mo.lift_law,

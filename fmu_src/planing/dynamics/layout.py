@@ -1,7 +1,7 @@
 """The one place that defines every positional layout of the compiled core.
 
-Degrees of freedom by name.  A body declares its DoFs (``("heave", "pitch")`` today; ``"roll"``
-and ``"surge"`` are the next ones); the state vector, the record columns, the mass matrix and
+Degrees of freedom by name.  A body declares its DoFs (a hull ``("heave", "pitch")`` or
+``("heave", "roll", "pitch")``, a fuselage ``("surge", "heave", "pitch")``); the state vector, the record columns, the mass matrix and
 the generalised forces are laid out from those names here, and nowhere else:
 
     y = [q_0 .. q_{n-1}, q_dot_0 .. q_dot_{n-1}]     q in the order of the body's DoFs
