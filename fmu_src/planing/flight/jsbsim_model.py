@@ -70,22 +70,41 @@ def flyable_aircraft() -> list[str]:
     return out
 
 
-class _QuietStdout:
-    """File descriptor 1 sent to /dev/null while JSBSim's trim runs: its failures of a bisection's
-    trial speeds print ("Sorry, wdot doesn't appear to be trimmable") to C's stdout whatever the debug
-    level, and a host's stdout is its data stream."""
+class _TrimMessages:
+    """JSBSim's messages collected, not printed, while its trim runs: the failures of a bisection's
+    trial speeds ("Sorry, wdot doesn't appear to be trimmable") go to JSBSim's logger, whose default
+    prints to stdout, a host's data stream.  JSBSim's own logger interface (jsbsim.set_logger, 1.3)
+    takes them for the duration and gives the previous logger back; ``lines`` keeps them (a refused
+    trim names JSBSim's reason)."""
 
     def __enter__(self):
-        import sys
-        sys.stdout.flush()
-        self.saved = os.dup(1)
-        null = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(null, 1)
-        os.close(null)
+        import jsbsim
+
+        class Collect(jsbsim.FGLogger):
+            def __init__(self):
+                super().__init__()
+                self.lines = []
+
+            def set_level(self, level):
+                pass
+
+            def message(self, message):
+                self.lines.append(str(message).strip())
+
+            def flush(self):
+                pass
+        self.previous = jsbsim.get_logger()
+        self.logger = Collect()
+        jsbsim.set_logger(self.logger)
+        return self
+
+    @property
+    def lines(self) -> list[str]:
+        return [m for m in self.logger.lines if m]
 
     def __exit__(self, *exc):
-        os.dup2(self.saved, 1)
-        os.close(self.saved)
+        import jsbsim
+        jsbsim.set_logger(self.previous)
         return False
 
 
@@ -276,14 +295,18 @@ class JSBSimAircraft:
         f["ic/q-rad_sec"] = 0.0
         if not f.run_ic():
             raise DefinitionError(f"aircraft {self.name!r}: JSBSim refused the initial conditions")
-        try:
-            with _QuietStdout():
+        with _TrimMessages() as said:
+            try:
                 f["simulation/do_simple_trim"] = 1     # JSBSim's full trim: alpha, pitch trim, throttle
-        except jsbsim.TrimFailureError:
+                failed = False
+            except jsbsim.TrimFailureError:
+                failed = True
+        if failed:
+            why = "; ".join(said.lines[-2:]) or "no message"
             raise DefinitionError(
                 f"aircraft = {self.name!r}: no steady flight at {airspeed:.4g} m/s on a {math.degrees(gamma):.3g} deg "
                 f"path with flaps {self.flaps:g} (JSBSim's trim failed: below the stall speed, or a path the "
-                "thrust and drag cannot hold)") from None
+                f"thrust and drag cannot hold; JSBSim: {why})")
         nz = f["accelerations/Nz"]
         theta = f["attitude/theta-rad"]
         if abs(nz - math.cos(theta)) > 0.01:
