@@ -62,8 +62,11 @@ class WaveComponents:
 
 
 def regular_wave(height: float, *, wavelength: float | None = None, omega: float | None = None,
-                 phase: float = 0.0, heading: float = 0.0, g: float = G_STANDARD) -> WaveComponents:
-    """A regular deep-water wave of height H (crest to trough) given its length or frequency."""
+                 phase: float = 0.0, heading: float = 0.0, g: float = G_STANDARD,
+                 height_field: tuple = ("wave.height", None)) -> WaveComponents:
+    """A regular deep-water wave of height H (crest to trough) given its length or frequency.
+    ``height_field`` (name, value as given): how a refused steepness names the input the height
+    came from (a scenario's ``sea.height_over_beam``; by default ``wave.height`` in metres)."""
     require(math.isfinite(height) and height >= 0, "wave.height", height, ">= 0 m")
     if wavelength is not None:
         require(math.isfinite(wavelength) and wavelength > 0, "wave.wavelength", wavelength, "> 0 m")
@@ -74,8 +77,10 @@ def regular_wave(height: float, *, wavelength: float | None = None, omega: float
         om = float(omega)
         k = om * om / g
     # a deep-water wave breaks beyond H/lambda = 0.142 (Michell 1893): no wave of that steepness exists
-    require(height * k / (2 * math.pi) <= MAX_STEEPNESS, "wave.height", height,
-            f"a wave of steepness H/lambda <= {MAX_STEEPNESS} (Michell's limit; here lambda = {2 * math.pi / k:.4g} m)")
+    field, given = height_field
+    require(height * k / (2 * math.pi) <= MAX_STEEPNESS, field, height if given is None else given,
+            f"a wave of steepness H/lambda <= {MAX_STEEPNESS} (Michell's limit; here H = {height:.4g} m, "
+            f"lambda = {2 * math.pi / k:.4g} m)")
     require(math.isfinite(phase) and abs(phase) <= 1e6, "wave.phase", phase, "a finite phase within [-1e6, 1e6] rad")
     require(math.isfinite(heading) and abs(heading) <= 2 * math.pi, "wave.heading", heading,
             "a finite heading within [-2 pi, 2 pi] rad")
@@ -291,12 +296,9 @@ def _calm_sea(d, head, length, beam, g):
 def _regular_sea(d, head, length, beam, g):
     H = checked_height(d, "sea", "height", "height_over_beam", 0.111, beam)
     lam = float(d["wavelength"]) if "wavelength" in d else float(d.get("wavelength_over_length", 3.0)) * length
-    # a deep-water wave breaks beyond H/lambda = 0.142 (Michell 1893): no wave of that steepness exists
-    require(H / lam <= MAX_STEEPNESS, "sea.height" if "height" in d else "sea.height_over_beam",
-            d.get("height", d.get("height_over_beam", 0.111)),
-            f"a wave of steepness H/lambda <= {MAX_STEEPNESS} (Michell's limit; here H = {H:.4g} m, "
-            f"lambda = {lam:.4g} m)")
-    return regular_wave(H, wavelength=lam, phase=math.radians(float(d.get("phase_deg", 0.0))), heading=head, g=g)
+    key = "height" if "height" in d else "height_over_beam"
+    return regular_wave(H, wavelength=lam, phase=math.radians(float(d.get("phase_deg", 0.0))), heading=head, g=g,
+                        height_field=(f"sea.{key}", d.get(key, 0.111)))
 
 
 def _significant_height(d, beam):

@@ -337,10 +337,8 @@ def study_cosim(sc, out: Path) -> dict:
         if spread:
             summary["masters_spread"] = spread    # (max - min) / min over the masters
     first = summary.get("fmpy") or summary.get("libcosim") or summary.get("ecos") or {}
-    for k in ("first_impact_load_factor_g", "first_impact_Fz_N", "first_impact_end_s", "peak_load_factor_g",
-              "peak_longitudinal_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "touchdown_time_s", "touchdown_speed_mps", "touchdown_sink_rate_mps", "approach_load_factor_min_g",
-              "approach_load_factor_max_g", "trimmed_approach", "peak_segment_loads", "stop_speed_mps",
-              "time_to_stop_s", "stop_distance_m", "stopped"):
+    for k in (*figure_keys, "first_impact_end_s", "approach_load_factor_min_g", "approach_load_factor_max_g",
+              "trimmed_approach", "peak_segment_loads", "stop_speed_mps", "stopped"):
         if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
             summary[k] = first[k]
     if stops:
@@ -403,12 +401,11 @@ def ditching_figures(ds, stop_speed: float = DEFAULT_STOP_SPEED) -> dict:
             j = int(np.nanargmax(np.abs(v)))
             out["peak_segment_loads"][f"segment {k.split('[')[1].rstrip(']')}"] = {"F_N": float(v[j]),
                                                                                   "time_s": float(t[j])}
-    trim = {k.split(".", 2)[2]: k for k in ds.data_vars if k.split(".", 1)[1].startswith("approach.")}
-    if trim:        # the trimmed approach (the aircraft's approach.* outputs, constant)
-        deg = ("alpha", "theta", "gamma")
-        out["trimmed_approach"] = {(f"{n}_deg" if n in deg else f"{n}_mps" if n in ("airspeed", "sink_rate",
-                                   "stall_speed") else n): float(np.degrees(ds[k].values[0]) if n in deg
-                                                                 else ds[k].values[0]) for n, k in trim.items()}
+    from .flight.jsbsim_model import TRIM_OUTPUTS
+    trim = {key: ds[keys[f"approach.{name}"]].values[0] for key, name, _, _ in TRIM_OUTPUTS
+            if f"approach.{name}" in keys}
+    if trim:        # the trimmed approach (the aircraft's approach.* outputs, constant; angles back to deg)
+        out["trimmed_approach"] = {k: float(np.degrees(v) if k.endswith("_deg") else v) for k, v in trim.items()}
     out["stop_speed_mps"] = float(stop_speed)
     out["time_to_stop_s"] = float(t[stopped[0]] - t[i0]) if stopped.size else None
     out["stop_distance_m"] = float(x[stopped[0]] - x[i0]) if stopped.size else None

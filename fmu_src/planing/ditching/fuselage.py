@@ -47,7 +47,6 @@ from ..options import ModelOptions
 from ..sea import WaveComponents
 
 N_SEGMENTS = 9
-MAX_SPEED = DITCHING_MAX_SPEED      # m/s (planing.constants)
 MOTION_KINDS = ("steady", "constant_drop", "accelerated_drop", "accelerated_drop_forward", "table", "free", "rig")
 MOTION_KEYS = {"kind", "theta_deg", "xG_dot", "zG_dot", "zG_ddot", "h0", "duration", "file", "lift_fraction",
                "thrust", "stop_speed", "hold_pitch", "rig_post_mass", "rig_friction", "lift_law"}
@@ -105,7 +104,7 @@ def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
     require(kind in MOTION_KINDS, "motion.kind", kind, f"one of {list(MOTION_KINDS)}")
     num = lambda key, **kw: finite_number(m, key, "motion", **kw)
     theta = math.radians(num("theta_deg", default=0.0, lo=-30.0, hi=30.0, lo_open=False, hi_open=False))
-    xd = num("xG_dot", default=0.0, lo=0.0, lo_open=False, hi=MAX_SPEED)
+    xd = num("xG_dot", default=0.0, lo=0.0, lo_open=False, hi=DITCHING_MAX_SPEED)
     zd = num("zG_dot", default=0.0, lo=-50.0, hi=50.0)
     zdd = num("zG_ddot", default=0.0, lo=-50.0, hi=50.0)
     h0 = num("h0", default=0.0, lo=-100.0, hi=1000.0)
@@ -293,9 +292,9 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
         t, y = marcher.t, marcher.y.copy()
         model.record_row(t, y, rec[0])      # (the outputs at t, accelerations solved)
         qdd = rec[0][1 + 2 * lay.n: 1 + 3 * lay.n].copy()
-        if abs(y[lay.index("xG_dot")]) > MAX_SPEED:      # (thrust beyond a ditching's): outside the model
+        if abs(y[lay.index("xG_dot")]) > DITCHING_MAX_SPEED:      # (thrust beyond a ditching's): outside the model
             err = SimulationInvalid(f"run stopped at t = {t:.4f} s: forward speed {y[lay.index('xG_dot')]:.4g} m/s "
-                                    f"beyond a ditching's {MAX_SPEED:g} m/s (motion.thrust = {motion.thrust:g} N)")
+                                    f"beyond a ditching's {DITCHING_MAX_SPEED:g} m/s (motion.thrust = {motion.thrust:g} N)")
             err.record = DitchingRecord(cols, np.array(rows), stopped=str(err))   # (up to the last good point)
             err.t = t
             raise err

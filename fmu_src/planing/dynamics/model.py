@@ -352,7 +352,7 @@ class Marcher:
         self._y_prev = np.zeros_like(self.y)
         model.m.o[O_DECK_STEPS:O_DECK_WET + 1] = 0.0     # a new run: no deck wetting yet
         # a body free in surge: the fastest forward speed its model serves (advance stops beyond it;
-        # a fuselage sets a ditching's, planing.ditching.fuselage.MAX_SPEED)
+        # a fuselage sets a ditching's, planing.constants.DITCHING_MAX_SPEED)
         self.max_forward_speed = math.inf
         self._i_speed = model.layout.index("xG_dot") if model.layout.has_surge else -1
 

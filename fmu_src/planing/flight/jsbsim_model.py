@@ -195,18 +195,32 @@ def derived_root(name: str) -> Path:
 # the given one on that path: the ditching attitude)
 APPROACHES = ("attitude", "speed", "given")
 VREF_OVER_VS = 1.23      # the reference landing speed over the 1-g stall speed (CS/FAR 25.125: VREF >= 1.23 VSR)
+# (the trim's key, the Aircraft FMU's output approach.<name>, unit, description): the trimmed
+# approach as outputs (angles in rad there) and back in a co-simulation's summary
+TRIM_OUTPUTS = [("airspeed_mps", "airspeed", "m/s", "true airspeed"), ("alpha_deg", "alpha", "rad", "angle of attack"),
+                ("theta_deg", "theta", "rad", "pitch"), ("gamma_deg", "gamma", "rad", "flight-path angle"),
+                ("pitch_trim", "pitch_trim", "1", "pitch trim command"), ("throttle", "throttle", "1", "throttle"),
+                ("sink_rate_mps", "sink_rate", "m/s", "sink rate"),
+                ("stall_speed_mps", "stall_speed", "m/s", "stall speed V_S1g (level flight, these flaps; its own "
+                 "search: approach = attitude, or speed with airspeed0 = 0)")]
+
+
+def _path_angle(sink_rate: float, airspeed: float) -> float:
+    """The flight-path angle (rad, climb +) of a sink rate at an airspeed (at most 30 deg down)."""
+    return -math.asin(min(sink_rate / airspeed, 0.5))
 
 
 class JSBSimAircraft:
     """One JSBSim aircraft flying over calm water, with the water's loads as inputs.
 
-    Started either at the given pitch, path and throttle (``trim = False``: JSBSim's initial
-    conditions as given; whether it flies steadily is up to them), or trimmed (``trim = True``):
-    flaps and gear set and deployed first, then JSBSim's own full trim (``simulation/do_simple_trim``)
-    for steady flight at the airspeed on the path angle gamma, which solves for the angle of attack
-    (so the pitch, theta = alpha + gamma), the pitch trim and the throttle.  :attr:`trim` holds what
-    it found.  A flight the aircraft cannot trim (below its stall speed, a path steeper than its
-    drag allows at idle or steeper than it can climb at full thrust) is refused with the reason."""
+    Started (``approach``, :data:`APPROACHES`) either at the given pitch, path and throttle
+    (``given``: JSBSim's initial conditions as given; whether it flies steadily is up to them), or
+    trimmed (``speed``, ``attitude``): flaps and gear set and deployed first, then JSBSim's own full
+    trim (``simulation/do_simple_trim``) for steady flight at an airspeed on the path of a sink
+    rate, which solves for the angle of attack (so the pitch, theta = alpha + gamma), the pitch trim
+    and the throttle.  :attr:`trim` holds what it found.  A flight the aircraft cannot trim (below
+    its stall speed, a path steeper than its drag allows at idle or steeper than it can climb at
+    full thrust) is refused with the reason."""
 
     def __init__(self, name: str, *, altitude: float, airspeed: float, gamma: float = 0.0, theta: float = 0.0,
                  flaps: float = 1.0, throttle: float = 0.0, rate: float = 120.0, approach: str = "given",
@@ -241,7 +255,7 @@ class JSBSimAircraft:
                 if airspeed <= 0.0:       # the aircraft's own: VREF = 1.23 V_S1g at its weight
                     self.v_stall = self.stall_speed(altitude)
                     airspeed = VREF_OVER_VS * self.v_stall
-                self.trim = self._trim(altitude, airspeed, -math.asin(min(sink_rate / airspeed, 0.5)))
+                self.trim = self._trim(altitude, airspeed, _path_angle(sink_rate, airspeed))
             self.trim["stall_speed_mps"] = self.v_stall
         self.x = 0.0
         self.qdd = np.zeros(3)
@@ -320,24 +334,28 @@ class JSBSimAircraft:
                 "load_factor": nz, "sink_rate_mps": f["velocities/v-down-fps"] * FT,
                 "mass_kg": f["inertia/mass-slugs"] * SLUG}
 
+    def _trims(self, altitude: float, airspeed: float, gamma: float) -> bool:
+        """Does JSBSim trim the aircraft there?  (:attr:`trim` is then that trim.)"""
+        try:
+            self.trim = self._trim(altitude, airspeed, gamma)
+            return True
+        except DefinitionError:
+            return False
+
     def trim_at_attitude(self, altitude: float, theta: float, sink_rate: float, tol: float = 1e-4) -> dict:
         """The steady approach whose pitch is ``theta`` on a path of ``sink_rate`` (m/s): the
-        airspeed found by bisection between the stall speed (the highest trimmed pitch) and 120 m/s
-        (the trimmed pitch falls as the speed rises), to ``tol`` rad of pitch.  Refused when the
-        attitude needs a speed below the stall speed or above 120 m/s."""
+        airspeed found by bisection between the slowest speed that trims on this path (the highest
+        trimmed pitch) and the fastest (from 120 m/s down), the trimmed pitch falling as the speed
+        rises, to ``tol`` rad of pitch.  Refused when the attitude needs a speed outside them."""
         vs = self.stall_speed(altitude)
         self.v_stall = vs
 
         def pitch(v):
-            self.trim = self._trim(altitude, v, -math.asin(min(sink_rate / v, 0.5)))
+            self.trim = self._trim(altitude, v, _path_angle(sink_rate, v))
             return math.radians(self.trim["theta_deg"])
 
         def trims(v):
-            try:
-                pitch(v)
-                return True
-            except DefinitionError:
-                return False
+            return self._trims(altitude, v, _path_angle(sink_rate, v))
         # the fastest approach it trims on this path (flaps out: not beyond their speeds' drag)
         hi = next((float(v) for v in range(120, int(vs), -5) if trims(float(v))), vs)
         # the slowest approach it trims on this path: at or just above the level-flight stall speed
@@ -367,11 +385,7 @@ class JSBSimAircraft:
         lift (the first trimmable speed from 120 m/s down in steps of 10, then a bisection to ``tol``
         m/s).  Leaves the aircraft trimmed at that speed (trim again after)."""
         def trims(v):
-            try:
-                self._trim(altitude, v, 0.0)
-                return True
-            except DefinitionError:
-                return False
+            return self._trims(altitude, v, 0.0)
         hi = next((v for v in range(120, int(lo), -10) if trims(float(v))), None)
         if hi is None:
             raise DefinitionError(f"aircraft = {self.name!r}: no level flight between {lo:g} and 120 m/s with flaps "

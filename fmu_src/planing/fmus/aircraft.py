@@ -37,17 +37,8 @@ from pythonfmu.enums import Fmi2Status
 from ..checks import DefinitionError
 from ..constants import PITCH_LIMIT
 from ..cosim.coupling import COUPLINGS, interface_problem, interface_solve
-from ..flight.jsbsim_model import APPROACHES, FT, LBF, JSBSimAircraft
+from ..flight.jsbsim_model import APPROACHES, FT, LBF, TRIM_OUTPUTS, JSBSimAircraft
 from .rigid_aircraft import AircraftSideSlave
-
-
-# (the trim's key, the output's name, unit, description): the approach.* outputs
-TRIM_OUTPUTS = [("airspeed_mps", "airspeed", "m/s", "true airspeed"), ("alpha_deg", "alpha", "rad", "angle of attack"),
-                ("theta_deg", "theta", "rad", "pitch"), ("gamma_deg", "gamma", "rad", "flight-path angle"),
-                ("pitch_trim", "pitch_trim", "1", "pitch trim command"), ("throttle", "throttle", "1", "throttle"),
-                ("sink_rate_mps", "sink_rate", "m/s", "sink rate"),
-                ("stall_speed_mps", "stall_speed", "m/s", "stall speed V_S1g (level flight, these flaps; its own "
-                 "search: approach = attitude, or speed with airspeed0 = 0)")]
 
 
 class AircraftSlave(AircraftSideSlave):

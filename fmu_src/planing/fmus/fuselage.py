@@ -22,7 +22,7 @@ import numpy as np
 
 from ..checks import DefinitionError
 from ..cosim.coupling import INTERFACE, generalised
-from ..constants import PITCH_LIMIT
+from ..constants import DITCHING_MAX_SPEED, PITCH_LIMIT
 from ..ditching import fuselage as F
 from ..dynamics import eom
 from ..dynamics.layout import O_AH, SURGE_HEAVE_PITCH, StateLayout
@@ -40,7 +40,7 @@ class FuselageSlave(BodySlave):
 
     hull_file = "fuselage.toml"          # resource file, set by each fuselage's subclass
     variables = StateLayout(SURGE_HEAVE_PITCH)
-    MAX_FORWARD_SPEED = F.MAX_SPEED      # a ditching's fastest (the native run's limit too)
+    MAX_FORWARD_SPEED = DITCHING_MAX_SPEED      # a ditching's fastest (the native run's limit too)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
