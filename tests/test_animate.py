@@ -1,4 +1,5 @@
 """planing animate OUT_DIR: a GIF of a run from what it wrote, for a ditching and a hull run."""
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -39,3 +40,16 @@ def test_a_hull_run_is_animated_and_a_folder_without_a_run_refused(tmp_path):
     p = subprocess.run([sys.executable, "-m", "planing.cli", "animate", str(out), "--frames", "1"], capture_output=True,
                        text=True)
     assert p.returncode == 2 and "--frames = 1: must be an integer in [2, 2000]" in p.stderr, p.stderr
+
+
+def test_an_rao_is_animated_at_its_peak_in_the_studys_own_wave():
+    """The wave of the animation is the study's: height H (the amplitude H/2), at the wavelength of
+    the largest heave RAO (it was half the study's height)."""
+    from planing.animate import rao_peak_wave
+    from planing.scenario import load_scenario
+    sc = load_scenario(ROOT / "scenarios" / "fridsma_b_rao.toml")
+    s = {"wave_height_m": 0.0254, "rao": [{"wavelength_over_length": 2.0, "heave_rao": 0.7},
+                                          {"wavelength_over_length": 4.0, "heave_rao": 1.2}]}
+    peak, w = rao_peak_wave(sc, s)
+    assert peak["wavelength_over_length"] == 4.0
+    assert w.a[0] == pytest.approx(0.0127, rel=1e-12) and w.k[0] == pytest.approx(2 * math.pi / (4.0 * sc.hull.length))

@@ -103,13 +103,18 @@ def animate(out_dir: Path, path: Path | None = None, frames: int = FRAMES) -> Pa
                           "run, rao, ditching and cosim runs do)")
 
 
+def rao_peak_wave(sc, s):
+    """The RAO study's row of the largest heave RAO, and its wave: the study's height H (crest to
+    trough) at that row's wavelength."""
+    from .sea import regular_wave
+    peak = max(s["rao"], key=lambda r: r["heave_rao"])
+    return peak, regular_wave(s["wave_height_m"], wavelength=peak["wavelength_over_length"] * sc.hull.length)
+
+
 def _rao(sc, s, path, frames):
     from .analysis.response import encounter_frequency_checked
-    from .sea import regular_wave
     from .simulate import run, running_attitude
-    peak = max(s["rao"], key=lambda r: r["heave_rao"])
-    lam = peak["wavelength_over_length"] * sc.hull.length
-    waves = regular_wave(0.5 * s["wave_height_m"], wavelength=lam)
+    peak, waves = rao_peak_wave(sc, s)
     model = sc.model(waves)
     g = sc.hull.water.gravity
     Te = 2 * math.pi / encounter_frequency_checked(waves.omega[0], sc.speed, waves.heading[0], g)
