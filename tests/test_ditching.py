@@ -293,15 +293,21 @@ def test_a_verification_of_a_prescribed_motion_is_refused():
         scenario_from_dict(d)
 
 
+def _stopped_ditching(tmp_path, scenario: str) -> dict:
+    """Run a ditching scenario's text through the command line, which must stop it (exit 3); its
+    summary.json."""
+    sc = tmp_path / "ditching.toml"
+    sc.write_text(scenario)
+    assert cli(["run", str(sc), "-o", str(tmp_path / "out")]) == 3
+    return json.loads((tmp_path / "out" / "summary.json").read_text())
+
+
 def test_a_free_ditching_that_pitches_beyond_the_limit_stops_with_the_reason(tmp_path):
     """A bare fuselage free in pitch at 50 m/s (no tailplane) pitches past 34.4 deg: the run stops
     there with the time and the reason (exit 3), its record kept, never NaN."""
-    sc = tmp_path / "pitch.toml"
-    sc.write_text('[scenario]\nkind = "ditching"\nhull = "Fuselage23"\n[model]\nns = 60\ndt = 0.0005\n'
-                  'record_dt = 0.005\n[motion]\nkind = "free"\ntheta_deg = 10\nxG_dot = 50\nzG_dot = 4\nh0 = 0.5\n'
-                  'duration = 3\n')
-    assert cli(["run", str(sc), "-o", str(tmp_path / "out")]) == 3
-    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    s = _stopped_ditching(tmp_path, '[scenario]\nkind = "ditching"\nhull = "Fuselage23"\n[model]\nns = 60\n'
+                          'dt = 0.0005\nrecord_dt = 0.005\n[motion]\nkind = "free"\ntheta_deg = 10\nxG_dot = 50\n'
+                          'zG_dot = 4\nh0 = 0.5\nduration = 3\n')
     assert "pitch left the model's limit" in s["stopped"] and 0.0 < s["stopped_at_s"] < 3.0
     text = (tmp_path / "out" / "ditching.csv").read_text().lower()
     assert "nan" not in text and len(text.splitlines()) > 5
@@ -310,12 +316,9 @@ def test_a_free_ditching_that_pitches_beyond_the_limit_stops_with_the_reason(tmp
 def test_a_free_ditching_driven_beyond_a_ditchings_speed_stops_with_the_reason(tmp_path):
     """A thrust of 1e7 N on the 36 t Global 5000 fuselage (27 g forward) went on to 907 m/s and
     293 g: the run stops where the forward speed passes 150 m/s, exit 3, the record kept."""
-    sc = tmp_path / "thrust.toml"
-    sc.write_text('[scenario]\nkind = "ditching"\nhull = "FuselageGlobal5000"\n[model]\nns = 20\ndt = 0.001\n'
-                  'record_dt = 0.01\n[motion]\nkind = "free"\ntheta_deg = 8\nxG_dot = 65\nzG_dot = 1.5\nh0 = 1.8\n'
-                  'lift_fraction = 0.9\nhold_pitch = true\nthrust = 1e7\nduration = 20\n')
-    assert cli(["run", str(sc), "-o", str(tmp_path / "out")]) == 3
-    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    s = _stopped_ditching(tmp_path, '[scenario]\nkind = "ditching"\nhull = "FuselageGlobal5000"\n[model]\nns = 20\n'
+                          'dt = 0.001\nrecord_dt = 0.01\n[motion]\nkind = "free"\ntheta_deg = 8\nxG_dot = 65\n'
+                          'zG_dot = 1.5\nh0 = 1.8\nlift_fraction = 0.9\nhold_pitch = true\nthrust = 1e7\nduration = 20\n')
     assert "beyond a ditching's 150 m/s (motion.thrust = 1e+07 N)" in s["stopped"] and 0.2 < s["stopped_at_s"] < 0.5
     with open(tmp_path / "out" / "ditching.csv") as f:
         speeds = [float(r["xG_dot"]) for r in csv.DictReader(line for line in f if not line.startswith("#"))]

@@ -182,6 +182,18 @@ def test_a_corrupted_serialised_state_is_refused(fmus, wave_b, blob):
     sl.free()
 
 
+def _one_step_each(fmus, wave, *instances):
+    """Hull FMU instances ((FMU name, instance name) each) in the wave, initialised and stepped once."""
+    out = []
+    for fmu, name in instances:
+        x = Slave(fmus[fmu], name, ramp_time=1.0)
+        set_wave(x, wave)
+        x.init()
+        x.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+        out.append(x)
+    return out
+
+
 def _edit(state: dict, path: str, value):
     """state with the field at path ("wave.0.0": wave[0][0]) set to value."""
     keys = path.split(".")
@@ -209,12 +221,7 @@ def test_a_deserialised_state_with_bad_numbers_is_refused_and_never_stepped(fmus
     """Serialise a state, edit one number, deserialise and set it: fmi2Error with the field named,
     and the instance steps on from its own state, to the values of an instance that never saw it."""
     import json
-    ref = Slave(fmus["FridsmaB"], "ref", ramp_time=1.0)
-    sl = Slave(fmus["FridsmaB"], "fuzz", ramp_time=1.0)
-    for x in (ref, sl):
-        set_wave(x, wave_b)
-        x.init()
-        x.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    ref, sl = _one_step_each(fmus, wave_b, ("FridsmaB", "ref"), ("FridsmaB", "fuzz"))
     blob = sl.s.serializeFMUstate(sl.s.getFMUstate())
     state = _edit(json.loads(bytes(blob).decode()), path, value)
     bad = sl.s.deSerializeFMUstate(json.dumps(state).encode())     # (NaN written as JSON's NaN)
@@ -289,12 +296,7 @@ def test_a_regular_wave_steeper_than_michells_limit_is_refused_at_initialisation
 
 def test_a_serialised_state_of_another_fmu_is_refused(fmus, wave_b):
     """FridsmaA's state set into FridsmaB (the same variables, another hull): refused, not stepped."""
-    a = Slave(fmus["FridsmaA"], "a", ramp_time=1.0)
-    b = Slave(fmus["FridsmaB"], "b", ramp_time=1.0)
-    for x in (a, b):
-        set_wave(x, wave_b)
-        x.init()
-        x.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    a, b = _one_step_each(fmus, wave_b, ("FridsmaA", "a"), ("FridsmaB", "b"))
     z = b.get("zG")
     state = b.s.deSerializeFMUstate(a.s.serializeFMUstate(a.s.getFMUstate()))
     assert _error(lambda: b.s.setFMUstate(state))
