@@ -301,16 +301,18 @@ def prescribed(t, y, qdd, m):
 
 
 @njit(cache=True, fastmath=FAST)
-def record(t, y, m, row):
-    """One record row: time, the state, its accelerations, then the o-slots of m.out_slots."""
-    ydot = m.ydot
-    rhs(t, y, ydot, m)
+def record_evaluated(t, y, ydot, m, row):
+    """One record row (time, the state, its accelerations, then the o-slots of m.out_slots) of
+    (t, y) from its evaluation ydot = f(t, y), just made by ``rhs`` (the loads it left in m's work
+    arrays); m.ydot is set to it."""
     n2 = y.size
-    totals(t, y, ydot[n2 // 2:], m)
+    n = n2 // 2
+    for i in range(n2):
+        m.ydot[i] = ydot[i]
+    totals(t, y, ydot[n:], m)
     row[0] = t
     for i in range(n2):
         row[1 + i] = y[i]
-    n = n2 // 2
     for i in range(n):
         row[1 + n2 + i] = ydot[n + i]
     o = m.o
@@ -336,7 +338,7 @@ def record_prescribed(t, y, qdd, m, row):
         row[k0 + j] = o[OUT_SLOTS[j]]
 
 
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True, fastmath=FAST, inline="always")
 def deck_excess(y, m):
     """The deepest water over a deck edge (m) and its strip (-1: the deck is dry), from the
     submergences of the last evaluation: the deck edge of a strip's side stands
@@ -355,7 +357,7 @@ def deck_excess(y, m):
     return e_max, i_max
 
 
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True, fastmath=FAST, inline="always")
 def fully_submerged(m):
     """Every section of the body is under water (its submergence beyond its height, S_DEPTH)."""
     st, wk = m.st, m.wk

@@ -1,7 +1,7 @@
 """Time-marching integrators (seed Appendix B.8), compiled, generic over the right-hand side.
 
 The right-hand side is the body's ``rhs(t, y, ydot, m)`` (m: the compiled :data:`Body`), with
-``record`` and ``valid`` (planing.dynamics.eom), called as module globals: passing compiled
+``record_evaluated`` and ``valid`` (planing.dynamics.eom), called as module globals: passing compiled
 functions as arguments, or closing over them, makes numba recompile in every process (their
 cache keys change), while module-level functions are cached on disk once.  They are generic
 over the body: a body with another section law or other DoFs is another type of ``m``, for
@@ -26,13 +26,25 @@ import math
 
 import numpy as np
 from numba import njit
+from numba.extending import overload
 
 from ..hydro.fast import FAST
 
-from .eom import record, rhs, valid
+from .eom import record_evaluated, rhs, valid
+from .layout import kernel_tuple
 
 PCE, PCA, RK4, RKM, RKF45 = 0, 1, 2, 3, 4
 METHODS = {"pce": PCE, "pca": PCA, "rk4": RK4, "rkm": RKM, "rkf45": RKF45}
+# Each method is a type of its own for the compiled march (an instance carries its code): numba
+# compiles march once per method a run uses, with only that method's steps in it.  A method code
+# branched on at run time compiled all five into every march, about half of a first compile.
+Pce, Pca, Rk4, Rkm, Rkf45 = (kernel_tuple(n, ["code"], __name__) for n in ("Pce", "Pca", "Rk4", "Rkm", "Rkf45"))
+_KINDS = {PCE: Pce, PCA: Pca, RK4: Rk4, RKM: Rkm, RKF45: Rkf45}
+
+
+def integrator(code: int):
+    """The compiled march's argument for a method code of :data:`METHODS`."""
+    return _KINDS[code](code)
 ORDER = {"pce": 2, "pca": 4, "rk4": 4, "rkm": 4, "rkf45": 5}
 
 ATOL = 1e-9  # absolute floor of the error scaling of the adaptive methods
@@ -43,37 +55,26 @@ NOT_FINITE = 1
 INVALID = 2  # the model's own validity check (see the valid function's codes)
 
 
-@njit(cache=True, fastmath=FAST)
-def _first_stage(m, t, y, k1, k1_ready):
-    """k1 = f(t, y): the kernel's, or, with k1_ready, the one the record just made at (t, y)
-    (m.ydot; the same evaluation, so the march is unchanged bit for bit, one evaluation less)."""
-    if k1_ready:
-        for i in range(y.size):
-            k1[i] = m.ydot[i]
-    else:
-        rhs(t, y, k1, m)
-
-
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True, fastmath=FAST, inline="always")
 def _axpy(out, y, dt, k, c):
     for i in range(y.size):
         out[i] = y[i] + dt * c * k[i]
 
 
-@njit(cache=True, fastmath=FAST)
-def step_pce(m, t, y, dt, s, k1_ready):
+@njit(cache=True, fastmath=FAST, inline="always")
+def step_pce(m, t, y, dt, s):
+    """Heun's step; s[0] holds k1 = f(t, y) (the march's first stage)."""
     k1, k2, yt = s[0], s[1], s[2]
-    _first_stage(m, t, y, k1, k1_ready)
     _axpy(yt, y, dt, k1, 1.0)
     rhs(t + dt, yt, k2, m)
     for i in range(y.size):
         y[i] += 0.5 * dt * (k1[i] + k2[i])
 
 
-@njit(cache=True, fastmath=FAST)
-def step_rk4(m, t, y, dt, s, k1_ready):
+@njit(cache=True, fastmath=FAST, inline="always")
+def step_rk4(m, t, y, dt, s):
+    """The classical Runge-Kutta step; s[0] holds k1 = f(t, y)."""
     k1, k2, k3, k4, yt = s[0], s[1], s[2], s[3], s[6]
-    _first_stage(m, t, y, k1, k1_ready)
     _axpy(yt, y, dt, k1, 0.5)
     rhs(t + 0.5 * dt, yt, k2, m)
     _axpy(yt, y, dt, k2, 0.5)
@@ -84,7 +85,7 @@ def step_rk4(m, t, y, dt, s, k1_ready):
         y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True, fastmath=FAST, inline="always")
 def _err_norm(e, y, tol):
     err = 0.0
     for i in range(y.size):
@@ -95,12 +96,12 @@ def _err_norm(e, y, tol):
     return err
 
 
-@njit(cache=True, fastmath=FAST)
-def try_rkm(m, t, y, dt, s, ynew, tol, k1_ready):
-    """One Merson step from (t, y) into ynew; returns the scaled error estimate."""
+@njit(cache=True, fastmath=FAST, inline="always")
+def try_rkm(m, t, y, dt, s, ynew, tol):
+    """One Merson step from (t, y) into ynew (s[0] holds k1 = f(t, y)); returns the scaled
+    error estimate."""
     k1, k2, k3, k4, k5, yt = s[0], s[1], s[2], s[3], s[4], s[6]
     h = dt
-    _first_stage(m, t, y, k1, k1_ready)
     for i in range(y.size):
         yt[i] = y[i] + h * k1[i] / 3.0
     rhs(t + h / 3.0, yt, k2, m)
@@ -119,12 +120,12 @@ def try_rkm(m, t, y, dt, s, ynew, tol, k1_ready):
     return _err_norm(yt, ynew, tol if tol > 0 else 1.0)
 
 
-@njit(cache=True, fastmath=FAST)
-def try_rkf45(m, t, y, dt, s, ynew, tol, k1_ready):
-    """One Fehlberg 4(5) step into ynew (5th-order solution); returns the scaled error."""
+@njit(cache=True, fastmath=FAST, inline="always")
+def try_rkf45(m, t, y, dt, s, ynew, tol):
+    """One Fehlberg 4(5) step into ynew (5th-order solution; s[0] holds k1 = f(t, y)); returns
+    the scaled error."""
     k1, k2, k3, k4, k5, k6, yt = s[0], s[1], s[2], s[3], s[4], s[5], s[6]
     h = dt
-    _first_stage(m, t, y, k1, k1_ready)
     for i in range(y.size):
         yt[i] = y[i] + h * k1[i] / 4.0
     rhs(t + h / 4.0, yt, k2, m)
@@ -151,18 +152,19 @@ def try_rkf45(m, t, y, dt, s, ynew, tol, k1_ready):
     return _err_norm(yt, ynew, tol if tol > 0 else 1.0)
 
 
-@njit(cache=True, fastmath=FAST)
-def step_embedded(m, t, y, dt, s, tol, which, counter, k1_ready):
-    """Advance y by dt with an embedded method; with tol > 0 subdivide by halving (Zarnick).
+@njit(cache=True, fastmath=FAST, inline="always")
+def step_embedded(m, t, y, dt, s, tol, which, counter):
+    """Advance y by dt with an embedded method (s[0] holds k1 = f(t, y)); with tol > 0
+    subdivide by halving (Zarnick).
 
     counter[0] accumulates the sub-steps taken, counter[1] the rejected attempts.
     """
     ynew = s[7]
     if tol <= 0.0:
         if which == RKM:
-            try_rkm(m, t, y, dt, s, ynew, tol, k1_ready)
+            try_rkm(m, t, y, dt, s, ynew, tol)
         else:
-            try_rkf45(m, t, y, dt, s, ynew, tol, k1_ready)
+            try_rkf45(m, t, y, dt, s, ynew, tol)
         for i in range(y.size):
             y[i] = ynew[i]
         counter[0] += 1
@@ -170,14 +172,17 @@ def step_embedded(m, t, y, dt, s, tol, which, counter, k1_ready):
     t_end = t + dt
     h = dt
     hmin = dt / 1024.0
+    first = True
     while t < t_end - 1e-12 * dt:
         if t + h > t_end:
             h = t_end - t
+        if not first:
+            rhs(t, y, s[0], m)
+        first = False
         if which == RKM:
-            err = try_rkm(m, t, y, h, s, ynew, tol, k1_ready)
+            err = try_rkm(m, t, y, h, s, ynew, tol)
         else:
-            err = try_rkf45(m, t, y, h, s, ynew, tol, k1_ready)
-        k1_ready = False
+            err = try_rkf45(m, t, y, h, s, ynew, tol)
         if err <= 1.0 or h <= hmin:
             for i in range(y.size):
                 y[i] = ynew[i]
@@ -190,7 +195,7 @@ def step_embedded(m, t, y, dt, s, tol, which, counter, k1_ready):
             counter[1] += 1
 
 
-@njit(cache=True, fastmath=FAST)
+@njit(cache=True, fastmath=FAST, inline="always")
 def step_pca(m, t, y, dt, s, hist, nhist):
     """Adams-Bashforth-Moulton 4 (PECE).  hist[0..3] hold f_n, f_{n-1}, f_{n-2}, f_{n-3};
     nhist[0] counts the valid entries (restart: set it to 0).  RK4 starts the history."""
@@ -198,7 +203,8 @@ def step_pca(m, t, y, dt, s, hist, nhist):
         rhs(t, y, hist[0], m)
         nhist[0] = 1
     if nhist[0] < 4:
-        step_rk4(m, t, y, dt, s, False)
+        rhs(t, y, s[0], m)
+        step_rk4(m, t, y, dt, s)
         for j in range(3, 0, -1):
             hist[j, :] = hist[j - 1, :]
         rhs(t + dt, y, hist[0], m)
@@ -215,30 +221,53 @@ def step_pca(m, t, y, dt, s, hist, nhist):
     rhs(t + dt, y, hist[0], m)
 
 
-@njit(cache=True, fastmath=FAST)
-def step(m, method, t, y, dt, s, tol, hist, nhist, counter, k1_ready):
-    """Advance (t, y) by one nominal step dt with the method code (k1_ready: m.ydot holds f(t, y),
-    the record's evaluation)."""
-    if method == PCE:
-        step_pce(m, t, y, dt, s, k1_ready)
-        counter[0] += 1
-    elif method == PCA:
-        step_pca(m, t, y, dt, s, hist, nhist)
-        counter[0] += 1
-    elif method == RK4:
-        step_rk4(m, t, y, dt, s, k1_ready)
-        counter[0] += 1
-    else:
-        step_embedded(m, t, y, dt, s, tol, method, counter, k1_ready)
+def step(m, method, t, y, dt, s, tol, hist, nhist, counter):  # pragma: no cover - compiled
+    """Advance (t, y) by one nominal step dt with the method (an :func:`integrator`); for every
+    method but pca, s[0] holds k1 = f(t, y), made by :func:`march`.  Compiled callers
+    dispatch on the method's type."""
+    raise TypeError("step is called from compiled code only")
+
+
+_JIT = {"cache": True, "fastmath": FAST}
+
+
+@overload(step, jit_options=_JIT)
+def _step(m, method, t, y, dt, s, tol, hist, nhist, counter):
+    kind = getattr(method, "instance_class", None)
+    if kind is Pce:
+        def step_with_pce(m, method, t, y, dt, s, tol, hist, nhist, counter):
+            step_pce(m, t, y, dt, s)
+            counter[0] += 1
+        return step_with_pce
+    if kind is Pca:
+        def step_with_pca(m, method, t, y, dt, s, tol, hist, nhist, counter):
+            step_pca(m, t, y, dt, s, hist, nhist)
+            counter[0] += 1
+        return step_with_pca
+    if kind is Rk4:
+        def step_with_rk4(m, method, t, y, dt, s, tol, hist, nhist, counter):
+            step_rk4(m, t, y, dt, s)
+            counter[0] += 1
+        return step_with_rk4
+    if kind is Rkm or kind is Rkf45:
+        def step_with_embedded(m, method, t, y, dt, s, tol, hist, nhist, counter):
+            step_embedded(m, t, y, dt, s, tol, method.code, counter)
+        return step_with_embedded
+    return None
 
 
 @njit(cache=True, fastmath=FAST)
 def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, counter, rec_first=True):
-    """March n_steps of dt from (t0, y) in place, recording every rec_every steps.
+    """March n_steps of dt from (t0, y) in place with the method (an :func:`integrator`),
+    recording every rec_every steps.
 
-    ``record(t, y, m, row)`` fills one row of rec (rec[0] is the initial state unless
-    rec_first is False);
+    A record row is made at t0 (unless rec_first is False) and after every rec_every-th step;
     ``valid(t, y, m)`` returns 0 when the state is inside the model's validity, else a code.
+    The first stage k1 = f(t, y) of a step is made here, at one place, and a record at (t, y)
+    copies it and the loads that evaluation left (:func:`record_evaluated`): the record makes no
+    evaluation the step uses, so recording cannot change the march, bit for bit, whatever the
+    compiler inlined where.  The record after the last step makes an evaluation of its own (a
+    next march makes its own first stage), and so does a record of pca's.
     Scratch is allocated here, once, before the step loop.
     Returns (status, steps done, code): status OK, NOT_FINITE or INVALID.
     """
@@ -246,14 +275,16 @@ def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, count
     s = np.zeros((8, ny))
     t = t0
     irec = 0
-    k1_ready = False      # m.ydot holds f(t, y): a record was just made at (t, y)
-    if rec_every > 0 and rec_first:
-        record(t, y, m, rec[irec])
-        irec += 1
-        k1_ready = True
     for n in range(n_steps):
-        step(m, method, t, y, dt, s, tol, hist, nhist, counter, k1_ready)
-        k1_ready = False
+        made = method.code != PCA   # pca starts from its history: no first stage
+        if made:
+            rhs(t, y, s[0], m)
+        if rec_every > 0 and irec < rec.shape[0] and ((n == 0 and rec_first) or (n > 0 and n % rec_every == 0)):
+            if not made:     # (pca: an evaluation of the record's own, s[0] is scratch to it)
+                rhs(t, y, s[0], m)
+            record_evaluated(t, y, s[0], m, rec[irec])
+            irec += 1
+        step(m, method, t, y, dt, s, tol, hist, nhist, counter)
         t = t0 + (n + 1) * dt
         for i in range(ny):
             if not math.isfinite(y[i]):
@@ -261,10 +292,10 @@ def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, count
         code = valid(t, y, m)
         if code != 0:
             return INVALID, n + 1, code
-        if rec_every > 0 and (n + 1) % rec_every == 0 and irec < rec.shape[0]:
-            record(t, y, m, rec[irec])
-            irec += 1
-            k1_ready = True
+    if (rec_every > 0 and irec < rec.shape[0] and n_steps % rec_every == 0
+            and (n_steps > 0 or rec_first)):
+        rhs(t, y, s[0], m)
+        record_evaluated(t, y, s[0], m, rec[irec])
     return OK, n_steps, 0
 
 

@@ -25,7 +25,7 @@ from ..sea import WaveComponents
 from . import eom
 from . import integrators as I
 from .layout import (P_ABF, P_FIXED, P_FUSELAGE, P_FX_EXT, HEAVE_PITCH, K_DQ, K_FB, K_FCFD, K_FH, K_MA, K_MADOT, K_U, K_V, K_VDR, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
-                     O_DECK_STEPS, O_DECK_WET, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_DMDX, P_FZ_EXT,
+                     O_DECK_STEPS, O_DECK_WET, O_LK, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_DMDX, P_FZ_EXT,
                      P_G, P_HEEL, P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NU, P_NWAVE, P_OBLIQUE,
                      P_PITCH_LIMIT, P_RAMP, P_RHO, P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_RUNNING_LIFT,
                      P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_BETA, S_CTR, S_CTRU, S_DCTR, S_DFB, S_DFC, S_DFN, S_DEPTH, S_SIDE, S_SIDEW, S_W,
@@ -271,13 +271,19 @@ class Model:
         eom.rhs(float(t), self._y(y), yd, self.m)
         return yd
 
+    def wetted_keel_length(self, t: float, y) -> float:
+        """The wetted keel length L_k at (t, y), m: an evaluation of the right-hand side only (the
+        whole record, :meth:`outputs`, is another compiled function to a first run)."""
+        self.derivatives(t, y)
+        return float(self.m.o[O_LK])
+
     def _named(self, row) -> dict[str, float]:
         return {name: float(row[1 + i]) for i, (name, _, _) in enumerate(self.layout.columns)}
 
     def outputs(self, t: float, y) -> dict[str, float]:
         """Every recorded quantity at (t, y), the accelerations from the equations of motion."""
         row = np.zeros(self.layout.n_cols)
-        eom.record(float(t), self._y(y), self.m, row)
+        self.record_row(t, self._y(y), row)
         return self._named(row)
 
     def prescribed_loads(self, t: float, y, *accelerations) -> dict[str, float]:
@@ -292,8 +298,10 @@ class Model:
         return out
 
     def record_row(self, t: float, y, row):
-        """One record row (time, state, accelerations, outputs) at (t, y), accelerations solved."""
-        eom.record(float(t), y, self.m, row)
+        """One record row (time, state, accelerations, outputs) at (t, y), accelerations solved:
+        the march's own two compiled calls (an evaluation, then the row made from it)."""
+        eom.rhs(float(t), y, self.m.ydot, self.m)
+        eom.record_evaluated(float(t), y, self.m.ydot, self.m, row)
 
     def prescribed_row(self, t: float, y, qdd, row):
         """One record row for a prescribed motion (y and its accelerations qdd given)."""
@@ -347,6 +355,7 @@ class Marcher:
         self.dt = float(dt)
         self.method = method
         self.code = I.METHODS[method]
+        self.integrator = I.integrator(self.code)    # the compiled march's method argument
         self.tol = float(tol)
         self.hist, self.nhist, self.counter = I.new_integrator_state(self.y.size)
         self._y_prev = np.zeros_like(self.y)
@@ -367,7 +376,7 @@ class Marcher:
 
     def march(self, n_steps: int, rec_every: int, rec, rec_first: bool = True):
         """March n_steps of dt, recording every rec_every steps into rec; (status, done, code)."""
-        status, done, code = I.march(self.model.m, self.code, self.t, self.y, self.dt, int(n_steps), self.tol,
+        status, done, code = I.march(self.model.m, self.integrator, self.t, self.y, self.dt, int(n_steps), self.tol,
                                      int(rec_every), rec, self.hist, self.nhist, self.counter, rec_first)
         self.t = self.t + done * self.dt
         return status, done, code
@@ -382,11 +391,11 @@ class Marcher:
         n = int(step / self.dt + 1e-9)
         rem = step - n * self.dt
         last = rem <= 1e-12 * self.dt
-        status, _, code = I.march(self.model.m, self.code, t0, self.y, self.dt, n, self.tol, n if last else 0, row2d,
+        status, _, code = I.march(self.model.m, self.integrator, t0, self.y, self.dt, n, self.tol, n if last else 0, row2d,
                                   self.hist, self.nhist, self.counter, False)
         if status == I.OK and not last:
             self.nhist[0] = 0
-            status, _, code = I.march(self.model.m, self.code, t0 + n * self.dt, self.y, rem, 1, self.tol, 1, row2d,
+            status, _, code = I.march(self.model.m, self.integrator, t0 + n * self.dt, self.y, rem, 1, self.tol, 1, row2d,
                                       self.hist, self.nhist, self.counter, False)
         why = failure_reason(status, code) if status != I.OK else ""
         if not why and self._i_speed >= 0 and abs(self.y[self._i_speed]) > self.max_forward_speed:
