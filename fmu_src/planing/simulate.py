@@ -80,7 +80,7 @@ def running_attitude(model: Model, *, t_settle: float = 20.0, dt: float = 0.002)
         # a physical planing equilibrium: bow-up trim below 20 deg, the stem clear of the water
         if not 0.0 < v[1] < math.radians(20.0):
             return False
-        return calm.outputs(1e6, y_of(v))["L_k"] < 0.95 * L
+        return calm.wetted_keel_length(1e6, y_of(v)) < 0.95 * L
 
     best = None
     for trim in (4.0, 2.0, 7.0):
