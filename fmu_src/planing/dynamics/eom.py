@@ -405,15 +405,18 @@ def valid(t, y, m):
 
 
 @njit(cache=True, fastmath=FAST)
-def sectional_loads(t, y, m, is_prescribed, qdd):
+def sectional_loads(t, y, m):
     """Fill m.wk[K_FH] with the sectional hydrodynamic force per length (continuous form, with the
-    acceleration part and C_tr).  The accelerations are solved from the equations of motion, or,
-    when ``is_prescribed``, the given qdd."""
+    acceleration part and C_tr), the accelerations solved from the equations of motion."""
     n = m.dofs.n
-    if is_prescribed:
-        prescribed(t, y, qdd, m)
-        sectional_load_distribution(m.st, m.wk, m.dofs, qdd)
-    else:
-        rhs(t, y, m.ydot, m)
-        totals(t, y, m.ydot[n:], m)
-        sectional_load_distribution(m.st, m.wk, m.dofs, m.ydot[n:])
+    rhs(t, y, m.ydot, m)
+    totals(t, y, m.ydot[n:], m)
+    sectional_load_distribution(m.st, m.wk, m.dofs, m.ydot[n:])
+
+
+@njit(cache=True, fastmath=FAST)
+def sectional_loads_prescribed(t, y, qdd, m):
+    """:func:`sectional_loads` of a prescribed motion, its accelerations qdd given (a function of
+    its own: a free body's first run does not compile the prescribed path, nor the other way)."""
+    prescribed(t, y, qdd, m)
+    sectional_load_distribution(m.st, m.wk, m.dofs, qdd)

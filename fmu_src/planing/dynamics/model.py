@@ -314,8 +314,12 @@ class Model:
     def sectional_loads(self, t: float, y, accelerations=None) -> np.ndarray:
         """Sectional hydrodynamic force per unit length (N/m) at each station, seed Fig. 3.4; the
         accelerations are solved, or given (in DoF order) for a prescribed motion."""
-        qdd = np.zeros(self.layout.n) if accelerations is None else np.array(accelerations, dtype=float).ravel()
-        eom.sectional_loads(float(t), self._y(y), self.m, accelerations is not None, qdd)
+        if accelerations is None:
+            eom.sectional_loads(float(t), self._y(y), self.m)
+        else:
+            qdd = np.array(accelerations, dtype=float).ravel()
+            require(qdd.size == self.layout.n, "accelerations", qdd.tolist(), f"{self.layout.acceleration_names}")
+            eom.sectional_loads_prescribed(float(t), self._y(y), qdd, self.m)
         return self.m.wk[K_FH].reshape(self.nsides, self.ns).sum(axis=0)
 
     def sectional_loads_by_side(self, t: float, y, accelerations=None) -> np.ndarray:
