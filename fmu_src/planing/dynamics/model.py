@@ -362,6 +362,7 @@ class Marcher:
         self.integrator = I.integrator(self.code)    # the compiled march's method argument
         self.tol = float(tol)
         self.hist, self.nhist, self.counter = I.new_integrator_state(self.y.size)
+        self._entry = None      # the compiled march's entry point for this run's types (_march)
         self._y_prev = np.zeros_like(self.y)
         model.m.o[O_DECK_STEPS:O_DECK_WET + 1] = 0.0     # a new run: no deck wetting yet
         # a body free in surge: the fastest forward speed its model serves (advance stops beyond it;
@@ -378,10 +379,25 @@ class Marcher:
                 "deepest_m": float(o[O_DECK_MAX]), "deepest_time_s": float(o[O_DECK_MAX_T]) if o[O_DECK_EVENTS] else None,
                 "deepest_x_from_transom_m": float(o[O_DECK_MAX_X]) if o[O_DECK_EVENTS] else None}
 
+    def _march(self, t0: float, dt: float, n_steps: int, rec_every: int, rec, rec_first: bool):
+        """The compiled march of this run, called through its entry point for this run's argument
+        types: numba's dispatcher types every argument at every call, and the kernel's namedtuples
+        take its slow path there (about 5 us a call, a third of an FMU's communication step at
+        Ns 40).  The types are fixed by the run (its model, method and arrays, made here or checked
+        by set_state); a record array that is not a writeable C-contiguous float64 2-D one goes
+        through the dispatcher."""
+        args = (self.model.m, self.integrator, float(t0), self.y, float(dt), int(n_steps), self.tol, int(rec_every),
+                rec, self.hist, self.nhist, self.counter, bool(rec_first))
+        if not (isinstance(rec, np.ndarray) and rec.dtype == np.float64 and rec.ndim == 2 and rec.flags.c_contiguous
+                and rec.flags.writeable and rec.flags.aligned):
+            return I.march(*args)
+        if self._entry is None:
+            self._entry = I.march.compile(tuple(I.march.typeof_pyval(a) for a in args))
+        return self._entry(*args)
+
     def march(self, n_steps: int, rec_every: int, rec, rec_first: bool = True):
         """March n_steps of dt, recording every rec_every steps into rec; (status, done, code)."""
-        status, done, code = I.march(self.model.m, self.integrator, self.t, self.y, self.dt, int(n_steps), self.tol,
-                                     int(rec_every), rec, self.hist, self.nhist, self.counter, rec_first)
+        status, done, code = self._march(self.t, self.dt, n_steps, rec_every, rec, rec_first)
         self.t = self.t + done * self.dt
         return status, done, code
 
@@ -395,12 +411,10 @@ class Marcher:
         n = int(step / self.dt + 1e-9)
         rem = step - n * self.dt
         last = rem <= 1e-12 * self.dt
-        status, _, code = I.march(self.model.m, self.integrator, t0, self.y, self.dt, n, self.tol, n if last else 0, row2d,
-                                  self.hist, self.nhist, self.counter, False)
+        status, _, code = self._march(t0, self.dt, n, n if last else 0, row2d, False)
         if status == I.OK and not last:
             self.nhist[0] = 0
-            status, _, code = I.march(self.model.m, self.integrator, t0 + n * self.dt, self.y, rem, 1, self.tol, 1, row2d,
-                                      self.hist, self.nhist, self.counter, False)
+            status, _, code = self._march(t0 + n * self.dt, rem, 1, 1, row2d, False)
         why = failure_reason(status, code) if status != I.OK else ""
         if not why and self._i_speed >= 0 and abs(self.y[self._i_speed]) > self.max_forward_speed:
             why = (f"forward speed {self.y[self._i_speed]:.4g} m/s beyond the model's {self.max_forward_speed:g} m/s "
@@ -449,6 +463,7 @@ class Marcher:
                 f"an integer in [0, {hist.shape[0]}] (the history's length)")
         require(bool(np.all(counter >= 0)), "FMU state: marcher.counter", counter.tolist(), "counts >= 0")
         self.t, self.y, self.hist, self.nhist, self.counter = t, y, hist, nhist, counter
+        self._entry = None
 
 
 def integrate(model: Model, y0, t0: float, dt: float, n_steps: int, *, method: str = "rk4",
