@@ -92,6 +92,9 @@ def test_jacobi_equals_gauss_seidel_for_one_way_coupling(fmus, three_paths):
         parts = [ds.attrs[f"doStep_wall_s_{c}"] for c in ("waves", "hull")]
         assert all(p > 0 for p in parts) and ds.attrs["master_overhead_s"] > 0
         assert abs(sum(parts) + ds.attrs["master_overhead_s"] - ds.attrs["wall_s"]) < 1e-9
+        # and each doStep's CPU time (the verification's Tc): the thread's own, so within its wall time
+        for c, wall in zip(("waves", "hull"), parts):
+            assert 0 < ds.attrs[f"doStep_cpu_s_{c}"] <= wall + 0.01
 
 
 def test_osp_and_ssp_exports(fmus, tmp_path):

@@ -222,7 +222,9 @@ class FmpyMaster:
         times = np.arange(n + 1) * sysm.step
         self._sample(rec, out[0])
         clock = _time.perf_counter
+        cpu = _time.thread_time      # (the FMUs run in this thread: their CPU time, whatever else runs)
         in_step = [0.0] * len(self.instances)   # wall time inside each component's doStep calls
+        in_step_cpu = [0.0] * len(self.instances)   # and this thread's CPU time there
         t0 = clock()
         done = n
         error = None
@@ -236,12 +238,14 @@ class FmpyMaster:
                 if sysm.algorithm == "gauss_seidel":
                     self._transfer_into(inst)
                 c0 = clock()
+                p0 = cpu()
                 try:
                     inst.slave.fmi2DoStep(inst.slave.component, t, sysm.step, 1)   # raises on non-OK
                 except Exception:
                     error = CosimError(f"{inst.name} refused the step at t = {t:.6g} s: {_last(inst)}")
                     break
                 finally:
+                    in_step_cpu[j] += cpu() - p0
                     in_step[j] += clock() - c0
             if error:
                 done = k
@@ -251,10 +255,12 @@ class FmpyMaster:
         ds = self._dataset(rec, times[: done + 1], out[: done + 1])
         # wall_s: the stepping loop; doStep_wall_s_<component>: the time inside that component's
         # doStep calls (its model's computation time); master_overhead_s: the rest (transfers,
-        # records, the loop itself)
+        # records, the loop itself); doStep_cpu_s_<component>: this thread's CPU time inside them (the
+        # model's cost free of what else the machine runs: the verification's Tc)
         ds.attrs.update({"master": "fmpy", "algorithm": sysm.algorithm, "step_s": sysm.step, "wall_s": wall,
                          "master_overhead_s": wall - sum(in_step),
-                         **{f"doStep_wall_s_{inst.name}": w for inst, w in zip(self.instances, in_step)}})
+                         **{f"doStep_wall_s_{inst.name}": w for inst, w in zip(self.instances, in_step)},
+                         **{f"doStep_cpu_s_{inst.name}": w for inst, w in zip(self.instances, in_step_cpu)}})
         if error:
             error.dataset = ds
             raise error
