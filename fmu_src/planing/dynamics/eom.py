@@ -42,15 +42,24 @@ Body = kernel_tuple("Body", ["law", "aux", "dofs", "st", "wv", "wl", "p", "wk", 
 # the o-slots of the recorded outputs, after the state and its accelerations (a compile-time constant)
 OUT_SLOTS = np.array(OUTPUT_SLOTS, dtype=np.int64)
 
-# validity codes of the planing model
+# validity codes of the planing model (what ``valid`` returns; 0 inside)
+PITCH_LIMIT_LEFT, DECK_WETTED, THROWN_CLEAR, ROLL_LIMIT_LEFT, HULL_SUBMERGED, FUSELAGE_SUBMERGED = 1, 2, 3, 4, 5, 6
 VALIDITY = {
-    1: "pitch left the model's limit (|theta| > 34.4 deg): outside the small-angle strip model",
-    2: "water over the deck: a section is submerged deeper than the hull depth (stop_on_deck_wetting = true)",
-    3: "CG rose more than a hull length above the water: the hull was thrown clear",
-    5: "hull submerged: the water stands more than a hull depth over a deck edge, far beyond a planing model",
-    6: "fuselage fully submerged: the water stands over the top of every section, beyond a water-entry model",
-    4: "roll left the model's limit (the effective deadrise of a half section would vanish, or |phi| > 30 deg)",
+    PITCH_LIMIT_LEFT: "pitch left the model's limit (|theta| > 34.4 deg): outside the small-angle strip model",
+    DECK_WETTED: "water over the deck: a section is submerged deeper than the hull depth (stop_on_deck_wetting = "
+                 "true)",
+    THROWN_CLEAR: "CG rose more than a hull length above the water: the hull was thrown clear",
+    HULL_SUBMERGED: "hull submerged: the water stands more than a hull depth over a deck edge, far beyond a planing "
+                    "model",
+    FUSELAGE_SUBMERGED: "fuselage fully submerged: the water stands over the top of every section, beyond a "
+                        "water-entry model",
+    ROLL_LIMIT_LEFT: "roll left the model's limit (the effective deadrise of a half section would vanish, or |phi| > "
+                     "30 deg)",
 }
+
+# roll-damping laws (options.roll_damping), as the packed body carries them (P_ROLL_DAMP)
+NO_ROLL_DAMPING, BROWN_KLOSINSKI, LINEAR_QUADRATIC = 0, 1, 2
+ROLL_DAMPING = {"none": NO_ROLL_DAMPING, "brown_klosinski": BROWN_KLOSINSKI, "linear_quadratic": LINEAR_QUADRATIC}
 
 
 def allocate(law, aux, dofs, st, wv, wl, p) -> Body:
@@ -105,12 +114,12 @@ def roll_terms(dofs, jr, p, Am, Bv, phi, phid, Lk, roll_rest, a_rr):
     B = p[P_BEAM]
     mode = int(p[P_ROLL_DAMP])
     U = p[P_U0]
-    if mode == 1:       # Brown & Klosinski (1995), seed 2.12
+    if mode == BROWN_KLOSINSKI:       # Brown & Klosinski (1995), seed 2.12
         cv = U / math.sqrt(g * B)
         b_phi = (p[P_RHO] * g * B * B * B * B * math.sqrt(B / g) * (1.0 - p[P_SINB0])
                  * (0.134 * abs(math.sin(phi)) + 0.0290 * cv + 0.0199 * Lk / B))
         roll_rest -= b_phi * phid
-    elif mode == 2:
+    elif mode == LINEAR_QUADRATIC:
         roll_rest -= p[P_ROLL_BL] * phid + p[P_ROLL_BQ] * phid * abs(phid)
     d_rr = 0.0
     if p[P_ROLL_INERTIA] > 0.5 and dofs.roll >= 0:    # Brown & Klosinski's added inertia, seed 2.11
@@ -373,18 +382,18 @@ def valid(t, y, m):
     last evaluation): 0 inside, else a code of VALIDITY."""
     p, st, dofs = m.p, m.st, m.dofs
     if abs(y[dofs.pitch]) > p[P_PITCH_LIMIT]:
-        return 1
+        return PITCH_LIMIT_LEFT
     phi, _ = heel_of(y, dofs, p)
     if abs(phi) > p[P_ROLL_LIMIT]:
-        return 4
+        return ROLL_LIMIT_LEFT
     if p[P_FUSELAGE] > 0.5:
-        return 6 if fully_submerged(m) else 0
+        return FUSELAGE_SUBMERGED if fully_submerged(m) else 0
     e_max, i_max = deck_excess(y, m)
     if i_max >= 0 and e_max > st[S_DEPTH, i_max]:
-        return 5
+        return HULL_SUBMERGED
     if i_max >= 0:
         if p[P_STOP_DECK] > 0.5:
-            return 2
+            return DECK_WETTED
         o = m.o   # deck wetting as an event: the section force above the chine is a vertical-sided one
         if o[O_DECK_EVENTS] == 0.0:
             o[O_DECK_FIRST_T] = t
@@ -400,7 +409,7 @@ def valid(t, y, m):
         m.o[O_DECK_WET] = 0.0
     L = st[S_X, st.shape[1] - 1] - st[S_X, 0]
     if y[dofs.heave] < -L:
-        return 3
+        return THROWN_CLEAR
     return 0
 
 

@@ -31,7 +31,7 @@ from .layout import (P_ABF, P_FIXED, P_FUSELAGE, P_FX_EXT, HEAVE_PITCH, K_DQ, K_
                      P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_BETA, S_CTR, S_CTRU, S_DCTR, S_DFB, S_DFC, S_DFN, S_DEPTH, S_SIDE, S_SIDEW, S_W,
                      S_X, S_YW, S_ZK, StateLayout, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE)
 
-ROLL_DAMPING = {"none": 0, "brown_klosinski": 1, "linear_quadratic": 2}
+ROLL_DAMPING = eom.ROLL_DAMPING     # (the kernel's codes of the options' names)
 
 __all__ = ["Model", "ModelOptions", "Marcher", "integrate", "SimulationInvalid", "failure_reason"]
 
