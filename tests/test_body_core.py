@@ -13,8 +13,9 @@ from numba import njit
 from planing.checks import DefinitionError
 from planing.dynamics import layout as L
 from planing.dynamics.model import Model, ModelOptions
+from planing.fmus.fuselage import FuselageSlave
 from planing.fmus.hull import HullSlave
-from planing.geometry import hull_from_dict, models_dir
+from planing.geometry import hull_from_dict, load_hull, models_dir
 from planing.hydro.laws import CM_LAWS, added_mass_coefficient
 from planing.hydro.sections import SectionLaw, register_section_law
 from planing.options import MODEL_OPTIONS, OPTIONS
@@ -36,7 +37,8 @@ NON_DEFAULT = {"cm_law": "vorus", "k_ar": 0.4, "cdc": 1.0, "abf": 0.3, "transom_
 SCENARIO_VALUES = {o.scenario_key: (math.degrees(NON_DEFAULT[o.name]) if o.degrees else
                                     list(NON_DEFAULT[o.name]) if o.kind == "dofs" else NON_DEFAULT[o.name])
                    for o in OPTIONS.values()}
-FMU_VALUES = {o.fmu_name: ("heave-roll-pitch" if o.kind == "dofs" else NON_DEFAULT[o.name]) for o in OPTIONS.values()}
+FMU_VALUES = {o.fmu_name: ("heave-roll-pitch" if o.kind == "dofs" else NON_DEFAULT[o.name]) for o in OPTIONS.values()
+              if o not in MODEL_OPTIONS or o.serves(load_hull("FridsmaB"))}     # (FridsmaB.fmu's: its owners')
 
 
 def test_the_non_default_table_covers_every_option():
@@ -81,6 +83,10 @@ class FridsmaBSlave(HullSlave):
     hull_file = "FridsmaB.toml"
 
 
+class Fuselage23Slave(FuselageSlave):
+    hull_file = "Fuselage23.toml"
+
+
 def test_every_option_reaches_the_kernel_as_an_fmu_parameter():
     s = python_slave(FridsmaBSlave, models_dir(), **FMU_VALUES)
     s.exit_initialization_mode()
@@ -120,7 +126,9 @@ def test_bounds_agree_in_every_path(name):
     if o in MODEL_OPTIONS:
         with pytest.raises(DefinitionError, match=f"{name} = .*{_re(allowed)}"):
             ModelOptions(**{name: math.radians(bad) if o.degrees else bad}).validated()
-    s = python_slave(FridsmaBSlave, models_dir())
+    # the FMU of a body that reads it (the fuselage's options are not FridsmaB's parameters)
+    cls = FridsmaBSlave if o not in MODEL_OPTIONS or o.serves(load_hull("FridsmaB")) else Fuselage23Slave
+    s = python_slave(cls, models_dir())
     by_name = {v.name: v for v in s.vars.values()}
     if o.degrees:
         bad = math.radians(bad)      # an FMU takes SI: the angle in rad

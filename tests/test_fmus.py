@@ -30,6 +30,22 @@ def test_every_model_and_generator_has_an_fmu(fmus):
     assert sorted(fmus) == ALL
 
 
+@pytest.mark.parametrize("name, law_options", [
+    ("FridsmaB", {"cm_law", "k_ar", "transom_correction", "transom_terms", "heel", "roll_damping",
+                  "roll_damping_linear", "roll_damping_quadratic", "roll_added_inertia", "roll_pile_up",
+                  "stop_on_deck_wetting"}),
+    ("Fuselage23", {"water_entry", "circle_buoyancy"})])
+def test_a_body_fmu_exposes_the_options_of_its_owners_only(fmus, name, law_options):
+    """FridsmaB (a wedge hull) has the wedge law's, the half sections' and a hull's options and not
+    the circle law's; Fuselage23 (circle sections, whole) has the circle law's and none of the
+    wedge's, the half sections' (heel, roll) or a hull's (transom, deck)."""
+    from planing.options import MODEL_OPTIONS
+    params = {x.name for x in read_model_description(str(fmus[name])).modelVariables if x.causality == "parameter"}
+    every_body = {"cdc", "abf", "dmdx", "ramp_time"}
+    exposed = {o.fmu_name for o in MODEL_OPTIONS} & params
+    assert exposed == every_body | law_options
+
+
 @pytest.mark.parametrize("name", ALL)
 def test_fmpy_validate_reports_no_problem(fmus, name):
     assert validate_fmu(str(fmus[name])) == []

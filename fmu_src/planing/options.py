@@ -32,6 +32,19 @@ class Option:
     choices: tuple = ()
     fmu: str | None = None      # FMU parameter name, where it differs from name
     degrees: bool = False       # an angle (rad inside): the scenario key is name + "_deg", in degrees
+    # its owners: the section laws that read it (() every law), whether only half sections read it
+    # (heel and roll), the body kinds it applies to ("hull", "fuselage"; () both)
+    laws: tuple = ()
+    halves: bool = False
+    bodies: tuple = ()
+
+    def serves(self, hull) -> bool:
+        """Whether a body (a Hull) reads this option: its section law's, its kind's (a body FMU
+        exposes these only)."""
+        from .hydro.sections import section_law
+        law = section_law(hull.section_law)
+        return ((not self.laws or law.name in self.laws) and (not self.halves or law.half is not None)
+                and (not self.bodies or ("fuselage" if hull.is_fuselage else "hull") in self.bodies))
 
     @property
     def fmu_name(self) -> str:
@@ -102,44 +115,49 @@ class Option:
 # physics options of the strip model (ModelOptions fields)
 MODEL_OPTIONS = (
     Option("cm_law", "choice", "payne", "added-mass coefficient law of the wedge section",
-           "3.14-3.16, B.10 (Zarnick Cm = 1, Payne 3.16, Vorus, Faltinsen)", choices=tuple(CM_LAWS)),
-    Option("k_ar", "real", 0.0, "Vorus' added-mass correction factor K_AR (cm_law = vorus)", "B.3.1", lo=0.0, hi=1.0),
+           "3.14-3.16, B.10 (Zarnick Cm = 1, Payne 3.16, Vorus, Faltinsen)", choices=tuple(CM_LAWS), laws=("wedge",)),
+    Option("k_ar", "real", 0.0, "Vorus' added-mass correction factor K_AR (cm_law = vorus)", "B.3.1", lo=0.0, hi=1.0,
+           laws=("wedge",)),
     Option("cdc", "real", 1.33, "cross-flow drag coefficient C_Dc (Keuning 1.33, Zarnick 1.0)", "3.31",
            lo=0.0, hi=3.0, hi_open=True),
     Option("abf", "real", 0.5, "buoyancy coefficient a_bf", "3.33", lo=0.0, hi=1.0),
     Option("transom_correction", "boolean", True, "Garme's near-transom correction C_tr (on the terms transom_terms names)",
-           "3.9"),
+           "3.9", bodies=("hull",)),
     Option("transom_terms", "choice", "running_lift", "what Garme's C_tr corrects: all = every sectional term at every "
            "instant (the seed's 3.9); convective = the terms of a steady lift (-U d(m_a V)/dx', cross-flow drag, "
            "buoyancy), not d(m_a V)/dt; running_lift = the steady lift of the calm-water running attitude "
            "only, a fixed deficit (C_tr - 1) f_0(x') carried with the hull (Garme's argument: the steady "
            "pressure at a dry transom); the wave-induced forces uncorrected",
-           "3.9", choices=("all", "convective", "running_lift")),
+           "3.9", choices=("all", "convective", "running_lift"), bodies=("hull",)),
     Option("dmdx", "choice", "continuous", "d(m_a V)/dx' by differentiation along the keel or Zarnick's "
            "integration by parts", "B.11-B.13", choices=tuple(DMDX_METHODS)),
     Option("ramp_time", "real", 0.0, "wave amplitude ramp duration (raised cosine); 0 = none", "", unit="s", lo=0.0),
     Option("heel", "real", 0.0, "heel, starboard down +: held fixed when roll is not a DoF, the initial roll "
-           "when it is", "5.4.1", unit="rad", lo=-math.radians(30.0), hi=math.radians(30.0), degrees=True),
+           "when it is", "5.4.1", unit="rad", lo=-math.radians(30.0), hi=math.radians(30.0), degrees=True, halves=True),
     Option("roll_damping", "choice", "brown_klosinski", "roll damping: Brown & Klosinski's empirical law, a "
            "linear + quadratic pair, or none (the seed's model)", "2.12, 5.16",
-           choices=("brown_klosinski", "linear_quadratic", "none")),
+           choices=("brown_klosinski", "linear_quadratic", "none"), halves=True),
     Option("roll_damping_linear", "real", 0.0, "linear roll damping B1 (roll_damping = linear_quadratic): "
-           "M = -B1 phi_dot - B2 phi_dot |phi_dot|", "5.16", unit="N m s", lo=0.0),
+           "M = -B1 phi_dot - B2 phi_dot |phi_dot|", "5.16", unit="N m s", lo=0.0, halves=True),
     Option("roll_damping_quadratic", "real", 0.0, "quadratic roll damping B2 (roll_damping = linear_quadratic)",
-           "5.16", unit="N m s^2", lo=0.0),
+           "5.16", unit="N m s^2", lo=0.0, halves=True),
     Option("roll_added_inertia", "choice", "strip", "roll added inertia: the half sections' own, or Brown & "
-           "Klosinski's empirical value instead", "2.11, 5.62", choices=("strip", "brown_klosinski")),
+           "Klosinski's empirical value instead", "2.11, 5.62", choices=("strip", "brown_klosinski"),
+           halves=True),
     Option("stop_on_deck_wetting", "boolean", False, "stop the run when water passes over the deck; else record "
-           "the wettings (times, count, deepest) and go on with vertical-sided sections above the chine", ""),
+           "the wettings (times, count, deepest) and go on with vertical-sided sections above the chine", "",
+           bodies=("hull",)),
     Option("roll_pile_up", "choice", "larger_deadrise", "pile-up of the half sections: both at the larger "
            "effective deadrise (the seed's 5.25) or each at its own", "5.25-5.26",
-           choices=("larger_deadrise", "each_side")),
+           choices=("larger_deadrise", "each_side"), halves=True),
     Option("water_entry", "choice", "seed", "circular sections (section_law circle): the seed's implicit pile-up "
            "at the equivalent deadrise with the Lewis Cm, or von Karman's (no pile-up, Cm 1), Wagner's (Cpu 2, "
            "Cm 1) or the flat-plate pile-up (Cpu pi/2, Cm 1)", "6.4-6.14", choices=("seed", "von_karman", "wagner",
-                                                                                      "flat_plate")),
+                                                                                      "flat_plate"),
+           laws=("circle",)),
     Option("circle_buoyancy", "choice", "exact", "submerged area of a circular section: the exact segment, or the "
-           "seed's 6.18 on the piled-up angle and 6.19 after separation", "6.18-6.19", choices=("exact", "seed")),
+           "seed's 6.18 on the piled-up angle and 6.19 after separation", "6.18-6.19", choices=("exact", "seed"),
+           laws=("circle", "korobkin")),
 )
 
 # numerics of a run (the scenario's [model] table, the FMU's parameters)
@@ -211,6 +229,12 @@ def fmu_dofs(dofs) -> str:
     return next(k for k, v in DOF_SETS.items() if v == names)
 
 
-def fmu_parameters(options: ModelOptions) -> dict:
-    """The hull FMU's parameter values for these options (the verification master's mapping)."""
-    return {o.fmu_name: getattr(options, o.name) for o in MODEL_OPTIONS}
+def served_options(hull) -> tuple:
+    """The options of MODEL_OPTIONS this body reads (its law's, its kind's): a body FMU's parameters."""
+    return tuple(o for o in MODEL_OPTIONS if o.serves(hull))
+
+
+def fmu_parameters(options: ModelOptions, hull) -> dict:
+    """The body FMU's parameter values for these options (the verification master's mapping): the
+    options the body's FMU has."""
+    return {o.fmu_name: getattr(options, o.name) for o in served_options(hull)}

@@ -110,9 +110,11 @@ class BodySlave(PlaningSlave):
 
     # --- declarations -------------------------------------------------------------------------------
     def declare_options(self, skip=()):
-        """The options table as FMU parameters (same names, bounds and choices as every path)."""
+        """The options table as FMU parameters (same names, bounds and choices as every path): the
+        numerics, and the options this body reads (its section law's and its kind's, Option.serves);
+        the others keep their defaults and are not parameters of this FMU."""
         for o in NUMERICS + MODEL_OPTIONS:
-            if o.name in skip:
+            if o.name in skip or (o in MODEL_OPTIONS and not o.serves(self.hull)):
                 continue
             if o.kind == "dofs":
                 self.param("string", "dofs", "dofs", choices=set(DOF_SETS),

@@ -292,7 +292,7 @@ def plan(sc, fmu_store: Path) -> Plan:
             "duration": duration, "a": waves.a.tolist(), "omega": waves.omega.tolist(), "k": waves.k.tolist(),
             "phase": waves.phase.tolist(), "heading": waves.heading.tolist(), "tolerance": sc.tolerance,
             "dofs": fmu_dofs(sc.dofs),
-            "options": {k: v for k, v in fmu_parameters(sc.options).items() if k != "ramp_time"}}
+            "options": {k: v for k, v in fmu_parameters(sc.options, sc.hull).items() if k != "ramp_time"}}
     cases = {case_key(n, d, grid.integrator): dict(base, ns=n, dt=d, integrator=grid.integrator)
              for n in grid.ns for d in grid.dt}
     integrators = v.get("integrators", [])
@@ -322,7 +322,7 @@ def _fuselage_plan(sc, fmu_dir, fmu_name, v, grid, step, duration, target) -> Pl
             "FMU takes those as inputs from a flight model)")
     R = sc.hull.beam / 2
     base = {"tc": TC_MEASURE, "body": "fuselage", "fmu": fmu_name, "fmu_dir": str(fmu_dir), "step": step, "duration": duration,
-            "tolerance": sc.tolerance, "options": fmu_parameters(sc.options),
+            "tolerance": sc.tolerance, "options": fmu_parameters(sc.options, sc.hull),
             "start": {"held": held, "h0": mo.h0, "xG_dot0": mo.xG_dot, "zG_dot0": mo.zG_dot, "theta0": mo.theta}}
     cases = {case_key(n, d, grid.integrator): dict(base, ns=n, dt=d, integrator=grid.integrator)
              for n in grid.ns for d in grid.dt}
