@@ -81,6 +81,18 @@ def _extract(path: Path) -> str:
 
 
 @dataclass
+class Link:
+    """One connection's variables of one type: the source's outputs into the destination's inputs
+    (value references in pair order), with the values last sent (a transfer sends the changed ones)."""
+    src: "Instance"
+    dst: "Instance"
+    type: str                   # "Real" | "Integer" | "Boolean" | "String"
+    src_refs: list
+    dst_refs: list
+    last: list | None = None
+
+
+@dataclass
 class Instance:
     name: str
     md: object
@@ -132,7 +144,7 @@ class FmpyMaster:
     def __init__(self, system: System):
         self.system = system
         self.instances: list[Instance] = []
-        self.links = []  # (src Instance, dst Instance, type, src vrs, dst vrs, last values)
+        self.links: list[Link] = []
         self._callbacks = []
 
     def setup(self):
@@ -167,7 +179,7 @@ class FmpyMaster:
                 g[0].append(src.vars[a].valueReference)
                 g[1].append(dst.vars[b].valueReference)
             for typ, (va, vb) in groups.items():
-                self.links.append([src, dst, typ, va, vb, None])
+                self.links.append(Link(src, dst, typ, va, vb))
         for inst in self.instances:
             try:
                 inst.slave.enterInitializationMode()
@@ -190,10 +202,10 @@ class FmpyMaster:
         s = inst.slave
         {"Real": s.setReal, "Integer": s.setInteger, "Boolean": s.setBoolean}.get(typ, s.setString)(vrs, vals)
 
-    def _transfer(self, link, vals=None):
-        src, dst, typ, va, vb, last = link
+    def _transfer(self, link: Link, vals=None):
+        dst, typ, vb, last = link.dst, link.type, link.dst_refs, link.last
         if vals is None:
-            vals = self._get(src, typ, va)
+            vals = self._get(link.src, typ, link.src_refs)
         if last is not None and vals == last:
             return
         if last is None:
@@ -204,12 +216,12 @@ class FmpyMaster:
         try:
             self._put(dst, typ, sel_b, sel_v)
         except Exception:
-            raise CosimError(f"{dst.name}: input from {src.name} refused: {_last(dst)}") from None
-        link[5] = list(vals)
+            raise CosimError(f"{dst.name}: input from {link.src.name} refused: {_last(dst)}") from None
+        link.last = list(vals)
 
     def _transfer_into(self, inst):
         for link in self.links:
-            if link[1] is inst:
+            if link.dst is inst:
                 self._transfer(link)
 
     def run(self) -> xr.Dataset:
@@ -231,7 +243,7 @@ class FmpyMaster:
         for k in range(n):
             t = k * sysm.step
             if sysm.algorithm == "jacobi":
-                snap = [(link, self._get(link[0], link[2], link[3])) for link in self.links]
+                snap = [(link, self._get(link.src, link.type, link.src_refs)) for link in self.links]
                 for link, vals in snap:
                     self._transfer(link, vals)
             for j, inst in enumerate(self.instances):
