@@ -21,6 +21,8 @@ from __future__ import annotations
 import numpy as np
 
 COUPLINGS = ("added_mass", "explicit")
+# the interface's generalised coordinates, by position: x forward, z down, theta bow-up
+X, Z, THETA = 0, 1, 2
 # the interface variables the fuselage FMU outputs and an aircraft-side FMU takes (names, units)
 INTERFACE = [("F_x", "N"), ("F_z", "N"), ("M_y", "N.m"), ("F_x_rest", "N"), ("F_z_rest", "N"), ("M_y_rest", "N.m"),
              ("A_xx", "kg"), ("A_xz", "kg"), ("A_xt", "kg.m"), ("A_zz", "kg"), ("A_zt", "kg.m"), ("A_tt", "kg.m2")]

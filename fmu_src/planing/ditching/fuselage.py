@@ -235,9 +235,10 @@ def _check_start(model: Model, motion: Motion, y0):
     if eom.fully_submerged(model.m):
         raise DefinitionError(f"motion.h0 = {motion.h0!r}: the fuselage starts fully submerged (every section under "
                               "water); start with the CG higher")
-    gap = -float(np.max(model.wk[K_H])) * math.cos(float(y0[2]))   # (h is normal to the keel: vertical gap)
+    lay = model.layout
+    gap = -float(np.max(model.wk[K_H])) * math.cos(float(y0[lay.index("theta")]))   # (h: normal to the keel)
     if motion.is_free and (motion.kind == "rig" or motion.hold_pitch) and gap > 0.0:
-        g, v0 = model.hull.water.gravity, float(y0[4])
+        g, v0 = model.hull.water.gravity, float(y0[lay.index("zG_dot")])
         t_min = (math.sqrt(max(v0 * v0 + 2.0 * g * gap, 0.0)) - v0) / g if (v0 > 0 or g > 0) else math.inf
         if not t_min < motion.duration:
             raise DefinitionError(f"motion.duration = {motion.duration!r}: must be longer than the fall to the water, "
@@ -291,7 +292,7 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
                 raise err
         t, y = marcher.t, marcher.y.copy()
         model.record_row(t, y, rec[0])      # (the outputs at t, accelerations solved)
-        qdd = rec[0][1 + 2 * lay.n: 1 + 3 * lay.n].copy()
+        qdd = rec[0][lay.acceleration_columns].copy()
         if abs(y[lay.index("xG_dot")]) > DITCHING_MAX_SPEED:      # (thrust beyond a ditching's): outside the model
             err = SimulationInvalid(f"run stopped at t = {t:.4f} s: forward speed {y[lay.index('xG_dot')]:.4g} m/s "
                                     f"beyond a ditching's {DITCHING_MAX_SPEED:g} m/s (motion.thrust = {motion.thrust:g} N)")

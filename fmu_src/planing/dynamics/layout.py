@@ -97,6 +97,11 @@ class StateLayout:
     def n_cols(self) -> int:
         return 1 + len(self.columns)
 
+    @property
+    def acceleration_columns(self) -> slice:
+        """The accelerations' columns of a record row (after the time and the state), in DoF order."""
+        return slice(1 + 2 * self.n, 1 + 3 * self.n)
+
     def index(self, name: str) -> int:
         """Position of a state variable (``zG``, ``theta_dot``, ...) in y."""
         return self.state_names.index(name)

@@ -21,7 +21,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..checks import DefinitionError
-from ..cosim.coupling import INTERFACE, generalised
+from ..cosim.coupling import INTERFACE, THETA, X, Z, generalised
 from ..constants import DITCHING_MAX_SPEED, PITCH_LIMIT
 from ..ditching import fuselage as F
 from ..dynamics import eom
@@ -138,14 +138,15 @@ class FuselageSlave(BodySlave):
         n = m.layout.n
         A = m.m.o[O_AH:O_AH + n * n].reshape(n, n)
         if name.startswith("A_"):
-            i, j = {"A_xx": (0, 0), "A_xz": (0, 1), "A_xt": (0, 2), "A_zz": (1, 1), "A_zt": (1, 2), "A_tt": (2, 2)}[name]
+            i, j = {"A_xx": (X, X), "A_xz": (X, Z), "A_xt": (X, THETA), "A_zz": (Z, Z), "A_zt": (Z, THETA),
+                    "A_tt": (THETA, THETA)}[name]
             return float(A[i, j])
         Fx, Fz, My = (self._out(k) for k in ("F_x", "F_z", "M_y"))
         if "_rest" not in name:
             return {"F_x": Fx, "F_z": Fz, "M_y": My}[name]
-        qdd = self.row[1 + 2 * n: 1 + 3 * n]
+        qdd = self.row[m.layout.acceleration_columns]     # (x, z, theta: the model's DoFs, in order)
         Qr = generalised(Fx, Fz, My) + A @ qdd          # Q_w = Q_rest - A q_ddot
-        return float({"F_x_rest": Qr[0], "F_z_rest": -Qr[1], "M_y_rest": Qr[2]}[name])
+        return float({"F_x_rest": Qr[X], "F_z_rest": -Qr[Z], "M_y_rest": Qr[THETA]}[name])
 
     def do_step(self, current_time, step_size):
         self._segments_dirty = True

@@ -19,7 +19,7 @@ import numpy as np
 from pythonfmu.enums import Fmi2Status
 
 from ..constants import DITCHING_MAX_SPEED, G_STANDARD, PITCH_LIMIT
-from ..cosim.coupling import COUPLINGS, INTERFACE, generalised, interface_problem, interface_solve
+from ..cosim.coupling import COUPLINGS, INTERFACE, X, Z, generalised, interface_problem, interface_solve
 from .base import PlaningSlave
 
 MOTION = [("xG", "m"), ("zG", "m"), ("theta", "rad"), ("xG_dot", "m/s"), ("zG_dot", "m/s"), ("theta_dot", "rad/s"),
@@ -112,11 +112,11 @@ class RigidAircraftSlave(AircraftSideSlave):
         P("boolean", "hold_pitch", "hold_pitch", description="a pitch-attitude hold: the pitch stays theta0 (the "
           "water's pitch moment is reacted by the hold)")
         self.declare_interface("the aircraft's")
-        self.declare("real", "h", "output", unit="m", getter=lambda: -float(self.q[1]),
+        self.declare("real", "h", "output", unit="m", getter=lambda: -float(self.q[Z]),
                      description="CG height above the calm water")
-        self.declare("real", "load_factor", "output", unit="1", getter=lambda: 1.0 - float(self.qdd[1]) / self.g,
+        self.declare("real", "load_factor", "output", unit="1", getter=lambda: 1.0 - float(self.qdd[Z]) / self.g,
                      description="vertical load factor n_z = 1 - z_ddot/g (1 in level flight)")
-        self.declare("real", "water.F_z", "output", unit="N", getter=lambda: -float(self._Qw[1]),
+        self.declare("real", "water.F_z", "output", unit="N", getter=lambda: -float(self._Qw[Z]),
                      description="the water's vertical force the aircraft applied in the last step, up +")
         self._Qw = np.zeros(3)
 
@@ -151,8 +151,8 @@ class RigidAircraftSlave(AircraftSideSlave):
             return self.discard(f"t = {current_time:.6g} s: the interface gives non-finite accelerations")
         h = step_size
         qd = self.qd + qdd * h
-        if math.hypot(qd[0], qd[1]) > DITCHING_MAX_SPEED:     # (a lift or force beyond an aircraft's)
-            return self.discard(f"t = {current_time:.6g} s: the speed would reach {math.hypot(qd[0], qd[1]):.4g} m/s, "
+        if math.hypot(qd[X], qd[Z]) > DITCHING_MAX_SPEED:     # (a lift or force beyond an aircraft's)
+            return self.discard(f"t = {current_time:.6g} s: the speed would reach {math.hypot(qd[X], qd[Z]):.4g} m/s, "
                                 f"beyond a ditching's {DITCHING_MAX_SPEED:g} m/s")
         self.q += self.qd * h + 0.5 * qdd * h * h
         self.qd[:] = qd
