@@ -332,5 +332,3 @@ WEDGE = register_section_law(SectionLaw(
     "Wagner/von Karman wedge with Payne's pile-up, the options' Cm law, cross-flow drag and buoyancy "
     "(Zarnick 1978; seed 3.10-3.33); heeled halves after the seed's ch. 5", half_wedge, half_wedge_heel))
 
-
-from . import circle as _circle  # noqa: E402,F401  (registers the fuselage section laws)
