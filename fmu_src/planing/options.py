@@ -15,6 +15,7 @@ from .checks import DefinitionError
 from .dynamics.integrators import METHODS
 from .dynamics.layout import DOF_ORDER, DOF_SETS, StateLayout
 from .hydro.laws import CM_LAWS, DMDX_METHODS
+from .hydro.sections import section_law
 
 
 @dataclass(frozen=True)
@@ -41,7 +42,6 @@ class Option:
     def serves(self, hull) -> bool:
         """Whether a body (a Hull) reads this option: its section law's, its kind's (a body FMU
         exposes these only)."""
-        from .hydro.sections import section_law
         law = section_law(hull.section_law)
         return ((not self.laws or law.name in self.laws) and (not self.halves or law.half is not None)
                 and (not self.bodies or ("fuselage" if hull.is_fuselage else "hull") in self.bodies))

@@ -313,11 +313,9 @@ def prescribed(t, y, qdd, m):
 def record_evaluated(t, y, ydot, m, row):
     """One record row (time, the state, its accelerations, then the o-slots of m.out_slots) of
     (t, y) from its evaluation ydot = f(t, y), just made by ``rhs`` (the loads it left in m's work
-    arrays); m.ydot is set to it."""
+    arrays)."""
     n2 = y.size
     n = n2 // 2
-    for i in range(n2):
-        m.ydot[i] = ydot[i]
     totals(t, y, ydot[n:], m)
     row[0] = t
     for i in range(n2):

@@ -31,8 +31,6 @@ from .layout import (P_ABF, P_FIXED, P_FUSELAGE, P_FX_EXT, HEAVE_PITCH, K_DQ, K_
                      P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_BETA, S_CTR, S_CTRU, S_DCTR, S_DFB, S_DFC, S_DFN, S_DEPTH, S_SIDE, S_SIDEW, S_W,
                      S_X, S_YW, S_ZK, StateLayout, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE)
 
-ROLL_DAMPING = eom.ROLL_DAMPING     # (the kernel's codes of the options' names)
-
 __all__ = ["Model", "ModelOptions", "Marcher", "integrate", "SimulationInvalid", "failure_reason"]
 
 
@@ -139,7 +137,7 @@ class Model:
         p[P_NSIDE] = k
         p[P_HEEL] = o.heel
         p[P_IXX] = h.ixx if self.layout.has_roll else 0.0
-        p[P_ROLL_DAMP] = ROLL_DAMPING[o.roll_damping]
+        p[P_ROLL_DAMP] = eom.ROLL_DAMPING[o.roll_damping]
         p[P_ROLL_BL] = o.roll_damping_linear
         p[P_ROLL_BQ] = o.roll_damping_quadratic
         p[P_ROLL_INERTIA] = 1.0 if o.roll_added_inertia == "brown_klosinski" else 0.0
@@ -358,8 +356,7 @@ class Marcher:
         self.t = float(t0)
         self.dt = float(dt)
         self.method = method
-        self.code = I.METHODS[method]
-        self.integrator = I.integrator(self.code)    # the compiled march's method argument
+        self.integrator = I.integrator(I.METHODS[method])    # the compiled march's method argument
         self.tol = float(tol)
         self.hist, self.nhist, self.counter = I.new_integrator_state(self.y.size)
         self._entry = None      # the compiled march's entry point for this run's types (_march)
