@@ -25,7 +25,7 @@ def _fake(ns, dt, wall, status="ok", noise=0.0):
     t = np.arange(0, 10.0, 0.01)
     z = 0.01 * np.sin(3 * t) + noise * np.cos(7 * t)
     return {"time": t, "zG": z, "theta": 0.02 * np.sin(3 * t + 1) + noise, "a_cg": 3 * np.sin(3 * t) + noise,
-            "a_bow": 5 * np.sin(3 * t) + noise, "wall_s": wall, "status": status,
+            "a_bow": 5 * np.sin(3 * t) + noise, "tc_s": wall, "status": status,
             "message": "" if status == "ok" else "t = 3 s: water over the deck"}
 
 

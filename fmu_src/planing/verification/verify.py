@@ -73,7 +73,7 @@ def fmu_case(p: dict) -> dict:
     # Tc, the seed's computation time, is the model's: the CPU time inside the hull's doStep calls
     # (not the master's transfers and records, not set-up: the FMU loads its kernel when initialised;
     # CPU, not wall time: the cases of a grid run side by side and share the machine)
-    out.update({"time": ds.time.values, "wall_s": ds.attrs["doStep_cpu_s_hull"],
+    out.update({"time": ds.time.values, "tc_s": ds.attrs["doStep_cpu_s_hull"],
                 "doStep_wall_s": ds.attrs["doStep_wall_s_hull"],
                 "master_overhead_s": ds.attrs["master_overhead_s"], "status": status, "message": message})
     return out
@@ -121,10 +121,10 @@ def analyse(results: dict, grid: Grid, *, H: float, lam: float, t_steady: float,
     require(ref["status"] == "ok", "verification reference", ref_key, f"a run that completed ({ref['message']})")
     sel = ref["time"] >= t_steady
     ref_n = normalised(ref, H, lam, g)
-    walls = np.array([[results[case_key(n, d, grid.integrator)]["wall_s"] for d in dts] for n in ns])
+    tc = np.array([[results[case_key(n, d, grid.integrator)]["tc_s"] for d in dts] for n in ns])
     ds = xr.Dataset(coords={"Ns": ("Ns", np.array(ns)), "dt": ("dt", np.array(dts), {"units": "s"})})
-    ds["wall_s"] = (("Ns", "dt"), walls, {"units": "s"})
-    ds["tcs"] = (("Ns", "dt"), walls / walls.min(), {"long_name": "Tc / Tc_min"})
+    ds["tc_s"] = (("Ns", "dt"), tc, {"units": "s", "long_name": "Tc, the CPU time of the hull FMU's doStep calls"})
+    ds["tcs"] = (("Ns", "dt"), tc / tc.min(), {"long_name": "Tc / Tc_min"})
     step_walls = np.array([[results[case_key(n, d, grid.integrator)].get("doStep_wall_s", np.nan) for d in dts]
                            for n in ns])
     ds["doStep_wall_s"] = (("Ns", "dt"), step_walls, {"units": "s", "long_name": "the wall time of the doStep calls "
@@ -219,16 +219,16 @@ def integrator_study(results: dict, integrators, ns, dts, *, H, lam, t_steady, g
     sel = ref["time"] >= t_steady
     ref_h = normalised(ref, H, lam, g)["heave"][sel]
     tab = np.full((len(integrators), len(dts)), np.nan)
-    wall = np.full_like(tab, np.nan)
+    tc = np.full_like(tab, np.nan)
     for i, m in enumerate(integrators):
         for j, d in enumerate(dts):
             r = results[case_key(ns, d, m)]
-            wall[i, j] = r["wall_s"]
+            tc[i, j] = r["tc_s"]
             if r["status"] == "ok" and r["time"].size == ref["time"].size:
                 tab[i, j] = rmse(normalised(r, H, lam, g)["heave"][sel], ref_h)
     ds = xr.Dataset(coords={"integrator": ("integrator", list(integrators)), "dt": ("dt", np.array(dts))})
     ds["rmse_heave"] = (("integrator", "dt"), tab)
-    ds["wall_s"] = (("integrator", "dt"), wall)
+    ds["tc_s"] = (("integrator", "dt"), tc, {"units": "s", "long_name": "Tc, the CPU time of the hull FMU's doStep calls"})
     return ds
 
 
@@ -358,7 +358,7 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
                     "heave / H, pitch / (2 pi H / lambda), accelerations / g",
                     "H_m": H, "lambda_m": lam, "duration_s": duration, "step_s": step, "grid_wall_s": wall,
                     "cases": len(cases), "tables": {q: ds[f"rmse_{q}"].values.tolist() for q in QUANTITIES},
-                    "tcs": ds.tcs.values.tolist(), "tc_s": ds.wall_s.values.tolist(), "tc_measures": TC_MEASURE,
+                    "tcs": ds.tcs.values.tolist(), "tc_s": ds.tc_s.values.tolist(), "tc_measures": TC_MEASURE,
                     "doStep_wall_s": ds.doStep_wall_s.values.tolist(), "master_overhead_s": ds.master_overhead_s.values.tolist(), "Ns": grid.ns, "dt_s": sorted(grid.dt, reverse=True)})
     if integrators:
         st = integrator_study(results, integrators, ins, grid.dt, H=H, lam=lam, t_steady=t_steady, g=g)
