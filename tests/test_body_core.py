@@ -37,8 +37,11 @@ NON_DEFAULT = {"cm_law": "vorus", "k_ar": 0.4, "cdc": 1.0, "abf": 0.3, "transom_
 SCENARIO_VALUES = {o.scenario_key: (math.degrees(NON_DEFAULT[o.name]) if o.degrees else
                                     list(NON_DEFAULT[o.name]) if o.kind == "dofs" else NON_DEFAULT[o.name])
                    for o in OPTIONS.values()}
+# FridsmaB.fmu's options: the numerics and the options its owners (the wedge law, a hull) read
+_FRIDSMA_B = load_hull("FridsmaB")
+FRIDSMA_B_OPTIONS = {o.name for o in OPTIONS.values() if o not in MODEL_OPTIONS or o.serves(_FRIDSMA_B)}
 FMU_VALUES = {o.fmu_name: ("heave-roll-pitch" if o.kind == "dofs" else NON_DEFAULT[o.name]) for o in OPTIONS.values()
-              if o not in MODEL_OPTIONS or o.serves(load_hull("FridsmaB"))}     # (FridsmaB.fmu's: its owners')
+              if o.name in FRIDSMA_B_OPTIONS}
 
 
 def test_the_non_default_table_covers_every_option():
@@ -127,7 +130,7 @@ def test_bounds_agree_in_every_path(name):
         with pytest.raises(DefinitionError, match=f"{name} = .*{_re(allowed)}"):
             ModelOptions(**{name: math.radians(bad) if o.degrees else bad}).validated()
     # the FMU of a body that reads it (the fuselage's options are not FridsmaB's parameters)
-    cls = FridsmaBSlave if o not in MODEL_OPTIONS or o.serves(load_hull("FridsmaB")) else Fuselage23Slave
+    cls = FridsmaBSlave if name in FRIDSMA_B_OPTIONS else Fuselage23Slave
     s = python_slave(cls, models_dir())
     by_name = {v.name: v for v in s.vars.values()}
     if o.degrees:
