@@ -137,6 +137,7 @@ BAD_DITCHING = [
     ({"motion": {"kind": "steady", "speed": 3.0}}, "motion.speed"),
     ({"model": {"speed": 3.0}}, "model.speed"),
     ({"model": {"water_entry": "newton"}}, "model.water_entry"),
+    ({"model": {"low_speed_tail": "sometimes"}}, "model.low_speed_tail"),
     ({"scenario": {"kind": "ditching", "hull": "FridsmaB"}}, "scenario.hull"),
     # durations too short for one step, or for the fall to the water
     ({"motion": {"kind": "rig", "h0": 0.5, "duration": 1e-9}}, "motion.duration = 1e-09: must be >= model.record_dt"),

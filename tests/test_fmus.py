@@ -34,7 +34,7 @@ def test_every_model_and_generator_has_an_fmu(fmus):
     ("FridsmaB", {"cm_law", "k_ar", "transom_correction", "transom_terms", "heel", "roll_damping",
                   "roll_damping_linear", "roll_damping_quadratic", "roll_added_inertia", "roll_pile_up",
                   "stop_on_deck_wetting"}),
-    ("Fuselage23", {"water_entry", "circle_buoyancy"})])
+    ("Fuselage23", {"water_entry", "circle_buoyancy", "low_speed_tail"})])
 def test_a_body_fmu_exposes_the_options_of_its_owners_only(fmus, name, law_options):
     """FridsmaB (a wedge hull) has the wedge law's, the half sections' and a hull's options and not
     the circle law's; Fuselage23 (circle sections, whole) has the circle law's and none of the

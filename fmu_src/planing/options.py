@@ -158,6 +158,12 @@ MODEL_OPTIONS = (
     Option("circle_buoyancy", "choice", "exact", "submerged area of a circular section: the exact segment, or the "
            "seed's 6.18 on the piled-up angle and 6.19 after separation", "6.18-6.19", choices=("exact", "seed"),
            laws=("circle", "korobkin")),
+    Option("low_speed_tail", "choice", "separated", "a fuselage's tail below the volume Froude number "
+           "U/sqrt(g (m/rho)^(1/3)) = 1 (the displacement regime, Faltinsen 2005 ch. 1): separated as the body "
+           "file's tail_separation_level says at every speed, or attached (the whole tail carries the water's loads "
+           "and its buoyancy, level 0: the flow attached at the lowest speeds, seed ch. 7.4.2) from the moment the "
+           "speed falls below it (planing.ditching.fuselage.TailRegime)", "ch. 7.4.2",
+           choices=("separated", "attached"), bodies=("fuselage",)),
 )
 
 # numerics of a run (the scenario's [model] table, the FMU's parameters)
@@ -194,6 +200,7 @@ class ModelOptions:
     roll_pile_up: str = "larger_deadrise"
     water_entry: str = "seed"
     circle_buoyancy: str = "exact"
+    low_speed_tail: str = "separated"
     drag_lever: float | None = None  # m below the CG; default the VCG (line of action on the keel)
     force_ext: float = 0.0           # N, + down
     moment_ext: float = 0.0          # N m, bow-up +

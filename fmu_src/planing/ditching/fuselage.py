@@ -177,6 +177,39 @@ def ditching_model(hull: Hull, ns: int, options: ModelOptions, motion: Motion) -
     return Model(hull, ns, motion.xG_dot, WaveComponents.calm(), options, SURGE_HEAVE_PITCH, held)
 
 
+def displacement_speed(mass: float, water) -> float:
+    """The forward speed of a volume Froude number ``U / sqrt(g Vol^(1/3)) = 1``, Vol = m / rho the
+    displaced volume at rest: the boundary of the displacement regime (Faltinsen 2005, High-speed
+    marine vehicles, ch. 1), below which the hydrostatic pressure carries the weight."""
+    return math.sqrt(water.gravity * (mass / water.density) ** (1.0 / 3.0))
+
+
+class TailRegime:
+    """The option ``low_speed_tail``: a one-way switch from the body file's separated tail (its
+    ``tail_separation_level``: the strips start at ``Hull.strips_from``) to the attached tail
+    (level 0, strips over the whole length: buoyancy and the section law's loads on the tail cone)
+    once the forward speed falls below :func:`displacement_speed` at the body's mass.
+
+    Assumptions (named): the flow reattaches at once when the speed crosses the boundary (the seed
+    finds the tail's flow attached at its lowest speeds and separating as the speed rises, ch.
+    7.4.2, without a law for the transition); a ditching does not speed up again, so the switch is
+    not undone.  Used by the native free ditching and the Fuselage FMU alike."""
+
+    def __init__(self, hull: Hull, options: ModelOptions):
+        self.enabled = options.low_speed_tail == "attached" and hull.strips_from > 0.0
+        self.speed = displacement_speed(hull.mass, hull.water)
+        self.attached = False
+
+    def due(self, forward_speed: float) -> bool:
+        """Whether the tail attaches now (the switch is to be made)."""
+        return self.enabled and not self.attached and forward_speed < self.speed
+
+    @staticmethod
+    def attached_hull(hull: Hull) -> Hull:
+        from dataclasses import replace
+        return replace(hull, strips_from=0.0)
+
+
 # --- derived loads --------------------------------------------------------------------------------
 def segment_edges(hull: Hull) -> np.ndarray:
     """The 9 segments' edges in x forward of the tail end, from the nose (segment 1) to the tail."""
@@ -223,6 +256,7 @@ class DitchingRecord:
     rows: np.ndarray                  # [n, 1 + len(columns)]
     events: dict = field(default_factory=dict)
     stopped: str = ""                 # why a free run stopped early ('' = it ran to the end)
+    tail_attached_s: float | None = None   # when the tail's flow attached (low_speed_tail), None: never
 
 
 def _check_start(model: Model, motion: Motion, y0):
@@ -278,8 +312,15 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
     U0 = max(motion.xG_dot, 1e-9)
     rec = np.zeros((2, lay.n_cols))
     stopped = ""
+    tail = TailRegime(model.hull, model.options)
+    attached_at = None
     for j in range(n_rec + 1):
         U = marcher.y[lay.index("xG_dot")]
+        if tail.due(U):       # below the displacement boundary: the tail's flow attached (low_speed_tail)
+            tail.attached, attached_at = True, marcher.t
+            model = Model(tail.attached_hull(model.hull), model.ns, U, WaveComponents.calm(), model.options,
+                          SURGE_HEAVE_PITCH, model.held)
+            marcher = Marcher(model, marcher.y.copy(), t0=marcher.t, dt=dt, method=method)
         rig = -math.copysign(motion.rig_friction, marcher.y[lay.index("zG_dot")] if j else 1.0)
         lift = motion.lift_fraction * weight * ((U / U0) ** 2 if motion.lift_law == "speed_squared" else 1.0)
         model.set_external_load(rig - lift, 0.0, 0.0, motion.thrust)
@@ -303,7 +344,7 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
         if motion.kind == "free" and y[lay.index("xG_dot")] <= motion.stop_speed:
             stopped = f"forward speed fell to {motion.stop_speed:g} m/s"
             break
-    return DitchingRecord(cols, np.array(rows), stopped=stopped)
+    return DitchingRecord(cols, np.array(rows), stopped=stopped, tail_attached_s=attached_at)
 
 
 def to_dataset(r: DitchingRecord, model: Model, motion: Motion, dt: float, method: str):
@@ -357,4 +398,5 @@ def summary(ds, motion: Motion, model: Model) -> dict:
         s["time_to_stop_s"] = float(t[-1]) if stopped else None
         s["distance_to_stop_m"] = float(ds.xG.values[-1] - ds.xG.values[0]) if stopped else None
         s["final_speed_mps"] = float(ds.xG_dot.values[-1])
+        s["tail_attached_s"] = ds.attrs.get("tail_attached_s")
     return s
