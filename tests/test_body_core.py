@@ -32,7 +32,7 @@ NON_DEFAULT = {"cm_law": "vorus", "k_ar": 0.4, "cdc": 1.0, "abf": 0.3, "transom_
                "dmdx": "by_parts", "ramp_time": 2.5, "heel": 0.05, "roll_damping": "linear_quadratic",
                "roll_damping_linear": 0.5, "roll_damping_quadratic": 0.1, "roll_added_inertia": "brown_klosinski",
                "roll_pile_up": "each_side", "stop_on_deck_wetting": True,
-               "water_entry": "von_karman", "circle_buoyancy": "seed", "dofs": ("heave", "roll", "pitch"), "ns": 60, "dt": 0.001,
+               "water_entry": "von_karman", "circle_buoyancy": "seed", "low_speed_tail": "attached", "dofs": ("heave", "roll", "pitch"), "ns": 60, "dt": 0.001,
                "integrator": "rkf45", "tolerance": 1e-6}
 SCENARIO_VALUES = {o.scenario_key: (math.degrees(NON_DEFAULT[o.name]) if o.degrees else
                                     list(NON_DEFAULT[o.name]) if o.kind == "dofs" else NON_DEFAULT[o.name])
@@ -116,7 +116,7 @@ BAD = {"cm_law": "magic", "k_ar": 1.5, "cdc": 3.0, "abf": -0.1, "transom_correct
        "ramp_time": -1.0, "heel": 45.0, "roll_damping": "lots", "roll_damping_linear": -1.0,
        "roll_damping_quadratic": float("nan"), "roll_added_inertia": "guess", "roll_pile_up": "none",
        "dofs": ["heave", "yaw"], "stop_on_deck_wetting": "yes", "ns": 5, "dt": 0.0, "integrator": "euler", "tolerance": 1.0,
-       "water_entry": "newton", "circle_buoyancy": "approximate"}
+       "water_entry": "newton", "circle_buoyancy": "approximate", "low_speed_tail": "sometimes"}
 
 
 @pytest.mark.parametrize("name", sorted(OPTIONS))

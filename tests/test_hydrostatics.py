@@ -13,6 +13,7 @@ from planing.ditching import fuselage as F
 from planing.dynamics.layout import SURGE_HEAVE_PITCH
 from planing.dynamics.model import Model
 from planing.geometry import load_hull
+from planing.hydro.laws import tail_attachment, volume_froude
 from planing.options import ModelOptions
 from planing.sea import WaveComponents
 
@@ -77,16 +78,15 @@ def test_a_cylinder_with_its_cg_aft_trims_by_the_shifted_centre_of_buoyancy(tmp_
     assert b.loads(s.zG, s.theta)[1] == pytest.approx(0.0, abs=1e-6 * half * 9.81 * 10)
 
 
-@pytest.mark.parametrize("attached", [False, True])
-def test_the_kernel_fuselage_is_at_rest_at_the_hydrostatic_attitude(attached):
+@pytest.mark.parametrize("tail", ["separated", "attached"])
+def test_the_kernel_fuselage_is_at_rest_at_the_hydrostatic_attitude(tail):
     """The compiled kernel's buoyancy (circle law, exact segments, a_bf 1) and the numpy
     hydrostatics agree: at the equilibrium with no motion the kernel's heave and pitch
-    accelerations are below 0.3 % of g (and 1 %/m-level off it), on the separated-tail body and the
-    attached one."""
+    accelerations are below 0.3 % of g (and 5 cm deeper it is pushed up), with the tail separated
+    (the body file's level 4: no tail strips) and attached (low_speed_tail at rest: every strip)."""
     hull = load_hull("FuselageGlobal5000")
-    body = F.TailRegime.attached_hull(hull) if attached else hull
-    eq = BodyHydrostatics(body).floating(hull.mass)
-    m = Model(body, 400, 0.0, WaveComponents.calm(), OPTS, SURGE_HEAVE_PITCH)
+    eq = BodyHydrostatics(hull, from_x=0.0 if tail == "attached" else None).floating(hull.mass)
+    m = Model(hull, 400, 0.0, WaveComponents.calm(), OPTS.replaced(low_speed_tail=tail), SURGE_HEAVE_PITCH)
     g = hull.water.gravity
     for dz, acc_lo in ((0.0, None), (0.05, 0.02 * g)):
         yd = m.derivatives(0.0, np.array([0.0, eq.zG + dz, eq.theta, 0.0, 0.0, 0.0]))
@@ -95,25 +95,42 @@ def test_the_kernel_fuselage_is_at_rest_at_the_hydrostatic_attitude(attached):
             assert abs(zdd) < 3e-3 * g and abs(tdd) * hull.length < 3e-3 * g, (zdd, tdd)
         else:        # 5 cm deeper: pushed up (z down +)
             assert zdd < -acc_lo
-    assert (math.degrees(eq.theta) > 10.0) != attached      # separated: 14-15 deg nose-up; attached: about 3
+    assert (math.degrees(eq.theta) > 10.0) == (tail == "separated")   # 13-15 deg nose-up, or about 3.4
 
 
-def _free(U, tail):
-    mo = F.Motion("free", math.radians(3.5), U, 0.0, 0.0, -0.25, 0.05, stop_speed=0.0)
-    model = F.ditching_model(load_hull("FuselageGlobal5000"), 60, OPTS.replaced(low_speed_tail=tail), mo)
-    return F.run_ditching(model, mo, 0.002, 0.01)
-
-
-def test_the_tail_attaches_below_the_displacement_boundary_in_the_native_run():
+def test_the_tail_attaches_across_the_semi_displacement_regime():
+    assert [tail_attachment(f) for f in (0.5, 1.0, 2.0, 2.5, 3.0, 4.0)] == [1.0, 1.0, 0.5, 0.25, 0.0, 0.0]
     hull = load_hull("FuselageGlobal5000")
-    Ub = F.displacement_speed(hull.mass, hull.water)
-    assert Ub == pytest.approx(math.sqrt(9.80665 * (34000 / 1025.0) ** (1 / 3)), rel=1e-6)
-    assert _free(Ub - 0.5, "attached").tail_attached_s == 0.0
-    assert _free(Ub - 0.5, "separated").tail_attached_s is None
-    assert _free(Ub + 2.0, "attached").tail_attached_s is None      # above it: the body file's tail
+    assert volume_froude(F.displacement_speed(hull.mass, hull.water), hull.mass, 1025.0, 9.80665) == \
+        pytest.approx(1.0, rel=1e-12)
+    y = np.array([0.0, 0.3, math.radians(8.0), 0.0, 0.0, 0.0])
+
+    def Fz(tail, U):
+        m = Model(hull, 200, U, WaveComponents.calm(), OPTS.replaced(low_speed_tail=tail), SURGE_HEAVE_PITCH)
+        y[3] = U
+        r = m.prescribed_loads(0.0, y, 0.0, 0.0, 0.0)
+        return {k: r[k] for k in ("F_z", "M_y")}, m
+    sep, _ = Fz("separated", 20.0)
+    att, m = Fz("attached", 20.0)              # planing (Fn_Vol 3.6): the tail's strips weigh nothing
+    assert m.tail_attachment == 0.0
+    assert {k: att[k] for k in sep} == pytest.approx(sep, rel=0.02)
+    y[3] = 20.0
+    f = m.sectional_loads(0.0, y, [0.0, 0.0, 0.0])     # (the segment loads' distribution): none on the tail
+    tail = m.x < hull.strips_from
+    assert np.all(f[tail] == 0.0) and np.any(f[~tail] != 0.0)
+    slow_sep, _ = Fz("separated", 4.0)
+    slow_att, m = Fz("attached", 4.0)          # displacement (Fn_Vol 0.7): the whole tail carries loads
+    assert m.tail_attachment == 1.0
+    assert m.update_tail(11.2) == pytest.approx(tail_attachment(volume_froude(11.2, hull.mass, 1025.0, 9.80665)))
+    assert slow_att["F_z"] > 1.2 * slow_sep["F_z"], (slow_att, slow_sep)
+    with pytest.raises(DefinitionError, match="low_speed_tail"):
+        m.update(low_speed_tail="separated")
+    with pytest.raises(DefinitionError, match="model.dmdx"):
+        Model(hull, 60, 4.0, WaveComponents.calm(), OPTS.replaced(low_speed_tail="attached", dmdx="by_parts"),
+              SURGE_HEAVE_PITCH)
 
 
-def test_the_fuselage_fmu_attaches_its_tail_at_low_speed_and_keeps_it_in_its_state(fmus):
+def test_the_fuselage_fmu_weighs_its_tail_by_the_speed_and_a_state_gives_the_same_loads(fmus):
     motion = {"motion.zG": 0.3, "motion.theta": math.radians(8.0), "motion.xG_dot": 4.0}
     loads = {}
     for tail in ("separated", "attached"):
@@ -121,42 +138,40 @@ def test_the_fuselage_fmu_attaches_its_tail_at_low_speed_and_keeps_it_in_its_sta
         for k, v in motion.items():
             sl.set(k, v)
         sl.init()
-        before = sl.get("F_z")
-        sl.s.doStep(0.0, 0.01)
-        loads[tail] = (before, sl.get("F_z"))
+        loads[tail] = sl.get("F_z")
         if tail == "attached":
-            assert any("tail's flow attached" in m for _, _, m in sl.log)
             state = sl.s.getFMUstate()
+            sl.s.doStep(0.0, 0.01)
+            sl.set("motion.xG_dot", 30.0)       # planing: the tail separated
             sl.s.doStep(0.01, 0.01)
-            sl.s.setFMUstate(state)           # the attached regime comes back with the state
-            assert sl.get("F_z") == pytest.approx(loads[tail][1], rel=1e-12)
+            fast = sl.get("F_z")
+            sl.s.setFMUstate(state)             # back at 4 m/s: the attached tail's loads again
+            assert sl.get("F_z") == pytest.approx(loads[tail], rel=1e-12) and fast != loads[tail]
         sl.free()
-    assert loads["separated"][0] == pytest.approx(loads["attached"][0], rel=1e-12)     # before the step: alike
-    assert loads["attached"][1] > loads["separated"][1] * 1.2       # the sunk tail cone's buoyancy, after it
+    assert loads["attached"] > loads["separated"] * 1.2       # the sunk tail cone's buoyancy at 4 m/s
 
 
-# the fuselage FMU's new inputs from outside: a value no run can have, refused by name
-BAD_TAIL_INPUTS = [("parameter", "sometimes"), ("parameter", ""), ("state", "yes"), ("state", 1)]
+# the fuselage FMU's new input from outside: a value no run can have, refused by name
+BAD_TAILS = ["sometimes", "", "Attached"]
 
 
-@pytest.mark.parametrize("where, value", BAD_TAIL_INPUTS)
-def test_a_bad_low_speed_tail_is_refused_by_name(fmus, where, value):
-    import json
-    if where == "parameter":
-        sl = Slave(fmus["FuselageGlobal5000"], "bad", low_speed_tail=value)
-        assert sl.set_status["low_speed_tail"] == 3
-        assert any("low_speed_tail" in m and "refused" in m for _, _, m in sl.log)
-        sl.free()
-        return
-    sl = Slave(fmus["FuselageGlobal5000"], "bad", mode="prescribed", Ns=60, low_speed_tail="attached")
-    sl.set("motion.xG_dot", 4.0)
-    sl.init()
-    blob = json.loads(bytes(sl.s.serializeFMUstate(sl.s.getFMUstate())).decode())
-    assert blob["tail_attached"] is False
-    blob["tail_attached"] = value
-    from fmpy.fmi1 import FMICallException
-    bad = sl.s.deSerializeFMUstate(json.dumps(blob).encode())
-    with pytest.raises(FMICallException):
-        sl.s.setFMUstate(bad)
-    assert any("tail_attached" in m and "refused" in m for _, _, m in sl.log)
+@pytest.mark.parametrize("value", BAD_TAILS)
+def test_a_bad_low_speed_tail_is_refused_by_name(fmus, value):
+    sl = Slave(fmus["FuselageGlobal5000"], "bad", low_speed_tail=value)
+    assert sl.set_status["low_speed_tail"] == 3
+    assert any("low_speed_tail" in m and "refused" in m for _, _, m in sl.log)
     sl.free()
+
+
+def test_the_native_free_ditching_weighs_the_tail_by_its_speed():
+    """The native free run calls the same update as the FMU: at 4 m/s (Fn_Vol 0.7) the tail is
+    attached and the floating body is pushed up harder than on its constant section alone."""
+    hull = load_hull("FuselageGlobal5000")
+    mo = F.Motion("free", math.radians(8.0), 4.0, 0.0, 0.0, -0.3, 0.2, stop_speed=0.0)
+    out = {}
+    for tail in ("separated", "attached"):
+        model = F.ditching_model(hull, 60, OPTS.replaced(low_speed_tail=tail), mo)
+        r = F.run_ditching(model, mo, 0.002, 0.01)
+        out[tail] = r.rows[-1, 1 + [c[0] for c in r.columns].index("zG")]
+        assert model.update_tail(4.0) == 1.0      # (1: the whole tail attached, or no weighted tail)
+    assert out["attached"] < out["separated"] - 0.01      # (z down +): higher with the tail's buoyancy

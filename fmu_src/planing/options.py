@@ -158,11 +158,12 @@ MODEL_OPTIONS = (
     Option("circle_buoyancy", "choice", "exact", "submerged area of a circular section: the exact segment, or the "
            "seed's 6.18 on the piled-up angle and 6.19 after separation", "6.18-6.19", choices=("exact", "seed"),
            laws=("circle", "korobkin")),
-    Option("low_speed_tail", "choice", "separated", "a fuselage's tail below the volume Froude number "
-           "U/sqrt(g (m/rho)^(1/3)) = 1 (the displacement regime, Faltinsen 2005 ch. 1): separated as the body "
-           "file's tail_separation_level says at every speed, or attached (the whole tail carries the water's loads "
-           "and its buoyancy, level 0: the flow attached at the lowest speeds, seed ch. 7.4.2) from the moment the "
-           "speed falls below it (planing.ditching.fuselage.TailRegime)", "ch. 7.4.2",
+    Option("low_speed_tail", "choice", "separated", "a fuselage's separated tail (its tail_separation_level) as the "
+           "speed falls: separated at every speed, or attached by the share planing.hydro.laws.tail_attachment "
+           "gives at the volume Froude number U/sqrt(g (m/rho)^(1/3)): none when planing (>= 3), all of it in the "
+           "displacement regime (<= 1, the flow attached at the lowest speeds: seed ch. 7.4.2; Faltinsen 2005 "
+           "ch. 1 for the regimes), linear between (an assumption); the strips then cover the whole body",
+           "ch. 7.4.2",
            choices=("separated", "attached"), bodies=("fuselage",)),
 )
 

@@ -39,7 +39,7 @@ import numpy as np
 
 from ..checks import DefinitionError, finite_number, read_csv_table, require
 from ..constants import DEFAULT_STOP_SPEED, DITCHING_MAX_SPEED
-from ..dynamics.layout import K_H, SURGE_HEAVE_PITCH
+from ..dynamics.layout import K_H, S_W, SURGE_HEAVE_PITCH
 from ..dynamics.model import Marcher, Model, SimulationInvalid, failure_reason
 from ..dynamics import integrators as I
 from ..geometry import Hull
@@ -51,6 +51,8 @@ MOTION_KINDS = ("steady", "constant_drop", "accelerated_drop", "accelerated_drop
 MOTION_KEYS = {"kind", "theta_deg", "xG_dot", "zG_dot", "zG_ddot", "h0", "duration", "file", "lift_fraction",
                "thrust", "stop_speed", "hold_pitch", "rig_post_mass", "rig_friction", "lift_law"}
 FUSELAGE_DEFAULTS = {"abf": 1.0, "transom_correction": False}   # seed 6.18-6.19: full buoyancy; no transom
+# the DoFs a free motion holds at their start rates, by the name the Fuselage FMU's ``held`` takes
+HELD = {"none": (), "pitch": ("pitch",), "surge": ("surge",), "surge-pitch": ("surge", "pitch")}
 
 
 @dataclass
@@ -74,6 +76,16 @@ class Motion:
     @property
     def is_free(self) -> bool:
         return self.kind in ("free", "rig")
+
+    @property
+    def held(self) -> tuple:
+        """The DoFs this motion holds: the rig's surge and pitch, a free run's pitch when hold_pitch."""
+        return HELD["surge-pitch"] if self.kind == "rig" else HELD["pitch"] if self.hold_pitch else HELD["none"]
+
+    @property
+    def held_name(self) -> str:
+        """:attr:`held` by its name in HELD (the Fuselage FMU's ``held`` parameter)."""
+        return next(k for k, v in HELD.items() if v == self.held)
 
     def at(self, t: float):
         """Prescribed (y, qdd) at t for the surge-heave-pitch state [xG, zG, theta, rates]."""
@@ -170,7 +182,7 @@ def _motion_table(path: Path) -> dict:
 def ditching_model(hull: Hull, ns: int, options: ModelOptions, motion: Motion) -> Model:
     """The fuselage model for a motion: surge-heave-pitch; the rig holds surge and pitch."""
     require(hull.is_fuselage, "scenario.hull", hull.name, "a fuselage body (geometry.kind = 'fuselage')")
-    held = ("surge", "pitch") if motion.kind == "rig" else ("pitch",) if motion.hold_pitch else ()
+    held = motion.held
     if motion.rig_post_mass:     # the post falls with the model (surge and pitch are held: only heave sees it)
         from dataclasses import replace
         hull = replace(hull, mass=hull.mass + motion.rig_post_mass)
@@ -178,36 +190,9 @@ def ditching_model(hull: Hull, ns: int, options: ModelOptions, motion: Motion) -
 
 
 def displacement_speed(mass: float, water) -> float:
-    """The forward speed of a volume Froude number ``U / sqrt(g Vol^(1/3)) = 1``, Vol = m / rho the
-    displaced volume at rest: the boundary of the displacement regime (Faltinsen 2005, High-speed
-    marine vehicles, ch. 1), below which the hydrostatic pressure carries the weight."""
+    """The forward speed of a volume Froude number 1 (planing.hydro.laws.volume_froude): the boundary
+    of the displacement regime, below which the hydrostatic pressure carries the weight."""
     return math.sqrt(water.gravity * (mass / water.density) ** (1.0 / 3.0))
-
-
-class TailRegime:
-    """The option ``low_speed_tail``: a one-way switch from the body file's separated tail (its
-    ``tail_separation_level``: the strips start at ``Hull.strips_from``) to the attached tail
-    (level 0, strips over the whole length: buoyancy and the section law's loads on the tail cone)
-    once the forward speed falls below :func:`displacement_speed` at the body's mass.
-
-    Assumptions (named): the flow reattaches at once when the speed crosses the boundary (the seed
-    finds the tail's flow attached at its lowest speeds and separating as the speed rises, ch.
-    7.4.2, without a law for the transition); a ditching does not speed up again, so the switch is
-    not undone.  Used by the native free ditching and the Fuselage FMU alike."""
-
-    def __init__(self, hull: Hull, options: ModelOptions):
-        self.enabled = options.low_speed_tail == "attached" and hull.strips_from > 0.0
-        self.speed = displacement_speed(hull.mass, hull.water)
-        self.attached = False
-
-    def due(self, forward_speed: float) -> bool:
-        """Whether the tail attaches now (the switch is to be made)."""
-        return self.enabled and not self.attached and forward_speed < self.speed
-
-    @staticmethod
-    def attached_hull(hull: Hull) -> Hull:
-        from dataclasses import replace
-        return replace(hull, strips_from=0.0)
 
 
 # --- derived loads --------------------------------------------------------------------------------
@@ -228,8 +213,11 @@ def wetted_length(model: Model) -> float:
     """The length of the strips under water at the last evaluation (linear at the crossings)."""
     h = model.wk[K_H]
     x = model.x
+    w = model.st[S_W]          # (a strip of a separated tail, weight 0, is not wetted: low_speed_tail)
     L = 0.0
     for i in range(x.size - 1):
+        if w[i] <= 0.0 or w[i + 1] <= 0.0:
+            continue
         a, b = h[i], h[i + 1]
         dx = x[i + 1] - x[i]
         if a > 0 and b > 0:
@@ -256,7 +244,6 @@ class DitchingRecord:
     rows: np.ndarray                  # [n, 1 + len(columns)]
     events: dict = field(default_factory=dict)
     stopped: str = ""                 # why a free run stopped early ('' = it ran to the end)
-    tail_attached_s: float | None = None   # when the tail's flow attached (low_speed_tail), None: never
 
 
 def _check_start(model: Model, motion: Motion, y0):
@@ -312,15 +299,9 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
     U0 = max(motion.xG_dot, 1e-9)
     rec = np.zeros((2, lay.n_cols))
     stopped = ""
-    tail = TailRegime(model.hull, model.options)
-    attached_at = None
     for j in range(n_rec + 1):
         U = marcher.y[lay.index("xG_dot")]
-        if tail.due(U):       # below the displacement boundary: the tail's flow attached (low_speed_tail)
-            tail.attached, attached_at = True, marcher.t
-            model = Model(tail.attached_hull(model.hull), model.ns, U, WaveComponents.calm(), model.options,
-                          SURGE_HEAVE_PITCH, model.held)
-            marcher = Marcher(model, marcher.y.copy(), t0=marcher.t, dt=dt, method=method)
+        model.update_tail(U)      # low_speed_tail: the tail's attached share at this speed, for the next interval
         rig = -math.copysign(motion.rig_friction, marcher.y[lay.index("zG_dot")] if j else 1.0)
         lift = motion.lift_fraction * weight * ((U / U0) ** 2 if motion.lift_law == "speed_squared" else 1.0)
         model.set_external_load(rig - lift, 0.0, 0.0, motion.thrust)
@@ -332,6 +313,7 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
                 err.t = marcher.t
                 raise err
         t, y = marcher.t, marcher.y.copy()
+        model.update_tail(y[lay.index("xG_dot")])
         model.record_row(t, y, rec[0])      # (the outputs at t, accelerations solved)
         qdd = rec[0][lay.acceleration_columns].copy()
         if abs(y[lay.index("xG_dot")]) > DITCHING_MAX_SPEED:      # (thrust beyond a ditching's): outside the model
@@ -344,7 +326,7 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
         if motion.kind == "free" and y[lay.index("xG_dot")] <= motion.stop_speed:
             stopped = f"forward speed fell to {motion.stop_speed:g} m/s"
             break
-    return DitchingRecord(cols, np.array(rows), stopped=stopped, tail_attached_s=attached_at)
+    return DitchingRecord(cols, np.array(rows), stopped=stopped)
 
 
 def to_dataset(r: DitchingRecord, model: Model, motion: Motion, dt: float, method: str):
@@ -398,5 +380,4 @@ def summary(ds, motion: Motion, model: Model) -> dict:
         s["time_to_stop_s"] = float(t[-1]) if stopped else None
         s["distance_to_stop_m"] = float(ds.xG.values[-1] - ds.xG.values[0]) if stopped else None
         s["final_speed_mps"] = float(ds.xG_dot.values[-1])
-        s["tail_attached_s"] = ds.attrs.get("tail_attached_s")
     return s

@@ -34,8 +34,6 @@ def study_ditching(sc, out: Path) -> dict:
         raise
     ds = F.to_dataset(r, model, sc.motion, sc.dt, sc.integrator)
     ds.attrs["stopped"] = r.stopped
-    if r.tail_attached_s is not None:
-        ds.attrs["tail_attached_s"] = r.tail_attached_s
     write_dataset(ds, out / "ditching")
     plots.ditching(ds, out / "ditching.png", title)
     s = {"kind": "ditching", "hull": sc.hull.name, "Ns": sc.ns, "dt_s": sc.dt, "integrator": sc.integrator,

@@ -18,7 +18,7 @@ import numpy as np
 from ..checks import DefinitionError, require
 from ..constants import PITCH_LIMIT
 from ..geometry import Hull
-from ..hydro.laws import DMDX_METHODS, transom_factor
+from ..hydro.laws import DMDX_METHODS, tail_attachment, transom_factor, volume_froude
 from ..hydro.sections import section_law
 from ..options import ModelOptions
 from ..sea import WaveComponents
@@ -77,7 +77,19 @@ class Model:
         if self.layout.has_roll:
             require(math.isfinite(self.hull.roll_gyradius), "mass.roll_gyradius", self.hull.roll_gyradius,
                     "given in the body file for a run with roll")
-        stn = self.hull.stations(self.ns)
+        # low_speed_tail = attached: the strips cover the separated tail too, weighted by the share of
+        # it whose flow is attached (update_tail; 0 at the construction speed when planing)
+        self._tail = None
+        if self.hull.is_fuselage and self.options.low_speed_tail == "attached" and self.hull.strips_from > 0.0:
+            require(self.options.dmdx == "continuous", "model.dmdx", self.options.dmdx,
+                    "'continuous' with low_speed_tail = 'attached' (the tail's strips are weighted, which "
+                    "Zarnick's by-parts form, with its end terms at the body's ends, does not take)")
+            from dataclasses import replace as _replace
+            stn = _replace(self.hull, strips_from=0.0).stations(self.ns)
+            self._tail = stn["x"] < self.hull.strips_from
+            self._tail_w0 = stn["weight"][self._tail].copy()
+        else:
+            stn = self.hull.stations(self.ns)
         self.x = stn["x"]
         self._stations = stn
         self.wv = np.zeros((N_WV, 1))
@@ -152,6 +164,9 @@ class Model:
         self.wl = np.zeros((2, self.wv.shape[1], k * self.ns))
         self.m = eom.allocate(law_params, np.ascontiguousarray(law_aux, dtype=float), self.layout.kernel, st,
                               self.wv, self.wl, p)
+        if self._tail is not None:
+            self.tail_attachment = -1.0
+            self.update_tail(self.speed)
         if hasattr(self, "waves") and self.p[P_NWAVE] == self.waves.n:
             self.set_waves(self.waves)
 
@@ -210,9 +225,27 @@ class Model:
     # --- changing what the body sees ----------------------------------------------------------------
     def update(self, **options) -> "Model":
         """Change options (validated by the options table) and repack; returns self."""
+        require(options.get("low_speed_tail", self.options.low_speed_tail) == self.options.low_speed_tail,
+                "model.low_speed_tail", options.get("low_speed_tail"), f"{self.options.low_speed_tail!r} (the "
+                "strips are laid out for it when the model is built: build a new model)")
         self.options = self.options.replaced(**options)
         self._pack()
         return self
+
+    def update_tail(self, forward_speed: float) -> float:
+        """low_speed_tail = attached: weigh the separated tail's strips by the share of it whose flow
+        is attached at this forward speed (:func:`planing.hydro.laws.tail_attachment` of the volume
+        Froude number at the body's mass); the shells call it with the current speed before each
+        evaluation or communication step (piecewise constant in time).  Returns the share (1 for a
+        body without a separated tail or without the option)."""
+        if self._tail is None:
+            return 1.0
+        h = self.hull
+        a = tail_attachment(volume_froude(abs(float(forward_speed)), h.mass, h.water.density, h.water.gravity))
+        if a != self.tail_attachment:
+            self.st[S_W, self._tail] = a * self._tail_w0     # (the kernel's array: the Body holds it)
+            self.tail_attachment = a
+        return a
 
     def set_waves(self, waves: WaveComponents, capacity: int | None = None):
         """Replace the wave components (in place when they fit the current capacity)."""
@@ -318,7 +351,10 @@ class Model:
             qdd = np.array(accelerations, dtype=float).ravel()
             require(qdd.size == self.layout.n, "accelerations", qdd.tolist(), f"{self.layout.acceleration_names}")
             eom.sectional_loads_prescribed(float(t), self._y(y), qdd, self.m)
-        return self.m.wk[K_FH].reshape(self.nsides, self.ns).sum(axis=0)
+        f = self.m.wk[K_FH]
+        if self._tail is not None:          # a separated tail's strips carry their attached share only
+            f[:self.ns][self._tail] *= self.tail_attachment
+        return f.reshape(self.nsides, self.ns).sum(axis=0)
 
     def sectional_loads_by_side(self, t: float, y, accelerations=None) -> np.ndarray:
         """The sectional force per length of each strip side, shape (sides, Ns): (whole) or

@@ -19,7 +19,6 @@ import math
 from dataclasses import replace
 
 import numpy as np
-from pythonfmu.enums import Fmi2Status
 
 from ..checks import DefinitionError
 from ..cosim.coupling import INTERFACE, THETA, X, Z, generalised
@@ -27,14 +26,13 @@ from ..constants import DITCHING_MAX_SPEED, PITCH_LIMIT
 from ..ditching import fuselage as F
 from ..dynamics import eom
 from ..dynamics.layout import O_AH, SURGE_HEAVE_PITCH, StateLayout
-from ..dynamics.model import Marcher, Model
+from ..dynamics.model import Model
 from ..geometry import load_hull
 from ..options import MODEL_OPTIONS, ModelOptions
 from ..sea import WaveComponents
-from .base import NMAX_WAVES
 from .body import BodySlave
 
-HELD = {"none": (), "pitch": ("pitch",), "surge": ("surge",), "surge-pitch": ("surge", "pitch")}
+HELD = F.HELD
 
 
 class FuselageSlave(BodySlave):
@@ -93,34 +91,22 @@ class FuselageSlave(BodySlave):
                          description=f"{what}: {name} (x forward, z up for forces, bow-up moment; A on x, z down, "
                                      "theta)")
 
-    def make_model(self, attached: bool = False) -> Model:
-        """The body's model; ``attached``: with the tail's flow attached (low_speed_tail)."""
+    def make_model(self) -> Model:
         hull = replace(self.hull, water=replace(self.hull.water, density=self.rho, kinematic_viscosity=self.nu))
         opts = ModelOptions(**{o.name: getattr(self, o.fmu_name) for o in MODEL_OPTIONS})
-        self._tail = F.TailRegime(hull, opts)
-        self._tail.attached = attached
         speed = self.xG_dot0 if self.mode == "free" else float(self.motion[self.i_speed])
-        model = Model(F.TailRegime.attached_hull(hull) if attached else hull, int(self.Ns), speed,
-                      WaveComponents.calm(), opts, SURGE_HEAVE_PITCH, HELD[self.held] if self.mode == "free" else ())
+        model = Model(hull, int(self.Ns), speed, WaveComponents.calm(), opts, SURGE_HEAVE_PITCH,
+                      HELD[self.held] if self.mode == "free" else ())
         self._edges = F.segment_edges(hull)
         return model
 
-    def _switch_tail(self, attached: bool):
-        """The model with the tail's flow attached (or separated again: a state set back), keeping
-        the motion and the inputs (the state is carried over; the kernel's types are the same)."""
-        self.model = self.make_model(attached)
-        self.model.set_waves(self._waves() if self.wave_n else WaveComponents.calm(), capacity=NMAX_WAVES)
-        if self.marcher is not None:
-            old = self.marcher
-            self.marcher = Marcher(self.model, old.y.copy(), t0=old.t, dt=self.dt, method=self.integrator,
-                                   tol=self.tolerance)
-            self.marcher.max_forward_speed = self.MAX_FORWARD_SPEED
-        self._waves_dirty = self._inputs_dirty = self._dirty = self._segments_dirty = True
-
-    def _forward_speed_now(self) -> float:
-        if self.marcher is not None:
-            return float(self.marcher.y[self.model.layout.index("xG_dot")])
-        return float(self.motion[self.i_speed])
+    def _update_tail(self):
+        """low_speed_tail: the tail's attached share at the current forward speed (the marcher's
+        state, or the motion input), before every evaluation and step: a function of the state, so a
+        state set back gives back the same loads."""
+        m = self.model
+        m.update_tail(float(self.marcher.y[m.layout.index("xG_dot")]) if self.marcher is not None
+                      else float(self.motion[self.i_speed]))
 
     def initial_state(self, model: Model):
         y = np.array([0.0, -self.h0, self.theta0, self.xG_dot0, self.zG_dot0, 0.0])
@@ -130,6 +116,8 @@ class FuselageSlave(BodySlave):
         return y
 
     def _refresh(self):
+        if self.model is not None:
+            self._update_tail()
         super()._refresh()
         self._segments_dirty = True      # new outputs: the segment loads follow them when read
 
@@ -172,29 +160,6 @@ class FuselageSlave(BodySlave):
 
     def do_step(self, current_time, step_size):
         self._segments_dirty = True
-        if self.model is not None and not (self.fault or self.refused) and self._tail.due(self._forward_speed_now()):
-            self._switch_tail(True)
-            self.log(f"{self.instance_name}: t = {self.time:.6g} s: forward speed {self._forward_speed_now():.4g} m/s "
-                     f"below the displacement boundary {self._tail.speed:.4g} m/s (volume Froude number 1): the tail's "
-                     "flow attached (low_speed_tail)", Fmi2Status.ok)
+        if self.model is not None and not (self.fault or self.refused):
+            self._update_tail()
         return super().do_step(current_time, step_size)
-
-    def _get_fmu_state(self):
-        s = super()._get_fmu_state()
-        s["tail_attached"] = bool(self.model is not None and self._tail.attached)
-        return s
-
-    def _set_fmu_state(self, state):
-        want = state.get("tail_attached", False) if isinstance(state, dict) else False
-        if not isinstance(want, bool):
-            self.log(f"{self.instance_name}: a state that is not this FMU's was set, refused (the instance keeps its "
-                     f"state): tail_attached = {want!r}: must be true or false", Fmi2Status.error)
-            return
-        if self.model is not None and want != self._tail.attached:
-            try:
-                self._checked_state(state)
-            except DefinitionError:
-                pass                  # refused below, with the reason, before anything changes
-            else:
-                self._switch_tail(want)
-        super()._set_fmu_state(state)

@@ -76,3 +76,20 @@ def transom_factor(x_from_transom, beam, speed, g):
     a = 2.5 / (0.34 * beam * cv)
     c = math.tanh(a * x_from_transom)
     return c, a * (1.0 - c * c)
+
+
+def volume_froude(speed, mass, density, g):
+    """The volume Froude number ``Fn_Vol = U / sqrt(g Vol^(1/3))``, Vol = m / rho the displaced
+    volume at rest (Faltinsen 2005, High-speed marine vehicles, ch. 1: displacement below 1,
+    semi-displacement 1 to 3, planing above 3)."""
+    return speed / math.sqrt(g * (mass / density) ** (1.0 / 3.0))
+
+
+def tail_attachment(fn_vol):
+    """The share of a fuselage's separated tail whose flow is attached, at the volume Froude number
+    ``fn_vol`` (option ``low_speed_tail = "attached"``): 0 when planing (Fn_Vol >= 3: the body
+    file's tail_separation_level, the seed's choice at speed), 1 in the displacement regime
+    (Fn_Vol <= 1: the flow attached at the lowest speeds, seed ch. 7.4.2, so the tail carries its
+    buoyancy), linear across the semi-displacement regime between (a named assumption: the seed
+    gives no law for the transition)."""
+    return min(1.0, max(0.0, 0.5 * (3.0 - fn_vol)))
