@@ -27,6 +27,12 @@ BAD_COMMANDS = [
      "--duration nan: must be in (0, 100] s"),
     (["verify", str(ROOT / "scenarios" / "verify_fridsma_b_regular.toml"), "--duration", "1e9"],
      "--duration 1000000000.0: must be in (0, 100] s"),
+    (["run", str(ROOT / "scenarios" / "ditching_global5000.toml"), "--stop-time", "0"],
+     "--stop-time 0.0: must be in [0.01, 90] s"),
+    (["run", str(ROOT / "scenarios" / "ditching_global5000.toml"), "--stop-time", "nan"], "--stop-time nan"),
+    (["run", str(ROOT / "scenarios" / "ditching_global5000.toml"), "--stop-time", "91"], "--stop-time 91.0"),
+    (["run", str(ROOT / "scenarios" / "fridsma_b_calm.toml"), "--stop-time", "5"],
+     "--stop-time: for a co-simulation scenario (kind = 'cosim'), not 'calm_sweep'"),
     (["experiment", str(ROOT / "data" / "samples" / "rig_drop_synthetic.csv"), "--model-mass", "-1"],
      "--model-mass"),
 ]

@@ -47,13 +47,14 @@ def checkout(tmp_path_factory):
 
 
 # the long lines, shortened by a documented option (README, "Verification"): seconds per case
-SHORTER = {"scenarios/verify_fridsma_b_regular.toml": ["--duration", "4"]}
+SHORTER = {"scenarios/verify_fridsma_b_regular.toml": ["--duration", "4"],
+           "scenarios/ditching_global5000.toml": ["--stop-time", "8"]}
 
 
 @pytest.mark.parametrize("cmd", readme_commands())
 def test_a_readme_example_runs_as_written(cmd, checkout):
     args = shlex.split(cmd)[1:]
-    args += SHORTER.get(args[1], []) if args[0] == "verify" else []
+    args += SHORTER.get(args[1], []) if args[0] in ("verify", "run") else []
     args += ["--duration", "4", "--no-cold"] if args[0] == "bench" else []
     p = subprocess.run([sys.executable, "-m", "planing.cli", *args], cwd=checkout, capture_output=True, text=True,
                        timeout=900)

@@ -52,6 +52,14 @@ def _run(args) -> int:
     from .studies import run_scenario
 
     sc = load_scenario(args.scenario)
+    if args.stop_time is not None:     # a shorter look at a co-simulation: the same run, ended earlier
+        if sc.kind != "cosim":
+            raise DefinitionError(f"--stop-time: for a co-simulation scenario (kind = 'cosim'), not {sc.kind!r}")
+        full = sc.system.stop_time
+        if not (math.isfinite(args.stop_time) and sc.system.step <= args.stop_time <= full):
+            raise DefinitionError(f"--stop-time {args.stop_time!r}: must be in [{sc.system.step:g}, {full:g}] s (the "
+                                  "scenario's communication step to its [cosim] stop_time)")
+        sc.system.stop_time = float(args.stop_time)
     out = _output_dir(args, sc)
     from .cosim.master import CosimError
     try:
@@ -172,6 +180,7 @@ def main(argv=None) -> int:
                        "ditching, 2D section drop)")
     r.add_argument("scenario")
     r.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
+    r.add_argument("--stop-time", type=float, help="a co-simulation ended earlier than its [cosim] stop_time (s)")
     r.set_defaults(func=_run)
     v = sub.add_parser("verify", help="the Ns/dt verification study of a scenario (kind = verify)")
     v.add_argument("scenario")

@@ -115,6 +115,15 @@ def _cosim(s):
         rows.append(("run-out", f"stopped {_fmt(s['time_to_stop_s'], 's')} and {_fmt(s.get('stop_distance_m'), 'm')} after "
                      "the touchdown" if s["time_to_stop_s"] is not None else
                      f"not stopped within the run (stop speed {_fmt(s.get('stop_speed_mps'), 'm/s')})"))
+    fl = s.get("floating")
+    if fl:
+        eq = fl.get("hydrostatic")
+        rows.append(("afloat (the last %g s)" % fl["window_s"],
+                     f"CG {_fmt(fl['cg_height_m'], 'm')} above the water, pitch {_fmt(fl['pitch_deg'], 'deg')} "
+                     f"(ranges {_fmt(fl['cg_height_range_m'], 'm')}, {_fmt(fl['pitch_range_deg'], 'deg')}), "
+                     f"{_fmt(fl['speed_mps'], 'm/s')}"
+                     + (f"; hydrostatic equilibrium at {_fmt(eq['mass_kg'], 'kg')}: CG {_fmt(eq['cg_height_m'], 'm')}, "
+                        f"pitch {_fmt(eq['pitch_deg'], 'deg')}" if eq else "")))
     return rows
 
 

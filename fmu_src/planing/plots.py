@@ -309,6 +309,11 @@ def ditching_cosim(ds, path: Path, title: str = "", figures: dict | None = None)
         lines.append(f"first impact {f['first_impact_load_factor_g']:.3g} g, {f['first_impact_Fz_N'] / 1e3:.3g} kN")
     lines.append(f"stopped {f['time_to_stop_s']:.3g} s, {f['stop_distance_m']:.3g} m after the touchdown"
                  if f.get("time_to_stop_s") is not None else "not stopped within the run")
+    fl = f.get("floating")
+    if fl:
+        eq = fl.get("hydrostatic")
+        lines.append(f"afloat: CG {fl['cg_height_m']:.3g} m up, pitch {fl['pitch_deg']:.3g} deg"
+                     + (f" (hydrostatic {eq['cg_height_m']:.3g} m, {eq['pitch_deg']:.3g} deg)" if eq else ""))
     if f:
         ax[2].text(0.01, 0.97, "\n".join(lines), transform=ax[2].transAxes, va="top", fontsize=7,
                    bbox={"facecolor": "white", "alpha": 0.8, "lw": 0})

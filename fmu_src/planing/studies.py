@@ -316,7 +316,7 @@ def study_cosim(sc, out: Path) -> dict:
         if name in stops:
             summary[name]["stopped"] = str(stops[name])
             summary[name]["stopped_at_s"] = float(ds.time.values[-1])
-        figures = ditching_figures(ds, sc.stop_speed)
+        figures = ditching_figures(ds, sc.stop_speed, _floating_body(system, ds))
         summary[name].update(figures)
         if figures:
             plots.ditching_cosim(ds, out / f"ditching_{name}.png", f"ditching co-simulation ({name})", figures)
@@ -338,7 +338,7 @@ def study_cosim(sc, out: Path) -> dict:
             summary["masters_spread"] = spread    # (max - min) / min over the masters
     first = summary.get("fmpy") or summary.get("libcosim") or summary.get("ecos") or {}
     for k in (*figure_keys, "first_impact_end_s", "approach_load_factor_min_g", "approach_load_factor_max_g",
-              "trimmed_approach", "peak_segment_loads", "stop_speed_mps", "stopped"):
+              "trimmed_approach", "peak_segment_loads", "stop_speed_mps", "stopped", "floating"):
         if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
             summary[k] = first[k]
     if stops:
@@ -348,7 +348,10 @@ def study_cosim(sc, out: Path) -> dict:
     return summary
 
 
-def ditching_figures(ds, stop_speed: float = DEFAULT_STOP_SPEED) -> dict:
+FLOAT_WINDOW = 10.0     # s: the floating attitude is the mean over the run's last 10 s after the stop
+
+
+def ditching_figures(ds, stop_speed: float = DEFAULT_STOP_SPEED, hydrostatics=None) -> dict:
     """The figures of a ditching co-simulation, from the recorded aircraft.* and fuselage.* variables
     (empty when they were not recorded).
 
@@ -359,7 +362,11 @@ def ditching_figures(ds, stop_speed: float = DEFAULT_STOP_SPEED) -> dict:
     stop: after it the aircraft floats, outside the strip theory's high-speed validity.  The first
     impact's (``first_impact_*``) run from the touchdown to the first record with the fuselage out of
     the water again (its first skip): the figure the masters and the communication step agree on (a
-    skipping run-out's later peaks follow its skips, which diverge between masters)."""
+    skipping run-out's later peaks follow its skips, which diverge between masters).  A run that goes
+    on for FLOAT_WINDOW seconds after the stop has its floating attitude (``floating``: the means
+    and ranges of the CG height and pitch there), and with ``hydrostatics`` (a
+    :class:`planing.analysis.hydrostatics.BodyHydrostatics`) the equilibrium it should float at,
+    at the recorded ``aircraft.mass`` (else the body's)."""
     keys = {k.split(".", 1)[1]: k for k in ds.data_vars}
     if not {"load_factor", "motion.theta", "motion.xG_dot", "motion.xG"} <= set(keys):
         return {}
@@ -409,7 +416,45 @@ def ditching_figures(ds, stop_speed: float = DEFAULT_STOP_SPEED) -> dict:
     out["stop_speed_mps"] = float(stop_speed)
     out["time_to_stop_s"] = float(t[stopped[0]] - t[i0]) if stopped.size else None
     out["stop_distance_m"] = float(x[stopped[0]] - x[i0]) if stopped.size else None
+    if stopped.size and "motion.zG" in keys and t[-1] - t[stopped[0]] >= FLOAT_WINDOW:
+        # afloat: the attitude over the run's last FLOAT_WINDOW seconds (all after the stop), beside
+        # the hydrostatic equilibrium of the body at the aircraft's mass (planing.analysis.hydrostatics)
+        last = t >= t[-1] - FLOAT_WINDOW
+        h = -ds[keys["motion.zG"]].values[last]
+        th = np.degrees(ds[keys["motion.theta"]].values[last])
+        fl = {"window_s": FLOAT_WINDOW, "cg_height_m": float(np.mean(h)), "cg_height_range_m": float(np.ptp(h)),
+              "pitch_deg": float(np.mean(th)), "pitch_range_deg": float(np.ptp(th)),
+              "speed_mps": float(np.mean(u[last]))}
+        if fz:
+            fl["water_load_N"] = float(np.mean(ds[fz[0]].values[last]))
+        if hydrostatics is not None:
+            mass = float(ds[keys["mass"]].values[-1]) if "mass" in keys else hydrostatics.hull.mass
+            eq = hydrostatics.floating(mass)
+            fl["hydrostatic"] = {"mass_kg": mass, "cg_height_m": -eq.zG, "pitch_deg": math.degrees(eq.theta),
+                                 "lever": hydrostatics.lever, "body_from_m": float(hydrostatics.from_x)}
+        out["floating"] = fl
     return out
+
+
+def _floating_body(system, ds):
+    """The hydrostatics of a system's fuselage (a component whose FMU is a fuselage body file of
+    models/), as the FMU ends the run: the tail's strips only if its flow attached
+    (``low_speed_tail = "attached"`` and the speed fell below the displacement boundary)."""
+    from .analysis.hydrostatics import BodyHydrostatics
+    from .ditching.fuselage import displacement_speed
+    from .geometry import load_hull, models_dir
+    for comp in system.components:
+        f = models_dir() / f"{comp.fmu}.toml"
+        if not f.is_file():
+            continue
+        hull = load_hull(f)
+        if not hull.is_fuselage:
+            continue
+        u = [k for k in ds.data_vars if k.endswith("motion.xG_dot")]
+        slow = bool(u) and float(np.min(ds[u[0]].values)) < displacement_speed(hull.mass, hull.water)
+        attached = comp.parameters.get("low_speed_tail") == "attached" and slow
+        return BodyHydrostatics(hull, from_x=0.0 if attached else None)
+    return None
 
 
 def study_verify(sc, out: Path) -> dict:

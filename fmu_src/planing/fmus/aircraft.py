@@ -37,7 +37,7 @@ from pythonfmu.enums import Fmi2Status
 from ..checks import DefinitionError
 from ..constants import PITCH_LIMIT
 from ..cosim.coupling import COUPLINGS, interface_problem, interface_solve
-from ..flight.jsbsim_model import APPROACHES, FT, LBF, TRIM_OUTPUTS, JSBSimAircraft
+from ..flight.jsbsim_model import APPROACHES, FT, LBF, SLUG, TRIM_OUTPUTS, JSBSimAircraft
 from .rigid_aircraft import AircraftSideSlave
 
 
@@ -120,6 +120,8 @@ class AircraftSlave(AircraftSideSlave):
                      description="the time of the first water contact (-1 before it)")
         self.declare("real", "elevator", "output", unit="1", getter=lambda: self._prop("fcs/elevator-cmd-norm"),
                      description="elevator command")
+        self.declare("real", "mass", "output", unit="kg", getter=lambda: self._prop("inertia/mass-slugs") * SLUG,
+                     description="the aircraft's mass (JSBSim's: empty weight, payload and fuel)")
         for key, name, unit, desc in TRIM_OUTPUTS:
             self.declare("real", f"approach.{name}", "output", unit=unit, getter=lambda key=key: self._trimmed(key),
                          description=f"the trimmed approach's {desc} (0 for approach = given)")
