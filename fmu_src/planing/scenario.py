@@ -7,9 +7,9 @@ Schema (every table optional except [scenario]; unknown keys are refused, naming
             (planing.ditching.section_drop);  hull = name in models/ or path;  title = free text.
             Each kind reads only its tables (READS below; a fuselage's ditching or verify: [model],
             [motion], [verify]); any other table is refused by name
-[model]     the options table (planing.options: ns, dt, integrator, tolerance, cm_law, k_ar, cdc,
-            abf, transom_correction, dmdx, ramp_time), record_dt (dt), speed (m/s) or v_over_sqrtL
-            (knot/ft^0.5; default the hull's [condition] speed)
+[model]     every option of the options table (planing.options: MODEL_OPTIONS, the physics, and
+            NUMERICS: ns, dt, integrator, tolerance, dofs; an angle's key ends in _deg), record_dt
+            (dt), speed (m/s) or v_over_sqrtL (knot/ft^0.5; default the hull's [condition] speed)
 [sea]       see planing.sea.sea_from_dict (regular / irregular runs)
 [rao]       wavelengths_over_length (list), height_over_beam (0.111) or height (m),
             periods (20), settle_periods (5)

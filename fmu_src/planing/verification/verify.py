@@ -316,7 +316,7 @@ def _fuselage_plan(sc, fmu_dir, fmu_name, v, grid, step, duration, target) -> Pl
     from ..options import fmu_parameters
     mo = sc.motion
     require(duration <= mo.duration, "verify.duration", duration, f"<= motion.duration = {mo.duration:g} s")
-    held = "surge-pitch" if mo.kind == "rig" else ("pitch" if mo.hold_pitch else "none")
+    held = mo.held_name          # (the Fuselage FMU's held parameter: the motion's own mapping)
     require(mo.lift_fraction == 0.0 and mo.thrust == 0.0 and mo.rig_post_mass == 0.0 and mo.rig_friction == 0.0,
             "motion", mo.kind, "without lift, thrust or rig post and friction in a verification study (the Fuselage "
             "FMU takes those as inputs from a flight model)")
