@@ -263,3 +263,42 @@ def test_the_pilot_after_the_first_contact_is_a_choice(fmus, after):
     else:
         assert np.all(after_contact == 0.0)
     sl.free()
+
+
+def test_the_aircraft_afloat_settles_at_the_fuselages_hydrostatic_equilibrium(fmus):
+    """The JSBSim Global 5000 set down at 3 m/s, engines off, 10 cm and 2 deg off its floating
+    attitude, with the FuselageGlobal5000 FMU (low_speed_tail attached: at this speed the whole
+    tail): it oscillates about the fuselage's hydrostatic equilibrium at JSBSim's mass and CG
+    (planing.analysis.hydrostatics, an independent numpy path), the means over 9-15 s within 2 cm
+    and 0.3 deg of it, the oscillation decaying; ditching_figures reports both."""
+    from planing.analysis.hydrostatics import BodyHydrostatics
+    from planing.geometry import load_hull
+    from planing.studies import ditching_figures
+    system = system_from_dict({
+        "step": 0.01, "stop_time": 15.0, "fmu_dir": str(fmus["Aircraft"].parent),
+        "record": ["aircraft.motion.zG", "aircraft.motion.theta", "aircraft.motion.xG", "aircraft.motion.xG_dot",
+                   "aircraft.load_factor", "aircraft.mass", "fuselage.F_z"],
+        "components": [{"name": "aircraft", "fmu": "Aircraft",
+                        "parameters": {"aircraft": "global5000", "approach": "given", "altitude0": 0.33,
+                                       "airspeed0": 3.0, "gamma0": 0.0, "theta0": math.radians(5.5),
+                                       "theta_hold": math.radians(5.5), "after_contact": "release",
+                                       "throttle": 0.0, "engines_off_at_contact": True, "coupling": "added_mass"}},
+                       {"name": "fuselage", "fmu": "FuselageGlobal5000",
+                        "parameters": {"mode": "prescribed", "Ns": 100, "low_speed_tail": "attached"}}],
+        "connections": [{"from": "aircraft", "to": "fuselage", "variables": "motion.*"},
+                        {"from": "fuselage", "to": "aircraft", "variables": "interface.*"}]})
+    ds = run_fmpy(system)
+    body = BodyHydrostatics(load_hull("FuselageGlobal5000"), from_x=0.0)
+    mass = float(ds["aircraft.mass"].values[-1])
+    assert 30e3 < mass < 45e3
+    eq = body.floating(mass)
+    t = ds.time.values
+    h = -ds["aircraft.motion.zG"].values
+    th = np.degrees(ds["aircraft.motion.theta"].values)
+    last, first = t >= 9.0, (t >= 1.0) & (t < 4.0)
+    assert np.mean(h[last]) == pytest.approx(-eq.zG, abs=0.02)
+    assert np.mean(th[last]) == pytest.approx(math.degrees(eq.theta), abs=0.3)
+    assert np.ptp(h[t >= 12.0]) < 0.8 * np.ptp(h[first])          # settling
+    f = ditching_figures(ds, stop_speed=5.0, hydrostatics=body)["floating"]      # (stopped from the start)
+    assert f["hydrostatic"]["pitch_deg"] == pytest.approx(math.degrees(eq.theta), rel=1e-12)
+    assert f["pitch_deg"] == pytest.approx(np.mean(th[t >= t[-1] - 10.0]), abs=1e-9)
