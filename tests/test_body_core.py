@@ -11,7 +11,7 @@ import pytest
 from numba import njit
 
 from planing.checks import DefinitionError
-from planing.dynamics import layout as L
+from planing.kernel import layout as L
 from planing.dynamics.model import Model, ModelOptions
 from planing.fmus.fuselage import FuselageSlave
 from planing.fmus.hull import HullSlave

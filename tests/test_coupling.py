@@ -1,4 +1,4 @@
-"""The water-aircraft coupling when the water's added mass exceeds the aircraft's (planing.cosim.coupling):
+"""The water-aircraft coupling when the water's added mass exceeds the aircraft's (planing.fmus.coupling):
 the plain explicit exchange diverges, the added-mass interface solve converges with the communication
 step to the monolithic run (the native free ditching of the same fuselage, mass, inertia and constant
 lift)."""
@@ -8,7 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from planing.cosim.coupling import INTERFACE, interface_solve
+from planing.fmus.coupling import INTERFACE, interface_solve
 from planing.cosim.master import run_fmpy
 from planing.cosim.system import system_from_dict
 from planing.ditching import fuselage as F

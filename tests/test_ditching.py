@@ -12,7 +12,7 @@ import pytest
 from planing.checks import DefinitionError
 from planing.cli import main as cli
 from planing.ditching import fuselage as F
-from planing.dynamics.layout import SURGE_HEAVE_PITCH
+from planing.kernel.layout import SURGE_HEAVE_PITCH
 from planing.dynamics.model import Model, SimulationInvalid
 from planing.geometry import load_hull
 from planing.options import ModelOptions

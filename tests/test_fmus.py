@@ -98,11 +98,11 @@ def test_two_copies_of_the_kernel_types_keep_the_fast_dispatch(monkeypatch):
     """The kernel's namedtuples of two copies of the package in one process (a host's and an FMU's
     bundled one) have distinct numba fingerprints, so calls with the second copy's types stay on
     numba's fast dispatch: with equal fingerprints each call fell back to re-typing every argument
-    in Python (_compile_for_args), ~300 us per FMU doStep (planing.dynamics.layout.kernel_tuple)."""
+    in Python (_compile_for_args), ~300 us per FMU doStep (planing.kernel.layout.kernel_tuple)."""
     from numba import njit
     from numba._dispatcher import compute_fingerprint
     from numba.core import dispatcher
-    from planing.dynamics.layout import kernel_tuple
+    from planing.kernel.layout import kernel_tuple
     one = kernel_tuple("Probe", ["x"], "copy_one.dynamics.eom")
     two = kernel_tuple("Probe", ["x"], "copy_two.dynamics.eom")
     assert compute_fingerprint(one(1.0)) != compute_fingerprint(two(1.0))

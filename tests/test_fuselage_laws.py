@@ -8,7 +8,7 @@ from scipy.optimize import brentq
 
 from planing.checks import DefinitionError
 from planing.ditching.section_drop import section_drop_from_dict, simulate
-from planing.dynamics.layout import N_ST, S_BC, S_CM, S_CPU, S_RADIUS
+from planing.kernel.layout import N_ST, S_BC, S_CM, S_CPU, S_RADIUS
 from planing.hydro.circle import (K_PAYNE, CircleSection, circle_section, contour_point, korobkin_added_mass,
                                   korobkin_section, KorobkinSection, lewis_cm, lewis_cm_reference, segment_area)
 from planing.hydro.laws import CM_LAWS, added_mass_coefficient, pile_up_factor

@@ -10,7 +10,7 @@ import pytest
 from planing.analysis.hydrostatics import BodyHydrostatics, segment
 from planing.checks import DefinitionError
 from planing.ditching import fuselage as F
-from planing.dynamics.layout import SURGE_HEAVE_PITCH
+from planing.kernel.layout import SURGE_HEAVE_PITCH
 from planing.dynamics.model import Model
 from planing.geometry import load_hull
 from planing.hydro.laws import tail_attachment, volume_froude

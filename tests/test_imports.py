@@ -1,6 +1,8 @@
 """No import cycle between the package's modules: each module's top-level imports form a graph
 without a cycle (a law's module imports the registry, the registry no law; the kernel's stages
-import the layout, never the model).  Imports inside a function are deferred and not counted."""
+import the layout, never the model).  Counting the deferred imports inside functions too, the
+package's rooms (its sub-packages and top-level modules) import each other without a cycle, and
+the kernel package is the ground floor: the hydro stages import it, never dynamics."""
 import ast
 from pathlib import Path
 
@@ -17,10 +19,11 @@ def _modules():
     return mods
 
 
-def _imports(name, path, mods):
+def _imports(name, path, mods, deferred=False):
     package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
     out = set()
-    for node in ast.parse(path.read_text()).body:      # the module's top level only
+    tree = ast.parse(path.read_text())
+    for node in (ast.walk(tree) if deferred else tree.body):      # the module's top level only, or all
         if isinstance(node, ast.ImportFrom):
             if node.level:
                 base = package.split(".")[: len(package.split(".")) - (node.level - 1)]
@@ -69,3 +72,29 @@ def test_no_import_cycle_between_the_packages_modules():
     graph = {m: _imports(m, f, mods) for m, f in mods.items()}
     assert "planing.hydro.sections" in graph["planing.hydro.circle"]      # (the finder reads relative imports)
     assert _cycle(graph) is None, " -> ".join(_cycle(graph))
+
+
+def _room(module):
+    """planing.hydro.forces -> planing.hydro; planing.scenario -> planing.scenario."""
+    return ".".join(module.split(".")[:2])
+
+
+def test_no_cycle_between_the_packages_rooms_counting_deferred_imports():
+    mods = _modules()
+    rooms = {}
+    for m, f in mods.items():
+        rooms.setdefault(_room(m), set()).update(_room(t) for t in _imports(m, f, mods, deferred=True))
+    graph = {r: deps - {r} for r, deps in rooms.items()}
+    assert "planing.studies" in graph["planing.cli"]
+    assert _cycle(graph) is None, " -> ".join(_cycle(graph))
+
+
+def test_the_kernel_package_is_the_ground_floor_and_hydro_sits_under_dynamics():
+    mods = _modules()
+    deps = {m: {_room(t) for t in _imports(m, f, mods, deferred=True)} - {_room(m)} for m, f in mods.items()}
+    for m, d in deps.items():
+        if m.startswith("planing.kernel"):
+            assert d <= {"planing.checks"}, (m, d)
+        if m.startswith("planing.hydro"):
+            assert d <= {"planing.kernel", "planing.checks", "planing.constants"}, (m, d)
+    assert "planing.hydro" in deps["planing.dynamics.eom"] and "planing.kernel" in deps["planing.hydro.forces"]

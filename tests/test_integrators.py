@@ -11,7 +11,7 @@ import pytest
 from planing.dynamics import integrators as I
 from planing.dynamics.model import Model, ModelOptions, integrate
 from planing.geometry import hull_from_dict
-from planing.dynamics import layout as L
+from planing.kernel import layout as L
 from planing.sea import regular_wave
 
 from conftest import wedge_hull_dict

@@ -5,7 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from planing.dynamics import layout as L
+from planing.kernel import layout as L
 from planing.dynamics.model import Model, ModelOptions, SimulationInvalid, integrate
 from planing.geometry import Water
 from planing.sea import WaveComponents, regular_wave

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planing.dynamics.layout import N_WV, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE
+from planing.kernel.layout import N_WV, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE
 from planing.hydro.kinematics import ramp, wave_at
 from planing.sea import (SPECTRA, WaveComponents, pm_peak_frequency, regular_wave, spectrum_components,
                          zarnick_pm_amplitudes, zarnick_ten_component)

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planing.dynamics.layout import P_ABF, P_G, P_RHO, S_BC, S_DEPTH, S_SIDE
+from planing.kernel.layout import P_ABF, P_G, P_RHO, S_BC, S_DEPTH, S_SIDE
 from planing.dynamics.model import Model, ModelOptions
 from planing.geometry import hull_from_dict, load_hull
 from planing.hydro.sections import SECTION_LAWS

@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from planing.dynamics import layout as L
+from planing.kernel import layout as L
 from planing.dynamics.model import Model, ModelOptions
 from planing.geometry import hull_from_dict
 from planing.hydro.laws import pile_up_factor

@@ -35,7 +35,7 @@ def _surface(x, t, waves, T_ramp):
 
 def _profile(model, xG, zG, theta, top):
     """Keel and top lines of the body in the earth frame (x forward, height up)."""
-    from .dynamics.layout import S_X, S_ZK
+    from .kernel.layout import S_X, S_ZK
     xp, zk = model.m.st[S_X], model.m.st[S_ZK]
     c, s = math.cos(theta), math.sin(theta)
     def line(zb):
@@ -127,7 +127,7 @@ def _rao(sc, s, path, frames):
 def _body(ds, model, waves, T_ramp, path, s, frames, fuselage=False):
     from .plots import legend_beside     # (it selects the Agg backend)
     import matplotlib.pyplot as plt
-    from .dynamics.layout import S_RADIUS, S_X, S_ZK
+    from .kernel.layout import S_RADIUS, S_X, S_ZK
     t = ds.time.values
     idx = np.unique(np.linspace(0, t.size - 1, min(frames, t.size)).astype(int))
     hull = model.hull

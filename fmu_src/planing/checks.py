@@ -125,3 +125,21 @@ def read_csv_table(path, field: str, columns, *, optional=(), min_rows: int = 1)
         n, line = lines[1 + int(bad[0][0])]
         raise DefinitionError(f"{field} {header[int(bad[0][1])]}, line {n} = {line[:80]!r}: must be finite numbers")
     return {c: a[:, header.index(c)] for c in (*columns, *optional) if c in header}
+
+
+def check_fmu(path, field: str = "FMU"):
+    """DefinitionError naming the field unless ``path`` is an FMU file (a zip archive holding
+    modelDescription.xml and a binary for this platform)."""
+    import zipfile
+    from pathlib import Path
+    p = Path(path)
+    require(p.exists(), field, str(p), "an existing FMU file")
+    require(p.is_file(), field, str(p), "an FMU file (this is a folder)")
+    try:
+        with zipfile.ZipFile(p) as z:
+            names = set(z.namelist())
+    except (zipfile.BadZipFile, OSError) as e:
+        raise DefinitionError(f"{field} = {str(p)!r}: must be an FMU (a zip archive): {e}") from None
+    require("modelDescription.xml" in names, field, str(p), "an FMU (the archive has no modelDescription.xml)")
+    require(any(n.startswith("binaries/linux64/") and n.endswith(".so") for n in names), field, str(p),
+            "an FMU with a Linux x86-64 binary (binaries/linux64/*.so)")

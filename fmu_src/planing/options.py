@@ -12,8 +12,7 @@ import math
 from dataclasses import dataclass, fields, replace
 
 from .checks import DefinitionError
-from .dynamics.integrators import METHODS
-from .dynamics.layout import DOF_ORDER, DOF_SETS, StateLayout
+from .kernel.layout import DOF_ORDER, DOF_SETS, METHODS, StateLayout
 from .hydro.laws import CM_LAWS, DMDX_METHODS
 from .hydro.sections import section_law
 

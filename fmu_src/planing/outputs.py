@@ -1,4 +1,5 @@
-"""The one place that prepares a command's output folder, before any work starts.
+"""The one place that prepares a command's output folder, before any work starts (and writes a
+summary as strict JSON: :func:`strict_json`).
 
 Nothing a user wrote is overwritten: a run writes only into a new or empty folder, or into the
 folder of an earlier run of this program (it carries the marker file :data:`MARKER`), and never
@@ -10,8 +11,11 @@ is refused with the path and the reason, as DefinitionError (exit 2).
 from __future__ import annotations
 
 import errno
+import math
 import os
 from pathlib import Path
+
+import numpy as np
 
 from .checks import DefinitionError
 
@@ -65,3 +69,20 @@ def _reason(e: OSError) -> str:
              errno.ENAMETOOLONG: "a name too long", errno.ENOTDIR: "a part of the path is a file, not a folder",
              errno.ENOSPC: "no space left", errno.EEXIST: "a file of that name exists"}
     return names.get(e.errno, e.strerror or str(e))
+
+
+def strict_json(v):
+    """A summary as strict JSON holds it: numpy scalars as Python numbers, and a number that is
+    not finite (a quantity that does not exist, e.g. the period of a hull that does not porpoise)
+    as null, never NaN (which strict parsers refuse)."""
+    if isinstance(v, dict):
+        return {k: strict_json(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [strict_json(x) for x in v]
+    if isinstance(v, np.ndarray):
+        return [strict_json(x) for x in v.tolist()]
+    if isinstance(v, (np.floating, np.integer)):
+        v = v.item()
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    return v

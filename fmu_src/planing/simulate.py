@@ -1,4 +1,5 @@
-"""The native runner: calm-water running attitude, a time march, labelled results.
+"""The native runner: a time march from the calm-water running attitude (planing.dynamics.model.running_attitude,
+handed on here), labelled results.
 
 Results are xarray Datasets with units in the attrs, written as NetCDF (scipy engine, NetCDF3)
 and CSV.  Heave output convention: ``zG`` is the CG position below the calm-water plane (z down,
@@ -7,115 +8,20 @@ as inside the model); accelerations are up-positive in g (Fridsma's convention).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
 import sys
 
 import numpy as np
 import xarray as xr
-from scipy import optimize
 from tqdm import tqdm
 
-from .checks import DefinitionError, require
-from .constants import v_over_sqrtL
-from .dynamics.layout import S_ZK
-from .dynamics.model import Marcher, Model, SimulationInvalid, integrate
+from .checks import require
+from .dynamics.model import Attitude, Marcher, Model, SimulationInvalid, integrate, running_attitude  # noqa: F401
 from .sea import WaveComponents, encounter_frequency
 
 
 MAX_RECORD_BYTES = 2 * 2 ** 30   # the largest record a run may hold in memory (a longer one is refused)
-
-
-@dataclass
-class Attitude:
-    """Calm-water running attitude at constant speed."""
-    zG: float          # m, CG below the calm-water plane (z down)
-    theta: float       # rad, running trim
-    resistance: float  # N, towing force
-    wetted_keel_length: float  # m
-    residual: float    # max |acceleration| / g at the solution
-    method: str        # "root" or "march"
-
-    def state(self, model: Model) -> np.ndarray:
-        """The state vector of this attitude in the model's layout (rates zero; with roll free, the
-        options' heel as the initial roll angle)."""
-        extra = {"phi": model.options.heel} if model.layout.has_roll else {}
-        return np.array(model.layout.state(zG=self.zG, theta=self.theta, **extra))
-
-
-def _guess(model: Model, trim_deg: float, transom_draft: float) -> np.ndarray:
-    h = model.hull
-    th = math.radians(trim_deg)
-    x_tr = -h.lcg
-    zk = model.st[S_ZK, 0]  # keel depth below the CG at the transom
-    return np.array([transom_draft - zk * math.cos(th) + x_tr * math.sin(th), th])
-
-
-def running_attitude(model: Model, *, t_settle: float = 20.0, dt: float = 0.002) -> Attitude:
-    """Find the calm-water equilibrium (zero heave and pitch acceleration at rest).
-
-    A root of the steady equations (Newton-type, scipy ``root``) from several starting attitudes;
-    if none converges (e.g. a porpoising hull, which has no stable equilibrium to settle to, but
-    still has a steady solution), a calm-water march settles the hull first and the root is
-    polished from there.  The model's waves are ignored (a calm copy is solved).
-    """
-    # (transom_terms running_lift is the all-terms correction frozen at this attitude: solved as all)
-    opts = model.options.replaced(transom_terms="all") if model.options.transom_terms == "running_lift" else \
-        model.options
-    calm = Model(model.hull, model.ns, model.speed, WaveComponents.calm(), opts, model.dofs)
-    g = calm.hull.water.gravity
-    L = calm.hull.length
-    lay = calm.layout
-    i_zdd, i_tdd = lay.index("zG_dot"), lay.index("theta_dot")   # their rates are the accelerations
-
-    def y_of(v):
-        return lay.state(zG=v[0], theta=v[1])
-
-    def residual(v):
-        yd = calm.derivatives(1e6, y_of(v))
-        return [yd[i_zdd] / g, yd[i_tdd] * L / g]
-
-    def planing_attitude(v):
-        # a physical planing equilibrium: bow-up trim below 20 deg, the stem clear of the water
-        if not 0.0 < v[1] < math.radians(20.0):
-            return False
-        return calm.wetted_keel_length(1e6, y_of(v)) < 0.95 * L
-
-    best = None
-    for trim in (4.0, 2.0, 7.0):
-        for draft in (0.15, 0.3, 0.5):
-            sol = optimize.root(residual, _guess(calm, trim, draft * calm.hull.beam), method="hybr", tol=1e-12)
-            r = float(np.max(np.abs(residual(sol.x))))
-            if np.all(np.isfinite(sol.x)) and r < 1e-8 and planing_attitude(sol.x):
-                best = (sol.x, r, "root")
-                break
-        if best:
-            break
-    speed = f"speed = {calm.speed:.6g} m/s (V/sqrt(L) = {v_over_sqrtL(calm.speed, L):.3g})"
-    if best is None:
-        v = _guess(calm, 4.0, 0.3 * calm.hull.beam)
-        try:
-            rec, y, _ = integrate(calm, y_of(v), 0.0, dt, int(t_settle / dt), method="rk4", rec_every=0)
-        except SimulationInvalid as e:
-            raise DefinitionError(f"{speed}: must be a speed at which the hull planes: no planing equilibrium was "
-                                  f"found (the settling march from rest left the model's validity: {e})") from None
-        sol = optimize.root(residual, [y[lay.index("zG")], y[lay.index("theta")]], method="hybr", tol=1e-12)
-        r = float(np.max(np.abs(residual(sol.x))))
-        if not (r < 1e-6 and planing_attitude(sol.x)):
-            raise DefinitionError(f"{speed}: must be a speed at which the hull planes: no converged planing "
-                                  f"equilibrium (residual < 1e-6 g, trim in (0, 20) deg, stem dry); the best found "
-                                  f"has residual {r:.3g} g at trim {math.degrees(sol.x[1]):.3g} deg")
-        best = (sol.x, r, "march")
-    x, r, how = best
-    why = calm.validity(1e6, y_of(x))
-    if not why and calm.options.heel and calm.deck_submergence(1e6, y_of(x)) > 0:
-        why = "the heel puts a deck edge under water"
-    require(not why, "model.heel_deg" if calm.options.heel else "running attitude",
-            round(math.degrees(calm.options.heel), 6) if calm.options.heel else x.tolist(),
-            f"an attitude inside the model's validity (at the running attitude: {why})")
-    out = calm.outputs(1e6, y_of(x))
-    return Attitude(float(x[0]), float(x[1]), out["R"], out["L_k"], r, how)
 
 
 def default_ramp(model: Model, periods: float = 3.0) -> float:

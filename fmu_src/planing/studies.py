@@ -24,6 +24,7 @@ from .constants import DEFAULT_STOP_SPEED, G_STANDARD, speed_from_v_over_sqrtL, 
 from .scenario import Scenario
 from .sea import checked_height
 from .dynamics.model import SimulationInvalid
+from .outputs import strict_json
 from .simulate import deck_wetting_summary, run, running_attitude, write_dataset
 
 
@@ -498,23 +499,6 @@ def _write_summary(sc, out: Path, summary: dict) -> dict:
     summary = strict_json(summary)
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=_jsonable, allow_nan=False))
     return summary
-
-
-def strict_json(v):
-    """A summary as strict JSON holds it: numpy scalars as Python numbers, and a number that is
-    not finite (a quantity that does not exist, e.g. the period of a hull that does not porpoise)
-    as null, never NaN (which strict parsers refuse)."""
-    if isinstance(v, dict):
-        return {k: strict_json(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [strict_json(x) for x in v]
-    if isinstance(v, np.ndarray):
-        return [strict_json(x) for x in v.tolist()]
-    if isinstance(v, (np.floating, np.integer)):
-        v = v.item()
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    return v
 
 
 def _jsonable(v):

@@ -21,7 +21,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2ValueReference, free)
 
-from ..checks import DefinitionError, require
+from ..checks import DefinitionError, check_fmu, require
 from .system import System
 
 _EXTRACTED: dict[Path, str] = {}
@@ -50,23 +50,6 @@ def ensure_fmus(system: System):
         build_all(system.fmu_dir, only=sorted(set(missing) | set(stale)))
     for c in system.components:      # each one an FMU: a zip archive with a modelDescription.xml
         check_fmu(system.fmu_path(c), f"cosim.components[{c.name}].fmu")
-
-
-def check_fmu(path: Path, field: str = "FMU"):
-    """DefinitionError naming the field unless ``path`` is an FMU file (a zip archive holding
-    modelDescription.xml and a binary for this platform)."""
-    import zipfile
-    p = Path(path)
-    require(p.exists(), field, str(p), "an existing FMU file")
-    require(p.is_file(), field, str(p), "an FMU file (this is a folder)")
-    try:
-        with zipfile.ZipFile(p) as z:
-            names = set(z.namelist())
-    except (zipfile.BadZipFile, OSError) as e:
-        raise DefinitionError(f"{field} = {str(p)!r}: must be an FMU (a zip archive): {e}") from None
-    require("modelDescription.xml" in names, field, str(p), "an FMU (the archive has no modelDescription.xml)")
-    require(any(n.startswith("binaries/linux64/") and n.endswith(".so") for n in names), field, str(p),
-            "an FMU with a Linux x86-64 binary (binaries/linux64/*.so)")
 
 
 def _extract(path: Path) -> str:

@@ -221,7 +221,7 @@ def write_outputs(r: dict, out: Path, title: str = "") -> dict:
     """experiment.csv (the processed signals), fft.csv, summary.json's figures, experiment.png."""
     import json
     from .. import plots
-    from ..studies import strict_json
+    from ..outputs import strict_json
     out.mkdir(parents=True, exist_ok=True)
     keys = ("time_s", "displacement_envelope_m", "velocity_mps", "acceleration_derived_mps2",
             "acceleration_filtered_mps2", "load_cell_filtered_N", "F_h_N", "F_f_N")

@@ -2,7 +2,7 @@
 the chapter 7 rig (pitch held, heave free, carriage speed).
 
 The body is the strip kernel's, with the fuselage's section law and the DoFs surge, heave and
-pitch (``planing.dynamics.layout.SURGE_HEAVE_PITCH``; the horizontal force and added mass in
+pitch (``planing.kernel.layout.SURGE_HEAVE_PITCH``; the horizontal force and added mass in
 models/README.md, "Ditching").  The CG height above the calm water is h = -zG.
 
 ``[motion]`` (``kind = "ditching"`` scenarios), every speed in m/s, z down + as in the model:
@@ -39,7 +39,7 @@ import numpy as np
 
 from ..checks import DefinitionError, finite_number, read_csv_table, require
 from ..constants import DEFAULT_STOP_SPEED, DITCHING_MAX_SPEED
-from ..dynamics.layout import K_H, S_W, SURGE_HEAVE_PITCH
+from ..kernel.layout import K_H, S_W, SURGE_HEAVE_PITCH
 from ..dynamics.model import Marcher, Model, SimulationInvalid, failure_reason
 from ..dynamics import integrators as I
 from ..geometry import Hull

@@ -37,7 +37,7 @@ import numpy as np
 
 from ..checks import finite_number, require
 from ..constants import G_STANDARD
-from ..dynamics.layout import N_ST, S_BC
+from ..kernel.layout import N_ST, S_BC
 from ..hydro.sections import SECTION_LAWS, section_law
 from ..options import ModelOptions, OPTIONS
 

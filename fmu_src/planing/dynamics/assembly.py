@@ -15,8 +15,8 @@ from __future__ import annotations
 
 from numba import njit
 
-from ..hydro.fast import FAST
-from .layout import K_DJ, K_DUDX, K_J, K_JV, K_Q, K_U, K_WFB, K_WFN, K_WMA, S_CTR, S_DCTR, S_SIDEW, S_W, S_X
+from ..kernel.fast import FAST
+from ..kernel.layout import K_DJ, K_DUDX, K_J, K_JV, K_Q, K_U, K_WFB, K_WFN, K_WMA, S_CTR, S_DCTR, S_SIDEW, S_W, S_X
 
 
 @njit(cache=True, fastmath=FAST, inline="always")

@@ -18,12 +18,12 @@ import math
 import numpy as np
 from numba import njit
 
-from ..hydro.fast import FAST
+from ..kernel.fast import FAST
 from ..hydro.forces import (along_keel_gradient, apply_section_law, friction, sectional_forces,
                             sectional_load_distribution, wetted_keel_length)
 from ..hydro.kinematics import constant_jacobian_rows, forward_motion, heel_of, ramp, station_kinematics, wave_at
 from .assembly import acceleration_force, assemble, assemble_halves, by_parts_generalised, by_parts_totals
-from .layout import (kernel_tuple, K_DJ, K_DQ, K_H, K_J, K_Q, K_WMA, N_O, O_AXT, O_AXX, O_AXZ, O_FX, O_FZ, O_MY, O_VSUB, P_ABF,
+from ..kernel.layout import (kernel_tuple, K_DJ, K_DQ, K_H, K_J, K_Q, K_WMA, N_O, O_AXT, O_AXX, O_AXZ, O_FX, O_FZ, O_MY, O_VSUB, P_ABF,
                      P_FIXED, P_FUSELAGE, P_FX_EXT, N_WK, O_A11, O_A12, O_A22, O_ABOW, O_ACG, O_AH,
                      O_APP, O_D, O_DIRR, O_ETA, O_FB, O_FCFD, O_FH, O_FH_REST, O_LK, O_MB, O_MCFD, O_MH, O_MH_REST,
                      O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X, O_DECK_STEPS, O_DECK_WET, O_MROLL,

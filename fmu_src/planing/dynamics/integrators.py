@@ -28,13 +28,11 @@ import numpy as np
 from numba import njit
 from numba.extending import overload
 
-from ..hydro.fast import FAST
+from ..kernel.fast import FAST
 
 from .eom import record_evaluated, rhs, valid
-from .layout import kernel_tuple
+from ..kernel.layout import METHODS, PCA, PCE, RK4, RKF45, RKM, kernel_tuple  # noqa: F401 (METHODS handed on)
 
-PCE, PCA, RK4, RKM, RKF45 = 0, 1, 2, 3, 4
-METHODS = {"pce": PCE, "pca": PCA, "rk4": RK4, "rkm": RKM, "rkf45": RKF45}
 # Each method is a type of its own for the compiled march (an instance carries its code): numba
 # compiles march once per method a run uses, with only that method's steps in it.  A method code
 # branched on at run time compiled all five into every march, about half of a first compile.

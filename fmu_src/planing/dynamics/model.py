@@ -15,8 +15,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from scipy import optimize
+
 from ..checks import DefinitionError, require
-from ..constants import PITCH_LIMIT
+from ..constants import PITCH_LIMIT, v_over_sqrtL
 from ..geometry import Hull
 from ..hydro.laws import DMDX_METHODS, tail_attachment, transom_factor, volume_froude
 from ..hydro.sections import section_law
@@ -24,7 +26,7 @@ from ..options import ModelOptions
 from ..sea import WaveComponents
 from . import eom
 from . import integrators as I
-from .layout import (P_ABF, P_FIXED, P_FUSELAGE, P_FX_EXT, HEAVE_PITCH, K_DQ, K_FB, K_FCFD, K_FH, K_MA, K_MADOT, K_U, K_V, K_VDR, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
+from ..kernel.layout import (P_ABF, P_FIXED, P_FUSELAGE, P_FX_EXT, HEAVE_PITCH, K_DQ, K_FB, K_FCFD, K_FH, K_MA, K_MADOT, K_U, K_V, K_VDR, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
                      O_DECK_STEPS, O_DECK_WET, O_LK, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_DMDX, P_FZ_EXT,
                      P_G, P_HEEL, P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NU, P_NWAVE, P_OBLIQUE,
                      P_PITCH_LIMIT, P_RAMP, P_RHO, P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_RUNNING_LIFT,
@@ -196,8 +198,6 @@ class Model:
         in calm water the forces are those of transom_terms = all (the same equilibrium, continuous
         d(m_a V)/dx').  The attitude is the hull's own at this speed: without external loads, and
         upright when roll is free (a fixed heel is kept)."""
-        from ..sea import WaveComponents
-        from ..simulate import running_attitude
         o = self.options.replaced(transom_terms="all", force_ext=0.0, moment_ext=0.0)
         if self.layout.has_roll:
             o = o.replaced(heel=0.0)
@@ -526,3 +526,95 @@ def integrate(model: Model, y0, t0: float, dt: float, n_steps: int, *, method: s
 
 COLUMNS = list(StateLayout(HEAVE_PITCH).columns)   # the heave-pitch record columns (after time)
 assert [c for c in COLUMNS[6:]] == list(OUTPUT_COLUMNS)
+
+
+# --- the calm-water running attitude (in this file: Model needs it for transom_terms = running_lift) ---
+@dataclass
+class Attitude:
+    """Calm-water running attitude at constant speed."""
+    zG: float          # m, CG below the calm-water plane (z down)
+    theta: float       # rad, running trim
+    resistance: float  # N, towing force
+    wetted_keel_length: float  # m
+    residual: float    # max |acceleration| / g at the solution
+    method: str        # "root" or "march"
+
+    def state(self, model: Model) -> np.ndarray:
+        """The state vector of this attitude in the model's layout (rates zero; with roll free, the
+        options' heel as the initial roll angle)."""
+        extra = {"phi": model.options.heel} if model.layout.has_roll else {}
+        return np.array(model.layout.state(zG=self.zG, theta=self.theta, **extra))
+
+
+def _guess(model: Model, trim_deg: float, transom_draft: float) -> np.ndarray:
+    h = model.hull
+    th = math.radians(trim_deg)
+    x_tr = -h.lcg
+    zk = model.st[S_ZK, 0]  # keel depth below the CG at the transom
+    return np.array([transom_draft - zk * math.cos(th) + x_tr * math.sin(th), th])
+
+
+def running_attitude(model: Model, *, t_settle: float = 20.0, dt: float = 0.002) -> Attitude:
+    """Find the calm-water equilibrium (zero heave and pitch acceleration at rest).
+
+    A root of the steady equations (Newton-type, scipy ``root``) from several starting attitudes;
+    if none converges (e.g. a porpoising hull, which has no stable equilibrium to settle to, but
+    still has a steady solution), a calm-water march settles the hull first and the root is
+    polished from there.  The model's waves are ignored (a calm copy is solved).
+    """
+    # (transom_terms running_lift is the all-terms correction frozen at this attitude: solved as all)
+    opts = model.options.replaced(transom_terms="all") if model.options.transom_terms == "running_lift" else \
+        model.options
+    calm = Model(model.hull, model.ns, model.speed, WaveComponents.calm(), opts, model.dofs)
+    g = calm.hull.water.gravity
+    L = calm.hull.length
+    lay = calm.layout
+    i_zdd, i_tdd = lay.index("zG_dot"), lay.index("theta_dot")   # their rates are the accelerations
+
+    def y_of(v):
+        return lay.state(zG=v[0], theta=v[1])
+
+    def residual(v):
+        yd = calm.derivatives(1e6, y_of(v))
+        return [yd[i_zdd] / g, yd[i_tdd] * L / g]
+
+    def planing_attitude(v):
+        # a physical planing equilibrium: bow-up trim below 20 deg, the stem clear of the water
+        if not 0.0 < v[1] < math.radians(20.0):
+            return False
+        return calm.wetted_keel_length(1e6, y_of(v)) < 0.95 * L
+
+    best = None
+    for trim in (4.0, 2.0, 7.0):
+        for draft in (0.15, 0.3, 0.5):
+            sol = optimize.root(residual, _guess(calm, trim, draft * calm.hull.beam), method="hybr", tol=1e-12)
+            r = float(np.max(np.abs(residual(sol.x))))
+            if np.all(np.isfinite(sol.x)) and r < 1e-8 and planing_attitude(sol.x):
+                best = (sol.x, r, "root")
+                break
+        if best:
+            break
+    speed = f"speed = {calm.speed:.6g} m/s (V/sqrt(L) = {v_over_sqrtL(calm.speed, L):.3g})"
+    if best is None:
+        v = _guess(calm, 4.0, 0.3 * calm.hull.beam)
+        try:
+            rec, y, _ = integrate(calm, y_of(v), 0.0, dt, int(t_settle / dt), method="rk4", rec_every=0)
+        except SimulationInvalid as e:
+            raise DefinitionError(f"{speed}: must be a speed at which the hull planes: no planing equilibrium was "
+                                  f"found (the settling march from rest left the model's validity: {e})") from None
+        sol = optimize.root(residual, [y[lay.index("zG")], y[lay.index("theta")]], method="hybr", tol=1e-12)
+        r = float(np.max(np.abs(residual(sol.x))))
+        if not (r < 1e-6 and planing_attitude(sol.x)):
+            raise DefinitionError(f"{speed}: must be a speed at which the hull planes: no converged planing "
+                                  f"equilibrium (residual < 1e-6 g, trim in (0, 20) deg, stem dry); the best found "
+                                  f"has residual {r:.3g} g at trim {math.degrees(sol.x[1]):.3g} deg")
+        best = (sol.x, r, "march")
+    x, r, how = best
+    why = calm.validity(1e6, y_of(x))
+    if not why and calm.options.heel and calm.deck_submergence(1e6, y_of(x)) > 0:
+        why = "the heel puts a deck edge under water"
+    require(not why, "model.heel_deg" if calm.options.heel else "running attitude",
+            round(math.degrees(calm.options.heel), 6) if calm.options.heel else x.tolist(),
+            f"an attitude inside the model's validity (at the running attitude: {why})")
+    out = calm.outputs(1e6, y_of(x))
+    return Attitude(float(x[0]), float(x[1]), out["R"], out["L_k"], r, how)

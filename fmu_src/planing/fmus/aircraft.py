@@ -1,7 +1,7 @@
 """The Aircraft FMU slave: a JSBSim flight model (planing.flight.jsbsim_model) whose inputs are the
 fuselage FMU's ``interface.*`` and whose outputs are the ``motion.*`` the fuselage FMU's prescribed
 mode takes.  JSBSim runs at its own rate (``rate``, Hz) inside each communication step; at each of
-its steps the water's force is the interface solve's (planing.cosim.coupling: ``added_mass`` puts
+its steps the water's force is the interface solve's (planing.fmus.coupling: ``added_mass`` puts
 the water's added mass on the aircraft's side, ``explicit`` applies the fuselage's total loads), so
 the results depend on the communication step only through the coupling error.
 
@@ -36,7 +36,7 @@ from pythonfmu.enums import Fmi2Status
 
 from ..checks import DefinitionError
 from ..constants import PITCH_LIMIT
-from ..cosim.coupling import COUPLINGS, interface_problem, interface_solve
+from .coupling import COUPLINGS, interface_problem, interface_solve
 from ..flight.jsbsim_model import APPROACHES, FT, LBF, SLUG, TRIM_OUTPUTS, JSBSimAircraft
 from .rigid_aircraft import AircraftSideSlave
 

@@ -25,7 +25,7 @@ import numpy as np
 from pythonfmu.enums import Fmi2Status
 
 from ..checks import DefinitionError
-from ..dynamics.layout import DOF_SETS, HEAVE_ROLL_PITCH_LAYOUT, StateLayout
+from ..kernel.layout import DOF_SETS, HEAVE_ROLL_PITCH_LAYOUT, StateLayout
 from ..dynamics.model import Marcher, Model
 from ..options import MODEL_OPTIONS, NUMERICS
 from ..sea import WaveComponents

@@ -367,7 +367,7 @@ def body_fmu(source: Path | str, store: Path | str, *, sections: int = 9, echo=N
     sources is there already.  A file there that is not one (garbage, a partial write, another
     build's) is built again; a folder of that name is refused (it is not removed)."""
     from ..checks import DefinitionError
-    from ..cosim.master import check_fmu
+    from ..checks import check_fmu
     fmu = body_fmu_path(source, store)
     if fmu.exists() or fmu.is_symlink():
         if not fmu.is_file():

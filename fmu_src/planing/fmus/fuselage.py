@@ -21,11 +21,11 @@ from dataclasses import replace
 import numpy as np
 
 from ..checks import DefinitionError
-from ..cosim.coupling import INTERFACE, THETA, X, Z, generalised
+from .coupling import INTERFACE, THETA, X, Z, generalised
 from ..constants import DITCHING_MAX_SPEED, PITCH_LIMIT
 from ..ditching import fuselage as F
 from ..dynamics import eom
-from ..dynamics.layout import O_AH, SURGE_HEAVE_PITCH, StateLayout
+from ..kernel.layout import O_AH, SURGE_HEAVE_PITCH, StateLayout
 from ..dynamics.model import Model
 from ..geometry import load_hull
 from ..options import MODEL_OPTIONS, ModelOptions
@@ -82,7 +82,7 @@ class FuselageSlave(BodySlave):
             self.declare("real", f"segment.F[{k + 1}]", "output", unit="N", getter=lambda k=k: self._segment(k + 1),
                          description=f"force on segment {k + 1} of {F.N_SEGMENTS} (1 nose .. {F.N_SEGMENTS} tail), "
                                      "normal to the centreline, out of the water +")
-        # the interface of an aircraft-side FMU (planing.cosim.coupling): the loads, the loads without
+        # the interface of an aircraft-side FMU (planing.fmus.coupling): the loads, the loads without
         # the added-mass acceleration term, the added-mass matrix on (x, z down, theta)
         for name, unit in INTERFACE:
             what = ("the water's load" if "_rest" not in name else "the water's load without the added-mass "

@@ -8,7 +8,7 @@ from dataclasses import replace
 
 from ..checks import DefinitionError
 from ..constants import PITCH_LIMIT
-from ..dynamics.layout import DOF_SETS
+from ..kernel.layout import DOF_SETS
 from ..dynamics.model import Model
 from ..geometry import load_hull
 from ..options import MODEL_OPTIONS, ModelOptions

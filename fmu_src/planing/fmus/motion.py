@@ -19,7 +19,7 @@ from scipy.interpolate import CubicSpline, make_smoothing_spline
 
 from ..checks import DefinitionError, read_csv_table
 from ..constants import PITCH_LIMIT
-from ..dynamics.layout import HEAVE_PITCH_LAYOUT as LAYOUT
+from ..kernel.layout import HEAVE_PITCH_LAYOUT as LAYOUT
 from .base import PlaningSlave
 
 SPEED_NOT_SET = -1.0   # xG_dot's start value: "not given", refused at initialisation

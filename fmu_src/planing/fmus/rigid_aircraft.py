@@ -1,7 +1,7 @@
 """The RigidAircraft FMU slave: the simplest aircraft side of a ditching co-simulation, a rigid body
 in surge, heave and pitch with a constant aerodynamic lift and thrust (the monolithic reference's
 aerodynamic model, planing.ditching.fuselage ``lift_law = "constant"``).  It is the verification
-partner of the coupling (planing.cosim.coupling); the flight model of a real aircraft is the
+partner of the coupling (planing.fmus.coupling); the flight model of a real aircraft is the
 JSBSim FMU.
 
 Inputs: the fuselage FMU's ``interface.*`` (its loads, the loads without the added-mass acceleration
@@ -19,7 +19,7 @@ import numpy as np
 from pythonfmu.enums import Fmi2Status
 
 from ..constants import DITCHING_MAX_SPEED, G_STANDARD, PITCH_LIMIT
-from ..cosim.coupling import COUPLINGS, INTERFACE, X, Z, generalised, interface_problem, interface_solve
+from .coupling import COUPLINGS, INTERFACE, X, Z, generalised, interface_problem, interface_solve
 from .base import PlaningSlave
 
 MOTION = [("xG", "m"), ("zG", "m"), ("theta", "rad"), ("xG_dot", "m/s"), ("zG_dot", "m/s"), ("theta_dot", "rad/s"),
@@ -45,7 +45,7 @@ class AircraftSideSlave(PlaningSlave):
             return self.blocked()
         if not (math.isfinite(step_size) and 0.0 < step_size <= MAX_STEP):
             return (f"communication step {step_size!r} s: the water-aircraft exchange holds steps in (0, {MAX_STEP}] s "
-                    "(the velocity-dependent water force lags a step: planing.cosim.coupling)")
+                    "(the velocity-dependent water force lags a step: planing.fmus.coupling)")
         return ""
 
     def declare_interface(self, whose: str):

@@ -52,8 +52,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ..dynamics.layout import S_BC, S_RADIUS, kernel_tuple
-from .fast import FAST
+from ..kernel.layout import S_BC, S_RADIUS, kernel_tuple
+from ..kernel.fast import FAST
 from .sections import SectionLaw, register_section_law
 
 K_PAYNE = 1.0 - 2.0 / math.pi          # Payne's pile-up slope, Cpu = pi/2 - K beta (seed 6.8)

@@ -18,10 +18,10 @@ import math
 
 from numba import njit
 
-from ..dynamics.layout import (K_DQ, K_FB, K_FCFD, K_FH, K_GIRTH, K_H, K_HDOT, K_J, K_JV, K_MA, K_MADOT, K_Q,
+from ..kernel.layout import (K_DQ, K_FB, K_FCFD, K_FH, K_GIRTH, K_H, K_HDOT, K_J, K_JV, K_MA, K_MADOT, K_Q,
                                K_U, K_V, K_VDR, K_WFB, K_WFN, K_WMA, P_G, P_NS, P_NSIDE, P_NU, P_RHO,
                                S_BETA, S_CTR, S_CTRU, S_DFB, S_DFC, S_DFN, S_SIDEW, S_W, S_X, S_ZK)
-from .fast import FAST
+from ..kernel.fast import FAST
 from .laws import ittc57_friction
 from .sections import half_section_state, heel_state, section_state
 

@@ -15,10 +15,10 @@ import math
 
 from numba import njit
 
-from ..dynamics.layout import (K_DJ, K_DUDX, K_DWDX, K_H, K_HDOT, K_J, K_JV, K_R, K_RD, K_U, K_V, K_VDR, K_WW,
+from ..kernel.layout import (K_DJ, K_DUDX, K_DWDX, K_H, K_HDOT, K_J, K_JV, K_R, K_RD, K_U, K_V, K_VDR, K_WW,
                                K_WWD, P_HEEL, P_NS, P_NSIDE, P_NWAVE, P_OBLIQUE, P_RAMP, P_U0, P_XG0, S_X, S_ZK,
                                W_A, W_COSMU, W_K, W_OMEGA, W_PHASE)
-from .fast import FAST
+from ..kernel.fast import FAST
 
 
 @njit(cache=True, fastmath=FAST, inline="always")

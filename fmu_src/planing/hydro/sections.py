@@ -33,8 +33,8 @@ from numba import njit
 from numba.extending import overload
 
 from ..checks import require
-from ..dynamics.layout import S_A, fingerprinted_apart, kernel_tuple, S_BC, S_BETA, S_CM, S_CMT, S_COSB, S_CPU, S_SIDE, S_SINB, S_TANB
-from .fast import FAST
+from ..kernel.layout import S_A, fingerprinted_apart, kernel_tuple, S_BC, S_BETA, S_CM, S_CMT, S_COSB, S_CPU, S_SIDE, S_SINB, S_TANB
+from ..kernel.fast import FAST
 from .laws import CM_LAWS, added_mass_coefficient, pile_up_factor
 
 

@@ -373,7 +373,7 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
                                            "fixed_steps_equivalent": duration / 0.01,
                                            "mean_dt_s": duration / steps if steps else float("nan"),
                                            "status": str(r["status"])}
-    from ..studies import strict_json
+    from ..outputs import strict_json
     (out / "summary.json").write_text(json.dumps(strict_json(summary), indent=2, allow_nan=False, default=float))
     return summary
 

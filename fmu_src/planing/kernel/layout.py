@@ -59,6 +59,10 @@ def kernel_tuple(name: str, fields, module: str) -> type:
     return fingerprinted_apart(namedtuple(name, fields, module=module))
 
 
+# the integrators' codes by name (planing.dynamics.integrators): the options table's choices
+PCE, PCA, RK4, RKM, RKF45 = 0, 1, 2, 3, 4
+METHODS = {"pce": PCE, "pca": PCA, "rk4": RK4, "rkm": RKM, "rkf45": RKF45}
+
 Dofs = kernel_tuple("Dofs", ["n", "heave", "pitch", "roll", "surge"], __name__)
 
 
