@@ -103,6 +103,11 @@ BAD_SCENARIOS = [
     ({"model": {"speed": "x"}}, "model.speed = 'x': must be a number"),
     ({"model": {"heel_deg": 40.0}}, "model.heel_deg = 40.0"),
     ({"model": {"dofs": ["heave", "yaw"]}}, "model.dofs = ['heave', 'yaw']"),
+    # an option this body does not read (it would run silently without being applied): its owners named
+    ({"model": {"water_entry": "wagner"}}, "model.water_entry = 'wagner': not read by FridsmaB (a hull with the wedge "
+     "section law): it is read by the circle section law; remove it"),
+    ({"model": {"circle_buoyancy": "seed"}}, "model.circle_buoyancy = 'seed': not read by FridsmaB"),
+    ({"model": {"low_speed_tail": "attached"}}, "it is read by a fuselage; remove it"),
     # a wave whose response is lost in round-off (its RAO came out exactly 0)
     ({"sea": {"height_over_beam": 1e-200}}, "sea.height_over_beam = 1e-200: must be a height of at least 0.001 of"),
     ({"sea": {"height": 1e-9, "height_over_beam": None}}, "sea.height = 1e-09: must be a height of at least 0.001"),

@@ -138,6 +138,9 @@ BAD_DITCHING = [
     ({"model": {"speed": 3.0}}, "model.speed"),
     ({"model": {"water_entry": "newton"}}, "model.water_entry"),
     ({"model": {"low_speed_tail": "sometimes"}}, "model.low_speed_tail"),
+    ({"model": {"heel_deg": 5.0}}, "model.heel_deg"),                  # a fuselage's whole sections have no halves
+    ({"model": {"transom_correction": True}}, "model.transom_correction"),   # (a hull's: a fuselage has no transom)
+    ({"model": {"cm_law": "vorus"}}, "model.cm_law"),                  # the wedge law's
     ({"scenario": {"kind": "ditching", "hull": "FridsmaB"}}, "scenario.hull"),
     # durations too short for one step, or for the fall to the water
     ({"motion": {"kind": "rig", "h0": 0.5, "duration": 1e-9}}, "motion.duration = 1e-09: must be >= model.record_dt"),

@@ -230,6 +230,31 @@ def options_from_table(t: dict, where: str = "model") -> ModelOptions:
     return ModelOptions(**kw)
 
 
+def owners(o: Option) -> str:
+    """Who reads an option, in words (for a refusal)."""
+    who = []
+    if o.laws:
+        who.append("the " + " and ".join(o.laws) + " section law" + ("s" if len(o.laws) > 1 else ""))
+    if o.halves:
+        who.append("a section law with half sections (a heeled or rolling body)")
+    if o.bodies:
+        who.append(" or ".join(f"a {b}" for b in o.bodies))
+    return ", on ".join(who) if who else "every body"
+
+
+def refuse_unread(t: dict, hull, where: str = "model"):
+    """Refuse, by name, an option a scenario's table gives that this body does not read (a circle
+    law's water_entry on a wedge hull, a heel on a fuselage): it would run silently without being
+    applied."""
+    for o in MODEL_OPTIONS:
+        if o.scenario_key in t and not o.serves(hull):
+            law = section_law(hull.section_law)
+            raise DefinitionError(
+                f"{where}.{o.scenario_key} = {t[o.scenario_key]!r}: not read by {hull.name} (a "
+                f"{'fuselage' if hull.is_fuselage else 'hull'} with the {law.name} section law"
+                f"{', whole sections' if law.half is None else ''}): it is read by {owners(o)}; remove it")
+
+
 def fmu_dofs(dofs) -> str:
     """The FMU's ``dofs`` parameter value of a DoF tuple."""
     names = StateLayout(dofs).dofs

@@ -31,7 +31,7 @@ from .checks import DefinitionError, finite_number, read_toml, require
 from .constants import DEFAULT_STOP_SPEED, speed_from_v_over_sqrtL
 from .dynamics.model import Model
 from .geometry import Hull, load_hull, path_exists
-from .options import NUMERICS, OPTIONS, ModelOptions, options_from_table
+from .options import NUMERICS, OPTIONS, ModelOptions, options_from_table, refuse_unread
 from .sea import WaveComponents, sea_from_dict
 
 ALLOWED = {
@@ -146,6 +146,7 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     else:
         require(hull.design_speed is not None, "model.speed", None, "given (the hull file has no [condition] speed)")
         U = hull.design_speed
+    refuse_unread(m, hull)
     opts = options_from_table(m, "model")
     if "roll" in dofs:
         require(math.isfinite(hull.roll_gyradius), "mass.roll_gyradius", hull.roll_gyradius,
@@ -188,6 +189,7 @@ def _ditching_scenario(d, path, hull, m, num, rdt, kind="ditching"):
                                                                                    else ()):
         require(t not in d, f"[{t}]", "a table", f"absent from a kind = {kind!r} scenario of a fuselage (it reads "
                 "[model], [motion]" + (" and [verify]" if kind == "verify" else "") + "; a ditching is in calm water)")
+    refuse_unread(m, hull)        # (the user's keys; a fuselage's own defaults are its kind's)
     opts = options_from_table({**{k: v for k, v in FUSELAGE_DEFAULTS.items()}, **m}, "model")
     motion = motion_from_dict(d.get("motion", {}), path.parent if path is not None else None)
     dt = num["dt"]
