@@ -413,6 +413,29 @@ def test_steps_taken_is_an_integer_counting_the_internal_steps(fmus):
     sl.free()
 
 
+def test_model_cpu_time_is_the_cpu_time_of_the_models_steps(fmus):
+    """model_cpu_time (the verification's Tc) starts at 0 after the initialisation (the kernel's
+    load is not counted), grows with every step and stays within the CPU time the steps took; a
+    prescribed motion marches nothing: 0."""
+    import time
+    sl = Slave(fmus["FridsmaB"], "cpu", dt=0.0005).init()
+    assert sl.get("model_cpu_time") == 0.0
+    seen = []
+    c0 = time.thread_time()
+    for k in range(20):
+        sl.s.doStep(currentCommunicationPoint=k * 0.01, communicationStepSize=0.01)
+        seen.append(sl.get("model_cpu_time"))
+    spent = time.thread_time() - c0
+    assert 0.0 < seen[0] and all(b > a for a, b in zip(seen, seen[1:])) and seen[-1] <= spent
+    sl.free()
+    p = Slave(fmus["FridsmaB"], "cpu-p", mode="prescribed")
+    p.set("motion.xG_dot", 4.0)
+    p.init()
+    p.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    assert p.get("F_h") != 0.0 and p.get("model_cpu_time") == 0.0
+    p.free()
+
+
 # (FMU, parameters, the motion inputs for prescribed mode, the inputs to perturb)
 FEEDTHROUGH_CASES = [
     ("FridsmaB", {}, None, ["F_ext", "M_ext", "wave.a[1]", "motion.zG", "motion.theta"]),

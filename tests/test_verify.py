@@ -70,11 +70,13 @@ def test_verify_cli_end_to_end_and_resume(tmp_path):
     # the coarse step is the least accurate at either Ns (seed Table 3.3 shape)
     assert h[0, 0] > h[0, 1] and h[1, 0] > 0
     assert s["recommendation"] is not None and s["pareto"]["heave"]
-    # Tc is the CPU time inside the hull's doStep calls; their wall time and the master's own are beside it
-    assert s["tc_measures"] == "doStep CPU time of the body FMU"
+    # Tc is the FMU's own CPU time marching its model; the doStep calls' CPU and wall time and the
+    # master's own are beside it
+    assert s["tc_measures"] == "the body FMU's own CPU time computing its model (model_cpu_time)"
     tc, over = np.array(s["tc_s"]), np.array(s["master_overhead_s"])
     assert np.all(tc > 0) and np.all(over > 0)
-    assert np.all(tc <= np.array(s["doStep_wall_s"]) + 0.01)     # CPU time, within the calls' wall time
+    assert np.all(tc <= np.array(s["doStep_cpu_s"]) + 1e-3)      # within the doStep calls' CPU time
+    assert np.all(np.array(s["doStep_cpu_s"]) <= np.array(s["doStep_wall_s"]) + 0.01)     # and their wall time
     assert np.allclose(np.array(s["tcs"]), tc / tc.min())
     assert set(s["integrators"]) == {"pce", "rk4"} and s["integrators"]["pce"]["0.01"] > s["integrators"]["rk4"]["0.01"]
     m = s["merson_variable_step"]

@@ -19,6 +19,7 @@ A subclass provides the body: ``make_model()`` (a :class:`planing.dynamics.model
 from __future__ import annotations
 
 import math
+from time import thread_time
 from pathlib import Path
 
 import numpy as np
@@ -60,6 +61,7 @@ class BodySlave(PlaningSlave):
             setattr(self, o.fmu_name, o.default)
         self.dofs = "heave-pitch"
         self.mode = "free"
+        self.model_cpu_s = 0.0      # CPU time computing the model since the initialisation (model_cpu_time)
         # inputs
         self.wave = np.zeros((len(WAVE_FIELDS), NMAX_WAVES))
         self.wave_n = 0
@@ -171,6 +173,10 @@ class BodySlave(PlaningSlave):
         self.declare("integer", "steps_taken", "output", depends=[],
                      getter=lambda: int(self.marcher.steps_taken if self.marcher else 0),
                      description="integrator steps taken so far (sub-steps of rkm/rkf45 with a tolerance)")
+        self.declare("real", "model_cpu_time", "output", unit="s", depends=[], getter=lambda: self.model_cpu_s,
+                     description="CPU time this instance has spent marching its model in doStep since the initialisation "
+                                 "(0 for a prescribed motion, whose loads are evaluated when read): the model's "
+                                 "computation cost, the verification's Tc (a measurement: it varies from run to run)")
         self.declare("real", "Q_z", "output", unit="N", getter=lambda: self._extra("Q_z"),
                      description="generalised hydrodynamic+hydrostatic+friction force, heave, + down")
         self.declare("real", "Q_theta", "output", unit="N.m", getter=lambda: self._extra("Q_theta"),
@@ -226,6 +232,7 @@ class BodySlave(PlaningSlave):
             self.model = None
 
     def _build(self):
+        self.model_cpu_s = 0.0
         self.model = self.make_model()
         self._set_row(self.model.layout)
         at = {n: j for j, n in enumerate(self.motion_names)}
@@ -317,7 +324,9 @@ class BodySlave(PlaningSlave):
             self.time = t + step_size
             self._dirty = self._inputs_dirty = True   # xG moved: the loads are recomputed when read
             return True
+        c0 = thread_time()
         why = self.marcher.advance(step_size, self._row2d)   # the outputs at t + h are recorded into row
+        self.model_cpu_s += thread_time() - c0
         if why:
             return self.discard(f"t = {t:.6g} s + {step_size:.6g} s: {why}")
         if self.model.layout.has_surge:

@@ -5,9 +5,9 @@ seed's: Ns 40 .. 200, dt 0.01 .. 0.0002 s), regular or irregular sea, any integr
 pair: the RMSE of normalised heave (/H, or /H1/3), pitch (/(2 pi H/lambda), lambda the wave
 length or, irregular, the peak wave length), CG and bow accelerations (/g) against the finest
 pair on the common communication grid over the steady part of the record, the computation
-time Tc (the CPU time inside the hull FMU's doStep calls: the model's cost, as the seed
-measures it, free of the cases that share the machine; their wall time and the master's own
-time are reported beside it) and Tcs = Tc/Tc_min.  A run that diverges or leaves the model's validity is kept, marked
+time Tc (the CPU time the hull FMU itself spent marching its model, its ``model_cpu_time``: the
+model's cost, as the seed measures it, free of the FMI calls' own cost and of the cases that share
+the machine; the doStep calls' CPU and wall time and the master's own time are reported beside it) and Tcs = Tc/Tc_min.  A run that diverges or leaves the model's validity is kept, marked
 ``diverged`` with its reason, and has no RMSE.  The Pareto front of (Tcs, RMSE) and the
 recommended pair (the cheapest pair on the heave front whose RMSE is below ``target_rmse``)
 complete the study, with the seed's tables, error-metric and Pareto plots.
@@ -31,7 +31,7 @@ QUANTITIES = ("heave", "pitch", "a_cg", "a_bow")
 SEED_NS = [40, 80, 120, 160, 200]
 SEED_DT = [0.01, 0.002, 0.001, 0.0005, 0.0002]
 # what a case's Tc measures, part of every case's parameters (a stored case measured otherwise reruns)
-TC_MEASURE = "doStep CPU time of the body FMU"
+TC_MEASURE = "the body FMU's own CPU time computing its model (model_cpu_time)"
 
 
 def fmu_case_parameters(p: dict) -> dict:
@@ -56,7 +56,7 @@ def fmu_case(p: dict) -> dict:
     from ..cosim.system import system_from_dict
 
     params = fmu_case_parameters(p)
-    rec = ["hull.zG", "hull.theta", "hull.a_cg", "hull.a_bow", "hull.steps_taken"]
+    rec = ["hull.zG", "hull.theta", "hull.a_cg", "hull.a_bow", "hull.steps_taken", "hull.model_cpu_time"]
     sysm = system_from_dict({"step": p["step"], "stop_time": p["duration"], "fmu_dir": p["fmu_dir"], "record": rec,
                              "components": [{"name": "hull", "fmu": p["fmu"], "parameters": params}]})
     m = FmpyMaster(sysm)
@@ -69,12 +69,14 @@ def fmu_case(p: dict) -> dict:
             ds, status, message = e.dataset, "diverged", str(e)
     finally:
         m.terminate()
-    out = {k.split(".")[1]: ds[k].values for k in rec}
-    # Tc, the seed's computation time, is the model's: the CPU time inside the hull's doStep calls
-    # (not the master's transfers and records, not set-up: the FMU loads its kernel when initialised;
-    # CPU, not wall time: the cases of a grid run side by side and share the machine)
-    out.update({"time": ds.time.values, "tc_s": ds.attrs["doStep_cpu_s_hull"],
-                "doStep_wall_s": ds.attrs["doStep_wall_s_hull"],
+    out = {k.split(".")[1]: ds[k].values for k in rec if k != "hull.model_cpu_time"}
+    # Tc, the seed's computation time, is the model's: the CPU time the FMU itself spent marching its
+    # model (its model_cpu_time at the end: not the FMI calls' and the adapter's per-step cost, not the
+    # master's transfers and records, not set-up: the FMU loads its kernel when initialised; CPU, not
+    # wall time: the cases of a grid run side by side and share the machine); the whole doStep calls'
+    # CPU and wall time beside it
+    out.update({"time": ds.time.values, "tc_s": float(ds["hull.model_cpu_time"].values[-1]),
+                "doStep_cpu_s": ds.attrs["doStep_cpu_s_hull"], "doStep_wall_s": ds.attrs["doStep_wall_s_hull"],
                 "master_overhead_s": ds.attrs["master_overhead_s"], "status": status, "message": message})
     return out
 
@@ -123,12 +125,16 @@ def analyse(results: dict, grid: Grid, *, H: float, lam: float, t_steady: float,
     ref_n = normalised(ref, H, lam, g)
     tc = np.array([[results[case_key(n, d, grid.integrator)]["tc_s"] for d in dts] for n in ns])
     ds = xr.Dataset(coords={"Ns": ("Ns", np.array(ns)), "dt": ("dt", np.array(dts), {"units": "s"})})
-    ds["tc_s"] = (("Ns", "dt"), tc, {"units": "s", "long_name": "Tc, the CPU time of the hull FMU's doStep calls"})
+    ds["tc_s"] = (("Ns", "dt"), tc, {"units": "s", "long_name": "Tc, the hull FMU's own CPU time marching its model"})
     ds["tcs"] = (("Ns", "dt"), tc / tc.min(), {"long_name": "Tc / Tc_min"})
     step_walls = np.array([[results[case_key(n, d, grid.integrator)].get("doStep_wall_s", np.nan) for d in dts]
                            for n in ns])
     ds["doStep_wall_s"] = (("Ns", "dt"), step_walls, {"units": "s", "long_name": "the wall time of the doStep calls "
-                                                      "whose CPU time is Tc"})
+                                                      "(Tc and the FMI calls' own cost)"})
+    step_cpus = np.array([[results[case_key(n, d, grid.integrator)].get("doStep_cpu_s", np.nan) for d in dts]
+                          for n in ns])
+    ds["doStep_cpu_s"] = (("Ns", "dt"), step_cpus, {"units": "s", "long_name": "the CPU time of the doStep calls "
+                                                    "(Tc and the FMI calls' own cost)"})
     over = np.array([[results[case_key(n, d, grid.integrator)].get("master_overhead_s", np.nan) for d in dts]
                      for n in ns])
     ds["master_overhead_s"] = (("Ns", "dt"), over, {"units": "s", "long_name": "the master's time beside Tc "
@@ -228,7 +234,7 @@ def integrator_study(results: dict, integrators, ns, dts, *, H, lam, t_steady, g
                 tab[i, j] = rmse(normalised(r, H, lam, g)["heave"][sel], ref_h)
     ds = xr.Dataset(coords={"integrator": ("integrator", list(integrators)), "dt": ("dt", np.array(dts))})
     ds["rmse_heave"] = (("integrator", "dt"), tab)
-    ds["tc_s"] = (("integrator", "dt"), tc, {"units": "s", "long_name": "Tc, the CPU time of the hull FMU's doStep calls"})
+    ds["tc_s"] = (("integrator", "dt"), tc, {"units": "s", "long_name": "Tc, the hull FMU's own CPU time marching its model"})
     return ds
 
 
@@ -359,7 +365,8 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
                     "H_m": H, "lambda_m": lam, "duration_s": duration, "step_s": step, "grid_wall_s": wall,
                     "cases": len(cases), "tables": {q: ds[f"rmse_{q}"].values.tolist() for q in QUANTITIES},
                     "tcs": ds.tcs.values.tolist(), "tc_s": ds.tc_s.values.tolist(), "tc_measures": TC_MEASURE,
-                    "doStep_wall_s": ds.doStep_wall_s.values.tolist(), "master_overhead_s": ds.master_overhead_s.values.tolist(), "Ns": grid.ns, "dt_s": sorted(grid.dt, reverse=True)})
+                    "doStep_wall_s": ds.doStep_wall_s.values.tolist(), "doStep_cpu_s": ds.doStep_cpu_s.values.tolist(),
+                    "master_overhead_s": ds.master_overhead_s.values.tolist(), "Ns": grid.ns, "dt_s": sorted(grid.dt, reverse=True)})
     if integrators:
         st = integrator_study(results, integrators, ins, grid.dt, H=H, lam=lam, t_steady=t_steady, g=g)
         st.to_netcdf(out / "integrators.nc", engine="scipy")
