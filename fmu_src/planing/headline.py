@@ -133,7 +133,7 @@ def _verify(s):
     return [("recommended pair", f"Ns {rec.get('Ns')}, dt {_fmt(rec.get('dt_s'), 's')} (Tcs {_fmt(rec.get('tcs'))}, "
                                  f"heave RMSE {_fmt(rec.get('rmse'))}, target met: {rec.get('meets_target')})"
              if rec else "none"),
-            ("Tc (the model's doStep time)", f"{_fmt(min(tc), 's')} .. {_fmt(max(tc), 's')}" if tc else None),
+            ("Tc (the model's own CPU time)", f"{_fmt(min(tc), 's')} .. {_fmt(max(tc), 's')}" if tc else None),
             ("grid wall time", _fmt(s.get("grid_wall_s"), "s")), ("cases", _fmt(s.get("cases"))),
             ("diverged", _fmt(len(s.get("diverged", []))))]
 
