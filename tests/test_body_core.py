@@ -34,12 +34,13 @@ NON_DEFAULT = {"cm_law": "vorus", "k_ar": 0.4, "cdc": 1.0, "abf": 0.3, "transom_
                "roll_pile_up": "each_side", "stop_on_deck_wetting": True,
                "water_entry": "von_karman", "circle_buoyancy": "seed", "low_speed_tail": "attached", "dofs": ("heave", "roll", "pitch"), "ns": 60, "dt": 0.001,
                "integrator": "rkf45", "tolerance": 1e-6}
-SCENARIO_VALUES = {o.scenario_key: (math.degrees(NON_DEFAULT[o.name]) if o.degrees else
-                                    list(NON_DEFAULT[o.name]) if o.kind == "dofs" else NON_DEFAULT[o.name])
-                   for o in OPTIONS.values()}
-# FridsmaB.fmu's options: the numerics and the options its owners (the wedge law, a hull) read
+# FridsmaB's options: the numerics and the options its owners (the wedge law, a hull) read (its FMU's
+# parameters; a scenario giving another is refused, naming who reads it)
 _FRIDSMA_B = load_hull("FridsmaB")
 FRIDSMA_B_OPTIONS = {o.name for o in OPTIONS.values() if o not in MODEL_OPTIONS or o.serves(_FRIDSMA_B)}
+SCENARIO_VALUES = {o.scenario_key: (math.degrees(NON_DEFAULT[o.name]) if o.degrees else
+                                    list(NON_DEFAULT[o.name]) if o.kind == "dofs" else NON_DEFAULT[o.name])
+                   for o in OPTIONS.values() if o.name in FRIDSMA_B_OPTIONS}
 FMU_VALUES = {o.fmu_name: ("heave-roll-pitch" if o.kind == "dofs" else NON_DEFAULT[o.name]) for o in OPTIONS.values()
               if o.name in FRIDSMA_B_OPTIONS}
 

@@ -146,8 +146,8 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     else:
         require(hull.design_speed is not None, "model.speed", None, "given (the hull file has no [condition] speed)")
         U = hull.design_speed
+    opts = options_from_table(m, "model")      # (each value checked first: a bad one gets its range)
     refuse_unread(m, hull)
-    opts = options_from_table(m, "model")
     if "roll" in dofs:
         require(math.isfinite(hull.roll_gyradius), "mass.roll_gyradius", hull.roll_gyradius,
                 f"given in the body file {hull.source_file or hull.name} for a run with roll")
@@ -189,8 +189,8 @@ def _ditching_scenario(d, path, hull, m, num, rdt, kind="ditching"):
                                                                                    else ()):
         require(t not in d, f"[{t}]", "a table", f"absent from a kind = {kind!r} scenario of a fuselage (it reads "
                 "[model], [motion]" + (" and [verify]" if kind == "verify" else "") + "; a ditching is in calm water)")
-    refuse_unread(m, hull)        # (the user's keys; a fuselage's own defaults are its kind's)
     opts = options_from_table({**{k: v for k, v in FUSELAGE_DEFAULTS.items()}, **m}, "model")
+    refuse_unread(m, hull)        # (the user's keys; a fuselage's own defaults are its kind's)
     motion = motion_from_dict(d.get("motion", {}), path.parent if path is not None else None)
     dt = num["dt"]
     require(rdt >= dt * (1 - 1e-9) and rdt <= 1.0, "model.record_dt", rdt, f"in [dt = {dt:g} s, 1 s]")
