@@ -23,7 +23,7 @@ separation level: a separated tail cone carries no strips, so no buoyancy); 0 th
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import brentq
@@ -68,16 +68,13 @@ class BodyHydrostatics:
                                   "sections); a wedge hull's running attitude is planing.analysis.calm's")
         if lever not in LEVERS:
             raise DefinitionError(f"lever = {lever!r}: must be one of {list(LEVERS)}")
-        x0 = hull.strips_from if from_x is None else float(from_x)
-        self.from_x = x0
-        x = np.linspace(x0, hull.length, int(n))
-        self.w = np.full(x.size, x[1] - x[0])
-        self.w[0] *= 0.5
-        self.w[-1] *= 0.5
-        self.xp = x - hull.lcg                                   # forward of the CG
-        self.zk = hull.vcg - np.interp(x, hull.x_table, hull.keel_table)   # keel below the CG line
-        self.Rz = np.interp(x, hull.x_table, hull.radius_table)
-        self.Ry = np.interp(x, hull.x_table, hull.half_beam_table)
+        self.from_x = hull.strips_from if from_x is None else float(from_x)
+        stn = replace(hull, strips_from=self.from_x).stations(int(n))    # (the kernel's sampling, finer)
+        self.w = stn["weight"]
+        self.xp = stn["x_prime"]                                 # forward of the CG
+        self.zk = stn["keel_depth"]                              # keel below the CG line
+        self.Rz = stn["radius"]
+        self.Ry = stn["half_beam"]
         self.lever = lever
         self.rho_g = hull.water.density * hull.water.gravity
         self.hull = hull

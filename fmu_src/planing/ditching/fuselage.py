@@ -43,6 +43,7 @@ from ..kernel.layout import K_H, S_W, SURGE_HEAVE_PITCH
 from ..dynamics.model import Marcher, Model, SimulationInvalid, failure_reason
 from ..dynamics import integrators as I
 from ..geometry import Hull
+from ..hydro import laws
 from ..options import ModelOptions
 from ..sea import WaveComponents
 
@@ -190,9 +191,8 @@ def ditching_model(hull: Hull, ns: int, options: ModelOptions, motion: Motion) -
 
 
 def displacement_speed(mass: float, water) -> float:
-    """The forward speed of a volume Froude number 1 (planing.hydro.laws.volume_froude): the boundary
-    of the displacement regime, below which the hydrostatic pressure carries the weight."""
-    return math.sqrt(water.gravity * (mass / water.density) ** (1.0 / 3.0))
+    """:func:`planing.hydro.laws.displacement_speed` of a body of this mass in this water."""
+    return laws.displacement_speed(mass, water.density, water.gravity)
 
 
 # --- derived loads --------------------------------------------------------------------------------

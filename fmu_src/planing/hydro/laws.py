@@ -78,11 +78,17 @@ def transom_factor(x_from_transom, beam, speed, g):
     return c, a * (1.0 - c * c)
 
 
+def displacement_speed(mass, density, g):
+    """``sqrt(g Vol^(1/3))``, Vol = m / rho the displaced volume at rest: the forward speed of a
+    volume Froude number 1, the boundary of the displacement regime, below which the hydrostatic
+    pressure carries the weight (Faltinsen 2005, High-speed marine vehicles, ch. 1)."""
+    return math.sqrt(g * (mass / density) ** (1.0 / 3.0))
+
+
 def volume_froude(speed, mass, density, g):
-    """The volume Froude number ``Fn_Vol = U / sqrt(g Vol^(1/3))``, Vol = m / rho the displaced
-    volume at rest (Faltinsen 2005, High-speed marine vehicles, ch. 1: displacement below 1,
-    semi-displacement 1 to 3, planing above 3)."""
-    return speed / math.sqrt(g * (mass / density) ** (1.0 / 3.0))
+    """The volume Froude number ``Fn_Vol = U / sqrt(g Vol^(1/3))`` (:func:`displacement_speed`;
+    Faltinsen 2005, ch. 1: displacement below 1, semi-displacement 1 to 3, planing above 3)."""
+    return speed / displacement_speed(mass, density, g)
 
 
 def tail_attachment(fn_vol):
