@@ -306,6 +306,7 @@ def study_cosim(sc, out: Path) -> dict:
     if "ecos" in masters:
         attempt("ecos", lambda: run_ecos(system, out / "ecos"))
     summary["files"].update({k: str(v) for k, v in bundle.items()})
+    floating_body = _floating_body(system)
     for name, ds in runs.items():
         stem = out / ("time_history" if len(runs) == 1 else f"time_history_{name}")
         write_dataset(ds, stem)
@@ -317,7 +318,7 @@ def study_cosim(sc, out: Path) -> dict:
         if name in stops:
             summary[name]["stopped"] = str(stops[name])
             summary[name]["stopped_at_s"] = float(ds.time.values[-1])
-        figures = ditching_figures(ds, sc.stop_speed, _floating_body(system, ds))
+        figures = ditching_figures(ds, sc.stop_speed, floating_body)
         summary[name].update(figures)
         if figures:
             plots.ditching_cosim(ds, out / f"ditching_{name}.png", f"ditching co-simulation ({name})", figures)
@@ -437,24 +438,20 @@ def ditching_figures(ds, stop_speed: float = DEFAULT_STOP_SPEED, hydrostatics=No
     return out
 
 
-def _floating_body(system, ds):
+def _floating_body(system):
     """The hydrostatics of a system's fuselage (a component whose FMU is a fuselage body file of
-    models/), as the FMU ends the run: the tail's strips only if its flow attached
-    (``low_speed_tail = "attached"`` and the speed fell below the displacement boundary)."""
+    models/) at rest: the whole body when its tail's flow attaches at low speed (``low_speed_tail =
+    "attached"``: all of it in the displacement regime), else the strips of the separated body."""
     from .analysis.hydrostatics import BodyHydrostatics
-    from .ditching.fuselage import displacement_speed
     from .geometry import load_hull, models_dir
     for comp in system.components:
         f = models_dir() / f"{comp.fmu}.toml"
         if not f.is_file():
             continue
         hull = load_hull(f)
-        if not hull.is_fuselage:
-            continue
-        u = [k for k in ds.data_vars if k.endswith("motion.xG_dot")]
-        slow = bool(u) and float(np.min(ds[u[0]].values)) < displacement_speed(hull.mass, hull.water)
-        attached = comp.parameters.get("low_speed_tail") == "attached" and slow
-        return BodyHydrostatics(hull, from_x=0.0 if attached else None)
+        if hull.is_fuselage:
+            attached = comp.parameters.get("low_speed_tail") == "attached"
+            return BodyHydrostatics(hull, from_x=0.0 if attached else None)
     return None
 
 

@@ -301,7 +301,6 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
     stopped = ""
     for j in range(n_rec + 1):
         U = marcher.y[lay.index("xG_dot")]
-        model.update_tail(U)      # low_speed_tail: the tail's attached share at this speed, for the next interval
         rig = -math.copysign(motion.rig_friction, marcher.y[lay.index("zG_dot")] if j else 1.0)
         lift = motion.lift_fraction * weight * ((U / U0) ** 2 if motion.lift_law == "speed_squared" else 1.0)
         model.set_external_load(rig - lift, 0.0, 0.0, motion.thrust)
@@ -313,7 +312,8 @@ def run_ditching(model: Model, motion: Motion, dt: float, record_dt: float, meth
                 err.t = marcher.t
                 raise err
         t, y = marcher.t, marcher.y.copy()
-        model.update_tail(y[lay.index("xG_dot")])
+        model.update_tail(y[lay.index("xG_dot")])   # low_speed_tail: the share at this speed, for this record
+        # and the next interval's march (the model set it at the start speed when built)
         model.record_row(t, y, rec[0])      # (the outputs at t, accelerations solved)
         qdd = rec[0][lay.acceleration_columns].copy()
         if abs(y[lay.index("xG_dot")]) > DITCHING_MAX_SPEED:      # (thrust beyond a ditching's): outside the model
