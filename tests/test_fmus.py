@@ -416,9 +416,13 @@ def test_steps_taken_is_an_integer_counting_the_internal_steps(fmus):
 def test_model_cpu_time_is_the_cpu_time_of_the_models_steps(fmus):
     """model_cpu_time (the verification's Tc) starts at 0 after the initialisation (the kernel's
     load is not counted), grows with every step and stays within the CPU time the steps took; a
-    prescribed motion marches nothing: 0."""
+    prescribed motion marches nothing: 0; without measure_cpu_time no clock is read: 0."""
     import time
-    sl = Slave(fmus["FridsmaB"], "cpu", dt=0.0005).init()
+    off = Slave(fmus["FridsmaB"], "cpu-off", dt=0.0005).init()
+    off.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    assert off.get("steps_taken") == 20 and off.get("model_cpu_time") == 0.0
+    off.free()
+    sl = Slave(fmus["FridsmaB"], "cpu", dt=0.0005, measure_cpu_time=True).init()
     assert sl.get("model_cpu_time") == 0.0
     seen = []
     c0 = time.thread_time()
@@ -428,7 +432,7 @@ def test_model_cpu_time_is_the_cpu_time_of_the_models_steps(fmus):
     spent = time.thread_time() - c0
     assert 0.0 < seen[0] and all(b > a for a, b in zip(seen, seen[1:])) and seen[-1] <= spent
     sl.free()
-    p = Slave(fmus["FridsmaB"], "cpu-p", mode="prescribed")
+    p = Slave(fmus["FridsmaB"], "cpu-p", mode="prescribed", measure_cpu_time=True)
     p.set("motion.xG_dot", 4.0)
     p.init()
     p.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)

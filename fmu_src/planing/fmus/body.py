@@ -62,6 +62,7 @@ class BodySlave(PlaningSlave):
         self.dofs = "heave-pitch"
         self.mode = "free"
         self.model_cpu_s = 0.0      # CPU time computing the model since the initialisation (model_cpu_time)
+        self.measure_cpu_time = False
         # inputs
         self.wave = np.zeros((len(WAVE_FIELDS), NMAX_WAVES))
         self.wave_n = 0
@@ -131,6 +132,9 @@ class BodySlave(PlaningSlave):
                        lo_open=o.lo_open, hi_open=o.hi_open, choices=choices, description=desc)
         self.param("string", "mode", "mode", choices={"free", "prescribed"},
                    description="free (integrate the motion) | prescribed (motion.* inputs, loads out)")
+        self.param("boolean", "measure_cpu_time", "measure_cpu_time",
+                   description="accumulate the CPU time of the model's steps in model_cpu_time (two reads of the "
+                               "thread's CPU clock per doStep, about 3 us: off unless asked, as the verification does)")
 
     def declare_inputs(self):
         self.declare("integer", "wave.n", "input", getter=lambda: self.wave_n, setter=self._set_wave_n,
@@ -174,9 +178,10 @@ class BodySlave(PlaningSlave):
                      getter=lambda: int(self.marcher.steps_taken if self.marcher else 0),
                      description="integrator steps taken so far (sub-steps of rkm/rkf45 with a tolerance)")
         self.declare("real", "model_cpu_time", "output", unit="s", depends=[], getter=lambda: self.model_cpu_s,
-                     description="CPU time this instance has spent marching its model in doStep since the initialisation "
-                                 "(0 for a prescribed motion, whose loads are evaluated when read): the model's "
-                                 "computation cost, the verification's Tc (a measurement: it varies from run to run)")
+                     description="with measure_cpu_time: the CPU time this instance has spent marching its model in doStep "
+                                 "since the initialisation (0 for a prescribed motion, whose loads are evaluated when "
+                                 "read; 0 without measure_cpu_time): the model's computation cost, the verification's "
+                                 "Tc (a measurement: it varies from run to run)")
         self.declare("real", "Q_z", "output", unit="N", getter=lambda: self._extra("Q_z"),
                      description="generalised hydrodynamic+hydrostatic+friction force, heave, + down")
         self.declare("real", "Q_theta", "output", unit="N.m", getter=lambda: self._extra("Q_theta"),
@@ -324,9 +329,10 @@ class BodySlave(PlaningSlave):
             self.time = t + step_size
             self._dirty = self._inputs_dirty = True   # xG moved: the loads are recomputed when read
             return True
-        c0 = thread_time()
+        c0 = thread_time() if self.measure_cpu_time else 0.0
         why = self.marcher.advance(step_size, self._row2d)   # the outputs at t + h are recorded into row
-        self.model_cpu_s += thread_time() - c0
+        if self.measure_cpu_time:
+            self.model_cpu_s += thread_time() - c0
         if why:
             return self.discard(f"t = {t:.6g} s + {step_size:.6g} s: {why}")
         if self.model.layout.has_surge:

@@ -39,12 +39,13 @@ def fmu_case_parameters(p: dict) -> dict:
     from ..fmus.base import wave_inputs
     if p.get("body") == "fuselage":     # a free or rig ditching: the Fuselage FMU's start parameters
         params = {"Ns": int(p["ns"]), "dt": float(p["dt"]), "integrator": p["integrator"],
-                  "tolerance": float(p.get("tolerance", 0.0)), "mode": "free", **p["start"]}
+                  "tolerance": float(p.get("tolerance", 0.0)), "mode": "free", "measure_cpu_time": True,
+                  **p["start"]}
         params.update(p.get("options", {}))
         return params
     params = {"Ns": int(p["ns"]), "dt": float(p["dt"]), "integrator": p["integrator"],
               "tolerance": float(p.get("tolerance", 0.0)), "ramp_time": float(p["ramp_time"]),
-              "speed": float(p["speed"]), "dofs": p.get("dofs", "heave-pitch")}
+              "speed": float(p["speed"]), "dofs": p.get("dofs", "heave-pitch"), "measure_cpu_time": True}
     params.update(p.get("options", {}))
     params.update(wave_inputs(p["a"], p["omega"], p["k"], p["phase"], p["heading"]))
     return params
