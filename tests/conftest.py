@@ -35,3 +35,31 @@ def fmus(tmp_path_factory):
     from planing.fmus.build import build_all
     d = tmp_path_factory.mktemp("fmus")
     return {p.stem: p for p in build_all(d)}
+
+
+class CliResult:
+    def __init__(self, returncode, stdout, stderr):
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
+
+
+def run_cli(args, cwd):
+    """``planing ARGS`` in this process (the console script's ``planing.cli:main``), from ``cwd``:
+    its exit code and what it printed, as a subprocess would give them.  An exception the command
+    does not turn into a message propagates (and fails the test), so "no traceback" holds at least
+    as strictly as in a subprocess; tests/test_cli.py keeps the subprocess path."""
+    import contextlib
+    import io
+    import os
+    from planing.cli import main
+    out, err = io.StringIO(), io.StringIO()
+    here = os.getcwd()
+    os.chdir(cwd)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                code = main([str(a) for a in args])
+            except SystemExit as e:       # argparse's own refusals
+                code = e.code if isinstance(e.code, int) else 2
+    finally:
+        os.chdir(here)
+    return CliResult(code, out.getvalue(), err.getvalue())

@@ -8,6 +8,8 @@ from pathlib import Path
 
 import pytest
 
+from conftest import run_cli
+
 ROOT = Path(__file__).resolve().parents[1]
 
 # (command-line arguments, text the message must hold)
@@ -40,9 +42,7 @@ BAD_COMMANDS = [
 
 @pytest.mark.parametrize("args, text", BAD_COMMANDS)
 def test_bad_commands_exit_2_naming_the_field(tmp_path, args, text):
-    p = subprocess.run([sys.executable, "-m", "planing.cli", *args, *(["-o", str(tmp_path)] if args[0] == "fmu"
-                                                                       else [])],
-                       capture_output=True, text=True, cwd=tmp_path)
+    p = run_cli([*args, *(["-o", str(tmp_path)] if args[0] == "fmu" else [])], tmp_path)
     assert p.returncode == 2, p.stderr
     assert text in p.stderr and "Traceback" not in p.stderr, p.stderr
 
@@ -405,8 +405,7 @@ def test_output_folders_that_cannot_be_or_would_lose_a_file_are_refused_before_a
     the user's files as they were."""
     for args, text in _output_cases(tmp_path):
         before = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
-        p = subprocess.run([sys.executable, "-m", "planing.cli", *args], capture_output=True, text=True,
-                           cwd=tmp_path, timeout=300)
+        p = run_cli(args, tmp_path)
         assert p.returncode == 2 and text in p.stderr and "Traceback" not in p.stderr, (args, p.stderr[-2000:])
         assert {p_: p_.read_bytes() for p_ in tmp_path.rglob("*") if p_.is_file()} == before, args
 
@@ -448,8 +447,7 @@ def test_a_table_a_ditching_never_reads_is_refused_by_name(table):
 ])
 def test_a_scenario_file_that_cannot_be_read_or_is_nested_too_deep_is_refused(tmp_path, make, text):
     f = make(tmp_path)
-    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(f), "-o", str(tmp_path / "o")],
-                       capture_output=True, text=True, timeout=300)
+    p = run_cli(["run", f, "-o", tmp_path / "o"], tmp_path)
     assert p.returncode == 2 and text in p.stderr and "Traceback" not in p.stderr, p.stderr[-2000:]
 
 
