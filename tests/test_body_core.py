@@ -1,9 +1,9 @@
 """The body core's seams are real: every option reaches the kernel through every path (scenario
 file, FMU parameter, planing verify) with the same bounds; a section law registered here, in
 the test only, runs through the native runner and through an FMU; the layout is by name."""
-import hashlib
-import inspect
 import math
+import subprocess
+import sys
 from collections import namedtuple
 
 import numpy as np
@@ -180,15 +180,34 @@ def toy_plate(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
     return True, law.cm * 0.5 * math.pi * rho * b * b, 0.0, 0.0, 0.0, 2.0 * b, 0.0, 0.0
 
 
-# the parameters' class name carries the law's source hash, so that a changed toy law is a new type
-# (numba's cache, keyed by the package sources, would otherwise keep a kernel of the old one)
-_TAG = hashlib.sha256(inspect.getsource(toy_plate.py_func).encode()).hexdigest()[:10]
-ToyPlate = namedtuple(f"ToyPlate_{_TAG}", ["cm"])
+# (registered, the class is renamed by the hash of this file: a changed toy law is a new type)
+ToyPlate = namedtuple("ToyPlate", ["cm"])
 def _pack_toy(options, stations, st):
     return ToyPlate(0.7), np.zeros(1)
 
 
 register_section_law(SectionLaw("toy_plate", ToyPlate, toy_plate, _pack_toy, "a test-only flat plate"))
+
+
+def test_a_registered_laws_type_in_numbas_cache_loads_in_any_process(tmp_path):
+    """numba's cache index of a kernel function pickles the argument types of every kernel it holds,
+    every law's: the toy law's (defined in this test file) must unpickle in a process that cannot
+    import this file (else that index fails to load there, for every law), and be this process's
+    own type again here (so that its kernel is found in the cache, not compiled again)."""
+    import pickle
+    import numba
+    from numba.core.serialize import dumps
+    t = numba.typeof(ToyPlate(0.7))
+    data = dumps(t)
+    assert pickle.loads(data) == t
+    assert ToyPlate.__module__ == "planing.hydro.sections" and ToyPlate.__qualname__.startswith("RegisteredLaw_toy_plate_")
+    (tmp_path / "t.pkl").write_bytes(data)
+    code = ("import pickle, sys; t = pickle.loads(open(sys.argv[1], 'rb').read()); "
+            "print(t.instance_class.__qualname__, t.instance_class._fields)")
+    p = subprocess.run([sys.executable, "-c", code, str(tmp_path / "t.pkl")], capture_output=True, text=True,
+                       cwd=tmp_path, timeout=120)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert p.stdout.split()[0] == ToyPlate.__qualname__ and "not_registered_here" in p.stdout
 
 
 def _toy_hull_dict():

@@ -24,8 +24,13 @@ parameters.  A body file names its law (``[geometry] section_law``; default ``we
 """
 from __future__ import annotations
 
+import hashlib
+import inspect
 import math
+import uuid
+from collections import namedtuple
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -59,11 +64,62 @@ _HALVES: dict[type, Callable] = {}
 _HEELS: dict[type, Callable] = {}
 
 
+# The parameter classes of laws registered from outside this package, by the name they are given
+# here (see _home).  numba's cache index of a kernel function pickles the argument types of every
+# kernel it holds, the law's parameter class among them, in one file.
+_FOREIGN: dict[str, type] = {}
+_FOREIGN_PREFIX = "RegisteredLaw_"
+
+
+def __getattr__(name: str):
+    """Where pickle finds a registered law's parameter class (PEP 562).  A name of a law registered
+    in another process (an entry of numba's cache index written there) gets a class of its own that
+    no kernel argument here is: that entry is not used, and the index still loads."""
+    if name.startswith(_FOREIGN_PREFIX):
+        return _FOREIGN.setdefault(name, namedtuple(name, ["not_registered_here"], module=__name__))
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def _source_tag(law: SectionLaw) -> str:
+    """A hash of the source files of the law's compiled functions (a process-unique token where a
+    source cannot be read: that law's kernel is then compiled in every process, never a stale one)."""
+    h = hashlib.sha256(law.name.encode())
+    for f in (law.impl, law.half, law.heel):
+        if f is None:
+            continue
+        py = getattr(f, "py_func", f)
+        try:
+            h.update(Path(inspect.getsourcefile(py)).read_bytes())
+        except (TypeError, OSError):
+            h.update(uuid.uuid4().bytes)
+    return h.hexdigest()[:16]
+
+
+def _home(law: SectionLaw):
+    """Give the parameter class of a law registered from outside this package (a user's script, a
+    test) a name in this module, ``RegisteredLaw_<name>_<hash of its functions' source files>``.
+
+    A class pickled by reference to a module other processes cannot import would make every later
+    load of the kernel's cache index fail there (ModuleNotFoundError, for every law: seen with a law
+    defined in a test file).  Named here, it unpickles in any process (:func:`__getattr__`); in the
+    process that registered it again with the same sources it is the same class, so its compiled
+    kernel is found in the cache instead of compiled again, and a changed source file is a new name
+    (a changed helper the law calls from another file is not: rename the law or clear the cache).
+    The package's own laws keep their names: the cache is keyed by the kernel's sources already."""
+    cls = law.params
+    if cls.__module__.split(".")[0] == __name__.split(".")[0]:
+        return
+    name = f"{_FOREIGN_PREFIX}{law.name}_{_source_tag(law)}"
+    cls.__module__, cls.__qualname__ = __name__, name
+    _FOREIGN[name] = cls
+
+
 def register_section_law(law: SectionLaw) -> SectionLaw:
     """Make a section law selectable by name (a body file's ``section_law``)."""
     taken = [n for n, other in SECTION_LAWS.items() if other.params is law.params and n != law.name]
     require(not taken, f"section law {law.name!r} parameters", law.params.__name__,
             f"a namedtuple class of its own (already used by {taken})")
+    _home(law)
     fingerprinted_apart(law.params)          # (idempotent: the kernel's own laws are already)
     SECTION_LAWS[law.name] = law
     _IMPLEMENTATIONS[law.params] = law.impl
