@@ -186,7 +186,8 @@ def _pack_toy(options, stations, st):
     return ToyPlate(0.7), np.zeros(1)
 
 
-register_section_law(SectionLaw("toy_plate", ToyPlate, toy_plate, _pack_toy, "a test-only flat plate"))
+register_section_law(SectionLaw("toy_plate", ToyPlate, toy_plate, _pack_toy, "a test-only flat plate",
+                                 bodies=("hull", "sled")))
 
 
 def test_a_registered_laws_type_in_numbas_cache_loads_in_any_process(tmp_path):
@@ -262,3 +263,71 @@ def test_a_toy_section_law_runs_natively_and_in_an_fmu(tmp_path):
         zs.append(sl.get("zG"))
     sl.free()
     assert np.max(np.abs(np.array(zs) - ds.zG.values)) < 1e-12
+
+
+# --- a toy body kind, registered here only (README: "Add a body type") ----------------------------
+def _sled_table(g, where):
+    """A flat sled: a rectangle of ``length`` x ``beam``, no deadrise (the toy plate ignores it), the
+    keel straight; (L, x, beta, half_beam, keel, radius, strips_from) as every builder returns."""
+    from planing.checks import finite_number
+    L = finite_number(g, "length", where, lo=0.0)
+    B = finite_number(g, "beam", where, lo=0.0)
+    return L, np.array([0.0, L]), np.full(2, math.radians(1.0)), np.full(2, 0.5 * B), np.zeros(2), None, 0.0
+
+
+def _sled_check(model):
+    from planing.checks import require
+    require(not model.layout.has_roll, "model.dofs", list(model.dofs), "without roll for a sled")
+
+
+from planing.geometry import BodyKind, register_body_kind          # noqa: E402  (the recipe's order)
+register_body_kind(BodyKind("sled", {"sled": _sled_table}, frozenset({"length", "beam"}), (), "toy_plate",
+                            depth=lambda g, where, vcg, keel, radius: 2.0 * vcg,
+                            options={"transom_correction": False}, check=_sled_check,
+                            description="a test-only flat sled"))
+
+
+def _sled_dict(**geometry):
+    d = _toy_hull_dict()
+    d["name"] = "Sled"
+    d["geometry"] = {"kind": "sled", "length": 1.0, "beam": 0.3, **geometry}
+    return d
+
+
+def test_a_toy_body_kind_builds_from_its_file_with_its_defaults_and_its_rule():
+    hull = hull_from_dict(_sled_dict())
+    assert hull.kind == "sled" and hull.section_law == "toy_plate"         # its default law
+    model = Model(hull, 41, 1.0, WaveComponents.calm())                 # no options: the sled's
+    assert model.options.transom_correction is False and model.options.abf == ModelOptions().abf
+    a, A = _toy_drop(model)
+    zG0 = 0.01 - hull.vcg
+    ds = run(model, 0.2, dt=0.002, y0=model.layout.state(zG=zG0), record_dt=0.01)
+    t = ds.time.values
+    assert ds.A_zz.values == pytest.approx(A, rel=1e-12)
+    assert np.max(np.abs(ds.zG.values - (zG0 + 0.5 * a * t * t))) < 1e-12
+    # what it cannot serve is refused by name: its rule, a law that does not serve it, a key it does not read
+    with pytest.raises(DefinitionError, match=r"model.dofs = \['heave', 'roll', 'pitch'\]: must be without roll for a sled"):
+        Model(hull, 41, 1.0, WaveComponents.calm(), dofs=("heave", "roll", "pitch"))
+    with pytest.raises(DefinitionError, match=r"geometry.section_law = 'wedge': must be a law serving a sled"):
+        hull_from_dict(_sled_dict(section_law="wedge"))
+    with pytest.raises(DefinitionError, match=r"geometry.deadrise_deg"):
+        hull_from_dict(_sled_dict(deadrise_deg=10.0))
+    with pytest.raises(DefinitionError, match=r"geometry.kind = 'skid': must be one of \[.*'sled'"):
+        hull_from_dict(_sled_dict(kind="skid"))
+
+
+def test_each_kind_owns_its_defaults_and_a_law_without_halves_refuses_heel():
+    fus = load_hull("Fuselage23")
+    assert Model(fus, 40, 10.0, WaveComponents.calm(), dofs=L.SURGE_HEAVE_PITCH).options == ModelOptions.for_body(fus)
+    assert ModelOptions.for_body(fus).abf == 1.0 and ModelOptions.for_body(fus).transom_correction is False
+    hull = load_hull("FridsmaB")
+    assert ModelOptions.for_body(hull) == ModelOptions()
+    toy = hull_from_dict(_toy_hull_dict())
+    with pytest.raises(DefinitionError, match=r"model.heel_deg = 5.0: must be without roll or heel for the toy_plate "
+                                              r"section law \(it has no half sections\)"):
+        Model(toy, 41, 1.0, WaveComponents.calm(), ModelOptions(heel=math.radians(5.0), transom_correction=False))
+    with pytest.raises(DefinitionError, match=r"geometry.section_law = 'wedge': must be a law serving a fuselage"):
+        d = {"name": "F", "geometry": {"kind": "fuselage", "section_law": "wedge",
+                                       "stations": {"x": [0.0, 1.0], "radius": [0.1, 0.1], "bottom_height": [0.0, 0.0]}},
+             "mass": {"mass": 1.0, "lcg": 0.5, "vcg": 0.1, "pitch_gyradius": 0.3}}
+        hull_from_dict(d)

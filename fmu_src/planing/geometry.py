@@ -1,6 +1,9 @@
-"""Hull definitions: TOML data in ``models/`` loaded, validated and sampled into station arrays.
+"""Body definitions: TOML data in ``models/`` loaded, validated and sampled into station arrays.
 
-Two kinds of hull:
+A body is of a registered kind (:class:`BodyKind`, :data:`BODY_KINDS`), which owns its file's
+``[geometry]`` keys, default section law, option defaults and validity rule: ``hull`` (the
+geometries ``prismatic`` and ``stations``) and ``fuselage`` (the geometry ``fuselage``).  The
+geometries:
 
 ``prismatic``  constant deadrise from the transom to the start of the bow, then a bow of length
     ``bow_length`` whose chine half-beam closes as a quarter ellipse, ``b_c = B/2 sqrt(1 - xi^2)``,
@@ -25,6 +28,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
@@ -61,7 +65,7 @@ class Hull:
     roll_gyradius: float = float("nan")        # m (needed for a run with roll)
     radius_table: np.ndarray | None = None     # a fuselage's section radius (vertical semi-axis, m)
     strips_from: float = 0.0                   # m forward of the aft end where the strips begin (tail separation)
-    kind: str = "hull"                         # "hull" or "fuselage"
+    kind: str = "hull"                         # its body kind (BODY_KINDS): "hull", "fuselage"
 
     @property
     def is_fuselage(self) -> bool:
@@ -195,11 +199,98 @@ def _fuselage_table(g: dict, where: str):
     return L, xf, np.full(xf.size, 0.5 * math.pi), hb, zb, r, strips_from
 
 
-# the keys a body file may hold (a typo is refused, naming it, as in scenario files)
+# --- body kinds: what each kind of body owns -------------------------------------------------------
+@dataclass(frozen=True)
+class BodyKind:
+    """A kind of body (``Hull.kind``) and what it owns: the body-file geometries that make it, the
+    keys of its ``[geometry]`` table, its default section law, where its file measures x from, its
+    option defaults (over the options table's: :meth:`planing.options.ModelOptions.for_body`) and
+    the rule that refuses, by name, a run it cannot serve (``check(model)``, called when a
+    :class:`~planing.dynamics.model.Model` is built).  A section law says which kinds it serves
+    (``SectionLaw.bodies``).  Register a new one with :func:`register_body_kind`."""
+    name: str
+    geometries: dict          # [geometry] kind -> builder(g, where) -> (L, x, beta, half_beam, keel, radius|None, strips_from)
+    geometry_keys: frozenset  # the [geometry] keys its builders read (besides kind and section_law)
+    station_keys: tuple       # the columns of its [geometry.stations] table
+    default_law: str
+    from_nose: bool = False   # lcg and instruments given aft of the nose (else forward of the aft end)
+    accelerometer_at: float = 0.9   # the default bow accelerometer, a fraction of L along the file's x
+    depth: Callable | None = None   # depth(g, where, vcg, keel, radius) -> keel-to-deck height at the aft end
+    options: dict = field(default_factory=dict)
+    check: Callable | None = None
+    description: str = ""
+
+
+BODY_KINDS: dict[str, BodyKind] = {}
+
+
+def register_body_kind(kind: BodyKind) -> BodyKind:
+    """Make a body kind buildable from body files (its ``[geometry] kind`` names)."""
+    taken = {g: k.name for k in BODY_KINDS.values() for g in k.geometries if k.name != kind.name}
+    clash = sorted(set(kind.geometries) & set(taken))
+    require(not clash, f"body kind {kind.name!r} geometries", clash, f"geometry kinds of its own (taken by "
+            f"{sorted({taken[g] for g in clash})})")
+    BODY_KINDS[kind.name] = kind
+    return kind
+
+
+def body_kind(name: str) -> BodyKind:
+    require(name in BODY_KINDS, "body kind", name, f"one of {sorted(BODY_KINDS)}")
+    return BODY_KINDS[name]
+
+
+def _geometry_kind(kind: str) -> BodyKind:
+    """The body kind that a body file's ``[geometry] kind`` builds."""
+    for k in BODY_KINDS.values():
+        if isinstance(kind, str) and kind in k.geometries:
+            return k
+    raise DefinitionError(f"geometry.kind = {kind!r}: must be one of "
+                          f"{sorted(g for k in BODY_KINDS.values() for g in k.geometries)}")
+
+
+def _hull_depth(g, where, vcg, keel, radius):
+    # keel to deck at the transom: default twice the VCG, the CG at mid-depth
+    return finite_number(g, "depth", where, default=2.0 * vcg, lo=vcg)
+
+
+def _fuselage_depth(g, where, vcg, keel, radius):
+    return float(np.max(keel + 2.0 * radius))      # the sections' height is their diameter
+
+
+def _hull_check(model):
+    o = model.options
+    if model.layout.has_surge:
+        require(not o.transom_correction, "model.transom_correction", True,
+                "false with surge (Garme's C_tr depends on the forward speed, which then changes)")
+        require(o.heel == 0.0, "model.heel_deg", math.degrees(o.heel),
+                "0 with surge (the half sections of a heeled body are towed)")
+
+
+def _fuselage_check(model):
+    require(not model.layout.has_roll and model.options.heel == 0.0, "model.dofs", list(model.dofs),
+            "without roll or heel for a fuselage (its sections are whole)")
+
+
+HULL_STATION_KEYS = ("x", "deadrise_deg", "chine_half_beam", "keel_height")
+HULL = register_body_kind(BodyKind(
+    "hull", {"prismatic": lambda g, w: (*_prismatic_table(g, w), None, 0.0),
+             "stations": lambda g, w: (*_stations_table(g, w), None, 0.0)},
+    frozenset({"length", "beam", "deadrise_deg", "bow_length", "bow_keel_rise", "depth", "stations"}),
+    HULL_STATION_KEYS, "wedge", depth=_hull_depth, check=_hull_check,
+    description="a planing hull: wedge sections, x forward of the transom"))
+FUSELAGE = register_body_kind(BodyKind(
+    "fuselage", {"fuselage": _fuselage_table}, frozenset({"stations", "tail_separation_level"}),
+    FUSELAGE_STATION_KEYS, "circle", from_nose=True, accelerometer_at=0.1, depth=_fuselage_depth,
+    options={"abf": 1.0, "transom_correction": False},          # seed 6.18-6.19: full buoyancy; no transom
+    check=_fuselage_check,
+    description="an aircraft fuselage (seed ch. 6): circular or elliptic sections, x aft of the nose in its file"))
+
+
+# the keys a body file may hold (a typo is refused, naming it, as in scenario files); [geometry]'s
+# are its kind's (BodyKind.geometry_keys)
 HULL_KEYS = {
     "name": None, "description": None,
-    "geometry": {"kind", "length", "beam", "deadrise_deg", "bow_length", "bow_keel_rise", "depth", "section_law",
-                 "stations", "tail_separation_level"},
+    "geometry": {"kind", "section_law"},
     "mass": {"mass", "load_coefficient", "lcg", "vcg", "pitch_gyradius", "roll_gyradius"},
     "water": {"density", "kinematic_viscosity", "gravity"},
     "instruments": {"bow_accelerometer"},
@@ -210,38 +301,24 @@ HULL_KEYS = {
 def hull_from_dict(d: dict, source: str = "") -> Hull:
     """Validate a hull definition (the parsed TOML) and build a :class:`Hull`."""
     refuse_unknown_keys({k: v for k, v in d.items() if k != "geometry"}, HULL_KEYS)
-    g0 = d.get("geometry")
-    if isinstance(g0, dict):
-        refuse_unknown_keys({k: v for k, v in g0.items() if k != "stations"}, {k: None for k in HULL_KEYS["geometry"]},
-                            "geometry.")
-        if isinstance(g0.get("stations"), dict):
-            known = FUSELAGE_STATION_KEYS if g0.get("kind") == "fuselage" else (
-                "x", "deadrise_deg", "chine_half_beam", "keel_height")
-            for k in g0["stations"]:
-                require(k in known, f"geometry.stations.{k}", g0["stations"][k], f"a known key: {sorted(known)}")
-        if g0.get("kind") != "fuselage":
-            require("tail_separation_level" not in g0, "geometry.tail_separation_level",
-                    g0.get("tail_separation_level"), "given for a fuselage only (geometry.kind = 'fuselage')")
     require(isinstance(d.get("name"), str) and d["name"], "name", d.get("name"), "a non-empty string")
     g = d.get("geometry")
     require(isinstance(g, dict), "geometry", g, "a table")
-    kind = g.get("kind", "prismatic")
-    builders = {"prismatic": _prismatic_table, "stations": _stations_table, "fuselage": _fuselage_table}
-    require(kind in builders, "geometry.kind", kind, f"one of {sorted(builders)}")
-    radius, strips_from = None, 0.0
-    if kind == "fuselage":
-        L, x, beta, hb, keel, radius, strips_from = _fuselage_table(g, "geometry")
-    else:
-        L, x, beta, hb, keel = builders[kind](g, "geometry")
+    gkind = g.get("kind", "prismatic")
+    bk = _geometry_kind(gkind)
+    refuse_unknown_keys({k: v for k, v in g.items() if k != "stations"},
+                        {k: None for k in HULL_KEYS["geometry"] | bk.geometry_keys}, "geometry.")
+    if isinstance(g.get("stations"), dict):
+        for k in g["stations"]:
+            require(k in bk.station_keys, f"geometry.stations.{k}", g["stations"][k],
+                    f"a known key: {sorted(bk.station_keys)}")
+    L, x, beta, hb, keel, radius, strips_from = bk.geometries[gkind](g, "geometry")
     from .hydro.sections import section_law
-    fuselage_laws = ("circle", "korobkin")
-    law = g.get("section_law", "circle" if kind == "fuselage" else "wedge")
-    section_law(law)   # refused by name when unknown
-    if kind == "fuselage":
-        require(law in fuselage_laws, "geometry.section_law", law, f"one of {list(fuselage_laws)} for a fuselage")
-    else:
-        require(law not in fuselage_laws, "geometry.section_law", law, "a hull's law (circular sections need "
-                "geometry.kind = 'fuselage' with a radius table)")
+    law = g.get("section_law", bk.default_law)
+    served = section_law(law).bodies   # refused by name when unknown
+    require(bk.name in served, "geometry.section_law", law, f"a law serving a {bk.name} (the {law} law serves "
+            f"{' and '.join(served)} bodies; a {bk.name}'s: "
+            f"{sorted(n for n, sl in _laws().items() if bk.name in sl.bodies)})")
 
     wt = d.get("water", {})
     water = Water(
@@ -258,28 +335,26 @@ def hull_from_dict(d: dict, source: str = "") -> Hull:
         cd = finite_number(m, "load_coefficient", "mass", lo=0.0)
         mass = cd * water.density * (2.0 * hb.max()) ** 3
     lcg = finite_number(m, "lcg", "mass", lo=0.0, hi=L)
-    if kind == "fuselage":
+    if bk.from_nose:
         lcg = L - lcg        # given aft of the nose
     vcg = finite_number(m, "vcg", "mass", lo=0.0)
     ryy = finite_number(m, "pitch_gyradius", "mass", lo=0.0)
     rxx = finite_number(m, "roll_gyradius", "mass", lo=0.0) if "roll_gyradius" in m else float("nan")
     ins = d.get("instruments", {})
-    acc = finite_number(ins, "bow_accelerometer", "instruments", default=0.1 * L if kind == "fuselage" else 0.9 * L,
+    acc = finite_number(ins, "bow_accelerometer", "instruments", default=bk.accelerometer_at * L,
                         lo=0.0, hi=L, lo_open=False, hi_open=False)
-    if kind == "fuselage":
+    if bk.from_nose:
         acc = L - acc        # given aft of the nose
     cond = d.get("condition", {})
     speed = finite_number(cond, "speed", "condition", lo=0.0) if "speed" in cond else None
-    # hull depth (keel to deck at the transom): default twice the VCG, the CG at mid-depth
-    if kind == "fuselage":
-        require("depth" not in g, "geometry.depth", g.get("depth"), "absent for a fuselage (its sections' height is "
-                "their diameter)")
-        depth = float(np.max(keel + 2.0 * radius))
-    else:
-        depth = finite_number(g, "depth", "geometry", default=2.0 * vcg, lo=vcg)
+    depth = bk.depth(g, "geometry", vcg, keel, radius)
     return Hull(d["name"], L, x, beta, hb, keel, mass, lcg, vcg, ryy, water, acc, speed, depth,
-                d.get("description", ""), source, law, rxx, radius, strips_from,
-                "fuselage" if kind == "fuselage" else "hull")
+                d.get("description", ""), source, law, rxx, radius, strips_from, bk.name)
+
+
+def _laws():
+    from .hydro.sections import SECTION_LAWS
+    return SECTION_LAWS
 
 
 def load_hull(path: str | Path) -> Hull:

@@ -43,7 +43,7 @@ class Option:
         exposes these only)."""
         law = section_law(hull.section_law)
         return ((not self.laws or law.name in self.laws) and (not self.halves or law.half is not None)
-                and (not self.bodies or ("fuselage" if hull.is_fuselage else "hull") in self.bodies))
+                and (not self.bodies or hull.kind in self.bodies))
 
     @property
     def fmu_name(self) -> str:
@@ -205,6 +205,14 @@ class ModelOptions:
     force_ext: float = 0.0           # N, + down
     moment_ext: float = 0.0          # N m, bow-up +
 
+    @classmethod
+    def for_body(cls, hull, **given) -> "ModelOptions":
+        """The options of a body: the table's defaults, its kind's (``BodyKind.options``: a
+        fuselage's full buoyancy, seed 6.18-6.19, and no transom correction) over them, and the
+        ``given`` values over both."""
+        from .geometry import body_kind
+        return cls(**{**body_kind(hull.kind).options, **given}).validated()
+
     def validated(self, where: str = "") -> "ModelOptions":
         for o in MODEL_OPTIONS:
             setattr(self, o.name, o.check(getattr(self, o.name), where))
@@ -222,12 +230,13 @@ assert [f.name for f in fields(ModelOptions)][:len(MODEL_OPTIONS)] == [o.name fo
 assert all(getattr(ModelOptions(), o.name) == o.default for o in MODEL_OPTIONS)
 
 
-def options_from_table(t: dict, where: str = "model") -> ModelOptions:
+def options_from_table(t: dict, where: str = "model", hull=None) -> ModelOptions:
     """ModelOptions from a scenario's [model] table (keys of MODEL_OPTIONS; the rest is ignored
-    here: the caller has refused unknown keys)."""
+    here: the caller has refused unknown keys), over the body's defaults (its kind's) when a
+    ``hull`` is given."""
     kw = {o.name: o.check(t[o.scenario_key], where, in_degrees=o.degrees) for o in MODEL_OPTIONS
           if o.scenario_key in t}
-    return ModelOptions(**kw)
+    return ModelOptions.for_body(hull, **kw) if hull is not None else ModelOptions(**kw)
 
 
 def owners(o: Option) -> str:
@@ -251,7 +260,7 @@ def refuse_unread(t: dict, hull, where: str = "model"):
             law = section_law(hull.section_law)
             raise DefinitionError(
                 f"{where}.{o.scenario_key} = {t[o.scenario_key]!r}: not read by {hull.name} (a "
-                f"{'fuselage' if hull.is_fuselage else 'hull'} with the {law.name} section law"
+                f"{hull.kind} with the {law.name} section law"
                 f"{', whole sections' if law.half is None else ''}): it is read by {owners(o)}; remove it")
 
 

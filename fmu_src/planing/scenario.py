@@ -146,7 +146,7 @@ def scenario_from_dict(d: dict, path: Path | None = None) -> Scenario:
     else:
         require(hull.design_speed is not None, "model.speed", None, "given (the hull file has no [condition] speed)")
         U = hull.design_speed
-    opts = options_from_table(m, "model")      # (each value checked first: a bad one gets its range)
+    opts = options_from_table(m, "model", hull)   # (each value checked first: a bad one gets its range)
     refuse_unread(m, hull)
     if "roll" in dofs:
         require(math.isfinite(hull.roll_gyradius), "mass.roll_gyradius", hull.roll_gyradius,
@@ -177,7 +177,7 @@ def _check_tables_read(d: dict, kind: str):
 
 
 def _ditching_scenario(d, path, hull, m, num, rdt, kind="ditching"):
-    from .ditching.fuselage import FUSELAGE_DEFAULTS, motion_from_dict
+    from .ditching.fuselage import motion_from_dict
     require(hull.is_fuselage, "scenario.hull", hull.name, "a fuselage body (geometry.kind = 'fuselage') for a "
             "ditching scenario")
     for key in ("speed", "v_over_sqrtL"):
@@ -189,7 +189,7 @@ def _ditching_scenario(d, path, hull, m, num, rdt, kind="ditching"):
                                                                                    else ()):
         require(t not in d, f"[{t}]", "a table", f"absent from a kind = {kind!r} scenario of a fuselage (it reads "
                 "[model], [motion]" + (" and [verify]" if kind == "verify" else "") + "; a ditching is in calm water)")
-    opts = options_from_table({**{k: v for k, v in FUSELAGE_DEFAULTS.items()}, **m}, "model")
+    opts = options_from_table(m, "model", hull)       # over the fuselage kind's defaults
     refuse_unread(m, hull)        # (the user's keys; a fuselage's own defaults are its kind's)
     motion = motion_from_dict(d.get("motion", {}), path.parent if path is not None else None)
     dt = num["dt"]

@@ -42,7 +42,7 @@ from ..constants import DEFAULT_STOP_SPEED, DITCHING_MAX_SPEED
 from ..kernel.layout import K_H, S_W, SURGE_HEAVE_PITCH
 from ..dynamics.model import Marcher, Model, SimulationInvalid, failure_reason
 from ..dynamics import integrators as I
-from ..geometry import Hull
+from ..geometry import FUSELAGE, Hull
 from ..hydro import laws
 from ..options import ModelOptions
 from ..sea import WaveComponents
@@ -51,7 +51,7 @@ N_SEGMENTS = 9
 MOTION_KINDS = ("steady", "constant_drop", "accelerated_drop", "accelerated_drop_forward", "table", "free", "rig")
 MOTION_KEYS = {"kind", "theta_deg", "xG_dot", "zG_dot", "zG_ddot", "h0", "duration", "file", "lift_fraction",
                "thrust", "stop_speed", "hold_pitch", "rig_post_mass", "rig_friction", "lift_law"}
-FUSELAGE_DEFAULTS = {"abf": 1.0, "transom_correction": False}   # seed 6.18-6.19: full buoyancy; no transom
+FUSELAGE_DEFAULTS = FUSELAGE.options   # the fuselage kind's option defaults (planing.geometry; seed 6.18-6.19)
 # the DoFs a free motion holds at their start rates, by the name the Fuselage FMU's ``held`` takes
 HELD = {"none": (), "pitch": ("pitch",), "surge": ("surge",), "surge-pitch": ("surge", "pitch")}
 

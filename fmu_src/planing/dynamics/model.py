@@ -19,7 +19,7 @@ from scipy import optimize
 
 from ..checks import DefinitionError, require
 from ..constants import PITCH_LIMIT, v_over_sqrtL
-from ..geometry import Hull
+from ..geometry import Hull, body_kind
 from ..hydro.laws import DMDX_METHODS, tail_attachment, transom_factor, volume_froude
 from ..hydro.sections import section_law
 from ..options import ModelOptions
@@ -52,7 +52,7 @@ class Model:
     ns: int
     speed: float
     waves: WaveComponents
-    options: ModelOptions = field(default_factory=ModelOptions)
+    options: ModelOptions | None = None     # None: the body's (ModelOptions.for_body: its kind's defaults)
     dofs: tuple = HEAVE_PITCH
     held: tuple = ()      # DoFs held at their initial rate (a towed surge, a rig's fixed pitch)
 
@@ -60,7 +60,7 @@ class Model:
         require(isinstance(self.speed, (int, float)) and math.isfinite(self.speed) and self.speed >= 0,
                 "speed", self.speed, ">= 0 m/s")
         self.speed = float(self.speed)
-        self.options = self.options.validated()
+        self.options = ModelOptions.for_body(self.hull) if self.options is None else self.options.validated()
         self.layout = StateLayout(self.dofs)
         self.dofs = self.layout.dofs
         self.law = section_law(self.hull.section_law)
@@ -68,14 +68,15 @@ class Model:
         for d in self.held:
             require(d in self.dofs, "model.held", list(self.held), f"DoFs of the model {list(self.dofs)}")
         require(len(self.held) < len(self.dofs), "model.held", list(self.held), "not every DoF")
-        if self.layout.has_surge:
-            require(not (self.options.transom_correction and not self.hull.is_fuselage), "model.transom_correction",
-                    True, "false with surge (Garme's C_tr depends on the forward speed, which then changes)")
-            require(self.options.heel == 0.0, "model.heel_deg", math.degrees(self.options.heel),
-                    "0 with surge (the half sections of a heeled body are towed)")
-        if self.hull.is_fuselage:
-            require(not self.layout.has_roll and self.options.heel == 0.0, "model.dofs", list(self.dofs),
-                    "without roll or heel for a fuselage (its sections are whole)")
+        kind = body_kind(self.hull.kind)
+        require(kind.name in self.law.bodies, "geometry.section_law", self.law.name,
+                f"a law serving a {kind.name} (it serves {' and '.join(self.law.bodies)} bodies)")
+        if kind.check is not None:
+            kind.check(self)             # what this kind of body cannot run, refused by name
+        if self.layout.has_roll or self.options.heel != 0.0:
+            require(self.law.half is not None, "model.dofs" if self.layout.has_roll else "model.heel_deg",
+                    list(self.dofs) if self.layout.has_roll else math.degrees(self.options.heel),
+                    f"without roll or heel for the {self.law.name} section law (it has no half sections)")
         if self.layout.has_roll:
             require(math.isfinite(self.hull.roll_gyradius), "mass.roll_gyradius", self.hull.roll_gyradius,
                     "given in the body file for a run with roll")

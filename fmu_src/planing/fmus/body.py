@@ -28,7 +28,8 @@ from pythonfmu.enums import Fmi2Status
 from ..checks import DefinitionError
 from ..kernel.layout import DOF_SETS, HEAVE_ROLL_PITCH_LAYOUT, StateLayout
 from ..dynamics.model import Marcher, Model
-from ..options import MODEL_OPTIONS, NUMERICS
+from ..geometry import body_kind
+from ..options import MODEL_OPTIONS, NUMERICS, OPTIONS
 from ..sea import WaveComponents
 from .base import NMAX_WAVES, WAVE_FIELDS, PlaningSlave
 
@@ -115,7 +116,10 @@ class BodySlave(PlaningSlave):
     def declare_options(self, skip=()):
         """The options table as FMU parameters (same names, bounds and choices as every path): the
         numerics, and the options this body reads (its section law's and its kind's, Option.serves);
-        the others keep their defaults and are not parameters of this FMU."""
+        the others keep their defaults and are not parameters of this FMU.  The defaults are the
+        body's (its kind's over the table's: ModelOptions.for_body)."""
+        for k, v in body_kind(self.hull.kind).options.items():
+            setattr(self, OPTIONS[k].fmu_name, v)
         for o in NUMERICS + MODEL_OPTIONS:
             if o.name in skip or (o in MODEL_OPTIONS and not o.serves(self.hull)):
                 continue

@@ -47,8 +47,6 @@ class FuselageSlave(BodySlave):
         self.hull = load_hull(self.res / self.hull_file)
         h = self.hull
         self.description = f"Fuselage {h.name}: {h.description}"
-        for k, v in F.FUSELAGE_DEFAULTS.items():   # a fuselage's defaults (seed 6.18-6.19; no transom)
-            setattr(self, k, v)
         self.dofs = "surge-heave-pitch"
         self.rho = h.water.density
         self.nu = h.water.kinematic_viscosity

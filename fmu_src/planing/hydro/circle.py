@@ -248,7 +248,7 @@ def _pack_circle(options, stations, st):
 CIRCLE = register_section_law(SectionLaw(
     "circle", CircleSection, circle_section, _pack_circle,
     "circular or elliptic fuselage section after Wagner with the seed's implicit pile-up and the Lewis Cm "
-    "(seed 6.5-6.19), or von Karman's / Wagner's limits (option water_entry)"))
+    "(seed 6.5-6.19), or von Karman's / Wagner's limits (option water_entry)", bodies=("fuselage",)))
 
 
 # --- Korobkin (2004), seed appendix C -------------------------------------------------------------
@@ -306,4 +306,4 @@ def _pack_korobkin(options, stations, st):
 
 KOROBKIN = register_section_law(SectionLaw(
     "korobkin", KorobkinSection, korobkin_section, _pack_korobkin,
-    "circle after Korobkin (2004), seed appendix C.1-C.5"))
+    "circle after Korobkin (2004), seed appendix C.1-C.5", bodies=("fuselage",)))

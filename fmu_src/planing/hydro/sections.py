@@ -56,6 +56,7 @@ class SectionLaw:
     #   half(law, aux, st, i, heel, h, h_dot, rho, g) -> (wet, m_a, m_a_dot, k_cfd, f_b, girth, y_h, y_b)
     half: Callable | None = None
     heel: Callable | None = None
+    bodies: tuple = ("hull",)    # the body kinds it serves (planing.geometry.BODY_KINDS)
 
 
 SECTION_LAWS: dict[str, SectionLaw] = {}
