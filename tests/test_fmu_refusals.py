@@ -252,7 +252,18 @@ def test_fmpy_simulate_fmu_with_a_bad_start_value_raises_with_the_reason(fmus, s
 def test_a_ctrl_c_inside_a_step_reaches_the_host_and_is_not_a_failed_step(fmus):
     """A KeyboardInterrupt raised inside the slave (a Ctrl-C while the FMU computes) makes the call
     fmi2Error, and the binary hands it back to the host's Python: fmpy's call raises KeyboardInterrupt
-    (not FMICallException), so a sweep never stores an interrupted case as a diverged one."""
+    (not FMICallException), so a sweep never stores an interrupted case as a diverged one.  The host
+    here handles SIGINT as Python does by default (a test run started in the background inherits
+    SIGINT ignored, and Python then neither raises nor is asked to: PyErr_SetInterrupt ignores it)."""
+    import signal
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        _interrupt_a_step(fmus)
+    finally:
+        signal.signal(signal.SIGINT, before)
+
+
+def _interrupt_a_step(fmus):
     import gc
     sl = Slave(fmus["RegularWave"], "intr")
     sl.init()
