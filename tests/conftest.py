@@ -63,3 +63,41 @@ def run_cli(args, cwd):
     finally:
         os.chdir(here)
     return CliResult(code, out.getvalue(), err.getvalue())
+
+
+# --- the compiled kernels every worker needs first, compiled once before the workers start --------
+_WARM = r"""
+import sys
+from planing.scenario import load_scenario
+if sys.argv[1] == "hull":
+    from planing.geometry import load_hull
+    from planing.dynamics.model import Model
+    from planing.sea import WaveComponents
+    from planing.simulate import run
+    h = load_hull("FridsmaB")
+    run(Model(h, 20, h.design_speed, WaveComponents.calm()), 0.004, dt=0.002)
+else:
+    from planing.ditching import fuselage as F
+    for name in ("table_6_4_accelerated_drop_forward_theta10_u50_w4_a2", "free_global5000"):
+        sc = load_scenario(sys.argv[2] + "/scenarios/ditching/" + name + ".toml")
+        F.run_ditching(F.ditching_model(sc.hull, 20, sc.options, sc.motion), sc.motion, sc.dt, sc.record_dt)
+"""
+
+
+def pytest_sessionstart(session):
+    """With pytest-xdist, compile the two body kernels (the wedge hull's, the circle fuselage's)
+    before the workers start, one per core, into the shared compile cache: otherwise every
+    worker's first tests compile the same kernel at the same moment (about 40 s each on this
+    2-core machine, the work done twice).  A warm cache makes this a load (about 3 s).  Runs
+    nothing of the tests; a failure here is left to the tests to report."""
+    import subprocess
+    import sys
+    from pathlib import Path
+    cfg = session.config
+    if hasattr(cfg, "workerinput") or not getattr(cfg.option, "numprocesses", None):
+        return
+    root = str(Path(__file__).resolve().parents[1])
+    procs = [subprocess.Popen([sys.executable, "-c", _WARM, kind, root], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL) for kind in ("hull", "fuselage")]
+    for p in procs:
+        p.wait()
