@@ -453,7 +453,7 @@ def test_a_scenario_file_that_cannot_be_read_or_is_nested_too_deep_is_refused(tm
 
 SIGNALS_HEADER = "time_s,displacement_m,acceleration_mps2,load_cell_N\n"
 MOTION_HEADER = "time_s,xG_dot_mps,zG_m,theta_deg\n"
-FMU_MOTION_HEADER = "time,zG,theta\n"
+OLD_FMU_MOTION_HEADER = "time,zG,theta\n"
 
 
 def _rows(header, n, dt=1e-4):
@@ -477,10 +477,14 @@ BAD_CSVS = [
     ("motion", MOTION_HEADER + "0,1,0,0\n", "motion.file rows = 1: must be >= 4"),
     ("motion", MOTION_HEADER + "0,1,0,0\n0.1,1,0\n", "motion.file line 3 = '0.1,1,0': must be 4 comma-separated"),
     ("motion", MOTION_HEADER + "0,1,0,deg\n" * 4, "motion.file line 2 = '0,1,0,deg': must be numbers"),
+    ("motion", MOTION_HEADER + "0,1,0,0\n0.2,1,0,0\n0.1,1,0,0\n0.3,1,0,0\n", "time_s must be strictly increasing"),
     ("fmu_motion", "", "table_file = "),
-    ("fmu_motion", FMU_MOTION_HEADER + "0,0,0\n", "table_file rows = 1: must be >= 4"),
-    ("fmu_motion", "time,zG\n0,0\n", "table_file columns = ['time', 'zG']"),
+    ("fmu_motion", MOTION_HEADER + "0,0,0,0\n", "table_file rows = 1: must be >= 4"),
+    ("fmu_motion", "time_s,zG_m\n0,0\n", "table_file columns = ['time_s', 'zG_m']"),
     ("fmu_motion", b"\xff\xfe\x00t", "must be a CSV table of UTF-8 text"),
+    # the FMU's header before the one vocabulary (radians): refused, naming the columns now read
+    ("fmu_motion", OLD_FMU_MOTION_HEADER + "0,0,0\n" * 4, "the old header: a motion table has the columns time_s, "
+     "zG_m, theta_deg"),
 ]
 
 
@@ -488,11 +492,11 @@ BAD_CSVS = [
 def test_empty_one_row_or_malformed_tables_are_refused_naming_the_file_and_line(tmp_path, reader, content, text):
     from planing.checks import DefinitionError
     from planing.ditching.experiment import read_signals
-    from planing.ditching.fuselage import _motion_table
-    from planing.fmus.motion import read_motion_table
+    from planing.prescribed import read_motion_table
     f = tmp_path / "table.csv"
     f.write_bytes(content if isinstance(content, bytes) else content.encode())
-    read = {"signals": read_signals, "motion": _motion_table, "fmu_motion": read_motion_table}[reader]
+    read = {"signals": read_signals, "motion": lambda f: read_motion_table(f, "motion.file"),
+            "fmu_motion": lambda f: read_motion_table(f, "table_file")}[reader]
     with pytest.raises(DefinitionError, match=re.escape(text)):
         read(f)
     with pytest.raises(DefinitionError, match="must be a CSV file .it is a folder"):

@@ -134,6 +134,37 @@ def test_prescribed_motion_drives_a_hull(fmus):
     assert np.all(np.diff(ds["hull.L_k"].values[5:]) >= 0) and ds["hull.A_zz"].values[-1] > ds["hull.A_zz"].values[5]
 
 
+def test_a_seed_drop_through_the_fmus_is_the_native_ditching(fmus):
+    """One prescribed motion: the seed's Table 6.4 scenario run natively and as PrescribedMotion
+    (its parameters from the scenario's motion) -> Fuselage23 (prescribed) in the fmpy master give
+    the same loads: in prescribed mode the loads are a function of the motion at each time."""
+    from pathlib import Path
+    from planing.ditching import fuselage as F
+    from planing.options import fmu_parameters
+    from planing.scenario import load_scenario
+    sc = load_scenario(Path(__file__).resolve().parents[1] / "scenarios" / "ditching" /
+                       "table_6_4_accelerated_drop_forward_theta10_u50_w4_a2.toml")
+    ns, step, stop = 40, 0.01, 2.3
+    model = F.ditching_model(sc.hull, ns, sc.options, sc.motion)
+    from dataclasses import replace
+    native = F.to_dataset(F.run_ditching(model, replace(sc.motion, duration=stop), step, step), model, sc.motion,
+                          step, "rk4")
+    ds = run_fmpy(system_from_dict({
+        "step": step, "stop_time": stop, "fmu_dir": str(fmus["Fuselage23"].parent),
+        "record": ["fuselage.F_z", "fuselage.M_y", "fuselage.segment.F[3]"],
+        "components": [{"name": "drive", "fmu": "PrescribedMotion", "parameters": sc.motion.prescribed.fmu_parameters()},
+                       {"name": "fuselage", "fmu": "Fuselage23",
+                        "parameters": dict(fmu_parameters(sc.options, sc.hull), mode="prescribed", Ns=ns)}],
+        "connections": [{"from": "drive", "to": "fuselage", "variables": "motion.*"}]}))
+    assert float(np.max(np.abs(native["F_z"].values))) > 1e5        # the impact is in the window
+    for t in (1.5, 2.0, 2.3):
+        i, j = int(np.argmin(np.abs(ds.time.values - t))), int(np.argmin(np.abs(native.time.values - t)))
+        assert ds.time.values[i] == pytest.approx(native.time.values[j], abs=1e-9)
+        for fmu_name, name in (("fuselage.F_z", "F_z"), ("fuselage.M_y", "M_y"), ("fuselage.segment.F[3]", "F_seg3")):
+            scale = float(np.max(np.abs(native[name].values)))
+            assert ds[fmu_name].values[i] == pytest.approx(native[name].values[j], abs=1e-9 * scale), (t, name)
+
+
 def test_cosim_scenario_end_to_end(tmp_path, fmus):
     import json
     import subprocess

@@ -49,6 +49,42 @@ def test_froude_scaling_of_a_fuselage_drop():
             assert np.max(np.abs(a - b)) <= 1e-9 * scale, (s, k)
 
 
+def test_a_motion_table_of_a_drop_gives_the_drops_loads_and_is_the_fmus_table(tmp_path):
+    """One prescribed motion (planing.prescribed): the seed's Table 6.4 drop written as a motion
+    table (zG quadratic, theta and xG_dot constant: a cubic spline holds them exactly) gives the
+    analytic drop's loads to rounding in the native run, and the same file is the PrescribedMotion
+    FMU's table (its reader).  A table must start at 0 s; a smoothing is a table's only."""
+    from planing.prescribed import read_motion_table
+    from planing.scenario import load_scenario
+    hull = load_hull("Fuselage23")
+    drop = F.Motion("accelerated_drop_forward", math.radians(10.0), 50.0, 0.0, 2.0, 4.0, 2.2)
+    t = [0.1 * k for k in range(26)]
+    f = tmp_path / "drop.csv"
+    f.write_text("# the seed's Table 6.4 drop\ntime_s,xG_dot_mps,zG_m,theta_deg\n" + "".join(
+        f"{a!r},50,{-4.0 + 0.5 * 2.0 * a * a!r},10\n" for a in t))
+    table = F.motion_from_dict({"kind": "table", "file": str(f), "duration": 2.2})
+    assert table.duration == 2.2 and table.prescribed.kind == "table"
+    for tt in (0.0, 0.37, 1.9):
+        (y1, a1), (y2, a2) = drop.at(tt), table.at(tt)
+        assert np.allclose(y1, y2, rtol=0, atol=1e-12) and np.allclose(a1, a2, rtol=0, atol=1e-11), tt
+    a, b = _prescribed(hull, drop, ns=40), _prescribed(hull, table, ns=40)
+    for k in ("F_z", "F_x", "M_y", "F_seg3"):
+        assert np.max(np.abs(a[k].values - b[k].values)) <= 1e-9 * np.max(np.abs(a[k].values)), k
+    fmu_table = read_motion_table(f, "table_file")
+    assert fmu_table.t_end == 2.5 and float(fmu_table.theta(1.0)) == pytest.approx(math.radians(10.0), rel=1e-14)
+    late = tmp_path / "late.csv"
+    late.write_text("time_s,xG_dot_mps,zG_m,theta_deg\n" + "".join(f"{0.5 + a!r},50,-4,10\n" for a in t))
+    with pytest.raises(DefinitionError, match="motion.file time_s = 0.5: must be starting at 0 s"):
+        F.motion_from_dict({"kind": "table", "file": str(late)})
+    with pytest.raises(DefinitionError, match="motion.smoothing = -1.0"):
+        F.motion_from_dict({"kind": "table", "file": str(f), "smoothing": -1.0})
+    # a scenario's motion is the FMU's: its parameters, the seed's drop by the FMU's kind
+    sc = load_scenario(ROOT / "scenarios" / "ditching" / "table_6_4_accelerated_drop_forward_theta10_u50_w4_a2.toml")
+    assert sc.motion.prescribed.fmu_parameters() == {"kind": "constant_acceleration", "zG0": -4.0,
+                                                     "theta0": math.radians(10.0), "xG_dot": 50.0, "zG_dot0": 0.0,
+                                                     "zG_ddot0": 2.0}
+
+
 def test_the_earth_frame_loads_are_the_generalised_forces():
     """F_z (up) = -Q_z and M_y = Q_theta: the loads resolved from the sectional forces equal the
     generalised forces the equations of motion assemble (two independent paths), and F_x = -R."""
@@ -133,6 +169,7 @@ BAD_DITCHING = [
     ({"motion": {"kind": "free", "xG_dot": 60.0, "lift_fraction": 2.0}}, "motion.lift_fraction"),
     ({"motion": {"kind": "rig", "thrust": 5.0}}, "motion.thrust"),
     ({"motion": {"kind": "table", "file": "nowhere.csv"}}, "motion.file"),
+    ({"motion": {"kind": "steady", "smoothing": 1.0}}, "motion.smoothing"),          # a table's
     ({"motion": {"kind": "steady", "theta_deg": 45.0}}, "motion.theta_deg"),
     ({"motion": {"kind": "steady", "speed": 3.0}}, "motion.speed"),
     ({"model": {"speed": 3.0}}, "model.speed"),

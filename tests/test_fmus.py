@@ -320,12 +320,22 @@ def test_prescribed_motion_fmu(fmus, tmp_path):
     # a table, differentiated smoothly: z = 0.1 sin(2 t)
     t = np.linspace(0, 3, 301)
     f = tmp_path / "motion.csv"
-    f.write_text("time,zG,theta\n" + "\n".join(f"{a},{0.1 * math.sin(2 * a)},0.05" for a in t))
+    f.write_text("time_s,zG_m,theta_deg\n" + "\n".join(f"{a},{0.1 * math.sin(2 * a)},{math.degrees(0.05)!r}" for a in t))
     sl = Slave(fmus["PrescribedMotion"], "tab", kind="table", table_file=str(f), xG_dot=0.0).init()
     sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1.3)
     assert sl.get("motion.zG") == pytest.approx(0.1 * math.sin(2.6), abs=1e-8)
     assert sl.get("motion.zG_dot") == pytest.approx(0.2 * math.cos(2.6), abs=1e-5)
     assert sl.get("motion.zG_ddot") == pytest.approx(-0.4 * math.sin(2.6), abs=2e-3)
+    assert sl.get("motion.theta") == pytest.approx(0.05, rel=1e-14) and sl.get("motion.xG_dot") == 0.0
+    sl.free()
+    # the table's speed column replaces xG_dot (left unset); past the table's end the motion is held
+    f.write_text("time_s,zG_m,theta_deg,xG_dot_mps\n" + "\n".join(f"{a},{0.1 * a},0,{5.0 + a}" for a in t))
+    sl = Slave(fmus["PrescribedMotion"], "tabu", kind="table", table_file=str(f)).init()
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1.3)
+    assert sl.get("motion.xG_dot") == pytest.approx(6.3, rel=1e-12) and sl.get("motion.zG_dot") == pytest.approx(0.1)
+    sl.s.doStep(currentCommunicationPoint=1.3, communicationStepSize=2.0)
+    assert sl.get("motion.zG") == pytest.approx(0.3) and sl.get("motion.zG_dot") == 0.0
+    assert sl.get("motion.xG_dot") == pytest.approx(8.0)
     sl.free()
 
 

@@ -210,7 +210,7 @@ def ditching_bench(ns: int = 100) -> dict:
     from .options import ModelOptions
     hull = load_hull("Fuselage23")
     opts = ModelOptions(**F.FUSELAGE_DEFAULTS)
-    presc = F.Motion("accelerated_drop_forward", math.radians(10.0), 50.0, 0.0, 2.0, 4.0, 2.5)
+    presc = _table_6_4_drop()
     free = F.Motion("free", math.radians(10.0), 50.0, 4.0, 0.0, 0.5, 1.0, hold_pitch=True)
     out = {"case": "Fuselage23, seed Table 6.4", "Ns": ns}
     for key, mo, dt, rdt in (("prescribed", presc, 0.001, 0.001), ("free", free, 0.0005, 0.01)):
@@ -238,18 +238,23 @@ def _timed_fmpy(fmus: list[str], system: dict, stop: float, warm: float):
         return ds, time.perf_counter() - t0
 
 
+def _table_6_4_drop():
+    """The seed's Table 6.4 drop: 10 deg trim, 50 m/s forward, from rest 4 m above at 2 m/s^2, 2.5 s."""
+    import math
+    from .ditching import fuselage as F
+    return F.Motion("accelerated_drop_forward", math.radians(10.0), 50.0, 0.0, 2.0, 4.0, 2.5)
+
+
 def ditching_fmu_bench(step: float = 0.001, stop: float = 2.5) -> dict:
     """The Table 6.4 case through the FMUs in the fmpy master: PrescribedMotion -> Fuselage23
     (prescribed, Ns = 100), communication step 1 ms, the loads recorded every step.  The FMUs are
     built first (not timed)."""
-    import math
     ds, wall = _timed_fmpy(["Fuselage23", "PrescribedMotion"], {
         "step": step,
         "record": ["fuselage.F_z", "fuselage.F_x", "fuselage.M_y", "fuselage.L_wet"] +
                   [f"fuselage.segment.F[{k}]" for k in range(1, 10)],
         "components": [{"name": "drive", "fmu": "PrescribedMotion",
-                        "parameters": {"kind": "constant_acceleration", "zG0": -4.0, "zG_ddot0": 2.0,
-                                       "theta0": math.radians(10.0), "xG_dot": 50.0}},
+                        "parameters": _table_6_4_drop().prescribed.fmu_parameters()},
                        {"name": "fuselage", "fmu": "Fuselage23", "parameters": {"mode": "prescribed", "Ns": 100}}],
         "connections": [{"from": "drive", "to": "fuselage", "variables": "motion.*"}]}, stop, 10 * step)
     return {"case": "Fuselage23, seed Table 6.4, PrescribedMotion -> Fuselage23 in the fmpy master",

@@ -11,8 +11,10 @@ models/README.md, "Ditching").  The CG height above the calm water is h = -zG.
 - ``constant_drop``: ``zG = -h0 + zG_dot t`` at trim theta_deg, forward speed xG_dot.
 - ``accelerated_drop``, ``accelerated_drop_forward``: from rest, ``zG = -h0 + zG_ddot t^2/2``
   (the seed's tables give the speed at impact, zG_dot = sqrt(2 zG_ddot h0): checked to 1 %).
-- ``table``: a CSV file (``file``) with the columns time_s, xG_dot_mps, zG_m, theta_deg; the
-  velocities and accelerations of zG and theta from a cubic spline.
+- ``table``: a motion table (``file``, planing.prescribed: the columns time_s, zG_m, theta_deg and
+  xG_dot_mps, or the speed ``xG_dot``), starting at 0 s; the rates and accelerations from cubic
+  splines (``smoothing`` > 0: a smoothing spline with that lambda).  The prescribed kinds are
+  planing.prescribed's, the seed's drop cases named as its tables name them.
 - ``free``: the surge-heave-pitch motion integrated from ``xG_dot``, ``zG_dot``, ``theta_deg``,
   ``h0``, with an aerodynamic lift ``lift_fraction`` x weight x (U/U0)^2 (at the CG, updated every
   record interval; ``lift_law = "constant"``: f x weight) and a ``thrust`` (N, forward); the run ends when the forward speed falls to
@@ -33,11 +35,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
 
-from ..checks import DefinitionError, finite_number, read_csv_table, require
+from ..checks import DefinitionError, finite_number, require
 from ..constants import DEFAULT_STOP_SPEED, DITCHING_MAX_SPEED
 from ..kernel.layout import K_H, S_W, SURGE_HEAVE_PITCH
 from ..dynamics.model import Marcher, Model, SimulationInvalid, failure_reason
@@ -45,12 +48,14 @@ from ..dynamics import integrators as I
 from ..geometry import FUSELAGE, Hull
 from ..hydro import laws
 from ..options import ModelOptions
+from ..prescribed import KINDS as PRESCRIBED_KINDS, SEED_CASES, MotionTable, PrescribedMotion, \
+    read_motion_table
 from ..sea import WaveComponents
 
 N_SEGMENTS = 9
 MOTION_KINDS = ("steady", "constant_drop", "accelerated_drop", "accelerated_drop_forward", "table", "free", "rig")
 MOTION_KEYS = {"kind", "theta_deg", "xG_dot", "zG_dot", "zG_ddot", "h0", "duration", "file", "lift_fraction",
-               "thrust", "stop_speed", "hold_pitch", "rig_post_mass", "rig_friction", "lift_law"}
+               "thrust", "stop_speed", "hold_pitch", "rig_post_mass", "rig_friction", "lift_law", "smoothing"}
 FUSELAGE_DEFAULTS = FUSELAGE.options   # the fuselage kind's option defaults (planing.geometry; seed 6.18-6.19)
 # the DoFs a free motion holds at their start rates, by the name the Fuselage FMU's ``held`` takes
 HELD = {"none": (), "pitch": ("pitch",), "surge": ("surge",), "surge-pitch": ("surge", "pitch")}
@@ -68,7 +73,7 @@ class Motion:
     lift_fraction: float = 0.0
     thrust: float = 0.0
     stop_speed: float = DEFAULT_STOP_SPEED
-    table: dict | None = None   # kind table: splines
+    table: MotionTable | None = None   # kind table: its splines (planing.prescribed)
     hold_pitch: bool = False    # free: the pitch held (the aerodynamic moments that would hold it are not modelled)
     rig_post_mass: float = 0.0  # rig: the sliding post's mass (kg), falling with the model
     rig_friction: float = 0.0   # rig: the friction against the fall (N)
@@ -88,23 +93,27 @@ class Motion:
         """:attr:`held` by its name in HELD (the Fuselage FMU's ``held`` parameter)."""
         return next(k for k, v in HELD.items() if v == self.held)
 
+    @cached_property
+    def prescribed(self) -> PrescribedMotion:
+        """This motion as the one prescribed motion (planing.prescribed; the seed's drop cases by
+        their kinds, :data:`planing.prescribed.SEED_CASES`), from its fields when first asked."""
+        kind = SEED_CASES.get(self.kind, self.kind)
+        if kind not in PRESCRIBED_KINDS:
+            raise ValueError(f"a {self.kind!r} motion is integrated, not prescribed")
+        accelerated = kind == "constant_acceleration"     # (the seed's accelerated drops start from rest)
+        return PrescribedMotion(kind, -self.h0, self.theta, self.xG_dot,
+                                self.zG_dot if kind == "constant_velocity" else 0.0,
+                                self.zG_ddot if accelerated else 0.0, self.table)
+
     def at(self, t: float):
         """Prescribed (y, qdd) at t for the surge-heave-pitch state [xG, zG, theta, rates]."""
-        if self.kind == "table":
-            sp = self.table
-            xd = float(sp["xG_dot"](t))
-            return (np.array([float(sp["xG"](t)), float(sp["zG"](t)), float(sp["theta"](t)), xd,
-                              float(sp["zG"](t, 1)), float(sp["theta"](t, 1))]),
-                    np.array([float(sp["xG_dot"](t, 1)), float(sp["zG"](t, 2)), float(sp["theta"](t, 2))]))
-        if self.kind in ("accelerated_drop", "accelerated_drop_forward"):
-            zG, zd, zdd = -self.h0 + 0.5 * self.zG_ddot * t * t, self.zG_ddot * t, self.zG_ddot
-        else:
-            zG, zd, zdd = -self.h0 + self.zG_dot * t, self.zG_dot, 0.0
-        return (np.array([self.xG_dot * t, zG, self.theta, self.xG_dot, zd, 0.0]), np.array([0.0, zdd, 0.0]))
+        return self.prescribed.at(t)
 
     def initial_state(self) -> np.ndarray:
-        if self.kind == "rig":
-            return np.array([0.0, -self.h0, self.theta, self.xG_dot, 0.0, 0.0])
+        """[xG, zG, theta, xG_dot, zG_dot, theta_dot] at t = 0: a free run's from its start rates, the
+        rig's from rest in heave."""
+        if self.is_free:
+            return np.array([0.0, -self.h0, self.theta, self.xG_dot, 0.0 if self.kind == "rig" else self.zG_dot, 0.0])
         return self.at(0.0)[0]
 
 
@@ -161,23 +170,15 @@ def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
             require(k not in m, f"motion.{k}", m.get(k), "given for kind = 'free' only")
     if kind == "table":
         require(isinstance(m.get("file"), str) and m["file"], "motion.file", m.get("file"), "a CSV file name")
-        mo.table = _motion_table(Path(m["file"]) if base is None or Path(m["file"]).is_absolute() else base / m["file"])
-        mo.duration = min(duration, mo.table["t_end"]) if "duration" in m else mo.table["t_end"]
+        smoothing = num("smoothing", default=0.0, lo=0.0, lo_open=False, hi=1e6)
+        mo.table = read_motion_table(Path(m["file"]) if base is None or Path(m["file"]).is_absolute()
+                                     else base / m["file"], "motion.file", smoothing)
+        require(abs(mo.table.t_start) < 1e-12, "motion.file time_s", mo.table.t_start, "starting at 0 s")
+        mo.duration = min(duration, mo.table.t_end) if "duration" in m else mo.table.t_end
     else:
-        require("file" not in m, "motion.file", m.get("file"), "given for kind = 'table' only")
+        for k in ("file", "smoothing"):
+            require(k not in m, f"motion.{k}", m.get(k), "given for kind = 'table' only")
     return mo
-
-
-def _motion_table(path: Path) -> dict:
-    from scipy.interpolate import CubicSpline
-    cols = ("time_s", "xG_dot_mps", "zG_m", "theta_deg")
-    data = read_csv_table(path, "motion.file", cols, min_rows=4)
-    t = data["time_s"]
-    require(abs(t[0]) < 1e-12 and bool(np.all(np.diff(t) > 0)), "motion.file time_s", t[:5].tolist(),
-            "starting at 0 and strictly increasing")
-    xd = CubicSpline(t, data["xG_dot_mps"])
-    return {"t_end": float(t[-1]), "xG_dot": xd, "xG": xd.antiderivative(), "zG": CubicSpline(t, data["zG_m"]),
-            "theta": CubicSpline(t, np.radians(data["theta_deg"]))}
 
 
 def ditching_model(hull: Hull, ns: int, options: ModelOptions, motion: Motion) -> Model:

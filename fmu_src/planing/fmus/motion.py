@@ -2,11 +2,10 @@
 derivatives under the names the hull FMU takes in prescribed mode (motion.zG, motion.theta,
 motion.zG_dot, motion.theta_dot, motion.zG_ddot, motion.theta_ddot, motion.xG_dot).
 
-kind ``steady``: fixed zG0, theta0 at forward speed xG_dot (seed Table 6.1);
-``constant_velocity``: zG = zG0 + zG_dot0 t (Table 6.2); ``constant_acceleration``:
-zG = zG0 + zG_dot0 t + zG_ddot0 t^2/2 (Tables 6.3-6.4); ``table``: a CSV file with columns
-time, zG, theta [, xG_dot] (SI, radians), differentiated smoothly through a cubic spline
-(``smoothing`` = 0: interpolating; > 0: scipy's smoothing spline with that lambda), ends held.
+The motion is planing.prescribed's, the one the native ditching runs use: kind ``steady``,
+``constant_velocity``, ``constant_acceleration`` (seed Tables 6.1-6.4) or ``table`` (a motion
+table, ``table_file``: the columns time_s, zG_m, theta_deg[, xG_dot_mps], differentiated through
+cubic splines, ``smoothing`` > 0 a smoothing spline; ends held).
 """
 from __future__ import annotations
 
@@ -15,11 +14,11 @@ import math
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline, make_smoothing_spline
 
-from ..checks import DefinitionError, read_csv_table
+from ..checks import DefinitionError
 from ..constants import PITCH_LIMIT
 from ..kernel.layout import HEAVE_PITCH_LAYOUT as LAYOUT
+from ..prescribed import ACCELERATIONS, KINDS, STATE, PrescribedMotion, read_motion_table
 from .base import PlaningSlave
 
 SPEED_NOT_SET = -1.0   # xG_dot's start value: "not given", refused at initialisation
@@ -27,17 +26,8 @@ SPEED_NOT_SET = -1.0   # xG_dot's start value: "not given", refused at initialis
 # the motion.* outputs, named as the body FMUs' motion inputs: state, accelerations, forward speed
 MOTION = [(n, u) for n, u, _ in LAYOUT.columns[:3 * LAYOUT.n]] + [("xG_dot", "m/s")]
 UNIT = {"m": "m", "rad": "rad", "m/s": "m/s", "rad/s": "rad/s", "m/s^2": "m/s2", "rad/s^2": "rad/s2"}
-
-KINDS = {"steady", "constant_velocity", "constant_acceleration", "table"}
-
-
-def read_motion_table(path: Path) -> dict[str, np.ndarray]:
-    """Read a motion CSV (header: time, zG, theta[, xG_dot]); lines starting with # are comments."""
-    cols = read_csv_table(path, "table_file", ("time", "zG", "theta"), optional=("xG_dot",), min_rows=4)
-    t = cols["time"]
-    if not np.all(np.diff(t) > 0):
-        raise DefinitionError(f"table_file {str(path)!r}: time must be strictly increasing")
-    return cols
+# where each output is in the prescribed motion's (y, qdd): (0 y | 1 qdd, position)
+_FROM = {n: (1, ACCELERATIONS.index(n)) if n in ACCELERATIONS else (0, STATE.index(n)) for n, _ in MOTION}
 
 
 class PrescribedMotionSlave(PlaningSlave):
@@ -59,9 +49,10 @@ class PrescribedMotionSlave(PlaningSlave):
         self.table_file = ""
         self.smoothing = 0.0
         self.time = 0.0
-        self.splines = None
+        self.prescribed = None
+        self._at = None          # the time the outputs were computed for
         P = self.param
-        P("string", "kind", "kind", choices=KINDS, description="steady | constant_velocity | constant_acceleration | table")
+        P("string", "kind", "kind", choices=set(KINDS), description="steady | constant_velocity | constant_acceleration | table")
         # the ranges of a ditching's [motion] (planing.ditching.fuselage): up to 1000 m, 50 m/s, 50 m/s^2
         P("real", "zG0", "zG0", unit="m", lo=-1000.0, hi=100.0, description="initial CG position, z down")
         P("real", "theta0", "theta0", unit="rad", lo=-PITCH_LIMIT, hi=PITCH_LIMIT, description="trim")
@@ -70,33 +61,27 @@ class PrescribedMotionSlave(PlaningSlave):
         P("real", "xG_dot", "xG_dot", unit="m/s", lo=SPEED_NOT_SET, hi=200.0, description="forward speed, required (>= 0 m/s; 0 for a vertical "
           "drop): the start value -1 refuses initialisation, so that a wiring that forgets it does not run the "
           "body at rest (kind = table with an xG_dot column: not needed)")
-        P("string", "table_file", "table_file", description="CSV: time, zG, theta[, xG_dot] (kind = table)")
+        P("string", "table_file", "table_file", description="CSV: time_s, zG_m, theta_deg[, xG_dot_mps] (kind = table)")
         P("real", "smoothing", "smoothing", lo=0.0, description="spline smoothing lambda; 0 = interpolate")
         self.values = np.zeros(len(MOTION))
         for j, (name, unit) in enumerate(MOTION):
             self.declare("real", f"motion.{name}", "output", unit=UNIT.get(unit, unit), description=f"prescribed {name}",
                          getter=lambda j=j: float(self._motion()[j]))
-        self.at = {name: j for j, (name, _) in enumerate(MOTION)}
 
     def exit_initialization_mode(self):
         self.initialise(self._load_table)
 
     def _load_table(self):
-        if self.kind != "table":
-            self._check_speed()
-            return
-        p = Path(self.table_file)
-        if not p.is_absolute() and not p.exists() and self.resources:
-            p = Path(self.resources) / p
-        cols = read_motion_table(p)
-        t = cols["time"]
-        fit = (lambda y: CubicSpline(t, y)) if self.smoothing == 0 else (
-            lambda y: make_smoothing_spline(t, y, lam=self.smoothing))
-        self.splines = {k: fit(cols[k]) for k in ("zG", "theta")}
-        self.t_range = (t[0], t[-1])
-        self.speed_col = cols.get("xG_dot")
-        self.t_table = t
-        if self.speed_col is None:
+        table = None
+        if self.kind == "table":
+            p = Path(self.table_file)
+            if not p.is_absolute() and not p.exists() and self.resources:
+                p = Path(self.resources) / p
+            table = read_motion_table(p, "table_file", self.smoothing)
+        self._at = None
+        self.prescribed = PrescribedMotion(self.kind, self.zG0, self.theta0, self.xG_dot, self.zG_dot0, self.zG_ddot0,
+                                           table)
+        if not self.prescribed.speed_given_by_table:
             self._check_speed()
 
     def _check_speed(self):
@@ -107,28 +92,20 @@ class PrescribedMotionSlave(PlaningSlave):
             raise DefinitionError(f"xG_dot = {self.xG_dot!r}: must be a finite speed >= 0 m/s")
 
     def _motion(self):
-        t = self.time
         v = self.values
-        at = self.at
-        if self.kind == "table" and self.splines is not None:
-            tc = min(max(t, self.t_range[0]), self.t_range[1])
-            inside = self.t_range[0] <= t <= self.t_range[1]
-            for k in ("zG", "theta"):
-                s = self.splines[k]
-                v[at[k]] = s(tc)
-                v[at[k + "_dot"]] = s.derivative(1)(tc) if inside else 0.0
-                v[at[k + "_ddot"]] = s.derivative(2)(tc) if inside else 0.0
-            v[at["xG_dot"]] = np.interp(tc, self.t_table, self.speed_col) if self.speed_col is not None else self.xG_dot
+        pm = self.prescribed
+        if pm is None:      # before initialisation: the motion of the parameters as they are (a table's: held)
+            if self.kind not in KINDS:
+                return v
+            pm = PrescribedMotion("steady" if self.kind == "table" else self.kind, self.zG0, self.theta0, self.xG_dot,
+                                  self.zG_dot0, self.zG_ddot0)
+        elif self._at == self.time:       # (the outputs are read one by one: once per time)
             return v
-        a = self.zG_ddot0 if self.kind == "constant_acceleration" else 0.0
-        w = self.zG_dot0 if self.kind in ("constant_velocity", "constant_acceleration") else 0.0
-        v[at["zG"]] = self.zG0 + w * t + 0.5 * a * t * t
-        v[at["theta"]] = self.theta0
-        v[at["zG_dot"]] = w + a * t
-        v[at["theta_dot"]] = 0.0
-        v[at["zG_ddot"]] = a
-        v[at["theta_ddot"]] = 0.0
-        v[at["xG_dot"]] = self.xG_dot
+        motion = pm.at(self.time)
+        self._at = self.time if pm is self.prescribed else None
+        for j, (name, _) in enumerate(MOTION):
+            which, k = _FROM[name]
+            v[j] = motion[which][k]
         return v
 
     def do_step(self, current_time, step_size):
