@@ -80,6 +80,9 @@ BAD_SCENARIOS = [
     ({"sea": {"kind": "calm"}}, "sea.kind = 'calm'"),
     ({"sea": {"kind": "regular", "heading_deg": 180.0}}, "sea.heading_deg = 180.0"),
     ({"sea": {"kind": "regular", "seed": -1}}, "sea.seed = -1"),
+    # a key the sea's kind does not read (planing.sea.SEA_KEYS: kinds) would be ignored: refused
+    ({"sea": {"kind": "regular", "seed": 3}}, "sea.seed = 3: must be absent from a [sea] of kind = 'regular'"),
+    ({"sea": {"kind": "regular", "gamma": 2.0}}, "sea.gamma = 2.0: must be absent from a [sea] of kind = 'regular'"),
     ({"rao": {"periods": 0}}, "rao.periods = 0"),
     ({"rao": {"periods": -1}}, "rao.periods = -1"),
     ({"rao": {"wavelengths_over_length": []}}, "rao.wavelengths_over_length = []"),
@@ -129,6 +132,9 @@ BAD_IRREGULAR_SEAS = [
     ({"components": 2.5}, "sea.components = 2.5: must be an integer in [1, 4096]"),
     ({"spectrum": "nope"}, "sea.spectrum = 'nope'"),
     ({"spreading_s": -1.0}, "sea.spreading_s = -1.0"),
+    ({"spreading_s": 1001.0}, "sea.spreading_s = 1001.0: must be <= 1000.0"),
+    ({"seed": 2 ** 32}, "sea.seed = 4294967296: must be an integer in [0, 2^32)"),
+    ({"wavelength": 3.0}, "sea.wavelength = 3.0: must be absent from a [sea] of kind = 'spectrum'"),
 ]
 
 

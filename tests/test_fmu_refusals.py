@@ -286,7 +286,11 @@ BAD_PARAMETERS = [("RigidAircraft", "mass", 1e-300), ("RigidAircraft", "mass", 1
                   ("RigidAircraft", "xG_dot0", 1e300), ("RigidAircraft", "zG_dot0", -1e300),
                   ("RegularWave", "probe_x", 1e300), ("IrregularSea", "peak_period", 1e-300),
                   ("PrescribedMotion", "zG_ddot0", 1e300), ("PrescribedMotion", "zG_dot0", 1e300),
-                  ("PrescribedMotion", "zG0", -1e300), ("PrescribedMotion", "xG_dot", 1e300)]
+                  ("PrescribedMotion", "zG0", -1e300), ("PrescribedMotion", "xG_dot", 1e300),
+                  # the wave FMUs' ranges are their [sea] keys' (planing.sea.SEA_KEYS), in SI
+                  ("RegularWave", "heading", 3.2), ("RegularWave", "phase", -7.0), ("RegularWave", "height", 101.0),
+                  ("IrregularSea", "heading", -3.2), ("IrregularSea", "significant_height", 0.0),
+                  ("IrregularSea", "spreading_s", 1e4), ("IrregularSea", "gamma", 0.5)]
 
 
 @pytest.mark.parametrize("name, param, value", BAD_PARAMETERS, ids=[f"{n}.{p}={v:g}" for n, p, v in BAD_PARAMETERS])

@@ -37,6 +37,22 @@ def test_the_readme_has_its_examples():
                 assert (ROOT / w).is_file(), (c, w)
 
 
+def test_the_readme_scenario_reference_is_the_sea_table():
+    """The README's [sea] row is planing.sea.SEA_KEYS (the table the reader, the wave FMUs and the
+    checks share): every key named, every default it prints is the declared one, and every name in
+    it is a key or a value the table allows."""
+    from planing.sea import SEA_KEYS
+    text = (ROOT / "README.md").read_text()
+    row = next(line for line in text.splitlines() if line.startswith("| `[sea]` |"))
+    names = set(re.findall(r"`([a-z_0-9]+)`", row))
+    for key, k in SEA_KEYS.items():
+        assert key in names, key
+        for shown in re.findall(rf"`{key}` \(([0-9.]+)\)", row):
+            assert float(shown) == k.default, (key, shown, k.default)
+    values = {c for k in SEA_KEYS.values() for c in k.choices}
+    assert names - {"[sea]"} <= set(SEA_KEYS) | values, names - set(SEA_KEYS) - values
+
+
 @pytest.fixture(scope="module")
 def checkout(tmp_path_factory):
     """A copy of the checkout's user-facing folders (the package is the installed one)."""

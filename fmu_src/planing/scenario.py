@@ -32,14 +32,12 @@ from .constants import DEFAULT_STOP_SPEED, speed_from_v_over_sqrtL
 from .dynamics.model import Model
 from .geometry import Hull, load_hull, path_exists
 from .options import NUMERICS, OPTIONS, ModelOptions, options_from_table, refuse_unread
-from .sea import WaveComponents, sea_from_dict
+from .sea import SEA_KEYS, WaveComponents, sea_from_dict
 
 ALLOWED = {
     "scenario": {"kind", "hull", "title", "description"},
     "model": {o.scenario_key for o in OPTIONS.values()} | {"record_dt", "speed", "v_over_sqrtL"},
-    "sea": {"kind", "height", "height_over_beam", "wavelength", "wavelength_over_length", "phase_deg", "heading_deg",
-            "significant_height", "h13_over_beam", "spectrum", "peak_period", "components", "seed", "gamma",
-            "perturbation", "spreading_s"},
+    "sea": set(SEA_KEYS),          # planing.sea.SEA_KEYS: types, defaults, ranges, the FMUs' names
     "rao": {"wavelengths_over_length", "height_over_beam", "height", "periods", "settle_periods", "headings_deg"},
     "calm": {"v_over_sqrtL", "speeds", "porpoising", "porpoising_duration"},
     "run": {"duration", "settle", "seeds"},
@@ -277,12 +275,9 @@ def _check_study_tables(d: dict, kind: str):
         require(sea_kind != "calm", "sea.kind", sea_kind, "a regular or irregular sea for a verification study")
     if "verify" in d:
         _check_verify_table(d["verify"])
-    if "seed" in d.get("sea", {}):
-        v = d["sea"]["seed"]
-        require(isinstance(v, int) and not isinstance(v, bool) and 0 <= v < 2 ** 32, "sea.seed", v,
-                "an integer in [0, 2^32)")
-    if "components" in d.get("sea", {}):
-        _integer(d["sea"], "components", "sea", 1, 4096)
+    for key in ("seed", "components"):      # (the rest of [sea] is checked as the sea is built)
+        if key in d.get("sea", {}):
+            SEA_KEYS[key].check(d["sea"])
 
 
 def _check_verify_table(v: dict):

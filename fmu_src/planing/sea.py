@@ -248,7 +248,11 @@ def sea_from_dict(d: dict, *, speed: float, length: float, beam: float, g: float
     kind = d.get("kind", "calm")
     require(kind in SEA_KINDS, "sea.kind", kind, f"one of {sorted(SEA_KINDS)}")
     _check_sea_numbers(d)
-    return SEA_KINDS[kind](d, math.radians(float(d.get("heading_deg", 0.0))), length, beam, g)
+    for key in d:            # a key its kind does not read would be silently ignored: refused by name
+        require(key not in SEA_KEYS or kind in SEA_KEYS[key].kinds, f"sea.{key}", d[key],
+                f"absent from a [sea] of kind = {kind!r} (it reads "
+                f"{sorted(k for k, v in SEA_KEYS.items() if kind in v.kinds)})")
+    return SEA_KINDS[kind](d, math.radians(float(SEA_KEYS["heading_deg"].get(d))), length, beam, g)
 
 
 MAX_STEEPNESS = 0.142   # the limiting steepness of a deep-water wave (Michell 1893)
@@ -270,23 +274,101 @@ def checked_height(d: dict, table: str, key_m: str, key_b: str, default_b: float
 
 # s: a spectrum's peak period, from a towing tank's shortest waves (0.1 s: 1.6 cm) to swell
 PEAK_PERIOD = (0.1, 100.0)
-# [sea] numbers: key -> (lo, hi, lo_open, hi_open)
-_SEA_NUMBERS = {
-    "height": (0.0, 100.0, True, False), "height_over_beam": (0.0, 100.0, True, False),
-    "wavelength": (0.0, 1e5, True, False), "wavelength_over_length": (0.0, 1e4, True, False),
-    "significant_height": (0.0, 100.0, True, False), "h13_over_beam": (0.0, 100.0, True, False),
-    "peak_period": (*PEAK_PERIOD, False, False), "phase_deg": (-360.0, 360.0, False, False),
-    "heading_deg": (-180.0, 180.0, False, False),
+SEED_RANGE = (0, 2 ** 32 - 1)       # numpy's default_rng takes any such integer
+
+
+@dataclass(frozen=True)
+class SeaKey:
+    """One key of a scenario's ``[sea]`` table, declared once: its type, default, range (in its
+    own unit), the sea kinds that read it, and the wave FMUs' parameter that is the same thing (a
+    key in degrees is its FMU parameter in radians).  The scenario reader, the RegularWave and
+    IrregularSea FMUs and the README's scenario reference (a test) take their keys from
+    :data:`SEA_KEYS`."""
+    key: str
+    type: str                     # "real" | "integer" | "string"
+    default: object               # None: none (required, or the other key of a pair)
+    unit: str = "-"
+    lo: float | None = None
+    hi: float | None = None
+    lo_open: bool = False
+    hi_open: bool = False
+    kinds: tuple = ()             # the [sea] kinds that read it
+    description: str = ""
+    fmu: str = ""                 # the wave FMUs' parameter ('' : none)
+    choices: tuple = ()
+
+    def check(self, d: dict, where: str = "sea"):
+        """The value d[key] of this type inside this range, refused naming where.key."""
+        v = d[self.key]
+        if self.type == "string":
+            require(v in self.choices, f"{where}.{self.key}", v, f"one of {sorted(self.choices)}")
+        elif self.type == "integer":
+            require(isinstance(v, int) and not isinstance(v, bool) and self.lo <= v <= self.hi, f"{where}.{self.key}",
+                    v, f"an integer in [{self.lo}, {self.hi if self.key != 'seed' else '2^32'}" +
+                    (")" if self.key == "seed" else "]"))
+        else:
+            finite_number(d, self.key, where, lo=self.lo, hi=self.hi, lo_open=self.lo_open, hi_open=self.hi_open)
+
+    def get(self, d: dict):
+        """d's value, or this key's default."""
+        return d.get(self.key, self.default)
+
+    def fmu_range(self) -> dict:
+        """lo, hi, lo_open, hi_open of the FMU's parameter (radians for a key in degrees)."""
+        f = math.radians if self.unit == "deg" else (lambda x: x)
+        return {"lo": None if self.lo is None else f(self.lo), "hi": None if self.hi is None else f(self.hi),
+                "lo_open": self.lo_open, "hi_open": self.hi_open}
+
+    @property
+    def fmu_unit(self) -> str:
+        return {"deg": "rad", "-": None}.get(self.unit, self.unit)
+
+
+_REG, _IRR = ("regular",), ("zarnick10", "spectrum")
+SEA_KEYS = {k.key: k for k in (
+    SeaKey("kind", "string", "calm", kinds=("calm", "regular", "zarnick10", "spectrum"),
+           description="calm | regular | zarnick10 (Zarnick's ten components) | spectrum",
+           choices=("calm", "regular", "zarnick10", "spectrum")),
+    SeaKey("height", "real", None, "m", 0.0, 100.0, kinds=_REG, description="wave height H (crest to trough)",
+           fmu="height"),
+    SeaKey("height_over_beam", "real", 0.111, "-", 0.0, 100.0, True, kinds=_REG, description="H / beam"),
+    SeaKey("wavelength", "real", None, "m", 0.0, 1e5, True, kinds=_REG, description="wave length", fmu="wavelength"),
+    SeaKey("wavelength_over_length", "real", 3.0, "-", 0.0, 1e4, True, kinds=_REG, description="wave length / hull length"),
+    SeaKey("phase_deg", "real", 0.0, "deg", -360.0, 360.0, kinds=_REG, description="phase", fmu="phase"),
+    SeaKey("heading_deg", "real", 0.0, "deg", -180.0, 180.0, kinds=_REG + _IRR,
+           description="heading, 0 = head seas, 90 = from starboard", fmu="heading"),
+    SeaKey("significant_height", "real", None, "m", 0.0, 100.0, True, kinds=_IRR,
+           description="significant wave height H1/3", fmu="significant_height"),
+    SeaKey("h13_over_beam", "real", 0.444, "-", 0.0, 100.0, True, kinds=_IRR, description="H1/3 / beam"),
+    SeaKey("spectrum", "string", "pierson_moskowitz", kinds=("spectrum",),
+           description="pierson_moskowitz | bretschneider | ittc | jonswap", fmu="spectrum", choices=tuple(SPECTRA)),
+    SeaKey("peak_period", "real", None, "s", *PEAK_PERIOD, kinds=("spectrum",),
+           description="peak period (not used by the PM spectra, which follow from H1/3)", fmu="peak_period"),
+    SeaKey("components", "integer", 50, "-", 1, 4096, kinds=("spectrum",), description="number of components",
+           fmu="components"),
+    SeaKey("seed", "integer", 0, "-", *SEED_RANGE, kinds=_IRR, description="random-phase seed", fmu="seed"),
     # JONSWAP peak enhancement: 1 (Pierson-Moskowitz) to 7 in the literature (DNV-RP-C205 3.5.5); 10 allowed
-    "gamma": (1.0, 10.0, False, False), "perturbation": (0.0, 1.0, False, True),
-}
+    SeaKey("gamma", "real", 3.3, "-", 1.0, 10.0, kinds=("spectrum",), description="JONSWAP peak enhancement",
+           fmu="gamma"),
+    SeaKey("perturbation", "real", 0.0, "-", 0.0, 1.0, False, True, kinds=("spectrum",),
+           description="frequency perturbation, fraction of a bin", fmu="perturbation"),
+    SeaKey("spreading_s", "real", 0.0, "-", 0.0, 1000.0, kinds=_IRR,
+           description="cos-2s directional spreading exponent s (0: long-crested); seeded directions",
+           fmu="spreading_s"),
+)}
+SEA_BY_FMU_NAME = {k.fmu: k for k in SEA_KEYS.values() if k.fmu}
 
 
 def _check_sea_numbers(d: dict):
-    """Every number of [sea] a number in its range, named (before anything is built from it)."""
-    for key, (lo, hi, lo_open, hi_open) in _SEA_NUMBERS.items():
-        if key in d:
-            finite_number(d, key, "sea", lo=lo, hi=hi, lo_open=lo_open, hi_open=hi_open)
+    """Every key of [sea] of its type and in its range, named (before anything is built from it)."""
+    for key, k in SEA_KEYS.items():
+        if key in d and key != "kind":
+            k.check(d)
+
+
+def _spreading(d):
+    s = float(SEA_KEYS["spreading_s"].get(d))
+    return s if s > 0 else None
 
 
 def _calm_sea(d, head, length, beam, g):
@@ -294,27 +376,28 @@ def _calm_sea(d, head, length, beam, g):
 
 
 def _regular_sea(d, head, length, beam, g):
-    H = checked_height(d, "sea", "height", "height_over_beam", 0.111, beam)
-    lam = float(d["wavelength"]) if "wavelength" in d else float(d.get("wavelength_over_length", 3.0)) * length
+    H = checked_height(d, "sea", "height", "height_over_beam", SEA_KEYS["height_over_beam"].default, beam)
+    lam = float(d["wavelength"]) if "wavelength" in d else float(SEA_KEYS["wavelength_over_length"].get(d)) * length
     key = "height" if "height" in d else "height_over_beam"
-    return regular_wave(H, wavelength=lam, phase=math.radians(float(d.get("phase_deg", 0.0))), heading=head, g=g,
-                        height_field=(f"sea.{key}", d.get(key, 0.111)))
+    return regular_wave(H, wavelength=lam, phase=math.radians(float(SEA_KEYS["phase_deg"].get(d))), heading=head, g=g,
+                        height_field=(f"sea.{key}", SEA_KEYS[key].get(d)))
 
 
 def _significant_height(d, beam):
-    return checked_height(d, "sea", "significant_height", "h13_over_beam", 0.444, beam)
+    return checked_height(d, "sea", "significant_height", "h13_over_beam", SEA_KEYS["h13_over_beam"].default, beam)
 
 
 def _zarnick_sea(d, head, length, beam, g):
-    return zarnick_ten_component(_significant_height(d, beam), seed=int(d.get("seed", 0)), heading=head, g=g,
-                                 spreading_s=d.get("spreading_s"))
+    return zarnick_ten_component(_significant_height(d, beam), seed=int(SEA_KEYS["seed"].get(d)), heading=head, g=g,
+                                 spreading_s=_spreading(d))
 
 
 def _spectrum_sea(d, head, length, beam, g):
-    return spectrum_components(d.get("spectrum", "pierson_moskowitz"), _significant_height(d, beam),
-                               tp=d.get("peak_period"), n=int(d.get("components", 50)), seed=int(d.get("seed", 0)),
-                               gamma=float(d.get("gamma", 3.3)), perturb=float(d.get("perturbation", 0.0)),
-                               heading=head, g=g, spreading_s=d.get("spreading_s"))
+    K = SEA_KEYS
+    return spectrum_components(K["spectrum"].get(d), _significant_height(d, beam), tp=K["peak_period"].get(d),
+                               n=int(K["components"].get(d)), seed=int(K["seed"].get(d)),
+                               gamma=float(K["gamma"].get(d)), perturb=float(K["perturbation"].get(d)),
+                               heading=head, g=g, spreading_s=_spreading(d))
 
 
 # [sea] kind -> builder (table, heading, hull length, beam, g) -> WaveComponents

@@ -12,7 +12,7 @@ import numpy as np
 from ..checks import DefinitionError
 from ..constants import G_STANDARD
 from ..hydro.kinematics import ramp
-from ..sea import PEAK_PERIOD, SPECTRA, WaveComponents, regular_wave, spectrum_components, zarnick_ten_component
+from ..sea import SEA_BY_FMU_NAME, WaveComponents, regular_wave, spectrum_components, zarnick_ten_component
 from .base import NMAX_WAVES, WAVE_FIELDS, PlaningSlave
 
 
@@ -42,6 +42,17 @@ class WaveSlave(PlaningSlave):
         self.declare_wave_components("output", "table", lambda desc: f"component {desc}")
         self.declare("real", "eta_probe", "output", unit="m", getter=self._eta,
                      description="wave elevation at the probe, up +")
+
+    def sea_param(self, name: str, *, hi=None, choices=()):
+        """The parameter ``name`` as planing.sea.SEA_KEYS declares the [sea] key it is (its type,
+        range in SI units, unit, description); ``hi`` lowers the top of the range to what the FMU can
+        carry, ``choices`` adds to the key's."""
+        k = SEA_BY_FMU_NAME[name]
+        bounds = k.fmu_range()
+        if hi is not None:
+            bounds["hi"] = min(bounds["hi"], hi)
+        self.param(k.type, name, name, unit=k.fmu_unit, choices=(set(k.choices) | set(choices)) or None,
+                   description=k.description, **bounds)
 
     def make_waves(self) -> WaveComponents:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -80,10 +91,8 @@ class RegularWaveSlave(WaveSlave):
         self.wavelength = 3.429
         self.phase = 0.0
         self.heading = 0.0
-        self.param("real", "height", "height", unit="m", lo=0.0, description="wave height H (crest to trough)")
-        self.param("real", "wavelength", "wavelength", unit="m", lo=0.0, lo_open=True, description="wave length")
-        self.param("real", "phase", "phase", unit="rad", description="phase")
-        self.param("real", "heading", "heading", unit="rad", description="heading, 0 = head seas")
+        for name in ("height", "wavelength", "phase", "heading"):
+            self.sea_param(name)
         self.declare_outputs()
 
     def make_waves(self):
@@ -101,25 +110,14 @@ class IrregularSeaSlave(WaveSlave):
         self.significant_height = 0.1
         self.peak_period = 1.5
         self.components = 10
-        self.seed = 0
-        self.gamma = 3.3
-        self.perturbation = 0.0
+        for name in ("seed", "gamma", "perturbation", "spreading_s"):    # the [sea] defaults
+            setattr(self, name, SEA_BY_FMU_NAME[name].default)
         self.heading = 0.0
-        self.spreading_s = 0.0
-        self.param("string", "spectrum", "spectrum", choices=set(SPECTRA) | {"zarnick10"},
-                   description="zarnick10 | pierson_moskowitz | bretschneider | ittc | jonswap")
-        self.param("real", "significant_height", "significant_height", unit="m", lo=0.0, lo_open=True,
-                   description="significant wave height H1/3")
-        self.param("real", "peak_period", "peak_period", unit="s", lo=PEAK_PERIOD[0], hi=PEAK_PERIOD[1],
-                   description="peak period (not used by the PM spectra, which follow from H1/3)")
-        self.param("integer", "components", "components", lo=1, hi=NMAX_WAVES, description="number of components")
-        self.param("integer", "seed", "seed", lo=0, description="random-phase seed")
-        self.param("real", "gamma", "gamma", lo=1.0, hi=10.0, description="JONSWAP peak enhancement")
-        self.param("real", "perturbation", "perturbation", lo=0.0, hi=1.0, hi_open=True,
-                   description="frequency perturbation, fraction of a bin")
-        self.param("real", "heading", "heading", unit="rad", description="heading, 0 = head seas")
-        self.param("real", "spreading_s", "spreading_s", lo=0.0, hi=1000.0,
-                   description="cos-2s directional spreading exponent s (0: long-crested); seeded directions")
+        self.sea_param("spectrum", choices=("zarnick10",))      # (a scenario's [sea] kind = "zarnick10")
+        for name in ("significant_height", "peak_period", "gamma", "perturbation", "heading", "spreading_s"):
+            self.sea_param(name)
+        self.sea_param("components", hi=NMAX_WAVES)
+        self.sea_param("seed", hi=2 ** 31 - 1)           # (an FMI 2.0 Integer is 32-bit)
         self.declare_outputs()
 
     def make_waves(self):
