@@ -46,6 +46,21 @@ def test_a_body_fmu_exposes_the_options_of_its_owners_only(fmus, name, law_optio
     assert exposed == every_body | law_options
 
 
+@pytest.mark.parametrize("name, dofs", [("FridsmaB", ("heave", "roll", "pitch")),
+                                         ("Fuselage23", ("surge", "heave", "pitch"))])
+def test_a_body_fmus_external_loads_are_its_dofs_declarations(fmus, name, dofs):
+    """Each DoF declares its external load (planing.kernel.layout.DOFS): a hull FMU (heave, pitch,
+    roll when asked) takes F_ext, M_ext, M_roll_ext and no Fx_ext; a fuselage (surge, heave, pitch)
+    F_ext, M_ext, Fx_ext and no roll moment; each with its DoF's unit and description."""
+    from planing.kernel.layout import DOFS, EXTERNAL_LOADS
+    inputs = {x.name: x for x in read_model_description(str(fmus[name])).modelVariables if x.causality == "input"}
+    loads = [n for n in inputs if n in EXTERNAL_LOADS]
+    assert loads == [n for n in EXTERNAL_LOADS if any(DOFS[d].load == n for d in dofs)]
+    for d in dofs:
+        v = inputs[DOFS[d].load]
+        assert v.unit == DOFS[d].load_unit and v.description == DOFS[d].load_description
+
+
 @pytest.mark.parametrize("name", ALL)
 def test_fmpy_validate_reports_no_problem(fmus, name):
     assert validate_fmu(str(fmus[name])) == []

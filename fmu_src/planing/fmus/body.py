@@ -26,7 +26,7 @@ import numpy as np
 from pythonfmu.enums import Fmi2Status
 
 from ..checks import DefinitionError
-from ..kernel.layout import DOF_SETS, HEAVE_ROLL_PITCH_LAYOUT, StateLayout
+from ..kernel.layout import DOF_SETS, DOFS, EXTERNAL_LOADS, HEAVE_ROLL_PITCH_LAYOUT, StateLayout
 from ..dynamics.model import Marcher, Model
 from ..geometry import body_kind
 from ..options import MODEL_OPTIONS, NUMERICS, OPTIONS
@@ -67,10 +67,8 @@ class BodySlave(PlaningSlave):
         # inputs
         self.wave = np.zeros((len(WAVE_FIELDS), NMAX_WAVES))
         self.wave_n = 0
-        self.F_ext = 0.0
-        self.M_ext = 0.0
-        self.M_roll_ext = 0.0
-        self.Fx_ext = 0.0
+        for name in EXTERNAL_LOADS:          # each DoF's external load (planing.kernel.layout.DOFS)
+            setattr(self, name, 0.0)
         lay = self.layout
         self.motion_names = lay.state_names + lay.acceleration_names + ([] if lay.has_surge else ["xG_dot"])
         self.motion = np.zeros(len(self.motion_names))
@@ -144,18 +142,10 @@ class BodySlave(PlaningSlave):
         self.declare("integer", "wave.n", "input", getter=lambda: self.wave_n, setter=self._set_wave_n,
                      lo=0, hi=NMAX_WAVES, description="number of active wave components")
         self.declare_wave_components("input", "wave", lambda desc: f"wave component {desc}", self._set_wave)
-        self.declare("real", "F_ext", "input", unit="N", getter=lambda: self.F_ext,
-                     setter=lambda v: self._set_input("F_ext", v), description="external vertical force, + down")
-        self.declare("real", "M_ext", "input", unit="N.m", getter=lambda: self.M_ext,
-                     setter=lambda v: self._set_input("M_ext", v), description="external pitch moment, bow-up +")
-        if "roll" in self.layout.dofs:
-            self.declare("real", "M_roll_ext", "input", unit="N.m", getter=lambda: self.M_roll_ext,
-                         setter=lambda v: self._set_input("M_roll_ext", v),
-                         description="external roll moment, starboard down + (roll integrated only)")
-        if self.layout.has_surge:
-            self.declare("real", "Fx_ext", "input", unit="N", getter=lambda: self.Fx_ext,
-                         setter=lambda v: self._set_input("Fx_ext", v),
-                         description="external horizontal force, earth x forward + (thrust minus aerodynamic drag)")
+        by_load = {d.load: d for d in DOFS.values()}
+        for dof in (by_load[n] for n in EXTERNAL_LOADS if n in self.layout.load_names):   # each DoF's, as declared
+            self.declare("real", dof.load, "input", unit=dof.load_unit, getter=lambda n=dof.load: getattr(self, n),
+                         setter=lambda v, n=dof.load: self._set_input(n, v), description=dof.load_description)
         units = {n: SI_UNITS[u] for n, u, _ in self.layout.columns}
         units["xG_dot"] = "m/s"
         for j, name in enumerate(self.motion_names):
@@ -297,7 +287,7 @@ class BodySlave(PlaningSlave):
         if self._waves_dirty:
             m.set_waves(self._waves())
             self._waves_dirty = False
-        m.set_external_load(self.F_ext, self.M_ext, self.M_roll_ext, self.Fx_ext)
+        m.set_external_loads({n: getattr(self, n) for n in EXTERNAL_LOADS})
         if self.mode == "prescribed" and not m.layout.has_surge:
             m.set_forward_motion(float(self.motion[self.i_speed]), self.xG, self.time)
         self._inputs_dirty = False
@@ -414,8 +404,7 @@ class BodySlave(PlaningSlave):
     # --- state: deep copies, serialisable (rollback-capable masters) ------------------------------------------
     def _get_fmu_state(self):
         s = {"time": self.time, "xG": self.xG, "wave": self.wave.copy(), "wave_n": self.wave_n,
-             "motion": self.motion.copy(), "F_ext": self.F_ext, "M_ext": self.M_ext, "M_roll_ext": self.M_roll_ext,
-             "Fx_ext": self.Fx_ext}
+             "motion": self.motion.copy(), **{n: getattr(self, n) for n in EXTERNAL_LOADS}}
         if self.marcher is not None:
             s["marcher"] = self.marcher.get_state()
         return s
@@ -443,8 +432,7 @@ class BodySlave(PlaningSlave):
             require(a.shape == shape, f"{key} shape", a.shape, f"{shape} (this FMU's)")
             require(bool(np.all(np.isfinite(a))), key, "non-finite values", "finite numbers")
             return a
-        out = {"time": num("time"), "xG": num("xG"), "F_ext": num("F_ext"), "M_ext": num("M_ext"),
-               "M_roll_ext": num("M_roll_ext", 0.0), "Fx_ext": num("Fx_ext", 0.0)}
+        out = {"time": num("time"), "xG": num("xG"), **{n: num(n, 0.0) for n in EXTERNAL_LOADS}}
         wave_n = state.get("wave_n")
         require(isinstance(wave_n, int) and not isinstance(wave_n, bool) and 0 <= wave_n <= NMAX_WAVES, "wave_n",
                 wave_n, f"an integer in [0, {NMAX_WAVES}]")
@@ -472,5 +460,6 @@ class BodySlave(PlaningSlave):
                      f"its state): {e}", Fmi2Status.error)
             return
         self.time, self.xG, self.wave, self.wave_n, self.motion = s["time"], s["xG"], s["wave"], s["wave_n"], s["motion"]
-        self.F_ext, self.M_ext, self.M_roll_ext, self.Fx_ext = s["F_ext"], s["M_ext"], s["M_roll_ext"], s["Fx_ext"]
+        for n in EXTERNAL_LOADS:
+            setattr(self, n, s[n])
         self._waves_dirty = self._dirty = self._inputs_dirty = self._sections_dirty = True

@@ -128,7 +128,7 @@ class FuselageSlave(BodySlave):
             m = self.model
             if self.mode == "free":
                 y = self.marcher.y
-                qdd = self.row[1 + 2 * m.layout.n: 1 + 3 * m.layout.n].copy()
+                qdd = self.row[m.layout.acceleration_columns].copy()
             else:
                 y, qdd = self._prescribed_motion()
             vals = F._derived_row(m, self.time, y, qdd, self._edges)

@@ -17,19 +17,32 @@ work ``wk``, scalar outputs ``o``) are addressed by the named rows below.
 from __future__ import annotations
 
 from collections import namedtuple
+from dataclasses import dataclass
 
 from ..checks import require
 
 # --- degrees of freedom ----------------------------------------------------------------------
-# name -> (coordinate, unit, rate unit, acceleration unit, description); order = state order
 # (roll: the right-hand rule about x' forward, so phi > 0 puts the STARBOARD side down; the seed's
 # chapter 5 states the opposite sign, port down.  Its port/starboard formulas are mirrored here.)
-DOF_COORDINATES = {
-    "surge": ("xG", "m", "m/s", "m/s^2", "CG horizontal position, earth x forward"),
-    "heave": ("zG", "m", "m/s", "m/s^2", "CG vertical position, z down (earth)"),
-    "roll": ("phi", "rad", "rad/s", "rad/s^2", "roll (heel), starboard down +"),
-    "pitch": ("theta", "rad", "rad/s", "rad/s^2", "pitch (trim), bow-up +"),
-}
+@dataclass(frozen=True)
+class Dof:
+    """A degree of freedom declares what it owns: its coordinate (the state's name, units and
+    meaning) and its external load (the input every body FMU with this DoF has, its unit, its
+    sign, and the kernel parameter row it fills).  Its row of the Jacobian dr/dq is compiled code,
+    written per DoF in hydro/kinematics.py (``station_kinematics``, ``constant_jacobian_rows``) and
+    assembled on three rows (dynamics/assembly.py): the hot path's fixed shape."""
+    name: str
+    coordinate: str
+    unit: str
+    rate_unit: str
+    acceleration_unit: str
+    description: str
+    load: str                  # the external load's input name
+    load_unit: str
+    load_description: str
+    load_slot: int             # its row of the kernel parameters p (P_*_EXT below)
+
+
 DOF_ORDER = ("surge", "heave", "roll", "pitch")     # the canonical order of the DoFs that exist
 HEAVE_PITCH = ("heave", "pitch")
 HEAVE_ROLL_PITCH = ("heave", "roll", "pitch")
@@ -67,12 +80,12 @@ Dofs = kernel_tuple("Dofs", ["n", "heave", "pitch", "roll", "surge"], __name__)
 
 
 class StateLayout:
-    """State and record layout of a body with the given DoFs (names from DOF_COORDINATES)."""
+    """State and record layout of a body with the given DoFs (names of DOFS)."""
 
     def __init__(self, dofs=HEAVE_PITCH):
         dofs = tuple(dofs)
         for d in dofs:
-            require(d in DOF_COORDINATES, "model.dofs", d, f"one of {list(DOF_ORDER)}")
+            require(d in DOF_ORDER, "model.dofs", d, f"one of {list(DOF_ORDER)}")
         require(len(set(dofs)) == len(dofs), "model.dofs", list(dofs), "distinct names")
         require({"heave", "pitch"} <= set(dofs), "model.dofs", list(dofs),
                 "heave and pitch, and optionally roll or surge")
@@ -80,17 +93,18 @@ class StateLayout:
                 "surge or roll, not both (the half sections of a rolling body are towed)")
         self.dofs = tuple(d for d in DOF_ORDER if d in dofs)
         self.n = len(self.dofs)
-        coords = [DOF_COORDINATES[d] for d in self.dofs]
-        self.state_names = [c[0] for c in coords] + [c[0] + "_dot" for c in coords]
-        self.acceleration_names = [c[0] + "_ddot" for c in coords]
+        coords = [DOFS[d] for d in self.dofs]
+        self.state_names = [c.coordinate for c in coords] + [c.coordinate + "_dot" for c in coords]
+        self.acceleration_names = [c.coordinate + "_ddot" for c in coords]
+        self.load_names = [c.load for c in coords]     # the external-load inputs of these DoFs, in order
         self.kernel = Dofs(self.n, *[self.dofs.index(d) if d in self.dofs else -1 for d in Dofs._fields[1:]])
         cols = []
         for c in coords:
-            cols.append((c[0], c[1], c[4]))
+            cols.append((c.coordinate, c.unit, c.description))
         for c in coords:
-            cols.append((c[0] + "_dot", c[2], f"rate of {c[0]}"))
+            cols.append((c.coordinate + "_dot", c.rate_unit, f"rate of {c.coordinate}"))
         for c in coords:
-            cols.append((c[0] + "_ddot", c[3], f"acceleration of {c[0]}"))
+            cols.append((c.coordinate + "_ddot", c.acceleration_unit, f"acceleration of {c.coordinate}"))
         self.columns = cols + list(OUTPUT_COLUMNS)   # after the time column
         self.has_roll = "roll" in self.dofs
         self.has_surge = "surge" in self.dofs
@@ -196,6 +210,22 @@ P_ABF = 31      # the buoyancy coefficient a_bf (the submerged volume output is 
 P_FUSELAGE = 32  # 1: a fuselage (validity: fully submerged, not water over a deck)
 P_FIXED = 33    # P_FIXED + d = 1: DoF d is held (its acceleration is 0: a towed surge, a rig's fixed pitch)
 N_P = P_FIXED + 4
+
+# the DoFs (after the parameter rows their external loads fill), in DOF_ORDER
+DOFS = {d.name: d for d in (
+    Dof("surge", "xG", "m", "m/s", "m/s^2", "CG horizontal position, earth x forward",
+        "Fx_ext", "N", "external horizontal force, earth x forward + (thrust minus aerodynamic drag)", P_FX_EXT),
+    Dof("heave", "zG", "m", "m/s", "m/s^2", "CG vertical position, z down (earth)",
+        "F_ext", "N", "external vertical force, + down", P_FZ_EXT),
+    Dof("roll", "phi", "rad", "rad/s", "rad/s^2", "roll (heel), starboard down +",
+        "M_roll_ext", "N.m", "external roll moment, starboard down + (roll integrated only)", P_MX_EXT),
+    Dof("pitch", "theta", "rad", "rad/s", "rad/s^2", "pitch (trim), bow-up +",
+        "M_ext", "N.m", "external pitch moment, bow-up +", P_MY_EXT),
+)}
+assert tuple(DOFS) == DOF_ORDER
+# every external load's name, in the order the body FMUs declare them (their value references since
+# the first FMU: heave, pitch, then roll, then surge)
+EXTERNAL_LOADS = tuple(DOFS[d].load for d in ("heave", "pitch", "roll", "surge"))
 
 # --- per-station work rows (wk) ---------------------------------------------------------------
 K_H = 0        # submergence along z'
