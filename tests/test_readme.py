@@ -37,20 +37,27 @@ def test_the_readme_has_its_examples():
                 assert (ROOT / w).is_file(), (c, w)
 
 
-def test_the_readme_scenario_reference_is_the_sea_table():
-    """The README's [sea] row is planing.sea.SEA_KEYS (the table the reader, the wave FMUs and the
-    checks share): every key named, every default it prints is the declared one, and every name in
-    it is a key or a value the table allows."""
+@pytest.mark.parametrize("table", ["sea", "rao", "calm", "run"])
+def test_the_readme_scenario_reference_is_the_declared_table(table):
+    """The README's row of a scenario table is its declaration (planing.sea.SEA_KEYS,
+    planing.scenario.STUDY_KEYS: the tables the reader, the studies, the wave FMUs and the checks
+    share): every key named, every default it prints is the declared one, and every name in it is a
+    key or a value the table allows."""
+    from planing.scenario import STUDY_KEYS
     from planing.sea import SEA_KEYS
+    keys = SEA_KEYS if table == "sea" else STUDY_KEYS[table]
     text = (ROOT / "README.md").read_text()
-    row = next(line for line in text.splitlines() if line.startswith("| `[sea]` |"))
-    names = set(re.findall(r"`([a-z_0-9]+)`", row))
-    for key, k in SEA_KEYS.items():
+    row = next(line for line in text.splitlines() if line.startswith(f"| `[{table}]` |"))
+    names = set(re.findall(r"`([A-Za-z_0-9]+)`", row))
+    for key, k in keys.items():
         assert key in names, key
-        for shown in re.findall(rf"`{key}` \(([0-9.]+)\)", row):
-            assert float(shown) == k.default, (key, shown, k.default)
-    values = {c for k in SEA_KEYS.values() for c in k.choices}
-    assert names - {"[sea]"} <= set(SEA_KEYS) | values, names - set(SEA_KEYS) - values
+        for shown in re.findall(rf"`{key}` \(([^()\s,;:]+)\)", row):
+            if shown in ("true", "false"):
+                assert (shown == "true") == k.default, (key, shown, k.default)
+            elif re.fullmatch(r"[0-9.e+-]+", shown) and shown.count(".") <= 1:
+                assert float(shown) == k.default, (key, shown, k.default)
+    values = {c for k in keys.values() for c in k.choices}
+    assert names <= set(keys) | values, names - set(keys) - values
 
 
 @pytest.fixture(scope="module")

@@ -143,3 +143,67 @@ def check_fmu(path, field: str = "FMU"):
     require("modelDescription.xml" in names, field, str(p), "an FMU (the archive has no modelDescription.xml)")
     require(any(n.startswith("binaries/linux64/") and n.endswith(".so") for n in names), field, str(p),
             "an FMU with a Linux x86-64 binary (binaries/linux64/*.so)")
+
+
+# --- a key of a scenario table, declared once -----------------------------------------------------
+from dataclasses import dataclass  # noqa: E402
+
+
+@dataclass(frozen=True)
+class Key:
+    """One key of a scenario table, declared once: its type, its default (None: none, or one that
+    depends on the run, said in ``description``), its range in its own unit, its choices.  The
+    scenario reader checks a value with :meth:`check`, the studies read it with :meth:`get`, and
+    a test holds the README's scenario reference to the declarations.
+
+    Types: ``real``, ``integer``, ``string`` (one of ``choices``), ``bool``, ``real_list`` (a
+    non-empty list of distinct numbers in [lo, hi]), ``integer_list`` (a list of distinct integers
+    in [lo, hi])."""
+    key: str
+    type: str
+    default: object = None
+    unit: str = "-"
+    lo: float | None = None
+    hi: float | None = None
+    lo_open: bool = False
+    hi_open: bool = False
+    description: str = ""
+    choices: tuple = ()
+
+    def check(self, d: dict, where: str):
+        """d[key] of this type inside this range, refused naming ``where.key``."""
+        v = d[self.key]
+        name = f"{where}.{self.key}"
+        if self.type == "string":
+            require(v in self.choices, name, v, f"one of {sorted(self.choices)}")
+        elif self.type == "bool":
+            require(isinstance(v, bool), name, v, "true or false")
+        elif self.type == "integer":
+            require(_is_int(v) and self.lo <= v <= self.hi, name, v, f"an integer in {self._int_range()}")
+        elif self.type == "integer_list":
+            require(isinstance(v, list) and all(_is_int(x) and self.lo <= x <= self.hi for x in v)
+                    and len(set(v)) == len(v), name, v, f"a list of distinct integers in {self._int_range()}")
+        elif self.type == "real_list":
+            require(isinstance(v, list) and v, name, v, "a non-empty list of numbers")
+            for x in v:
+                require(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+                        and self.lo <= x <= self.hi, name, v, f"numbers in [{self.lo:g}, {self.hi:g}]")
+            require(len(set(v)) == len(v), name, v, "distinct values")
+        else:
+            finite_number(d, self.key, where, lo=self.lo, hi=self.hi, lo_open=self.lo_open, hi_open=self.hi_open)
+
+    def _int_range(self) -> str:
+        return "[0, 2^32)" if (self.lo, self.hi) == (0, 2 ** 32 - 1) else f"[{self.lo}, {self.hi}]"
+
+    def get(self, d: dict):
+        """d's value, or this key's default."""
+        return d.get(self.key, self.default)
+
+
+def _is_int(v) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def keys_of(*keys: Key) -> dict:
+    """A table's declared keys by name."""
+    return {k.key: k for k in keys}

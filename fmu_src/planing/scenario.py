@@ -27,20 +27,41 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from .checks import DefinitionError, finite_number, read_toml, require
+from .checks import DefinitionError, Key, finite_number, keys_of, read_toml, require
 from .constants import DEFAULT_STOP_SPEED, speed_from_v_over_sqrtL
 from .dynamics.model import Model
 from .geometry import Hull, load_hull, path_exists
 from .options import NUMERICS, OPTIONS, ModelOptions, options_from_table, refuse_unread
 from .sea import SEA_KEYS, WaveComponents, sea_from_dict
 
+# the study tables, declared once (planing.checks.Key): the reader checks them, the studies read
+# their defaults, a test holds the README's scenario reference to them
+RAO_KEYS = keys_of(
+    Key("wavelengths_over_length", "real_list", [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0], "-", 0.1, 50.0,
+        description="the wavelengths of the RAO over the hull length"),
+    Key("height_over_beam", "real", 0.111, "-", 0.0, None, True, description="wave height / beam"),
+    Key("height", "real", None, "m", 0.0, None, True, description="wave height (instead of height_over_beam)"),
+    Key("periods", "integer", 20, "-", 1, 1000, description="steady encounter periods analysed per wave"),
+    Key("settle_periods", "integer", 5, "-", 0, 1000, description="encounter periods settled before them"),
+    Key("headings_deg", "real_list", None, "deg", -180.0, 180.0,
+        description="the RAO per heading (default [sea] heading_deg or 0)"))
+CALM_KEYS = keys_of(
+    Key("v_over_sqrtL", "real_list", [3.0, 4.0, 5.0, 6.0, 7.0], "knot/ft^0.5", 0.1, 30.0, description="speeds"),
+    Key("speeds", "real_list", None, "m/s", 1e-3, 200.0, description="speeds (instead of v_over_sqrtL)"),
+    Key("porpoising", "bool", True, description="a free run at each speed to find porpoising"),
+    Key("porpoising_duration", "real", 30.0, "s", 1.0, 3600.0, description="its duration"))
+RUN_KEYS = keys_of(
+    Key("duration", "real", None, "s", 0.0, 1e5, True, False, description="100 s regular, 300 s irregular"),
+    Key("settle", "real", None, "s", 0.0, description="before the statistics (default 3 ramp times irregular, "
+        "0 regular); at most the duration"),
+    Key("seeds", "integer_list", [], "-", 0, 2 ** 32 - 1, description="more random-phase seeds (irregular)"))
+STUDY_KEYS = {"rao": RAO_KEYS, "calm": CALM_KEYS, "run": RUN_KEYS}
+
 ALLOWED = {
     "scenario": {"kind", "hull", "title", "description"},
     "model": {o.scenario_key for o in OPTIONS.values()} | {"record_dt", "speed", "v_over_sqrtL"},
     "sea": set(SEA_KEYS),          # planing.sea.SEA_KEYS: types, defaults, ranges, the FMUs' names
-    "rao": {"wavelengths_over_length", "height_over_beam", "height", "periods", "settle_periods", "headings_deg"},
-    "calm": {"v_over_sqrtL", "speeds", "porpoising", "porpoising_duration"},
-    "run": {"duration", "settle", "seeds"},
+    "rao": set(RAO_KEYS), "calm": set(CALM_KEYS), "run": set(RUN_KEYS),
     "cosim": {"step", "stop_time", "algorithm", "fmu_dir", "record", "components", "connections", "master",
               "stop_speed"},
     "verify": {"ns", "dt", "integrator", "step", "duration", "steady_after", "ramp_time", "target_rmse",
@@ -215,56 +236,18 @@ class SectionDropScenario:
     kind: str = "section_drop"
 
 
-def _number_list(t: dict, key: str, where: str, lo: float, hi: float, *, distinct: bool = True):
-    v = t[key]
-    name = f"{where}.{key}"
-    require(isinstance(v, list) and v, name, v, "a non-empty list of numbers")
-    for x in v:
-        require(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and lo <= x <= hi,
-                name, v, f"numbers in [{lo:g}, {hi:g}]")
-    if distinct:
-        require(len(set(v)) == len(v), name, v, "distinct values")
-
-
-def _integer(t: dict, key: str, where: str, lo: int, hi: int):
-    v = t[key]
-    require(isinstance(v, int) and not isinstance(v, bool) and lo <= v <= hi, f"{where}.{key}", v,
-            f"an integer in [{lo}, {hi}]")
-
-
 def _check_study_tables(d: dict, kind: str):
     """Types and ranges of the study tables ([rao], [calm], [run], and the sea a study needs),
     refused naming the field before anything runs."""
-    r = d.get("rao", {})
-    if "wavelengths_over_length" in r:
-        _number_list(r, "wavelengths_over_length", "rao", 0.1, 50.0)
-    if "headings_deg" in r:
-        _number_list(r, "headings_deg", "rao", -180.0, 180.0)
-    for key, lo, hi in (("periods", 1, 1000), ("settle_periods", 0, 1000)):
-        if key in r:
-            _integer(r, key, "rao", lo, hi)
-    for key in ("height_over_beam", "height"):
-        if key in r:
-            finite_number(r, key, "rao", lo=0.0)
-    c = d.get("calm", {})
-    for key, lo, hi in (("v_over_sqrtL", 0.1, 30.0), ("speeds", 1e-3, 200.0)):
-        if key in c:
-            _number_list(c, key, "calm", lo, hi)
-    if "porpoising" in c:
-        require(isinstance(c["porpoising"], bool), "calm.porpoising", c["porpoising"], "true or false")
-    if "porpoising_duration" in c:
-        finite_number(c, "porpoising_duration", "calm", lo=1.0, hi=3600.0, lo_open=False, hi_open=False)
+    for table, keys in STUDY_KEYS.items():
+        t = d.get(table, {})
+        for key, k in keys.items():
+            if key in t:
+                k.check(t, table)
     run = d.get("run", {})
-    if "duration" in run:
-        finite_number(run, "duration", "run", lo=0.0, hi=1e5, hi_open=False)
     if "settle" in run:
         dur = float(run.get("duration", 300.0))
         finite_number(run, "settle", "run", lo=0.0, lo_open=False, hi=dur)
-    if "seeds" in run:
-        v = run["seeds"]
-        require(isinstance(v, list) and all(isinstance(x, int) and not isinstance(x, bool) and 0 <= x < 2 ** 32
-                                            for x in v) and len(set(v)) == len(v),
-                "run.seeds", v, "a list of distinct integers in [0, 2^32)")
     sea_kind = d.get("sea", {}).get("kind", "calm")
     if kind == "regular":
         require(sea_kind == "regular", "sea.kind", sea_kind, "\"regular\" for a regular run (kind = \"run\" takes any sea)")
@@ -277,7 +260,7 @@ def _check_study_tables(d: dict, kind: str):
         _check_verify_table(d["verify"])
     for key in ("seed", "components"):      # (the rest of [sea] is checked as the sea is built)
         if key in d.get("sea", {}):
-            SEA_KEYS[key].check(d["sea"])
+            SEA_KEYS[key].check(d["sea"], "sea")
 
 
 def _check_verify_table(v: dict):

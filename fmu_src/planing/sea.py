@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import finite_number, require
+from .checks import Key, finite_number, require
 from .constants import G_STANDARD
 
 PM_ALPHA = 8.1e-3  # Phillips constant of the Pierson-Moskowitz spectrum (seed 4.6)
@@ -278,40 +278,13 @@ SEED_RANGE = (0, 2 ** 32 - 1)       # numpy's default_rng takes any such integer
 
 
 @dataclass(frozen=True)
-class SeaKey:
-    """One key of a scenario's ``[sea]`` table, declared once: its type, default, range (in its
-    own unit), the sea kinds that read it, and the wave FMUs' parameter that is the same thing (a
-    key in degrees is its FMU parameter in radians).  The scenario reader, the RegularWave and
-    IrregularSea FMUs and the README's scenario reference (a test) take their keys from
-    :data:`SEA_KEYS`."""
-    key: str
-    type: str                     # "real" | "integer" | "string"
-    default: object               # None: none (required, or the other key of a pair)
-    unit: str = "-"
-    lo: float | None = None
-    hi: float | None = None
-    lo_open: bool = False
-    hi_open: bool = False
+class SeaKey(Key):
+    """One key of a scenario's ``[sea]`` table (planing.checks.Key), with the sea kinds that read it
+    and the wave FMUs' parameter that is the same thing (a key in degrees is its FMU parameter in
+    radians).  The scenario reader, the RegularWave and IrregularSea FMUs and the README's
+    scenario reference (a test) take their keys from :data:`SEA_KEYS`."""
     kinds: tuple = ()             # the [sea] kinds that read it
-    description: str = ""
     fmu: str = ""                 # the wave FMUs' parameter ('' : none)
-    choices: tuple = ()
-
-    def check(self, d: dict, where: str = "sea"):
-        """The value d[key] of this type inside this range, refused naming where.key."""
-        v = d[self.key]
-        if self.type == "string":
-            require(v in self.choices, f"{where}.{self.key}", v, f"one of {sorted(self.choices)}")
-        elif self.type == "integer":
-            require(isinstance(v, int) and not isinstance(v, bool) and self.lo <= v <= self.hi, f"{where}.{self.key}",
-                    v, f"an integer in [{self.lo}, {self.hi if self.key != 'seed' else '2^32'}" +
-                    (")" if self.key == "seed" else "]"))
-        else:
-            finite_number(d, self.key, where, lo=self.lo, hi=self.hi, lo_open=self.lo_open, hi_open=self.hi_open)
-
-    def get(self, d: dict):
-        """d's value, or this key's default."""
-        return d.get(self.key, self.default)
 
     def fmu_range(self) -> dict:
         """lo, hi, lo_open, hi_open of the FMU's parameter (radians for a key in degrees)."""
@@ -363,7 +336,7 @@ def _check_sea_numbers(d: dict):
     """Every key of [sea] of its type and in its range, named (before anything is built from it)."""
     for key, k in SEA_KEYS.items():
         if key in d and key != "kind":
-            k.check(d)
+            k.check(d, "sea")
 
 
 def _spreading(d):

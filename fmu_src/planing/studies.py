@@ -21,8 +21,8 @@ from .analysis.response import rao_dataset, rao_sweep, steady_response
 from .analysis.statistics import (all_positive_maxima, impact_statistics, impacts_per_encounter,
                                   peak_encounter_period)
 from .constants import DEFAULT_STOP_SPEED, G_STANDARD, speed_from_v_over_sqrtL, v_over_sqrtL
-from .scenario import Scenario
-from .sea import checked_height
+from .scenario import CALM_KEYS, RAO_KEYS, RUN_KEYS, Scenario
+from .sea import SEA_KEYS, checked_height
 from .dynamics.model import SimulationInvalid
 from .outputs import strict_json
 from .simulate import deck_wetting_summary, run, running_attitude, write_dataset
@@ -51,10 +51,10 @@ def study_rao(sc: Scenario, out: Path) -> dict:
     from .verification.sweep import run_sweep
 
     r = sc.table("rao")
-    lam = [float(x) for x in r.get("wavelengths_over_length", [1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0])]
-    H = checked_height(r, "rao", "height", "height_over_beam", 0.111, sc.hull.beam)
-    periods, settle = int(r.get("periods", 20)), int(r.get("settle_periods", 5))
-    headings = [float(x) for x in r.get("headings_deg", [float(sc.table("sea").get("heading_deg", 0.0))])]
+    lam = [float(x) for x in RAO_KEYS["wavelengths_over_length"].get(r)]
+    H = checked_height(r, "rao", "height", "height_over_beam", RAO_KEYS["height_over_beam"].default, sc.hull.beam)
+    periods, settle = int(RAO_KEYS["periods"].get(r)), int(RAO_KEYS["settle_periods"].get(r))
+    headings = [float(x) for x in r.get("headings_deg", [float(SEA_KEYS["heading_deg"].get(sc.table("sea")))])]
     calm = sc.model()
     att = running_attitude(calm)
     datasets = []
@@ -94,9 +94,10 @@ def study_calm(sc: Scenario, out: Path) -> dict:
     if "speeds" in c:
         speeds = [float(v) for v in c["speeds"]]
     else:
-        speeds = [speed_from_v_over_sqrtL(float(v), sc.hull.length) for v in c.get("v_over_sqrtL", [3, 4, 5, 6, 7])]
+        speeds = [speed_from_v_over_sqrtL(float(v), sc.hull.length) for v in CALM_KEYS["v_over_sqrtL"].get(c)]
     ds = calm_water_sweep(lambda U: sc.model(None, speed=U), speeds, progress=_progress("calm water"),
-                          porpoising=bool(c.get("porpoising", True)), t_porpoise=float(c.get("porpoising_duration", 30.0)))
+                          porpoising=bool(CALM_KEYS["porpoising"].get(c)),
+                          t_porpoise=float(CALM_KEYS["porpoising_duration"].get(c)))
     write_dataset(ds, out / "calm_water")
     plots.calm_water(ds, out / "calm_water.png", f"{sc.hull.name}: running attitude in calm water")
     s = _common(sc)
@@ -208,7 +209,7 @@ def irregular_study(sc, out: Path, ds, t0: float, att, Te: float, wall_per_s: fl
     B = sc.hull.beam
     stats = {"seed " + str(sc.table("sea").get("seed", 0)): irregular_statistics(ds, beam=B, t_start=t0,
                                                                                  encounter_period=Te)}
-    seeds = [int(x) for x in sc.table("run").get("seeds", [])]
+    seeds = [int(x) for x in RUN_KEYS["seeds"].get(sc.table("run"))]
     if seeds and sc.path is not None:
         dur = float(sc.table("run").get("duration", 300.0))
         cases = {f"seed{x:04d}": {"scenario": str(sc.path), "seed": x, "duration": dur, "record_dt": sc.record_dt}
