@@ -170,6 +170,11 @@ BAD_DITCHING = [
     ({"motion": {"kind": "rig", "thrust": 5.0}}, "motion.thrust"),
     ({"motion": {"kind": "table", "file": "nowhere.csv"}}, "motion.file"),
     ({"motion": {"kind": "steady", "smoothing": 1.0}}, "motion.smoothing"),          # a table's
+    ({"motion": {"kind": "free", "file": "x.csv"}}, "motion.file = 'x.csv': must be given for kind = 'table' only"),
+    ({"motion": {"kind": "free", "xG_dot": 60.0, "lift_law": "linear"}}, "motion.lift_law = 'linear': must be one of"),
+    ({"motion": {"kind": "free", "xG_dot": 60.0, "hold_pitch": 1}}, "motion.hold_pitch = 1: must be true or false"),
+    ({"motion": {"kind": "free", "xG_dot": 6.0, "stop_speed": 7.0}}, "motion.stop_speed = 7.0: must be < 6.0"),
+    ({"motion": {"kind": "rig", "rig_friction": -1.0}}, "motion.rig_friction = -1.0: must be >= 0.0"),
     ({"motion": {"kind": "steady", "theta_deg": 45.0}}, "motion.theta_deg"),
     ({"motion": {"kind": "steady", "speed": 3.0}}, "motion.speed"),
     ({"model": {"speed": 3.0}}, "model.speed"),

@@ -154,7 +154,8 @@ class Key:
     """One key of a scenario table, declared once: its type, its default (None: none, or one that
     depends on the run, said in ``description``), its range in its own unit, its choices.  The
     scenario reader checks a value with :meth:`check`, the studies read it with :meth:`get`, and
-    a test holds the README's scenario reference to the declarations.
+    a test holds the README's scenario reference to the declarations.  In a table with a ``kind``
+    ([sea], [motion]) a key declares the kinds that read it: given to another, it is refused.
 
     Types: ``real``, ``integer``, ``string`` (one of ``choices``), ``bool``, ``real_list`` (a
     non-empty list of distinct numbers in [lo, hi]), ``integer_list`` (a list of distinct integers
@@ -169,6 +170,7 @@ class Key:
     hi_open: bool = False
     description: str = ""
     choices: tuple = ()
+    kinds: tuple = ()             # the table kinds that read it (a table with a kind: [sea], [motion]); () all
 
     def check(self, d: dict, where: str):
         """d[key] of this type inside this range, refused naming ``where.key``."""

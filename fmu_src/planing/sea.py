@@ -283,7 +283,6 @@ class SeaKey(Key):
     and the wave FMUs' parameter that is the same thing (a key in degrees is its FMU parameter in
     radians).  The scenario reader, the RegularWave and IrregularSea FMUs and the README's
     scenario reference (a test) take their keys from :data:`SEA_KEYS`."""
-    kinds: tuple = ()             # the [sea] kinds that read it
     fmu: str = ""                 # the wave FMUs' parameter ('' : none)
 
     def fmu_range(self) -> dict:

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..checks import DefinitionError, finite_number, require
+from ..checks import DefinitionError, Key, finite_number, keys_of, require
 from ..constants import DEFAULT_STOP_SPEED, DITCHING_MAX_SPEED
 from ..kernel.layout import K_H, S_W, SURGE_HEAVE_PITCH
 from ..dynamics.model import Marcher, Model, SimulationInvalid, failure_reason
@@ -54,8 +54,29 @@ from ..sea import WaveComponents
 
 N_SEGMENTS = 9
 MOTION_KINDS = ("steady", "constant_drop", "accelerated_drop", "accelerated_drop_forward", "table", "free", "rig")
-MOTION_KEYS = {"kind", "theta_deg", "xG_dot", "zG_dot", "zG_ddot", "h0", "duration", "file", "lift_fraction",
-               "thrust", "stop_speed", "hold_pitch", "rig_post_mass", "rig_friction", "lift_law", "smoothing"}
+_FREE, _RIG, _TABLE = ("free",), ("rig",), ("table",)
+# the [motion] table, declared once (planing.checks.Key): types, defaults, ranges, the kinds that read a key
+MOTION_KEYS = keys_of(
+    Key("kind", "string", None, choices=MOTION_KINDS, description="the motion"),
+    Key("theta_deg", "real", 0.0, "deg", -30.0, 30.0, description="trim (held, or at release)"),
+    Key("xG_dot", "real", 0.0, "m/s", 0.0, DITCHING_MAX_SPEED, False, True, description="forward speed"),
+    Key("zG_dot", "real", 0.0, "m/s", -50.0, 50.0, True, True, description="sink speed, down + (constant or initial)"),
+    Key("zG_ddot", "real", 0.0, "m/s^2", -50.0, 50.0, True, True, description="vertical acceleration, down +"),
+    Key("h0", "real", 0.0, "m", -100.0, 1000.0, True, True, description="CG height above the water at t = 0"),
+    Key("duration", "real", 3.0, "s", 0.0, 3600.0, True, False, description="run length (a table's: its end)"),
+    Key("file", "string", None, description="the motion table (planing.prescribed)", kinds=_TABLE),
+    Key("smoothing", "real", 0.0, "-", 0.0, 1e6, False, True, description="spline smoothing lambda", kinds=_TABLE),
+    Key("lift_fraction", "real", 0.0, "-", 0.0, 1.5, description="aerodynamic lift / weight at the start",
+        kinds=_FREE),
+    Key("lift_law", "string", "speed_squared", choices=("speed_squared", "constant"), kinds=_FREE,
+        description="lift f W (U/U0)^2 or f W"),
+    Key("thrust", "real", 0.0, "N", 0.0, 1e7, description="forward thrust", kinds=_FREE),
+    Key("stop_speed", "real", DEFAULT_STOP_SPEED, "m/s", 0.0, DITCHING_MAX_SPEED, False, True, kinds=_FREE,
+        description="the run ends when the forward speed falls to it (below xG_dot)"),
+    Key("hold_pitch", "bool", False, description="the pitch held", kinds=_FREE),
+    Key("rig_post_mass", "real", 0.0, "kg", 0.0, 1e6, False, True, description="the rig's sliding post", kinds=_RIG),
+    Key("rig_friction", "real", 0.0, "N", 0.0, 1e7, False, True, description="the rig's friction", kinds=_RIG),
+)
 FUSELAGE_DEFAULTS = FUSELAGE.options   # the fuselage kind's option defaults (planing.geometry; seed 6.18-6.19)
 # the DoFs a free motion holds at their start rates, by the name the Fuselage FMU's ``held`` takes
 HELD = {"none": (), "pitch": ("pitch",), "surge": ("surge",), "surge-pitch": ("surge", "pitch")}
@@ -124,13 +145,16 @@ def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
         require(k in MOTION_KEYS, f"motion.{k}", m[k], f"a known key of [motion]: {sorted(MOTION_KEYS)}")
     kind = m.get("kind")
     require(kind in MOTION_KINDS, "motion.kind", kind, f"one of {list(MOTION_KINDS)}")
-    num = lambda key, **kw: finite_number(m, key, "motion", **kw)
-    theta = math.radians(num("theta_deg", default=0.0, lo=-30.0, hi=30.0, lo_open=False, hi_open=False))
-    xd = num("xG_dot", default=0.0, lo=0.0, lo_open=False, hi=DITCHING_MAX_SPEED)
-    zd = num("zG_dot", default=0.0, lo=-50.0, hi=50.0)
-    zdd = num("zG_ddot", default=0.0, lo=-50.0, hi=50.0)
-    h0 = num("h0", default=0.0, lo=-100.0, hi=1000.0)
-    duration = num("duration", default=3.0, lo=0.0, hi=3600.0, hi_open=False)
+    for k, v in m.items():          # a key its kind does not read would be ignored: refused by name
+        ks = MOTION_KEYS[k].kinds
+        require(not ks or kind in ks, f"motion.{k}", v, f"given for kind = {' or '.join(map(repr, ks))} only")
+    for k in m:
+        if k not in ("kind", "file"):       # (the file: read below)
+            MOTION_KEYS[k].check(m, "motion")
+    get = lambda key: MOTION_KEYS[key].get(m)
+    theta, xd, zd, zdd, h0, duration = (math.radians(float(get("theta_deg"))), float(get("xG_dot")),
+                                        float(get("zG_dot")), float(get("zG_ddot")), float(get("h0")),
+                                        float(get("duration")))
     mo = Motion(kind, theta, xd, zd, zdd, h0, duration)
     if kind == "steady":
         require(h0 == 0.0 and zd == 0.0 and zdd == 0.0, "motion.h0", h0,
@@ -151,33 +175,19 @@ def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
         require(h0 >= 0.0, "motion.h0", h0, ">= 0 m (the CG height above the water at release)")
     if kind == "rig":
         require(zd == 0.0 and zdd == 0.0, "motion.zG_dot", zd, "0 for the rig (released from rest, heave free)")
-        mo.rig_post_mass = num("rig_post_mass", default=0.0, lo=0.0, lo_open=False, hi=1e6)
-        mo.rig_friction = num("rig_friction", default=0.0, lo=0.0, lo_open=False, hi=1e7)
-    else:
-        for k in ("rig_post_mass", "rig_friction"):
-            require(k not in m, f"motion.{k}", m.get(k), "given for kind = 'rig' only")
+        mo.rig_post_mass, mo.rig_friction = float(get("rig_post_mass")), float(get("rig_friction"))
     if kind == "free":
-        mo.lift_fraction = num("lift_fraction", default=0.0, lo=0.0, lo_open=False, hi=1.5, hi_open=False)
-        mo.thrust = num("thrust", default=0.0, lo=0.0, lo_open=False, hi=1e7, hi_open=False)
-        mo.stop_speed = num("stop_speed", default=DEFAULT_STOP_SPEED, lo=0.0, lo_open=False, hi=max(xd, 1e-9))
-        mo.hold_pitch = m.get("hold_pitch", False)
-        mo.lift_law = m.get("lift_law", "speed_squared")
-        require(mo.lift_law in ("speed_squared", "constant"), "motion.lift_law", mo.lift_law,
-                "one of ['constant', 'speed_squared']")
-        require(isinstance(mo.hold_pitch, bool), "motion.hold_pitch", mo.hold_pitch, "true or false")
-    else:
-        for k in ("lift_fraction", "thrust", "stop_speed", "hold_pitch", "lift_law"):
-            require(k not in m, f"motion.{k}", m.get(k), "given for kind = 'free' only")
+        mo.lift_fraction, mo.thrust, mo.hold_pitch, mo.lift_law = (float(get("lift_fraction")), float(get("thrust")),
+                                                                   get("hold_pitch"), get("lift_law"))
+        mo.stop_speed = finite_number(m, "stop_speed", "motion", default=DEFAULT_STOP_SPEED, lo=0.0, lo_open=False,
+                                      hi=max(xd, 1e-9))
     if kind == "table":
         require(isinstance(m.get("file"), str) and m["file"], "motion.file", m.get("file"), "a CSV file name")
-        smoothing = num("smoothing", default=0.0, lo=0.0, lo_open=False, hi=1e6)
+        smoothing = float(get("smoothing"))
         mo.table = read_motion_table(Path(m["file"]) if base is None or Path(m["file"]).is_absolute()
                                      else base / m["file"], "motion.file", smoothing)
         require(abs(mo.table.t_start) < 1e-12, "motion.file time_s", mo.table.t_start, "starting at 0 s")
         mo.duration = min(duration, mo.table.t_end) if "duration" in m else mo.table.t_end
-    else:
-        for k in ("file", "smoothing"):
-            require(k not in m, f"motion.{k}", m.get(k), "given for kind = 'table' only")
     return mo
 
 
