@@ -213,7 +213,7 @@ def _ditching_scenario(d, path, hull, m, num, rdt, kind="ditching"):
     motion = motion_from_dict(d.get("motion", {}), path.parent if path is not None else None)
     dt = num["dt"]
     require(rdt >= dt * (1 - 1e-9) and rdt <= 1.0, "model.record_dt", rdt, f"in [dt = {dt:g} s, 1 s]")
-    require(motion.duration / rdt <= 1e6, "model.record_dt", rdt, f">= motion.duration / 1e6 s")
+    require(motion.duration / rdt <= 1e6, "model.record_dt", rdt, ">= motion.duration / 1e6 s")
     require(motion.duration >= rdt * (1 - 1e-9), "motion.duration", motion.duration,
             f">= model.record_dt = {rdt:g} s (at least one step and one record after the start)")
     if kind == "verify":       # a fuselage's verification: a free or rig motion, no sea

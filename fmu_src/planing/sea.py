@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import Key, finite_number, require
+from .checks import Key, require
 from .constants import G_STANDARD
 
 PM_ALPHA = 8.1e-3  # Phillips constant of the Pierson-Moskowitz spectrum (seed 4.6)

@@ -358,7 +358,6 @@ def to_dataset(r: DitchingRecord, model: Model, motion: Motion, dt: float, metho
 def summary(ds, motion: Motion, model: Model) -> dict:
     """Peaks and the motion's end: the figures a ditching analyst reads first."""
     t = ds.time.values
-    g = model.hull.water.gravity
     k = int(np.argmax(ds.F_z.values))
     s = {"motion": motion.kind, "theta_deg": math.degrees(motion.theta), "xG_dot_mps": motion.xG_dot,
          "h0_m": motion.h0, "duration_s": float(t[-1]),
