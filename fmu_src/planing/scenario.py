@@ -55,6 +55,24 @@ RUN_KEYS = keys_of(
     Key("settle", "real", None, "s", 0.0, description="before the statistics (default 3 ramp times irregular, "
         "0 regular); at most the duration"),
     Key("seeds", "integer_list", [], "-", 0, 2 ** 32 - 1, description="more random-phase seeds (irregular)"))
+# [verify]: the grid (Ns, dt: lists of the options table's ns and dt, its integrator(s): the
+# options table's names) and its times; the ranges that depend on another key (step, steady_after,
+# ramp_time below the duration) are checked with it
+VERIFY_KEYS = keys_of(
+    Key("ns", "option_list", [40, 80, 120, 160, 200], description="the grid's Ns (seed Table 3.3)"),
+    Key("dt", "option_list", [0.01, 0.002, 0.001, 0.0005, 0.0002], "s",
+        description="the grid's dt (seed Table 3.3; each divides step)"),
+    Key("integrator", "option", None, description="the grid's integrator (default the [model] integrator)"),
+    Key("integrators", "option_list", [], description="a comparison of integrators at integrator_ns"),
+    Key("integrator_ns", "integer", 80, "-", OPTIONS["ns"].lo, OPTIONS["ns"].hi, description="their Ns"),
+    Key("step", "real", 0.01, "s", 0.0, 1.0, True, False, description="communication step (at most the duration)"),
+    Key("duration", "real", 100.0, "s", 0.0, 1e4, True, False, description="each case's simulated time"),
+    Key("steady_after", "real", None, "s", 0.0, description="the RMSE's start (default the ramp + 5 s or a fifth of "
+        "the duration; a fuselage's: 0); below the duration"),
+    Key("ramp_time", "real", None, "s", 0.0, description="the waves' ramp (default three encounter periods); below "
+        "the duration"),
+    Key("target_rmse", "real", 1e-3, "-", 0.0, None, True, description="the recommendation's error target"),
+    Key("merson_tolerance", "real", 0.0, "-", 0.0, 1.0, description="Zarnick's variable-step Merson (0: none)"))
 STUDY_KEYS = {"rao": RAO_KEYS, "calm": CALM_KEYS, "run": RUN_KEYS}
 
 ALLOWED = {
@@ -64,8 +82,7 @@ ALLOWED = {
     "rao": set(RAO_KEYS), "calm": set(CALM_KEYS), "run": set(RUN_KEYS),
     "cosim": {"step", "stop_time", "algorithm", "fmu_dir", "record", "components", "connections", "master",
               "stop_speed"},
-    "verify": {"ns", "dt", "integrator", "step", "duration", "steady_after", "ramp_time", "target_rmse",
-               "integrators", "integrator_ns", "merson_tolerance"},
+    "verify": set(VERIFY_KEYS),
     "motion": None,      # kind = "ditching": planing.ditching.fuselage.MOTION_KEYS (checked there)
     "section": None,     # kind = "section_drop": planing.ditching.section_drop (checked there)
     "drop": None,
@@ -281,19 +298,14 @@ def _check_verify_table(v: dict):
         x = v["integrators"]
         require(isinstance(x, list) and all(isinstance(e, str) and e in METHODS for e in x) and len(set(x)) == len(x),
                 "verify.integrators", x, f"a list of distinct integrators of {sorted(METHODS)}")
-    if "integrator_ns" in v:
-        x, o = v["integrator_ns"], OPTIONS["ns"]
-        require(isinstance(x, int) and not isinstance(x, bool) and o.lo <= x <= o.hi, "verify.integrator_ns", x,
-                o.allowed())
-    duration = finite_number(v, "duration", "verify", default=100.0, lo=0.0, hi=1e4, hi_open=False)
+    for key, k in VERIFY_KEYS.items():
+        if key in v and not k.type.startswith("option"):
+            k.check(v, "verify")
+    duration = float(VERIFY_KEYS["duration"].get(v))
     finite_number(v, "step", "verify", default=0.01, lo=0.0, hi=min(duration, 1.0), hi_open=False)
     for key in ("steady_after", "ramp_time"):
         if key in v:
             finite_number(v, key, "verify", lo=0.0, lo_open=False, hi=duration)
-    if "target_rmse" in v:
-        finite_number(v, "target_rmse", "verify", lo=0.0)
-    if "merson_tolerance" in v:
-        finite_number(v, "merson_tolerance", "verify", lo=0.0, lo_open=False, hi=1.0)
 
 
 # cosim.master: which masters run a co-simulation

@@ -25,11 +25,12 @@ import xarray as xr
 
 from ..checks import require
 from ..constants import G_STANDARD
+from ..scenario import VERIFY_KEYS
 from .sweep import run_sweep
 
 QUANTITIES = ("heave", "pitch", "a_cg", "a_bow")
-SEED_NS = [40, 80, 120, 160, 200]
-SEED_DT = [0.01, 0.002, 0.001, 0.0005, 0.0002]
+SEED_NS = VERIFY_KEYS["ns"].default     # seed Table 3.3's grid
+SEED_DT = VERIFY_KEYS["dt"].default
 # what a case's Tc measures, part of every case's parameters (a stored case measured otherwise reruns)
 TC_MEASURE = "the body FMU's own CPU time computing its model (model_cpu_time)"
 
@@ -273,11 +274,11 @@ def plan(sc, fmu_store: Path) -> Plan:
     v = sc.table("verify")      # its types and ranges were checked when the scenario was read
     grid = Grid(list(v.get("ns", SEED_NS)), [float(d) for d in v.get("dt", SEED_DT)],
                 v.get("integrator", sc.integrator))
-    step = float(v.get("step", 0.01))
+    step = float(VERIFY_KEYS["step"].get(v))
     for d in grid.dt:
         require(abs(step / d - round(step / d)) < 1e-9, "verify.dt", d, f"a divisor of the communication step {step} s")
-    duration = float(v.get("duration", 100.0))
-    target = float(v.get("target_rmse", 1e-3))
+    duration = float(VERIFY_KEYS["duration"].get(v))
+    target = float(VERIFY_KEYS["target_rmse"].get(v))
     if sc.hull.is_fuselage:
         return _fuselage_plan(sc, fmu_dir, fmu_name, v, grid, step, duration, target)
     waves = sc.waves()
@@ -302,14 +303,14 @@ def plan(sc, fmu_store: Path) -> Plan:
             "options": {k: v for k, v in fmu_parameters(sc.options, sc.hull).items() if k != "ramp_time"}}
     cases = {case_key(n, d, grid.integrator): dict(base, ns=n, dt=d, integrator=grid.integrator)
              for n in grid.ns for d in grid.dt}
-    integrators = v.get("integrators", [])
-    ins = int(v.get("integrator_ns", 80))
+    integrators = VERIFY_KEYS["integrators"].get(v)
+    ins = int(VERIFY_KEYS["integrator_ns"].get(v))
     for m in integrators:
         for d in grid.dt:
             cases.setdefault(case_key(ins, d, m), dict(base, ns=ins, dt=d, integrator=m))
     if integrators:
         cases.setdefault(case_key(ins, min(grid.dt), "rk4"), dict(base, ns=ins, dt=min(grid.dt), integrator="rk4"))
-    mtol = float(v.get("merson_tolerance", 0.0))
+    mtol = float(VERIFY_KEYS["merson_tolerance"].get(v))
     if mtol > 0:   # Zarnick's variable-step Merson: nominal step 0.01 s, halved until within tolerance
         cases[case_key(ins, 0.01, "rkm", mtol)] = dict(base, ns=ins, dt=0.01, integrator="rkm", tolerance=mtol)
     return Plan(grid, cases, H, lam, t_steady, step, duration, target, list(integrators), ins, mtol, irregular, g)
