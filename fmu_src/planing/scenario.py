@@ -10,16 +10,12 @@ Schema (every table optional except [scenario]; unknown keys are refused, naming
 [model]     every option of the options table (planing.options: MODEL_OPTIONS, the physics, and
             NUMERICS: ns, dt, integrator, tolerance, dofs; an angle's key ends in _deg), record_dt
             (dt), speed (m/s) or v_over_sqrtL (knot/ft^0.5; default the hull's [condition] speed)
-[sea]       see planing.sea.sea_from_dict (regular / irregular runs)
-[rao]       wavelengths_over_length (list), height_over_beam (0.111) or height (m),
-            periods (20), settle_periods (5)
-[calm]      v_over_sqrtL (list) or speeds (list, m/s), porpoising (true), porpoising_duration (30 s)
-[run]       duration (s) of a single regular / irregular run, settle (s, irregular statistics start)
+[sea]       planing.sea.SEA_KEYS; [motion] planing.ditching.fuselage.MOTION_KEYS; [rao], [calm], [run]
+            and [verify] RAO_KEYS, CALM_KEYS, RUN_KEYS and VERIFY_KEYS below: each key declared once
+            (planing.checks.Key: type, default, range, unit, the table kinds that read it), which
+            the reader checks, the studies read and a test holds the README's reference to
 [cosim]     kind = "cosim": a system of FMUs (planing.cosim.system), master = "fmpy" | "libcosim" | "ecos" | "both" | "all",
             stop_speed (m/s, 0.5: a ditching's stop, the forward speed at or below which it counts as stopped)
-[verify]    kind = "verify" (planing verify): ns, dt (lists), integrator, step (communication, 0.01 s),
-            duration (100 s), steady_after (s), target_rmse (1e-3), integrators (comparison study),
-            integrator_ns (80), merson_tolerance (0: no variable-step Merson run)
 """
 from __future__ import annotations
 
