@@ -213,6 +213,11 @@ BAD_SECTION_DROPS = [
     ({"section": {"shape": "wedge", "deadrise_deg": 20.0, "beam": 1.0, "law": "korobkin"}}, "section.law"),
     ({"section": {"shape": "wedge", "deadrise_deg": 70.0, "beam": 1.0}}, "section.deadrise_deg"),
     ({"section": {"shape": "circle", "radius": 1.0, "cm_law": "payne"}}, "section.cm_law"),
+    # a key its shape does not read was ignored: refused by name (SECTION_KEYS: kinds)
+    ({"section": {"shape": "wedge", "deadrise_deg": 20.0, "beam": 1.0, "radius": 1.0}},
+     "section.radius = 1.0: must be given for a circle only"),
+    ({"section": {"shape": "circle", "radius": 1.0, "cross_flow_drag": 3.0}}, "section.cross_flow_drag = 3.0: must be < 3.0"),
+    ({"water": {"gravity": -9.8}}, "water.gravity = -9.8: must be > 0.0"),
     ({"drop": {"mode": "constant_velocity", "velocity": -2.0, "duration": 0.1}}, "drop.velocity"),
     ({"drop": {"mode": "fly", "velocity": 2.0, "duration": 0.1}}, "drop.mode"),
     ({"drop": {"mode": "free_fall", "velocity": 2.0, "duration": 0.1}}, "drop.mass_per_length"),

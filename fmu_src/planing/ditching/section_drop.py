@@ -27,6 +27,8 @@ Scenario (``kind = "section_drop"``)::
                contact for a free fall); mass_per_length (kg/m, free fall); gravity (true: weight
                and buoyancy on); duration (s); dt (s, the output interval)
     [water]    density (kg/m^3, 1025), gravity (m/s^2, 9.80665)
+
+Each key is declared once in SECTION_KEYS, DROP_KEYS and WATER_KEYS below (planing.checks.Key).
 """
 from __future__ import annotations
 
@@ -35,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import finite_number, require
+from ..checks import Key, finite_number, keys_of, require
 from ..constants import G_STANDARD
 from ..kernel.layout import N_ST, S_BC
 from ..hydro.sections import SECTION_LAWS, section_law
@@ -44,14 +46,40 @@ from ..options import ModelOptions, OPTIONS
 MIN_SIZE, MAX_SIZE = 1e-3, 1e3   # m: the radius or half-beam of a section, from a model's to a ship's
 MIN_VELOCITY = 1e-3              # m/s: the slowest entry (the slamming coefficient divides by V^2)
 SHAPE_LAWS = {"circle": ("circle", "korobkin"), "wedge": ("wedge",)}
+SEA_WATER_DENSITY = 1025.0       # kg/m^3: a drop's default water (the seed's ch. 6 drops are in sea water)
+_C, _W = ("circle",), ("wedge",)
+# the tables of a section drop, declared once (planing.checks.Key; [section] keys by the shapes that read them)
+SECTION_KEYS = keys_of(
+    Key("shape", "string", None, choices=tuple(SHAPE_LAWS), description="the section"),
+    Key("radius", "real", None, "m", MIN_SIZE, MAX_SIZE, kinds=_C, description="the circle's radius"),
+    Key("deadrise_deg", "real", None, "deg", 0.0, 60.0, True, True, kinds=_W, description="the wedge's deadrise"),
+    Key("beam", "real", None, "m", 2 * MIN_SIZE, 2 * MAX_SIZE, kinds=_W, description="the wedge's beam"),
+    Key("law", "string", None, choices=tuple(sorted({x for v in SHAPE_LAWS.values() for x in v})),
+        description="a section law of the shape (default its first: circle, wedge)"),
+    Key("water_entry", "string", None, choices=OPTIONS["water_entry"].choices, kinds=_C,
+        description="the circle law's water-entry model (the options table's)"),
+    Key("circle_buoyancy", "string", None, choices=OPTIONS["circle_buoyancy"].choices, kinds=_C,
+        description="the circle law's buoyancy (the options table's)"),
+    Key("cm_law", "string", None, choices=OPTIONS["cm_law"].choices, kinds=_W, description="the wedge's Cm law"),
+    Key("cross_flow_drag", "real", 0.0, "-", 0.0, 3.0, False, True, description="C_Dc (the seed's 6.16 has none)"),
+    Key("buoyancy_coefficient", "real", 1.0, "-", 0.0, 1.0, description="a_bf"))
+DROP_KEYS = keys_of(
+    Key("mode", "string", None, choices=("constant_velocity", "free_fall"), description="the motion"),
+    Key("velocity", "real", None, "m/s", MIN_VELOCITY, 1000.0, False, True,
+        description="downward +: constant, or at first contact for a free fall"),
+    Key("mass_per_length", "real", None, "kg/m", 1e-3, 1e9, False, True, description="the section's (free fall)"),
+    Key("gravity", "bool", True, description="weight and buoyancy on"),
+    Key("duration", "real", None, "s", 0.0, 1e4, True, True, description="the drop's length"),
+    Key("dt", "real", None, "s", 0.0, 1e4, True, False, description="the output interval (default duration / 1000)"))
+WATER_KEYS = keys_of(
+    Key("density", "real", SEA_WATER_DENSITY, "kg/m^3", 0.0, None, True, description="water density"),
+    Key("gravity", "real", G_STANDARD, "m/s^2", 0.0, None, True, description="gravity"))
 ALLOWED = {
     "scenario": {"kind", "title", "description"},
-    "section": {"shape", "radius", "deadrise_deg", "beam", "law", "water_entry", "cm_law", "cross_flow_drag",
-                "buoyancy_coefficient", "circle_buoyancy"},
-    "drop": {"mode", "velocity", "mass_per_length", "gravity", "duration", "dt"},
-    "water": {"density", "gravity"},
+    "section": set(SECTION_KEYS),
+    "drop": set(DROP_KEYS),
+    "water": set(WATER_KEYS),
 }
-
 
 @dataclass
 class SectionDrop:
@@ -90,30 +118,33 @@ def section_drop_from_dict(raw: dict) -> SectionDrop:
     s = raw.get("section", {})
     shape = s.get("shape")
     require(shape in SHAPE_LAWS, "section.shape", shape, f"one of {sorted(SHAPE_LAWS)}")
+    for key, v in s.items():      # a key its shape does not read would be ignored: refused by name
+        ks = SECTION_KEYS[key].kinds
+        require(not ks or shape in ks, f"section.{key}", v, f"given for a {' or '.join(ks)} only")
     law_name = s.get("law", SHAPE_LAWS[shape][0])
     require(law_name in SHAPE_LAWS[shape], "section.law", law_name, f"one of {list(SHAPE_LAWS[shape])} for a {shape}")
+    for table, keys in (("section", SECTION_KEYS), ("drop", DROP_KEYS), ("water", WATER_KEYS)):
+        t = raw.get(table, {})
+        for key in t:
+            if not (table == "section" and key in ("shape", "law")):
+                keys[key].check(t, table)
     w = raw.get("water", {})
-    rho = finite_number(w, "density", "water", default=1025.0, lo=0.0)
-    g = finite_number(w, "gravity", "water", default=G_STANDARD, lo=0.0)
-    opts = {"cdc": finite_number(s, "cross_flow_drag", "section", default=0.0, lo=0.0, hi=3.0, lo_open=False),
-            "abf": finite_number(s, "buoyancy_coefficient", "section", default=1.0, lo=0.0, hi=1.0, lo_open=False,
-                                 hi_open=False)}
+    rho, g = float(WATER_KEYS["density"].get(w)), float(WATER_KEYS["gravity"].get(w))
+    opts = {"cdc": float(SECTION_KEYS["cross_flow_drag"].get(s)), "abf": float(SECTION_KEYS["buoyancy_coefficient"].get(s))}
     for key in ("water_entry", "cm_law", "circle_buoyancy"):
         if key in s:
-            require(key != "cm_law" or shape == "wedge", "section.cm_law", s[key], "given for a wedge only")
-            require(key == "cm_law" or shape == "circle", f"section.{key}", s[key], "given for a circle only")
             opts[key] = OPTIONS[key].check(s[key], "section")
     options = ModelOptions(**opts).validated("section")
     st = np.zeros((N_ST, 1))
     deadrise = 0.0
     if shape == "circle":
-        R = finite_number(s, "radius", "section", lo=MIN_SIZE, hi=MAX_SIZE, lo_open=False, hi_open=False)
+        R = finite_number(s, "radius", "section")          # (its range: checked above)
         stations = {"radius": np.array([R]), "half_beam": np.array([R]), "x": np.zeros(1)}
         st[S_BC] = R
         size = R
     else:
-        deadrise = math.radians(finite_number(s, "deadrise_deg", "section", lo=0.0, hi=60.0))
-        B = finite_number(s, "beam", "section", lo=2 * MIN_SIZE, hi=2 * MAX_SIZE, lo_open=False, hi_open=False)
+        deadrise = math.radians(finite_number(s, "deadrise_deg", "section"))
+        B = finite_number(s, "beam", "section")
         stations = {"beta": np.array([deadrise]), "half_beam": np.array([B / 2]), "x": np.zeros(1)}
         st[S_BC] = B / 2
         size = B / 2
@@ -121,15 +152,13 @@ def section_drop_from_dict(raw: dict) -> SectionDrop:
     params, aux = law.pack(options, stations, st)
     d = raw.get("drop", {})
     mode = d.get("mode")
-    require(mode in ("constant_velocity", "free_fall"), "drop.mode", mode, "one of ['constant_velocity', 'free_fall']")
+    require(mode in DROP_KEYS["mode"].choices, "drop.mode", mode, f"one of {sorted(DROP_KEYS['mode'].choices)}")
     # (the slamming coefficient F / (rho V^2 R) divides by V^2: a speed of at least 1 mm/s)
-    V = finite_number(d, "velocity", "drop", lo=MIN_VELOCITY, hi=1000.0, lo_open=False)
+    V = finite_number(d, "velocity", "drop")
     # the mass: needed for a free fall; at constant velocity it only turns the force into a deceleration
-    mpl = finite_number(d, "mass_per_length", "drop", lo=1e-3, hi=1e9, lo_open=False) if (mode == "free_fall" or "mass_per_length" in d) \
-        else None
-    grav = d.get("gravity", True)
-    require(isinstance(grav, bool), "drop.gravity", grav, "true or false")
-    duration = finite_number(d, "duration", "drop", lo=0.0, hi=1e4)
+    mpl = finite_number(d, "mass_per_length", "drop") if (mode == "free_fall" or "mass_per_length" in d) else None
+    grav = DROP_KEYS["gravity"].get(d)
+    duration = finite_number(d, "duration", "drop")
     dt = finite_number(d, "dt", "drop", default=duration / 1000.0, lo=0.0, hi=duration, hi_open=False)
     require(duration / dt <= 1e6, "drop.dt", dt, f">= duration / 1e6 = {duration / 1e6:g} s")
     # a constant-velocity entry must stay where a water-entry law holds: not beyond full submergence
