@@ -193,9 +193,10 @@ def test_a_verification_study_of_a_calm_sea_is_refused():
 # (the [cosim] table of the co-simulation scenario, merged, the field the refusal must name)
 BAD_COSIM = [
     ({"step": 1000.0}, "cosim.step = 1000.0: must be <= cosim.stop_time = 20.0 s"),
-    ({"step": -1.0}, "cosim.step = -1.0: must be a number > 0 s"),
-    ({"step": True}, "cosim.step = True: must be a number > 0 s"),
-    ({"stop_time": "x"}, "cosim.stop_time = 'x': must be a number > 0 s"),
+    ({"step": -1.0}, "cosim.step = -1.0: must be > 0.0"),
+    ({"step": True}, "cosim.step = True: must be a number"),
+    ({"stop_time": "x"}, "cosim.stop_time = 'x': must be a number"),
+    ({"fmu_dir": 5}, "cosim.fmu_dir = 5: must be a folder name"),
     ({"step": 1e-6, "stop_time": 1e3}, "cosim.stop_time = 1000.0: must be at most 1e+07 communication steps"),
     ({"master": "matlab"}, "cosim.master = 'matlab'"),
     ({"step": 0.3, "stop_time": 1.0}, "cosim.stop_time = 1.0: must be a whole number of communication steps of 0.3 s"),
@@ -204,6 +205,11 @@ BAD_COSIM = [
      "GiB before the first step"),
     ({"algorithm": "newton"}, "cosim.algorithm = 'newton'"),
     ({"connections": [{"from": "waves", "to": "nobody", "variables": "wave.*"}]}, "cosim.connections[0]"),
+    # a misspelt field of a component or a connection was ignored: refused by name
+    ({"connections": [{"from": "waves", "to": "hull", "variable": "wave.*"}]},
+     "cosim.connections[0].variable = 'wave.*': must be one of ['from', 'to', 'variables']"),
+    ({"components": [{"name": "waves", "fmu": "RegularWave", "parameter": {}}]},
+     "cosim.components[0].parameter = {}: must be one of ['name', 'fmu', 'parameters']"),
     ({"nonsense": 1}, "cosim.nonsense = 1: must be a known key of [cosim]"),
     ({"stop_speed": 0.0}, "cosim.stop_speed = 0.0: must be > 0.0"),
     ({"stop_speed": "slow"}, "cosim.stop_speed = 'slow': must be a number"),

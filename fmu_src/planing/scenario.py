@@ -28,6 +28,7 @@ from .constants import DEFAULT_STOP_SPEED, speed_from_v_over_sqrtL
 from .dynamics.model import Model
 from .geometry import Hull, load_hull, path_exists
 from .options import NUMERICS, OPTIONS, ModelOptions, options_from_table, refuse_unread
+from .cosim.system import SYSTEM_KEYS
 from .sea import SEA_KEYS, WaveComponents, sea_from_dict
 
 # the study tables, declared once (planing.checks.Key): the reader checks them, the studies read
@@ -69,6 +70,15 @@ VERIFY_KEYS = keys_of(
         "the duration"),
     Key("target_rmse", "real", 1e-3, "-", 0.0, None, True, description="the recommendation's error target"),
     Key("merson_tolerance", "real", 0.0, "-", 0.0, 1.0, description="Zarnick's variable-step Merson (0: none)"))
+# cosim.master: which masters run a co-simulation
+MASTERS = {"fmpy": ("fmpy",), "libcosim": ("libcosim",), "ecos": ("ecos",), "both": ("fmpy", "libcosim"),
+           "all": ("fmpy", "libcosim", "ecos")}
+# [cosim]: the system's keys (planing.cosim.system.SYSTEM_KEYS) and the scenario's master and stop
+COSIM_KEYS = {**SYSTEM_KEYS, **keys_of(
+    Key("master", "string", "fmpy", choices=tuple(MASTERS),
+        description="which masters run it (both: fmpy and libcosim; all: the three)"),
+    Key("stop_speed", "real", DEFAULT_STOP_SPEED, "m/s", 0.0, None, True,
+        description="a ditching counts as stopped at or below this forward speed"))}
 STUDY_KEYS = {"rao": RAO_KEYS, "calm": CALM_KEYS, "run": RUN_KEYS}
 
 ALLOWED = {
@@ -76,8 +86,7 @@ ALLOWED = {
     "model": {o.scenario_key for o in OPTIONS.values()} | {"record_dt", "speed", "v_over_sqrtL"},
     "sea": set(SEA_KEYS),          # planing.sea.SEA_KEYS: types, defaults, ranges, the FMUs' names
     "rao": set(RAO_KEYS), "calm": set(CALM_KEYS), "run": set(RUN_KEYS),
-    "cosim": {"step", "stop_time", "algorithm", "fmu_dir", "record", "components", "connections", "master",
-              "stop_speed"},
+    "cosim": set(COSIM_KEYS),
     "verify": set(VERIFY_KEYS),
     "motion": None,      # kind = "ditching": planing.ditching.fuselage.MOTION_KEYS (checked there)
     "section": None,     # kind = "section_drop": planing.ditching.section_drop (checked there)
@@ -304,9 +313,6 @@ def _check_verify_table(v: dict):
             finite_number(v, key, "verify", lo=0.0, lo_open=False, hi=duration)
 
 
-# cosim.master: which masters run a co-simulation
-MASTERS = {"fmpy": ("fmpy",), "libcosim": ("libcosim",), "ecos": ("ecos",), "both": ("fmpy", "libcosim"),
-           "all": ("fmpy", "libcosim", "ecos")}
 
 
 @dataclass
@@ -326,9 +332,11 @@ def cosim_scenario(d: dict, path: Path | None) -> CosimScenario:
         require(t not in d, f"[{t}]", "a table", "absent from a cosim scenario: a co-simulation takes its "
                 "model options, sea and numerics as the components' parameters ([[cosim.components]] parameters)")
     c = dict(d.get("cosim", {}))
-    master = c.pop("master", "fmpy")
-    require(master in MASTERS, "cosim.master", master, f"one of {sorted(MASTERS)}")
-    stop_speed = finite_number(c, "stop_speed", "cosim", default=DEFAULT_STOP_SPEED, lo=0.0)    # m/s
+    for k in ("master", "stop_speed"):
+        if k in c:
+            COSIM_KEYS[k].check(c, "cosim")
+    master, stop_speed = COSIM_KEYS["master"].get(c), float(COSIM_KEYS["stop_speed"].get(c))     # (m/s)
+    c.pop("master", None)
     c.pop("stop_speed", None)
     base = path.parent.parent if path is not None else None   # scenarios/x.toml -> project root
     return CosimScenario(d, path, system_from_dict(c, base), master, stop_speed)

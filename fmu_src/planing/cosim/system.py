@@ -25,12 +25,24 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..checks import require
+from ..checks import Key, keys_of, require
 
 ALGORITHMS = ("gauss_seidel", "jacobi")
 MAX_COMMUNICATION_STEPS = 10_000_000   # stop_time / step: the records are kept in memory
 MAX_RECORD_BYTES = 2 * 1024 ** 3        # one master's record (steps x recorded variables x 8 bytes), as a native run's
 DEFAULT_RECORDED = 50                   # variables recorded when cosim.record is empty (the first 50 Real outputs)
+# a system's table ([cosim] of a scenario), declared once (planing.checks.Key; the lists and tables
+# are checked by system_from_dict)
+SYSTEM_KEYS = keys_of(
+    Key("step", "real", 0.01, "s", 0.0, None, True, description="the communication step"),
+    Key("stop_time", "real", 10.0, "s", 0.0, None, True, description="a whole number of steps"),
+    Key("algorithm", "string", "gauss_seidel", choices=ALGORITHMS, description="the master's exchange"),
+    Key("fmu_dir", "path", "build/fmus", description="the FMUs (built when missing)"),
+    Key("record", "list", [], description="component.variable names (none: the first 50 Real outputs)"),
+    Key("components", "tables", None, description="[[cosim.components]]: name, fmu, parameters"),
+    Key("connections", "tables", [], description="[[cosim.connections]]: from, to, variables"))
+COMPONENT_FIELDS = ("name", "fmu", "parameters")      # a [[cosim.components]] table's keys
+CONNECTION_FIELDS = ("from", "to", "variables")       # a [[cosim.connections]] table's
 
 
 @dataclass
@@ -80,26 +92,25 @@ class System:
 
 def system_from_dict(d: dict, base: Path | None = None) -> System:
     require(isinstance(d, dict), "cosim", d, "a table")
-    allowed = {"step", "stop_time", "algorithm", "fmu_dir", "record", "components", "connections"}
     for k in d:
-        require(k in allowed, f"cosim.{k}", d[k], f"a known key of [cosim]: {sorted(allowed)}")
-    step = d.get("step", 0.01)
-    stop = d.get("stop_time", 10.0)
-    for name, v in (("cosim.step", step), ("cosim.stop_time", stop)):
-        require(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0, name, v,
-                "a number > 0 s")
+        require(k in SYSTEM_KEYS, f"cosim.{k}", d[k], f"a known key of [cosim]: {sorted(SYSTEM_KEYS)}")
+    for k in ("step", "stop_time", "algorithm"):
+        if k in d:
+            SYSTEM_KEYS[k].check(d, "cosim")
+    step, stop = float(SYSTEM_KEYS["step"].get(d)), float(SYSTEM_KEYS["stop_time"].get(d))
     require(step <= stop, "cosim.step", step, f"<= cosim.stop_time = {stop} s (at least one communication step)")
     require(stop / step <= MAX_COMMUNICATION_STEPS, "cosim.stop_time", stop,
             f"at most {MAX_COMMUNICATION_STEPS:.0e} communication steps of {step} s (the record is kept in memory)")
     n = round(stop / step)
     require(abs(n * step - stop) <= 1e-9 * stop, "cosim.stop_time", stop,
             f"a whole number of communication steps of {step} s (the run would end at {n * step:.12g} s, not at it)")
-    alg = d.get("algorithm", "gauss_seidel")
-    require(alg in ALGORITHMS, "cosim.algorithm", alg, f"one of {list(ALGORITHMS)}")
+    alg = SYSTEM_KEYS["algorithm"].get(d)
     comps = []
     for i, c in enumerate(d.get("components", [])):
         require(isinstance(c, dict) and isinstance(c.get("name"), str) and isinstance(c.get("fmu"), str),
                 f"cosim.components[{i}]", c, "a table with name and fmu")
+        for k in c:
+            require(k in COMPONENT_FIELDS, f"cosim.components[{i}].{k}", c[k], f"one of {list(COMPONENT_FIELDS)}")
         require(isinstance(c.get("parameters", {}), dict), f"cosim.components[{i}].parameters", c.get("parameters"),
                 "a table")
         comps.append(Component(c["name"], c["fmu"], dict(c.get("parameters", {}))))
@@ -107,14 +118,18 @@ def system_from_dict(d: dict, base: Path | None = None) -> System:
     names = [c.name for c in comps]
     require(len(set(names)) == len(names), "cosim.components", names, "unique names")
     conns = []
-    for i, c in enumerate(d.get("connections", [])):
+    for i, c in enumerate(SYSTEM_KEYS["connections"].get(d)):
         require(isinstance(c, dict) and c.get("from") in names and c.get("to") in names, f"cosim.connections[{i}]", c,
                 f"a table with from/to naming components {names}")
+        for k in c:
+            require(k in CONNECTION_FIELDS, f"cosim.connections[{i}].{k}", c[k], f"one of {list(CONNECTION_FIELDS)}")
         conns.append(Connection(c["from"], c["to"], c.get("variables", "*")))
-    fmu_dir = Path(d.get("fmu_dir", "build/fmus"))
+    fmu_dir = SYSTEM_KEYS["fmu_dir"].get(d)
+    require(isinstance(fmu_dir, str) and fmu_dir, "cosim.fmu_dir", fmu_dir, "a folder name")
+    fmu_dir = Path(fmu_dir)
     if base is not None and not fmu_dir.is_absolute():
         fmu_dir = (base / fmu_dir) if (base / fmu_dir).exists() else fmu_dir
-    rec = d.get("record", [])
+    rec = SYSTEM_KEYS["record"].get(d)
     require(isinstance(rec, list), "cosim.record", rec, "a list of 'component.variable'")
     size = (int(stop / step) + 1) * max(len(rec) or DEFAULT_RECORDED, 1) * 8
     require(size <= MAX_RECORD_BYTES, "cosim.record", f"{len(rec) or DEFAULT_RECORDED} variables x "
