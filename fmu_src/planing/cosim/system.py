@@ -21,7 +21,6 @@ communication step and stop time, what to record.  Read from a scenario's [cosim
 from __future__ import annotations
 
 import fnmatch
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
