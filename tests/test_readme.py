@@ -37,7 +37,8 @@ def test_the_readme_has_its_examples():
                 assert (ROOT / w).is_file(), (c, w)
 
 
-@pytest.mark.parametrize("table", ["sea", "rao", "calm", "run", "motion", "verify", "section", "drop", "water", "cosim"])
+@pytest.mark.parametrize("table", ["sea", "rao", "calm", "run", "motion", "verify", "section", "drop", "water", "cosim",
+                                   "scenario"])
 def test_the_readme_scenario_reference_is_the_declared_table(table):
     """The README's row of a scenario table is its declaration (planing.sea.SEA_KEYS,
     planing.scenario.STUDY_KEYS and VERIFY_KEYS, planing.ditching.fuselage.MOTION_KEYS, planing.ditching.section_drop's: the tables the reader, the studies, the wave FMUs and the checks
@@ -45,10 +46,10 @@ def test_the_readme_scenario_reference_is_the_declared_table(table):
     key or a value the table allows."""
     from planing.ditching.fuselage import MOTION_KEYS
     from planing.ditching.section_drop import DROP_KEYS, SECTION_KEYS, WATER_KEYS
-    from planing.scenario import COSIM_KEYS, STUDY_KEYS, VERIFY_KEYS
+    from planing.scenario import COSIM_KEYS, SCENARIO_KEYS, STUDY_KEYS, VERIFY_KEYS
     from planing.sea import SEA_KEYS
     keys = {"sea": SEA_KEYS, "motion": MOTION_KEYS, "verify": VERIFY_KEYS, "section": SECTION_KEYS, "drop": DROP_KEYS,
-            "water": WATER_KEYS, "cosim": COSIM_KEYS}.get(table) or STUDY_KEYS[table]
+            "water": WATER_KEYS, "cosim": COSIM_KEYS, "scenario": SCENARIO_KEYS}.get(table) or STUDY_KEYS[table]
     text = (ROOT / "README.md").read_text()
     row = next(line for line in text.splitlines() if line.startswith(f"| `[{table}]` |"))
     names = set(re.findall(r"`([A-Za-z_0-9]+)`", row)) | set(re.findall(r"`\[\[cosim\.([a-z]+)\]\]`", row))

@@ -31,6 +31,13 @@ from .options import NUMERICS, OPTIONS, ModelOptions, options_from_table, refuse
 from .cosim.system import SYSTEM_KEYS
 from .sea import SEA_KEYS, WaveComponents, sea_from_dict
 
+KINDS = ("rao", "calm_sweep", "regular", "irregular", "run", "cosim", "verify", "ditching", "section_drop")
+SCENARIO_KEYS = keys_of(
+    Key("kind", "string", None, choices=KINDS, description="the study (READS: the tables each reads)"),
+    Key("hull", "text", None, description="a body in models/ by name, or a path (not for cosim or section_drop)"),
+    Key("title", "text", None, description="free text, at most 2000 characters"),
+    Key("description", "text", None, description="free text, at most 2000 characters"))
+
 # the study tables, declared once (planing.checks.Key): the reader checks them, the studies read
 # their defaults, a test holds the README's scenario reference to them
 RAO_KEYS = keys_of(
@@ -82,7 +89,7 @@ COSIM_KEYS = {**SYSTEM_KEYS, **keys_of(
 STUDY_KEYS = {"rao": RAO_KEYS, "calm": CALM_KEYS, "run": RUN_KEYS}
 
 ALLOWED = {
-    "scenario": {"kind", "hull", "title", "description"},
+    "scenario": set(SCENARIO_KEYS),
     "model": {o.scenario_key for o in OPTIONS.values()} | {"record_dt", "speed", "v_over_sqrtL"},
     "sea": set(SEA_KEYS),          # planing.sea.SEA_KEYS: types, defaults, ranges, the FMUs' names
     "rao": set(RAO_KEYS), "calm": set(CALM_KEYS), "run": set(RUN_KEYS),
@@ -99,7 +106,6 @@ SAME_THING = {"model": [("speed", "v_over_sqrtL")],
                       ("significant_height", "h13_over_beam")],
               "rao": [("height", "height_over_beam")],
               "calm": [("v_over_sqrtL", "speeds")]}
-KINDS = ("rao", "calm_sweep", "regular", "irregular", "run", "cosim", "verify", "ditching", "section_drop")
 
 
 @dataclass
