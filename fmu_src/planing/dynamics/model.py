@@ -26,7 +26,7 @@ from ..options import ModelOptions
 from ..sea import WaveComponents
 from . import eom
 from . import integrators as I
-from ..kernel.layout import (DOFS, P_ABF, P_FIXED, P_FUSELAGE, HEAVE_PITCH, K_DQ, K_FB, K_FCFD, K_FH, K_MA, K_MADOT, K_U, K_V, K_VDR, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
+from ..kernel.layout import (DOF_OF_LOAD, EXTERNAL_LOADS, P_ABF, P_FIXED, P_FUSELAGE, HEAVE_PITCH, K_DQ, K_FB, K_FCFD, K_FH, K_MA, K_MADOT, K_U, K_V, K_VDR, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
                      O_DECK_STEPS, O_DECK_WET, O_LK, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_DMDX, P_FZ_EXT,
                      P_G, P_HEEL, P_IXX, P_IYY, P_MASS, P_MY_EXT, P_NS, P_NSIDE, P_NU, P_NWAVE, P_OBLIQUE,
                      P_PITCH_LIMIT, P_RAMP, P_RHO, P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_RUNNING_LIFT,
@@ -36,8 +36,9 @@ from ..kernel.layout import (DOFS, P_ABF, P_FIXED, P_FUSELAGE, HEAVE_PITCH, K_DQ
 __all__ = ["Model", "ModelOptions", "Marcher", "integrate", "SimulationInvalid", "failure_reason"]
 
 
-# an external load's name -> its kernel parameter row (its DoF's declaration)
-LOAD_SLOTS = {d.load: d.load_slot for d in DOFS.values()}
+# the kernel parameter rows of the external loads, in EXTERNAL_LOADS order (F_ext, M_ext, M_roll_ext,
+# Fx_ext: Model.set_external_load's arguments), from their DoFs' declarations
+LOAD_ROWS = tuple(DOF_OF_LOAD[n].load_slot for n in EXTERNAL_LOADS)
 
 
 class SimulationInvalid(RuntimeError):
@@ -278,15 +279,14 @@ class Model:
 
     def set_external_load(self, force: float, moment: float, roll_moment: float = 0.0, horizontal: float = 0.0):
         """External vertical force (N, + down), pitch moment (N m, bow-up +), roll moment
-        (N m, starboard down +) and horizontal force (N, earth x forward +; surge only) on the body."""
-        self.set_external_loads({"F_ext": force, "M_ext": moment, "M_roll_ext": roll_moment, "Fx_ext": horizontal})
-
-    def set_external_loads(self, loads: dict):
-        """External loads by their DoFs' names (planing.kernel.layout.DOFS: ``F_ext``, ``M_ext``,
-        ``M_roll_ext``, ``Fx_ext``; the ones not given keep their values)."""
-        for name, value in loads.items():
-            require(name in LOAD_SLOTS, "external load", name, f"one of {list(LOAD_SLOTS)}")
-            self.p[LOAD_SLOTS[name]] = value
+        (N m, starboard down +) and horizontal force (N, earth x forward +; surge only) on the body:
+        the loads of EXTERNAL_LOADS, in its order.  (Every FMU step calls it: four stores.)"""
+        p = self.p
+        rz, rm, rr, rx = LOAD_ROWS
+        p[rz] = force
+        p[rm] = moment
+        p[rr] = roll_moment
+        p[rx] = horizontal
 
     def set_forward_motion(self, speed: float, xG: float, t: float):
         """Forward speed from time t on, with the CG at earth x = xG at t (prescribed motion)."""

@@ -19,6 +19,7 @@ A subclass provides the body: ``make_model()`` (a :class:`planing.dynamics.model
 from __future__ import annotations
 
 import math
+from operator import attrgetter
 from time import thread_time
 from pathlib import Path
 
@@ -26,12 +27,14 @@ import numpy as np
 from pythonfmu.enums import Fmi2Status
 
 from ..checks import DefinitionError
-from ..kernel.layout import DOF_SETS, DOFS, EXTERNAL_LOADS, HEAVE_ROLL_PITCH_LAYOUT, StateLayout
+from ..kernel.layout import DOF_OF_LOAD, DOF_SETS, EXTERNAL_LOADS, HEAVE_ROLL_PITCH_LAYOUT, StateLayout
 from ..dynamics.model import Marcher, Model
 from ..geometry import body_kind
 from ..options import MODEL_OPTIONS, NUMERICS, OPTIONS
 from ..sea import WaveComponents
 from .base import NMAX_WAVES, WAVE_FIELDS, PlaningSlave
+
+_external_loads = attrgetter(*EXTERNAL_LOADS)      # a slave's external loads, Model.set_external_load's order
 
 N_SECTIONS = 9  # sectional-load output stations (a build option: planing.fmus.build --sections)
 MAX_SUBSTEPS = 1_000_000   # internal steps one communication step may hold (a longer one is refused)
@@ -142,8 +145,7 @@ class BodySlave(PlaningSlave):
         self.declare("integer", "wave.n", "input", getter=lambda: self.wave_n, setter=self._set_wave_n,
                      lo=0, hi=NMAX_WAVES, description="number of active wave components")
         self.declare_wave_components("input", "wave", lambda desc: f"wave component {desc}", self._set_wave)
-        by_load = {d.load: d for d in DOFS.values()}
-        for dof in (by_load[n] for n in EXTERNAL_LOADS if n in self.layout.load_names):   # each DoF's, as declared
+        for dof in (DOF_OF_LOAD[n] for n in EXTERNAL_LOADS if n in self.layout.load_names):   # each DoF's, as declared
             self.declare("real", dof.load, "input", unit=dof.load_unit, getter=lambda n=dof.load: getattr(self, n),
                          setter=lambda v, n=dof.load: self._set_input(n, v), description=dof.load_description)
         units = {n: SI_UNITS[u] for n, u, _ in self.layout.columns}
@@ -287,7 +289,7 @@ class BodySlave(PlaningSlave):
         if self._waves_dirty:
             m.set_waves(self._waves())
             self._waves_dirty = False
-        m.set_external_loads({n: getattr(self, n) for n in EXTERNAL_LOADS})
+        m.set_external_load(*_external_loads(self))
         if self.mode == "prescribed" and not m.layout.has_surge:
             m.set_forward_motion(float(self.motion[self.i_speed]), self.xG, self.time)
         self._inputs_dirty = False

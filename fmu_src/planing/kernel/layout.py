@@ -226,6 +226,7 @@ assert tuple(DOFS) == DOF_ORDER
 # every external load's name, in the order the body FMUs declare them (their value references since
 # the first FMU: heave, pitch, then roll, then surge)
 EXTERNAL_LOADS = tuple(DOFS[d].load for d in ("heave", "pitch", "roll", "surge"))
+DOF_OF_LOAD = {d.load: d for d in DOFS.values()}
 
 # --- per-station work rows (wk) ---------------------------------------------------------------
 K_H = 0        # submergence along z'
