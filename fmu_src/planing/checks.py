@@ -157,9 +157,10 @@ class Key:
     a test holds the README's scenario reference to the declarations.  In a table with a ``kind``
     ([sea], [motion]) a key declares the kinds that read it: given to another, it is refused.
 
-    Types: ``real``, ``integer``, ``string`` (one of ``choices``), ``bool``, ``real_list`` (a
-    non-empty list of distinct numbers in [lo, hi]), ``integer_list`` (a list of distinct integers
-    in [lo, hi])."""
+    Types :meth:`check` checks: ``real``, ``integer``, ``string`` (one of ``choices``), ``bool``,
+    ``real_list`` (a non-empty list of distinct numbers in [lo, hi]), ``integer_list`` (a list of
+    distinct integers in [lo, hi]).  Any other type (``text``, ``path``, ``list``, ``tables``,
+    ``option``...) is checked by its reader."""
     key: str
     type: str
     default: object = None
@@ -194,12 +195,38 @@ class Key:
         else:
             finite_number(d, self.key, where, lo=self.lo, hi=self.hi, lo_open=self.lo_open, hi_open=self.hi_open)
 
+    @property
+    def checked(self) -> bool:
+        """Whether :meth:`check` knows this key's type."""
+        return self.type in CHECKED_TYPES
+
     def _int_range(self) -> str:
         return "[0, 2^32)" if (self.lo, self.hi) == (0, 2 ** 32 - 1) else f"[{self.lo}, {self.hi}]"
 
     def get(self, d: dict):
         """d's value, or this key's default."""
         return d.get(self.key, self.default)
+
+
+CHECKED_TYPES = ("real", "integer", "string", "bool", "real_list", "integer_list")
+
+
+def check_table(t: dict, keys: dict, where: str, *, skip=()):
+    """Every key of table ``t`` that ``keys`` declares with a type :meth:`Key.check` knows, checked
+    (naming ``where.key``), except those in ``skip`` (checked by their reader)."""
+    for key in t:
+        k = keys.get(key)
+        if k is not None and k.checked and key not in skip:
+            k.check(t, where)
+
+
+def refuse_other_kinds(t: dict, keys: dict, where: str, kind, allowed):
+    """A key of ``t`` whose declaration names the kinds that read it, given in a table of another
+    kind, refused naming ``where.key``: it would be ignored.  ``allowed(kinds)`` says what it must
+    be (the refusal's text)."""
+    for key, v in t.items():
+        ks = keys[key].kinds if key in keys else ()
+        require(not ks or kind in ks, f"{where}.{key}", v, allowed(ks))
 
 
 def _is_int(v) -> bool:

@@ -23,7 +23,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from .checks import DefinitionError, Key, finite_number, keys_of, read_toml, require
+from .checks import DefinitionError, Key, check_table, finite_number, keys_of, read_toml, require
 from .constants import DEFAULT_STOP_SPEED, speed_from_v_over_sqrtL
 from .dynamics.model import Model
 from .geometry import Hull, load_hull, path_exists
@@ -268,10 +268,7 @@ def _check_study_tables(d: dict, kind: str):
     """Types and ranges of the study tables ([rao], [calm], [run], and the sea a study needs),
     refused naming the field before anything runs."""
     for table, keys in STUDY_KEYS.items():
-        t = d.get(table, {})
-        for key, k in keys.items():
-            if key in t:
-                k.check(t, table)
+        check_table(d.get(table, {}), keys, table)
     run = d.get("run", {})
     if "settle" in run:
         dur = float(run.get("duration", 300.0))
@@ -309,9 +306,7 @@ def _check_verify_table(v: dict):
         x = v["integrators"]
         require(isinstance(x, list) and all(isinstance(e, str) and e in METHODS for e in x) and len(set(x)) == len(x),
                 "verify.integrators", x, f"a list of distinct integrators of {sorted(METHODS)}")
-    for key, k in VERIFY_KEYS.items():
-        if key in v and not k.type.startswith("option"):
-            k.check(v, "verify")
+    check_table(v, VERIFY_KEYS, "verify")       # (the option lists above: by the options table)
     duration = float(VERIFY_KEYS["duration"].get(v))
     finite_number(v, "step", "verify", default=0.01, lo=0.0, hi=min(duration, 1.0), hi_open=False)
     for key in ("steady_after", "ramp_time"):
@@ -338,9 +333,7 @@ def cosim_scenario(d: dict, path: Path | None) -> CosimScenario:
         require(t not in d, f"[{t}]", "a table", "absent from a cosim scenario: a co-simulation takes its "
                 "model options, sea and numerics as the components' parameters ([[cosim.components]] parameters)")
     c = dict(d.get("cosim", {}))
-    for k in ("master", "stop_speed"):
-        if k in c:
-            COSIM_KEYS[k].check(c, "cosim")
+    check_table(c, COSIM_KEYS, "cosim", skip=tuple(SYSTEM_KEYS))      # (the system's: by system_from_dict)
     master, stop_speed = COSIM_KEYS["master"].get(c), float(COSIM_KEYS["stop_speed"].get(c))     # (m/s)
     c.pop("master", None)
     c.pop("stop_speed", None)

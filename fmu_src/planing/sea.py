@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import Key, require
+from .checks import Key, check_table, refuse_other_kinds, require
 from .constants import G_STANDARD
 
 PM_ALPHA = 8.1e-3  # Phillips constant of the Pierson-Moskowitz spectrum (seed 4.6)
@@ -248,10 +248,8 @@ def sea_from_dict(d: dict, *, speed: float, length: float, beam: float, g: float
     kind = d.get("kind", "calm")
     require(kind in SEA_KINDS, "sea.kind", kind, f"one of {sorted(SEA_KINDS)}")
     _check_sea_numbers(d)
-    for key in d:            # a key its kind does not read would be silently ignored: refused by name
-        require(key not in SEA_KEYS or kind in SEA_KEYS[key].kinds, f"sea.{key}", d[key],
-                f"absent from a [sea] of kind = {kind!r} (it reads "
-                f"{sorted(k for k, v in SEA_KEYS.items() if kind in v.kinds)})")
+    refuse_other_kinds(d, SEA_KEYS, "sea", kind, lambda ks: f"absent from a [sea] of kind = {kind!r} (it reads "
+                       f"{sorted(k for k, v in SEA_KEYS.items() if kind in v.kinds)})")
     return SEA_KINDS[kind](d, math.radians(float(SEA_KEYS["heading_deg"].get(d))), length, beam, g)
 
 
@@ -333,9 +331,7 @@ SEA_BY_FMU_NAME = {k.fmu: k for k in SEA_KEYS.values() if k.fmu}
 
 def _check_sea_numbers(d: dict):
     """Every key of [sea] of its type and in its range, named (before anything is built from it)."""
-    for key, k in SEA_KEYS.items():
-        if key in d and key != "kind":
-            k.check(d, "sea")
+    check_table(d, SEA_KEYS, "sea", skip=("kind",))      # (the kind: by SEA_KINDS, first)
 
 
 def _spreading(d):

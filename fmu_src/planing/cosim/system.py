@@ -24,7 +24,7 @@ import fnmatch
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..checks import Key, keys_of, require
+from ..checks import Key, check_table, keys_of, require
 
 ALGORITHMS = ("gauss_seidel", "jacobi")
 MAX_COMMUNICATION_STEPS = 10_000_000   # stop_time / step: the records are kept in memory
@@ -93,9 +93,7 @@ def system_from_dict(d: dict, base: Path | None = None) -> System:
     require(isinstance(d, dict), "cosim", d, "a table")
     for k in d:
         require(k in SYSTEM_KEYS, f"cosim.{k}", d[k], f"a known key of [cosim]: {sorted(SYSTEM_KEYS)}")
-    for k in ("step", "stop_time", "algorithm"):
-        if k in d:
-            SYSTEM_KEYS[k].check(d, "cosim")
+    check_table(d, SYSTEM_KEYS, "cosim")        # (the folder, record, components, connections: below)
     step, stop = float(SYSTEM_KEYS["step"].get(d)), float(SYSTEM_KEYS["stop_time"].get(d))
     require(step <= stop, "cosim.step", step, f"<= cosim.stop_time = {stop} s (at least one communication step)")
     require(stop / step <= MAX_COMMUNICATION_STEPS, "cosim.stop_time", stop,

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..checks import DefinitionError, Key, finite_number, keys_of, require
+from ..checks import DefinitionError, Key, check_table, finite_number, keys_of, refuse_other_kinds, require
 from ..constants import DEFAULT_STOP_SPEED, DITCHING_MAX_SPEED
 from ..kernel.layout import K_H, S_W, SURGE_HEAVE_PITCH
 from ..dynamics.model import Marcher, Model, SimulationInvalid, failure_reason
@@ -64,7 +64,7 @@ MOTION_KEYS = keys_of(
     Key("zG_ddot", "real", 0.0, "m/s^2", -50.0, 50.0, True, True, description="vertical acceleration, down +"),
     Key("h0", "real", 0.0, "m", -100.0, 1000.0, True, True, description="CG height above the water at t = 0"),
     Key("duration", "real", 3.0, "s", 0.0, 3600.0, True, False, description="run length (a table's: its end)"),
-    Key("file", "string", None, description="the motion table (planing.prescribed)", kinds=_TABLE),
+    Key("file", "path", None, description="the motion table (planing.prescribed)", kinds=_TABLE),
     Key("smoothing", "real", 0.0, "-", 0.0, 1e6, False, True, description="spline smoothing lambda", kinds=_TABLE),
     Key("lift_fraction", "real", 0.0, "-", 0.0, 1.5, description="aerodynamic lift / weight at the start",
         kinds=_FREE),
@@ -145,12 +145,8 @@ def motion_from_dict(m: dict, base: Path | None = None) -> Motion:
         require(k in MOTION_KEYS, f"motion.{k}", m[k], f"a known key of [motion]: {sorted(MOTION_KEYS)}")
     kind = m.get("kind")
     require(kind in MOTION_KINDS, "motion.kind", kind, f"one of {list(MOTION_KINDS)}")
-    for k, v in m.items():          # a key its kind does not read would be ignored: refused by name
-        ks = MOTION_KEYS[k].kinds
-        require(not ks or kind in ks, f"motion.{k}", v, f"given for kind = {' or '.join(map(repr, ks))} only")
-    for k in m:
-        if k not in ("kind", "file"):       # (the file: read below)
-            MOTION_KEYS[k].check(m, "motion")
+    refuse_other_kinds(m, MOTION_KEYS, "motion", kind, lambda ks: f"given for kind = {' or '.join(map(repr, ks))} only")
+    check_table(m, MOTION_KEYS, "motion", skip=("kind",))       # (the file: read below)
     get = lambda key: MOTION_KEYS[key].get(m)
     theta, xd, zd, zdd, h0, duration = (math.radians(float(get("theta_deg"))), float(get("xG_dot")),
                                         float(get("zG_dot")), float(get("zG_ddot")), float(get("h0")),

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import Key, finite_number, keys_of, require
+from ..checks import Key, check_table, finite_number, keys_of, refuse_other_kinds, require
 from ..constants import G_STANDARD
 from ..kernel.layout import N_ST, S_BC
 from ..hydro.sections import SECTION_LAWS, section_law
@@ -118,16 +118,12 @@ def section_drop_from_dict(raw: dict) -> SectionDrop:
     s = raw.get("section", {})
     shape = s.get("shape")
     require(shape in SHAPE_LAWS, "section.shape", shape, f"one of {sorted(SHAPE_LAWS)}")
-    for key, v in s.items():      # a key its shape does not read would be ignored: refused by name
-        ks = SECTION_KEYS[key].kinds
-        require(not ks or shape in ks, f"section.{key}", v, f"given for a {' or '.join(ks)} only")
+    refuse_other_kinds(s, SECTION_KEYS, "section", shape, lambda ks: f"given for a {' or '.join(ks)} only")
     law_name = s.get("law", SHAPE_LAWS[shape][0])
     require(law_name in SHAPE_LAWS[shape], "section.law", law_name, f"one of {list(SHAPE_LAWS[shape])} for a {shape}")
-    for table, keys in (("section", SECTION_KEYS), ("drop", DROP_KEYS), ("water", WATER_KEYS)):
-        t = raw.get(table, {})
-        for key in t:
-            if not (table == "section" and key in ("shape", "law")):
-                keys[key].check(t, table)
+    check_table(s, SECTION_KEYS, "section", skip=("shape", "law"))     # (by their shape, above)
+    check_table(raw.get("drop", {}), DROP_KEYS, "drop")
+    check_table(raw.get("water", {}), WATER_KEYS, "water")
     w = raw.get("water", {})
     rho, g = float(WATER_KEYS["density"].get(w)), float(WATER_KEYS["gravity"].get(w))
     opts = {"cdc": float(SECTION_KEYS["cross_flow_drag"].get(s)), "abf": float(SECTION_KEYS["buoyancy_coefficient"].get(s))}
