@@ -72,9 +72,10 @@ def _register_cache_locator(cache: Path) -> bool:
     root = Path(__file__).resolve().parent
 
     class PackageCacheLocator(base):
-        def __init__(self, py_func, rel: Path):
+        def __init__(self, py_func, rel: Path, py_file: str):
             self._lineno = py_func.__code__.co_firstlineno
             self._path = str(cache / rel.parent)
+            self._py_file = py_file     # (numba's warning that a function cannot be cached names it)
 
         def get_cache_path(self):
             return self._path
@@ -97,7 +98,7 @@ def _register_cache_locator(cache: Path) -> bool:
                     continue
             if rel is None:
                 return None
-            self = cls(py_func, rel)
+            self = cls(py_func, rel, py_file)
             try:
                 self.ensure_cache_path()
             except OSError:

@@ -4,7 +4,8 @@ motion.
 
 The compiled core is one namedtuple :data:`Body` (numba accepts it) packed by
 :class:`planing.dynamics.model.Model`.  Its ``law`` field (a section law's parameters) selects
-the section law when the kernel is compiled; its ``dofs`` field places the DoFs in the state.
+the section law when the kernel is compiled; its ``dofs`` field places the DoFs in the state; its
+``form`` field (:func:`form`) selects the stages of its strips and its d(m_a V)/dx' method.
 Nothing here allocates.
 
 Rigid-body part (seed 3.1-3.2, A.1-A.35): ``A = diag(M, Iyy) + A_hydro``; the weight acts down
@@ -17,19 +18,21 @@ import math
 
 import numpy as np
 from numba import njit
+from numba.extending import overload
 
 from ..kernel.fast import FAST
-from ..hydro.forces import (along_keel_gradient, apply_section_law, friction, sectional_forces,
-                            sectional_load_distribution, wetted_keel_length)
-from ..hydro.kinematics import constant_jacobian_rows, forward_motion, heel_of, ramp, station_kinematics, wave_at
+from ..hydro.forces import (along_keel_gradient, friction, half_section_law, sectional_forces,
+                            sectional_load_distribution, wetted_keel_length, whole_section_law)
+from ..hydro.kinematics import (constant_jacobian_rows, forward_motion, heel_of, ramp, station_kinematics,
+                                wave_at, waves_at_half_strips, waves_at_whole_strips)
 from .assembly import acceleration_force, assemble, assemble_halves, by_parts_generalised, by_parts_totals
 from ..kernel.layout import (kernel_tuple, K_DJ, K_DQ, K_H, K_J, K_Q, K_WMA, N_O, O_AXT, O_AXX, O_AXZ, O_FX, O_FZ, O_MY, O_VSUB, P_ABF,
                      P_FIXED, P_FUSELAGE, P_FX_EXT, N_WK, O_A11, O_A12, O_A22, O_ABOW, O_ACG, O_AH,
                      O_APP, O_D, O_DIRR, O_ETA, O_FB, O_FCFD, O_FH, O_FH_REST, O_LK, O_MB, O_MCFD, O_MH, O_MH_REST,
                      O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X, O_DECK_STEPS, O_DECK_WET, O_MROLL,
-                     O_MROLL_REST, O_QT, O_QZ, O_RES, O_SW, OUTPUT_SLOTS, P_BEAM, P_DMDX, P_FZ_EXT, P_G,
-                     P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NSIDE, P_NWAVE, P_PITCH_LIMIT, P_RAMP, P_RHO,
-                     P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_RUNNING_LIFT, P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD,
+                     O_MROLL_REST, O_QT, O_QZ, O_RES, O_SW, OUTPUT_SLOTS, P_BEAM, P_FZ_EXT, P_G,
+                     P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NWAVE, P_PITCH_LIMIT, P_RAMP, P_RHO,
+                     P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD,
                      P_XG0, S_BC, S_DEPTH, S_SIDE, S_X)
 
 # The compiled body: section law parameters and its auxiliary array (tables), DoF positions, station data, waves (and the lateral
@@ -37,7 +40,24 @@ from ..kernel.layout import (kernel_tuple, K_DJ, K_DQ, K_H, K_J, K_Q, K_WMA, N_O
 # per-station work, scalar outputs (with the hydrodynamic mass matrix and the assembled right side
 # kept for the outputs), the n x n mass matrix and right side (solved in place), and the state
 # derivative scratch ydot.  Passed by value through every call of the march: keep it small.
-Body = kernel_tuple("Body", ["law", "aux", "dofs", "st", "wv", "wl", "p", "wk", "o", "Am", "Bv", "ydot"], __name__)
+Body = kernel_tuple("Body", ["law", "aux", "dofs", "st", "wv", "wl", "p", "wk", "o", "Am", "Bv", "ydot", "form"],
+                    __name__)
+
+# The body's form, fixed when it is packed: its strips (whole sections, or the port and starboard
+# halves of a heeled or rolling body) and its d(m_a V)/dx' (continuous, or Zarnick's integration
+# by parts).  Each form is a type of its own, as each integrator is (dynamics/integrators.py):
+# numba compiles body_forces, and what calls it, once per form a model uses, with only that form's
+# paths in it.  Branched on at run time, every body compiled all four: 40 % of a first compile.
+WholeContinuous, WholeByParts, HalvesContinuous, HalvesByParts = (
+    kernel_tuple(n, ["sides", "by_parts"], __name__)
+    for n in ("WholeContinuous", "WholeByParts", "HalvesContinuous", "HalvesByParts"))
+FORMS = {(1, False): WholeContinuous, (1, True): WholeByParts, (2, False): HalvesContinuous, (2, True): HalvesByParts}
+FORM_OF = {kind: key for key, kind in FORMS.items()}
+
+
+def form(sides: int, by_parts: bool):
+    """The Body's form: strips per section (1 or 2) and Zarnick's by-parts (True) or not."""
+    return FORMS[int(sides), bool(by_parts)](int(sides), bool(by_parts))
 
 # the o-slots of the recorded outputs, after the state and its accelerations (a compile-time constant)
 OUT_SLOTS = np.array(OUTPUT_SLOTS, dtype=np.int64)
@@ -62,14 +82,14 @@ NO_ROLL_DAMPING, BROWN_KLOSINSKI, LINEAR_QUADRATIC = 0, 1, 2
 ROLL_DAMPING = {"none": NO_ROLL_DAMPING, "brown_klosinski": BROWN_KLOSINSKI, "linear_quadratic": LINEAR_QUADRATIC}
 
 
-def allocate(law, aux, dofs, st, wv, wl, p) -> Body:
-    """Scratch for the kernel, allocated once outside the step loop."""
+def allocate(law, aux, dofs, st, wv, wl, p, body_form) -> Body:
+    """Scratch for the kernel, allocated once outside the step loop; body_form a :func:`form`."""
     n = dofs.n
     ns = st.shape[1]
     wk = np.zeros((N_WK, ns))
     constant_jacobian_rows(dofs, st, wk)
     return Body(law, aux, dofs, st, wv, wl, p, wk, np.zeros(N_O + n * (n + 1)), np.zeros((n, n)), np.zeros(n),
-                np.zeros(2 * n))
+                np.zeros(2 * n), body_form)
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
@@ -130,102 +150,123 @@ def roll_terms(dofs, jr, p, Am, Bv, phi, phid, Lk, roll_rest, a_rr):
     return roll_rest, a_rr, d_rr
 
 
-@njit(cache=True, fastmath=FAST)
-def body_forces(t, y, m):
+def body_forces(t, y, m):  # pragma: no cover - compiled
     """Every stage at (t, y): kinematics -> section law -> sectional forces -> assembly -> the
-    rigid body.  (Its stages are inlined into it; it is not inlined into its callers: that halves
-    the compile time of a cold start, 57 -> 27 s, at no measurable run-time cost.)  Fills m.Am, m.Bv (A q_ddot = B) and the acceleration-free outputs in m.o (with
-    the hydrodynamic mass matrix and right side as assembled)."""
-    st, p, wk, o, dofs = m.st, m.p, m.wk, m.o, m.dofs
-    n = dofs.n
-    nsides = int(p[P_NSIDE])
-    ns = int(p[P_NS])
-    th = y[dofs.pitch]
-    zGd = y[n + dofs.heave]
-    c = math.cos(th)
-    s = math.sin(th)
-    phi, phid = station_kinematics(t, y, dofs, st, m.wv, m.wl, p, wk)
-    jr = dofs.roll if dofs.roll >= 0 else n     # the roll rows: the DoF's, or a spare one (fixed heel)
-    i_fore0, i_fore1 = apply_section_law(m.law, m.aux, jr, st, p, wk, phi, phid)
-    along_keel_gradient(st, wk, K_Q, K_DQ, nsides, ns)
-    by_parts = p[P_DMDX] > 0.5
-    if by_parts and nsides == 2:
-        along_keel_gradient(st, wk, K_J + jr, K_DJ + jr, nsides, ns)
-    Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw = sectional_forces(st, wk, c, by_parts, p[P_RUNNING_LIFT] > 0.5)
-    Am, Bv = m.Am, m.Bv
-    roll_rest = 0.0
-    a_rr = 0.0
-    if nsides == 1:
-        assemble(dofs, st, wk, Am, Bv)
+    rigid body.  Fills m.Am, m.Bv (A q_ddot = B) and the acceleration-free outputs in m.o (with
+    the hydrodynamic mass matrix and right side as assembled).  Compiled callers dispatch on the
+    body's form (:func:`_body_forces`)."""
+    raise TypeError("body_forces is called from compiled code only")
+
+
+@overload(body_forces, jit_options={"cache": True, "fastmath": FAST})
+def _body_forces(t, y, m):
+    """body_forces for the form of the body m: its strips per section ``nsides`` and ``by_parts``
+    are constants of the compiled code, and the branches of the other forms are pruned before
+    numba types it.  (Its stages are inlined into it; it is not inlined into its callers: that
+    halves the compile time of a cold start, 57 -> 27 s, at no measurable run-time cost.)"""
+    kind = m.types[m.fields.index("form")].instance_class
+    nsides, by_parts = FORM_OF[kind]
+
+    def body_forces_of_form(t, y, m):
+        st, p, wk, o, dofs = m.st, m.p, m.wk, m.o, m.dofs
+        n = dofs.n
+        ns = int(p[P_NS])
+        th = y[dofs.pitch]
+        zGd = y[n + dofs.heave]
+        c = math.cos(th)
+        s = math.sin(th)
+        # (each stage of the other form is pruned here, before it is inlined)
+        if nsides == 1:
+            waves_at_whole_strips(t, y, dofs, st, m.wv, m.wl, p, wk)
+        else:
+            waves_at_half_strips(t, y, dofs, st, m.wv, m.wl, p, wk)
+        phi, phid = station_kinematics(t, y, dofs, st, p, wk, nsides)
+        jr = dofs.roll if dofs.roll >= 0 else n     # the roll rows: the DoF's, or a spare one (fixed heel)
+        if nsides == 1:
+            i_fore0 = whole_section_law(m.law, m.aux, st, p, wk)
+            i_fore1 = -1
+        else:
+            i_fore0, i_fore1 = half_section_law(m.law, m.aux, jr, st, p, wk, phi, phid)
+        along_keel_gradient(st, wk, K_Q, K_DQ, nsides, ns)
+        if by_parts and nsides == 2:
+            along_keel_gradient(st, wk, K_J + jr, K_DJ + jr, nsides, ns)
+        Fh, Mh, Fcfd, Mcfd, Fb, Mb, Sw = sectional_forces(st, wk, c, by_parts)
+        Am, Bv = m.Am, m.Bv
+        roll_rest = 0.0
+        a_rr = 0.0
+        if nsides == 1:
+            assemble(dofs, st, wk, Am, Bv)
+            if by_parts:
+                by_parts_generalised(dofs, st, wk, Bv)
+        else:     # heave, pitch and the roll row in one pass
+            jh = dofs.heave
+            jp = dofs.pitch
+            a00, a01, a02, a11, a12, a22, b0, b1, b2 = assemble_halves(jh, jp, jr, st, wk, ns, by_parts)
+            Am[jh, jh] = a00
+            Am[jh, jp] = a01
+            Am[jp, jh] = a01
+            Am[jp, jp] = a11
+            Bv[jh] = b0
+            Bv[jp] = b1
+            if dofs.roll >= 0:
+                Am[jh, jr] = a02
+                Am[jr, jh] = a02
+                Am[jp, jr] = a12
+                Am[jr, jp] = a12
+                Am[jr, jr] = a22
+                Bv[jr] = b2
+            roll_rest = b2
+            a_rr = a22
         if by_parts:
-            by_parts_generalised(dofs, st, wk, Bv)
-    else:     # heave, pitch and the roll row in one pass
+            bz, bm = by_parts_totals(st, wk, nsides, ns)
+            Fh += bz
+            Mh += bm
+        Lk = wetted_keel_length(st, wk, i_fore0, ns - 1)
+        if nsides == 2:
+            Lk = max(Lk, wetted_keel_length(st, wk, i_fore1, 2 * ns - 1))
+        xGd = forward_motion(t, y, dofs, p)[1]
+        D = friction(xGd * c - zGd * s, Lk, Sw, p)
+        # roll: the strips' moment, damping (seed 5.16's B_phi) and the added inertia in use
+        g = p[P_G]
+        d_rr = 0.0
+        if nsides == 2:
+            roll_rest, a_rr, d_rr = roll_terms(dofs, jr, p, Am, Bv, phi, phid, Lk, roll_rest, a_rr)
+        o[O_MROLL_REST] = roll_rest
+        o[O_APP] = a_rr + d_rr
+        o[O_DIRR] = d_rr
+        for a_ in range(n):
+            for b_ in range(n):
+                o[O_AH + a_ * n + b_] = Am[a_, b_]
+        # rigid-body mass, weight (down, at the CG), friction, external loads
         jh = dofs.heave
         jp = dofs.pitch
-        a00, a01, a02, a11, a12, a22, b0, b1, b2 = assemble_halves(jh, jp, jr, st, wk, ns, by_parts)
-        Am[jh, jh] = a00
-        Am[jh, jp] = a01
-        Am[jp, jh] = a01
-        Am[jp, jp] = a11
-        Bv[jh] = b0
-        Bv[jp] = b1
+        Am[jh, jh] += p[P_MASS]
+        Am[jp, jp] += p[P_IYY]
+        Bv[jh] += p[P_MASS] * g + D * s + p[P_FZ_EXT]
+        Bv[jp] += -D * p[P_XD] + p[P_MY_EXT]
         if dofs.roll >= 0:
-            Am[jh, jr] = a02
-            Am[jr, jh] = a02
-            Am[jp, jr] = a12
-            Am[jr, jp] = a12
-            Am[jr, jr] = a22
-            Bv[jr] = b2
-        roll_rest = b2
-        a_rr = a22
-    if by_parts:
-        bz, bm = by_parts_totals(st, wk, nsides, ns)
-        Fh += bz
-        Mh += bm
-    Lk = wetted_keel_length(st, wk, i_fore0, ns - 1)
-    if nsides == 2:
-        Lk = max(Lk, wetted_keel_length(st, wk, i_fore1, 2 * ns - 1))
-    xGd = forward_motion(t, y, dofs, p)[1]
-    D = friction(xGd * c - zGd * s, Lk, Sw, p)
-    # roll: the strips' moment, damping (seed 5.16's B_phi) and the added inertia in use
-    g = p[P_G]
-    d_rr = 0.0
-    if nsides == 2:
-        roll_rest, a_rr, d_rr = roll_terms(dofs, jr, p, Am, Bv, phi, phid, Lk, roll_rest, a_rr)
-    o[O_MROLL_REST] = roll_rest
-    o[O_APP] = a_rr + d_rr
-    o[O_DIRR] = d_rr
-    for a_ in range(n):
-        for b_ in range(n):
-            o[O_AH + a_ * n + b_] = Am[a_, b_]
-    # rigid-body mass, weight (down, at the CG), friction, external loads
-    jh = dofs.heave
-    jp = dofs.pitch
-    Am[jh, jh] += p[P_MASS]
-    Am[jp, jp] += p[P_IYY]
-    Bv[jh] += p[P_MASS] * g + D * s + p[P_FZ_EXT]
-    Bv[jp] += -D * p[P_XD] + p[P_MY_EXT]
-    if dofs.roll >= 0:
-        Am[jr, jr] += p[P_IXX]
-        Bv[jr] += p[P_MX_EXT]
-    if dofs.surge >= 0:     # friction along -x' seen along earth x, the external horizontal force
-        js = dofs.surge
-        Am[js, js] += p[P_MASS]
-        Bv[js] += -D * c + p[P_FX_EXT]
-    for a_ in range(n):
-        o[O_AH + n * n + a_] = Bv[a_]
-    o[O_A11] = o[O_AH + jh * n + jh]
-    o[O_A12] = o[O_AH + jh * n + jp]
-    o[O_A22] = o[O_AH + jp * n + jp]
-    o[O_FH_REST] = Fh
-    o[O_MH_REST] = Mh
-    o[O_FCFD] = Fcfd
-    o[O_MCFD] = Mcfd
-    o[O_FB] = Fb
-    o[O_MB] = Mb
-    o[O_D] = D
-    o[O_LK] = Lk
-    o[O_SW] = Sw
+            Am[jr, jr] += p[P_IXX]
+            Bv[jr] += p[P_MX_EXT]
+        if dofs.surge >= 0:     # friction along -x' seen along earth x, the external horizontal force
+            js = dofs.surge
+            Am[js, js] += p[P_MASS]
+            Bv[js] += -D * c + p[P_FX_EXT]
+        for a_ in range(n):
+            o[O_AH + n * n + a_] = Bv[a_]
+        o[O_A11] = o[O_AH + jh * n + jh]
+        o[O_A12] = o[O_AH + jh * n + jp]
+        o[O_A22] = o[O_AH + jp * n + jp]
+        o[O_FH_REST] = Fh
+        o[O_MH_REST] = Mh
+        o[O_FCFD] = Fcfd
+        o[O_MCFD] = Mcfd
+        o[O_FB] = Fb
+        o[O_MB] = Mb
+        o[O_D] = D
+        o[O_LK] = Lk
+        o[O_SW] = Sw
+
+    return body_forces_of_form
 
 
 @njit(cache=True, fastmath=FAST, inline="always")

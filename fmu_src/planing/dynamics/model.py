@@ -171,7 +171,7 @@ class Model:
             p[P_FIXED + self.layout.dof(d)] = 1.0
         self.wl = np.zeros((2, self.wv.shape[1], k * self.ns))
         self.m = eom.allocate(law_params, np.ascontiguousarray(law_aux, dtype=float), self.layout.kernel, st,
-                              self.wv, self.wl, p)
+                              self.wv, self.wl, p, eom.form(k, o.dmdx == "by_parts"))
         if self._tail is not None:
             self.tail_attachment = -1.0
             self.update_tail(self.speed)

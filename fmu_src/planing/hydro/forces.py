@@ -19,7 +19,7 @@ import math
 from numba import njit
 
 from ..kernel.layout import (K_DQ, K_FB, K_FCFD, K_FH, K_GIRTH, K_H, K_HDOT, K_J, K_JV, K_MA, K_MADOT, K_Q,
-                               K_U, K_V, K_VDR, K_WFB, K_WFN, K_WMA, P_G, P_NS, P_NSIDE, P_NU, P_RHO,
+                               K_U, K_V, K_VDR, K_WFB, K_WFN, K_WMA, P_G, P_NS, P_NU, P_RHO,
                                S_BETA, S_CTR, S_CTRU, S_DFB, S_DFC, S_DFN, S_SIDEW, S_W, S_X, S_ZK)
 from ..kernel.fast import FAST
 from .laws import ittc57_friction
@@ -27,26 +27,36 @@ from .sections import half_section_state, heel_state, section_state
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def apply_section_law(law, aux, jr, st, p, wk, phi, phid):
-    """The section law at every strip: m_a, m_a_dot, cross-flow drag, buoyancy, girth, the
-    levers; then the strip's normal velocity gets its roll part ``phi_dot y'`` (y' the lever of
-    the normal force) and the roll rows of the Jacobians are filled (row jr: the roll DoF, or a
-    spare row for the roll moment of a fixed heel): ``J = y'``, ``JV`` = the horizontal position
-    of the buoyancy's centre from the CG, ``-z'_k sin(phi) + y_b``.  Finally m_a V and the drag
-    ``k_cfd V|V|``.  Returns the index of the foremost wet strip of each side (-1: none)."""
+def whole_section_law(law, aux, st, p, wk):
+    """The section law at every strip of an upright body (whole sections, their own loop: it
+    vectorises): m_a, m_a_dot, cross-flow drag, buoyancy, girth; then m_a V and the drag
+    ``k_cfd V|V|``.  Returns the index of the foremost wet strip (-1: none)."""
+    rho = p[P_RHO]
+    g = p[P_G]
+    i_fore = -1
+    for i in range(st.shape[1]):
+        wet, ma, madot, kcfd, fb, girth, _, _ = section_state(law, aux, st, i, wk[K_H, i], wk[K_HDOT, i], 0.0, 0.0,
+                                                              rho, g)
+        if wet:
+            i_fore = i
+        _store_strip(wk, i, wk[K_V, i], ma, madot, kcfd, fb, girth)
+    return i_fore
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def half_section_law(law, aux, jr, st, p, wk, phi, phid):
+    """The section law at the port and starboard half strips of a heeled or rolling body: m_a,
+    m_a_dot, cross-flow drag, buoyancy, girth, the levers; then the strip's normal velocity gets
+    its roll part ``phi_dot y'`` (y' the lever of the normal force) and the roll rows of the
+    Jacobians are filled (row jr: the roll DoF, or a spare row for the roll moment of a fixed
+    heel): ``J = y'``, ``JV`` = the horizontal position of the buoyancy's centre from the CG,
+    ``-z'_k sin(phi) + y_b``.  Finally m_a V and the drag ``k_cfd V|V|``.  Returns the index of
+    the foremost wet strip of each side (-1: none)."""
     rho = p[P_RHO]
     g = p[P_G]
     ns = int(p[P_NS])
     i_fore0 = -1
     i_fore1 = -1
-    if int(p[P_NSIDE]) == 1:      # whole sections, the upright body: its own loop (it vectorises)
-        for i in range(st.shape[1]):
-            wet, ma, madot, kcfd, fb, girth, _, _ = section_state(law, aux, st, i, wk[K_H, i], wk[K_HDOT, i], 0.0, 0.0,
-                                                                  rho, g)
-            if wet:
-                i_fore0 = i
-            _store_strip(wk, i, wk[K_V, i], ma, madot, kcfd, fb, girth)
-        return i_fore0, i_fore1
     sphi = math.sin(phi)
     J_r, JV_r = wk[K_J + jr], wk[K_JV + jr]    # (1-D views: a run-time row index in the loop is slow)
     heel = heel_state(law, aux, st, 0, phi, phid)
@@ -102,29 +112,25 @@ def along_keel_gradient(st, wk, src, dst, nsides, ns):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def sectional_forces(st, wk, c, by_parts, running_lift):
+def sectional_forces(st, wk, c, by_parts):
     """Split each station's force into ``w C_tr m_a`` (wk[K_WMA]), ``w C_tr f_n`` (wk[K_WFN], the
     normal force without its acceleration part, cross-flow drag included) and ``w C_tr f_b``
     (wk[K_WFB]); with ``by_parts`` the ``-U d(m_a V)/dx'`` term is left to the assembly stage.
     C_tr is on the terms transom_terms names (st[S_CTR] on the steady ones, st[S_CTRU] on
-    d(m_a V)/dt); with ``running_lift`` C_tr is 1 and the running attitude's deficit
-    (st[S_DFN], st[S_DFC], st[S_DFB]) is added instead.
+    d(m_a V)/dt), and the running attitude's deficit (st[S_DFN], st[S_DFC], st[S_DFB]) is added:
+    with transom_terms = running_lift C_tr is 1 and the deficit is the correction, otherwise the
+    deficit is 0.  (One loop for both: a branch on the option compiled a second copy of it.)
 
     Returns the totals (F_h, M_h, F_cfd, M_cfd, F_b, M_b, S_w) without the acceleration part:
     normal forces with their moments ``int f x'``, the vertical buoyancy with ``int f_b x' cos``,
     the wetted surface ``int girth``.
     """
     tot = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    if running_lift:     # C_tr = 1 on every term, the running attitude's deficit added (two loops: each lighter)
-        for i in range(st.shape[1]):
-            w = st[S_W, i]
-            f, fc, wb = _strip_forces(st, wk, i, w, w, w * st[S_DFN, i], w * st[S_DFC, i], w * st[S_DFB, i], by_parts)
-            tot = _add_strip(tot, f, fc, wb, st[S_X, i], c, w * wk[K_GIRTH, i])
-        return tot
     for i in range(st.shape[1]):
-        f, fc, wb = _strip_forces(st, wk, i, st[S_W, i] * st[S_CTR, i], st[S_W, i] * st[S_CTRU, i], 0.0, 0.0, 0.0,
-                                  by_parts)
-        tot = _add_strip(tot, f, fc, wb, st[S_X, i], c, st[S_W, i] * wk[K_GIRTH, i])
+        w = st[S_W, i]
+        f, fc, wb = _strip_forces(st, wk, i, w * st[S_CTR, i], w * st[S_CTRU, i], w * st[S_DFN, i], w * st[S_DFC, i],
+                                  w * st[S_DFB, i], by_parts)
+        tot = _add_strip(tot, f, fc, wb, st[S_X, i], c, w * wk[K_GIRTH, i])
     return tot
 
 

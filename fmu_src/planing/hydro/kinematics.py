@@ -16,7 +16,7 @@ import math
 from numba import njit
 
 from ..kernel.layout import (K_DJ, K_DUDX, K_DWDX, K_H, K_HDOT, K_J, K_JV, K_R, K_RD, K_U, K_V, K_VDR, K_WW,
-                               K_WWD, P_HEEL, P_NS, P_NSIDE, P_NWAVE, P_OBLIQUE, P_RAMP, P_U0, P_XG0, S_X, S_ZK,
+                               K_WWD, P_HEEL, P_NS, P_NWAVE, P_OBLIQUE, P_RAMP, P_U0, P_XG0, S_X, S_ZK,
                                W_A, W_COSMU, W_K, W_OMEGA, W_PHASE)
 from ..kernel.fast import FAST
 
@@ -153,8 +153,56 @@ def forward_motion(t, y, dofs, p):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
-    """Submergence, relative velocities and DoF Jacobian rows of every strip at (t, y).
+def keel_line(t, y, dofs, p, x0, dx):
+    """Earth x where the section line of the strip at x' meets z = 0 (MODEL-NOTES 2) and its rate,
+    both linear in x': ``x_e = xG + x' cos - (zG - x' sin) tan``, ``dx_e/dt = xG_dot - x' sin
+    th_dot - (zG_dot - x' cos th_dot) tan - (zG - x' sin) th_dot / cos^2``.  Returns x_e and its
+    rate at x' = x0, and their increments per station spacing dx."""
+    n = dofs.n
+    zG = y[dofs.heave]
+    th = y[dofs.pitch]
+    zGd = y[n + dofs.heave]
+    thd = y[n + dofs.pitch]
+    c = math.cos(th)
+    s = math.sin(th)
+    tn = s / c
+    xG, xGd = forward_motion(t, y, dofs, p)
+    xe0 = xG + x0 * c - (zG - x0 * s) * tn
+    xed0 = xGd - x0 * s * thd - (zGd - x0 * c * thd) * tn - (zG - x0 * s) * thd / (c * c)
+    dxe = dx * (c + s * tn)
+    dxed = dx * (-s * thd + c * thd * tn + s * thd / (c * c))
+    return xe0, dxe, xed0, dxed
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def waves_at_whole_strips(t, y, dofs, st, wv, wl, p, wk):
+    """The waves of :func:`waves_along_keel` at every strip of an upright body (whole sections)."""
+    x0 = st[S_X, 0]
+    xe0, dxe, xed0, dxed = keel_line(t, y, dofs, p, x0, st[S_X, 1] - x0)
+    R, Rd = ramp(t, p[P_RAMP])
+    waves_along_keel(t, xe0, dxe, xed0, dxed, 0, st.shape[1], wv, wl, int(p[P_NWAVE]), R, Rd, p[P_OBLIQUE] > 0.5, wk)
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def waves_at_half_strips(t, y, dofs, st, wv, wl, p, wk):
+    """The waves of :func:`waves_along_keel` at the half strips of a heeled or rolling body: the
+    halves of a section see the same waves unless the sea is oblique; then each side is computed,
+    else the port side only (:func:`station_kinematics` copies it to the starboard strips, exact)."""
+    ns = int(p[P_NS])
+    x0 = st[S_X, 0]
+    xe0, dxe, xed0, dxed = keel_line(t, y, dofs, p, x0, st[S_X, 1] - x0)
+    R, Rd = ramp(t, p[P_RAMP])
+    nw = int(p[P_NWAVE])
+    oblique = p[P_OBLIQUE] > 0.5
+    for b in range(2 if oblique else 1):
+        waves_along_keel(t, xe0, dxe, xed0, dxed, b * ns, ns, wv, wl, nw, R, Rd, oblique, wk)
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def station_kinematics(t, y, dofs, st, p, wk, nsides):
+    """Submergence, relative velocities and DoF Jacobian rows of every strip at (t, y), from the
+    waves at the strips (wk[K_R], ...: :func:`waves_at_whole_strips` or
+    :func:`waves_at_half_strips`, the body's form, ``nsides``, choosing).
 
     A strip is a whole section (upright body) or the port or starboard half of one (a heeled or
     rolling body, seed ch. 5); strips are laid out side by side: [port stations, starboard
@@ -171,7 +219,6 @@ def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
     x'-derivatives) are :func:`constant_jacobian_rows`'.  The forward motion is
     :func:`forward_motion`'s.  Returns (phi, phi_dot).
     """
-    nsides = int(p[P_NSIDE])
     ns = int(p[P_NS])
     n = dofs.n
     zG = y[dofs.heave]
@@ -184,29 +231,10 @@ def station_kinematics(t, y, dofs, st, wv, wl, p, wk):
     c = math.cos(th)
     s = math.sin(th)
     tn = s / c
-    xG, xGd = forward_motion(t, y, dofs, p)
-    R, Rd = ramp(t, p[P_RAMP])
-    nw = int(p[P_NWAVE])
-    oblique = p[P_OBLIQUE] > 0.5
-    # earth x where each section line meets z = 0 (MODEL-NOTES 2) and its rate, linear in x':
-    # x_e = xG + x' cos - (zG - x' sin) tan,  dx_e/dt = xG_dot - x' sin th_dot - (zG_dot - x' cos th_dot) tan
-    #       - (zG - x' sin) th_dot / cos^2
-    x0 = st[S_X, 0]
-    dx = st[S_X, 1] - x0
-    xe0 = xG + x0 * c - (zG - x0 * s) * tn
-    xed0 = xGd - x0 * s * thd - (zGd - x0 * c * thd) * tn - (zG - x0 * s) * thd / (c * c)
-    dxe = dx * (c + s * tn)
-    dxed = dx * (-s * thd + c * thd * tn + s * thd / (c * c))
+    xGd = forward_motion(t, y, dofs, p)[1]
     # the halves of a section see the same waves unless the sea is oblique: then the starboard
     # strips are the port strips' copy (exact), else each side is computed
-    n_own = st.shape[1] if (nsides == 1 or oblique) else ns
-    if nsides == 1:
-        waves_along_keel(t, xe0, dxe, xed0, dxed, 0, st.shape[1], wv, wl, nw, R, Rd, oblique, wk)
-    elif oblique:
-        for b in range(nsides):
-            waves_along_keel(t, xe0, dxe, xed0, dxed, b * ns, ns, wv, wl, nw, R, Rd, oblique, wk)
-    else:
-        waves_along_keel(t, xe0, dxe, xed0, dxed, 0, ns, wv, wl, nw, R, Rd, oblique, wk)
+    n_own = st.shape[1] if (nsides == 1 or p[P_OBLIQUE] > 0.5) else ns
     # the DoFs' Jacobian rows that change, as 1-D views (a run-time row index inside the loop is
     # slow, measured); the constant ones are written once by constant_jacobian_rows
     Jh = wk[K_J + dofs.heave]
