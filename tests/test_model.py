@@ -21,6 +21,29 @@ def _wave_state(hull):
     return m.layout.state(zG=att.zG + 0.004, theta=att.theta + math.radians(1.0), zG_dot=0.05, theta_dot=-0.2)
 
 
+@pytest.mark.parametrize("opts, dofs, form", [
+    ({}, ("heave", "pitch"), "WholeContinuous"),
+    ({"dmdx": "by_parts"}, ("heave", "pitch"), "WholeByParts"),
+    ({"heel": math.radians(5.0)}, ("heave", "pitch"), "HalvesContinuous"),
+    ({"dmdx": "by_parts"}, ("heave", "roll", "pitch"), "HalvesByParts"),
+])
+def test_the_body_form_follows_the_options_and_is_a_type_of_its_own(fridsma_b, opts, dofs, form):
+    """The compiled body's form (planing.dynamics.eom.form): half sections for a heel or a roll DoF,
+    by-parts for dmdx = by_parts, fixed when the body is packed and repacked by an update.  Each
+    form is a numba type of its own, so each compiles (and caches) only its stages."""
+    from numba import typeof
+    from planing.dynamics import eom
+    opts = {"transom_terms": "all", **opts}     # (packing only: no running attitude, nothing compiled here)
+    m = Model(fridsma_b, 20, fridsma_b.design_speed, WaveComponents.calm(), ModelOptions(**opts), dofs)
+    assert type(m.m.form).__qualname__ == form
+    assert (m.m.form.sides, m.m.form.by_parts) == (m.nsides, m.options.dmdx == "by_parts")
+    assert eom.FORM_OF[type(m.m.form)] == (m.m.form.sides, m.m.form.by_parts)
+    kinds = {typeof(eom.form(s, b)) for s in (1, 2) for b in (False, True)}
+    assert len(kinds) == 4 and typeof(m.m.form) in kinds
+    other = "continuous" if m.options.dmdx == "by_parts" else "by_parts"
+    assert m.update(dmdx=other).m.form.by_parts == (other == "by_parts")
+
+
 def test_dmdx_methods_agree_on_totals_as_ns_grows(fridsma_b):
     y = _wave_state(fridsma_b)
     waves = regular_wave(0.03, wavelength=3 * fridsma_b.length, phase=1.0)
