@@ -58,7 +58,7 @@ def _kernel_sees(model: Model, marcher=None, numerics=None):
     assert model.m.st[L.S_CM, 0] == pytest.approx(cm, rel=1e-14)           # cm_law and k_ar
     assert model.m.law.cdc == NON_DEFAULT["cdc"] and model.m.law.abf == NON_DEFAULT["abf"]
     assert np.all(model.m.st[L.S_CTR] == 1.0)                               # no transom correction
-    assert model.m.p[L.P_DMDX] == 1.0                                       # by parts
+    assert model.m.form.by_parts is True                                      # by parts: the compiled form
     assert model.m.p[L.P_RAMP] == NON_DEFAULT["ramp_time"]
     assert model.ns == NON_DEFAULT["ns"] and model.m.st.shape[1] == 2 * NON_DEFAULT["ns"]   # port + starboard
     assert model.m.dofs.roll >= 0 and model.dofs == NON_DEFAULT["dofs"]

@@ -177,10 +177,10 @@ def _body_forces(t, y, m):
         s = math.sin(th)
         # (each stage of the other form is pruned here, before it is inlined)
         if nsides == 1:
-            waves_at_whole_strips(t, y, dofs, st, m.wv, m.wl, p, wk)
+            n_own = waves_at_whole_strips(t, y, dofs, st, m.wv, m.wl, p, wk)
         else:
-            waves_at_half_strips(t, y, dofs, st, m.wv, m.wl, p, wk)
-        phi, phid = station_kinematics(t, y, dofs, st, p, wk, nsides)
+            n_own = waves_at_half_strips(t, y, dofs, st, m.wv, m.wl, p, wk)
+        phi, phid = station_kinematics(t, y, dofs, st, p, wk, n_own)
         jr = dofs.roll if dofs.roll >= 0 else n     # the roll rows: the DoF's, or a spare one (fixed heel)
         if nsides == 1:
             i_fore0 = whole_section_law(m.law, m.aux, st, p, wk)

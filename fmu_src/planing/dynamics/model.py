@@ -20,16 +20,16 @@ from scipy import optimize
 from ..checks import DefinitionError, require
 from ..constants import PITCH_LIMIT, v_over_sqrtL
 from ..geometry import Hull, body_kind
-from ..hydro.laws import DMDX_METHODS, tail_attachment, transom_factor, volume_froude
+from ..hydro.laws import tail_attachment, transom_factor, volume_froude
 from ..hydro.sections import section_law
 from ..options import ModelOptions
 from ..sea import WaveComponents
 from . import eom
 from . import integrators as I
 from ..kernel.layout import (DOF_OF_LOAD, EXTERNAL_LOADS, P_ABF, P_FIXED, P_FUSELAGE, HEAVE_PITCH, K_DQ, K_FB, K_FCFD, K_FH, K_MA, K_MADOT, K_U, K_V, K_VDR, O_DECK_EVENTS, O_DECK_FIRST_T, O_DECK_MAX, O_DECK_MAX_T, O_DECK_MAX_X,
-                     O_DECK_STEPS, O_DECK_WET, O_LK, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_DMDX, P_FZ_EXT,
-                     P_G, P_HEEL, P_IXX, P_IYY, P_MASS, P_MY_EXT, P_NS, P_NSIDE, P_NU, P_NWAVE, P_OBLIQUE,
-                     P_PITCH_LIMIT, P_RAMP, P_RHO, P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_RUNNING_LIFT,
+                     O_DECK_STEPS, O_DECK_WET, O_LK, N_P, N_ST, N_WV, O_QT, O_QZ, OUTPUT_COLUMNS, P_BEAM, P_FZ_EXT,
+                     P_G, P_HEEL, P_IXX, P_IYY, P_MASS, P_MY_EXT, P_NS, P_NU, P_NWAVE, P_OBLIQUE,
+                     P_PITCH_LIMIT, P_RAMP, P_RHO, P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT,
                      P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD, P_XG0, S_BC, S_BETA, S_CTR, S_CTRU, S_DCTR, S_DFB, S_DFC, S_DFN, S_DEPTH, S_SIDE, S_SIDEW, S_W,
                      S_X, S_YW, S_ZK, StateLayout, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE)
 
@@ -147,14 +147,12 @@ class Model:
         p[P_U0] = self.speed
         p[P_XD] = h.vcg if o.drag_lever is None else o.drag_lever
         p[P_RAMP] = o.ramp_time
-        p[P_DMDX] = DMDX_METHODS[o.dmdx]
         p[P_XACC] = h.bow_accelerometer - h.lcg
         p[P_FZ_EXT] = o.force_ext
         p[P_MY_EXT] = o.moment_ext
         p[P_NWAVE] = self.waves.n
         p[P_PITCH_LIMIT] = PITCH_LIMIT
         p[P_NS] = self.ns
-        p[P_NSIDE] = k
         p[P_HEEL] = o.heel
         p[P_IXX] = h.ixx if self.layout.has_roll else 0.0
         p[P_ROLL_DAMP] = eom.ROLL_DAMPING[o.roll_damping]
@@ -193,7 +191,6 @@ class Model:
         st[S_DFN] = 0.0
         st[S_DFC] = 0.0
         st[S_DFB] = 0.0
-        self.p[P_RUNNING_LIFT] = 0.0
         if terms == "running_lift" and self.options.transom_correction and np.any(st[S_CTR] < 1.0):
             self._freeze_running_lift()
 
@@ -222,7 +219,6 @@ class Model:
         st[S_CTR] = 1.0
         st[S_DCTR] = 0.0
         st[S_CTRU] = 1.0
-        self.p[P_RUNNING_LIFT] = 1.0
 
     @property
     def wk(self):

@@ -153,11 +153,13 @@ def forward_motion(t, y, dofs, p):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def keel_line(t, y, dofs, p, x0, dx):
+def keel_line(t, y, dofs, st, p):
     """Earth x where the section line of the strip at x' meets z = 0 (MODEL-NOTES 2) and its rate,
     both linear in x': ``x_e = xG + x' cos - (zG - x' sin) tan``, ``dx_e/dt = xG_dot - x' sin
     th_dot - (zG_dot - x' cos th_dot) tan - (zG - x' sin) th_dot / cos^2``.  Returns x_e and its
-    rate at x' = x0, and their increments per station spacing dx."""
+    rate at the first station x0, and their increments per station spacing dx."""
+    x0 = st[S_X, 0]
+    dx = st[S_X, 1] - x0
     n = dofs.n
     zG = y[dofs.heave]
     th = y[dofs.pitch]
@@ -176,33 +178,37 @@ def keel_line(t, y, dofs, p, x0, dx):
 
 @njit(cache=True, fastmath=FAST, inline="always")
 def waves_at_whole_strips(t, y, dofs, st, wv, wl, p, wk):
-    """The waves of :func:`waves_along_keel` at every strip of an upright body (whole sections)."""
-    x0 = st[S_X, 0]
-    xe0, dxe, xed0, dxed = keel_line(t, y, dofs, p, x0, st[S_X, 1] - x0)
+    """The waves of :func:`waves_along_keel` at every strip of an upright body (whole sections).
+    Returns the number of strips filled: all of them."""
+    xe0, dxe, xed0, dxed = keel_line(t, y, dofs, st, p)
     R, Rd = ramp(t, p[P_RAMP])
     waves_along_keel(t, xe0, dxe, xed0, dxed, 0, st.shape[1], wv, wl, int(p[P_NWAVE]), R, Rd, p[P_OBLIQUE] > 0.5, wk)
+    return st.shape[1]
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
 def waves_at_half_strips(t, y, dofs, st, wv, wl, p, wk):
     """The waves of :func:`waves_along_keel` at the half strips of a heeled or rolling body: the
     halves of a section see the same waves unless the sea is oblique; then each side is computed,
-    else the port side only (:func:`station_kinematics` copies it to the starboard strips, exact)."""
+    else the port side only (:func:`station_kinematics` copies it to the starboard strips, exact).
+    Returns the number of strips filled, the first ones: both sides' or the port side's."""
     ns = int(p[P_NS])
-    x0 = st[S_X, 0]
-    xe0, dxe, xed0, dxed = keel_line(t, y, dofs, p, x0, st[S_X, 1] - x0)
+    xe0, dxe, xed0, dxed = keel_line(t, y, dofs, st, p)
     R, Rd = ramp(t, p[P_RAMP])
     nw = int(p[P_NWAVE])
     oblique = p[P_OBLIQUE] > 0.5
-    for b in range(2 if oblique else 1):
+    sides = 2 if oblique else 1
+    for b in range(sides):
         waves_along_keel(t, xe0, dxe, xed0, dxed, b * ns, ns, wv, wl, nw, R, Rd, oblique, wk)
+    return sides * ns
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def station_kinematics(t, y, dofs, st, p, wk, nsides):
+def station_kinematics(t, y, dofs, st, p, wk, n_own):
     """Submergence, relative velocities and DoF Jacobian rows of every strip at (t, y), from the
-    waves at the strips (wk[K_R], ...: :func:`waves_at_whole_strips` or
-    :func:`waves_at_half_strips`, the body's form, ``nsides``, choosing).
+    waves at the strips (wk[K_R], ...) that :func:`waves_at_whole_strips` or
+    :func:`waves_at_half_strips` filled: the first ``n_own``.  The strips after them (the
+    starboard halves of a section in a head or following sea) are the port strips' copy.
 
     A strip is a whole section (upright body) or the port or starboard half of one (a heeled or
     rolling body, seed ch. 5); strips are laid out side by side: [port stations, starboard
@@ -232,9 +238,6 @@ def station_kinematics(t, y, dofs, st, p, wk, nsides):
     s = math.sin(th)
     tn = s / c
     xGd = forward_motion(t, y, dofs, p)[1]
-    # the halves of a section see the same waves unless the sea is oblique: then the starboard
-    # strips are the port strips' copy (exact), else each side is computed
-    n_own = st.shape[1] if (nsides == 1 or p[P_OBLIQUE] > 0.5) else ns
     # the DoFs' Jacobian rows that change, as 1-D views (a run-time row index inside the loop is
     # slow, measured); the constant ones are written once by constant_jacobian_rows
     Jh = wk[K_J + dofs.heave]

@@ -184,31 +184,28 @@ P_U0 = 5        # forward speed (m/s)
 P_XG0 = 6       # earth x of the CG at t = 0 (m)
 P_XD = 7        # friction lever below the CG (m)
 P_RAMP = 8      # wave amplitude ramp duration (s); 0 = none
-P_DMDX = 9      # 0 continuous differentiation, 1 Zarnick's integration by parts
-P_XACC = 10     # x' of the bow accelerometer (m)
-P_FZ_EXT = 11   # external vertical force, + down (N)
-P_MY_EXT = 12   # external pitch moment, + bow-up (N m)
-P_NWAVE = 13    # number of active wave components
-P_PITCH_LIMIT = 14  # |theta| beyond which the run stops (rad)
-P_NS = 15       # stations per side
-P_NSIDE = 16    # sides: 1 (whole upright sections) or 2 (port and starboard halves)
-P_HEEL = 17     # the heel when roll is not a DoF (rad, fixed heel), starboard down +
-P_IXX = 18      # roll inertia of the body (kg m^2)
-P_MX_EXT = 19   # external roll moment, starboard down + (N m)
-P_ROLL_DAMP = 20    # roll damping: 0 none, 1 Brown & Klosinski (seed 2.12), 2 linear + quadratic
-P_ROLL_BL = 21      # linear roll damping (N m s)
-P_ROLL_BQ = 22      # quadratic roll damping (N m s^2)
-P_ROLL_INERTIA = 23  # roll added inertia: 0 the strips', 1 Brown & Klosinski's (seed 2.11) instead
-P_BEAM = 24     # chine beam (m)
-P_SINB0 = 25    # sin of the deadrise at the transom (Brown & Klosinski)
-P_ROLL_LIMIT = 26   # |phi| beyond which the run stops (rad)
-P_OBLIQUE = 27  # 1 when a wave component has a lateral wave number (oblique seas)
-P_STOP_DECK = 28  # 1: water over the deck stops the run; 0: it is recorded as an event and the run goes on
-P_RUNNING_LIFT = 29  # 1: transom_terms running_lift (the st rows S_DFN, S_DFC, S_DFB hold the deficit)
-P_FX_EXT = 30   # external horizontal force, earth x forward + (N): thrust, aerodynamic drag (surge)
-P_ABF = 31      # the buoyancy coefficient a_bf (the submerged volume output is F_b / (a_bf rho g))
-P_FUSELAGE = 32  # 1: a fuselage (validity: fully submerged, not water over a deck)
-P_FIXED = 33    # P_FIXED + d = 1: DoF d is held (its acceleration is 0: a towed surge, a rig's fixed pitch)
+P_XACC = 9     # x' of the bow accelerometer (m)
+P_FZ_EXT = 10   # external vertical force, + down (N)
+P_MY_EXT = 11   # external pitch moment, + bow-up (N m)
+P_NWAVE = 12    # number of active wave components
+P_PITCH_LIMIT = 13  # |theta| beyond which the run stops (rad)
+P_NS = 14       # stations per side
+P_HEEL = 15     # the heel when roll is not a DoF (rad, fixed heel), starboard down +
+P_IXX = 16      # roll inertia of the body (kg m^2)
+P_MX_EXT = 17   # external roll moment, starboard down + (N m)
+P_ROLL_DAMP = 18    # roll damping: 0 none, 1 Brown & Klosinski (seed 2.12), 2 linear + quadratic
+P_ROLL_BL = 19      # linear roll damping (N m s)
+P_ROLL_BQ = 20      # quadratic roll damping (N m s^2)
+P_ROLL_INERTIA = 21  # roll added inertia: 0 the strips', 1 Brown & Klosinski's (seed 2.11) instead
+P_BEAM = 22     # chine beam (m)
+P_SINB0 = 23    # sin of the deadrise at the transom (Brown & Klosinski)
+P_ROLL_LIMIT = 24   # |phi| beyond which the run stops (rad)
+P_OBLIQUE = 25  # 1 when a wave component has a lateral wave number (oblique seas)
+P_STOP_DECK = 26  # 1: water over the deck stops the run; 0: it is recorded as an event and the run goes on
+P_FX_EXT = 27   # external horizontal force, earth x forward + (N): thrust, aerodynamic drag (surge)
+P_ABF = 28      # the buoyancy coefficient a_bf (the submerged volume output is F_b / (a_bf rho g))
+P_FUSELAGE = 29  # 1: a fuselage (validity: fully submerged, not water over a deck)
+P_FIXED = 30    # P_FIXED + d = 1: DoF d is held (its acceleration is 0: a towed surge, a rig's fixed pitch)
 N_P = P_FIXED + 4
 
 # the DoFs (after the parameter rows their external loads fill), in DOF_ORDER
