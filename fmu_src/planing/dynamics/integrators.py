@@ -18,6 +18,13 @@ Methods, selected by name through :data:`METHODS`:
 ``rkf45`` Runge-Kutta-Fehlberg 4(5) (B.8.6), advancing with the 5th-order solution (local
           extrapolation), error = |y5 - y4|; the same step-halving driver as rkm when tol > 0.
 
+The four Runge-Kutta methods are their Butcher tableaux (:data:`TABLEAUX`: nodes c, stage
+coefficients a, weights b of the solution advanced, weights e of the error estimate), carried
+by the compiled march's method argument (:func:`integrator`) as data; pca carries RK4's, its
+starter.  So one compiled march serves every method, and its code holds one call of the
+right-hand side per stage loop: a first compile is one march per body, whichever methods its
+runs use (a method as a type of its own compiled a march per method, 4-12 s each).
+
 The step loop allocates nothing; scratch is allocated once per call of :func:`march`.
 """
 from __future__ import annotations
@@ -26,23 +33,12 @@ import math
 
 import numpy as np
 from numba import njit
-from numba.extending import overload
 
 from ..kernel.fast import FAST
 
 from .eom import record_evaluated, rhs, valid
 from ..kernel.layout import METHODS, PCA, PCE, RK4, RKF45, RKM, kernel_tuple  # noqa: F401 (METHODS handed on)
 
-# Each method is a type of its own for the compiled march (an instance carries its code): numba
-# compiles march once per method a run uses, with only that method's steps in it.  A method code
-# branched on at run time compiled all five into every march, about half of a first compile.
-Pce, Pca, Rk4, Rkm, Rkf45 = (kernel_tuple(n, ["code"], __name__) for n in ("Pce", "Pca", "Rk4", "Rkm", "Rkf45"))
-_KINDS = {PCE: Pce, PCA: Pca, RK4: Rk4, RKM: Rkm, RKF45: Rkf45}
-
-
-def integrator(code: int):
-    """The compiled march's argument for a method code of :data:`METHODS`."""
-    return _KINDS[code](code)
 ORDER = {"pce": 2, "pca": 4, "rk4": 4, "rkm": 4, "rkf45": 5}
 
 ATOL = 1e-9  # absolute floor of the error scaling of the adaptive methods
@@ -52,35 +48,48 @@ OK = 0
 NOT_FINITE = 1
 INVALID = 2  # the model's own validity check (see the valid function's codes)
 
-
-@njit(cache=True, fastmath=FAST, inline="always")
-def _axpy(out, y, dt, k, c):
-    for i in range(y.size):
-        out[i] = y[i] + dt * c * k[i]
+MAX_STAGES = 6   # rkf45's; the march's scratch holds the stages, the stage state and the new state
 
 
-@njit(cache=True, fastmath=FAST, inline="always")
-def step_pce(m, t, y, dt, s):
-    """Heun's step; s[0] holds k1 = f(t, y) (the march's first stage)."""
-    k1, k2, yt = s[0], s[1], s[2]
-    _axpy(yt, y, dt, k1, 1.0)
-    rhs(t + dt, yt, k2, m)
-    for i in range(y.size):
-        y[i] += 0.5 * dt * (k1[i] + k2[i])
+def _tableau(c, a, b, e=None):
+    """A Butcher tableau as the march reads it: c[i] the node of stage i, a[i, :i] its
+    coefficients on the earlier stages, b the weights of the solution advanced, e those of the
+    error estimate (h sum e_j k_j; zeros for a method without one)."""
+    n = len(c)
+    A = np.zeros((MAX_STAGES, MAX_STAGES))
+    for i, row in enumerate(a, start=1):
+        A[i, :len(row)] = row
+    pad = lambda v: np.array(list(v) + [0.0] * (MAX_STAGES - len(v)), dtype=float)    # noqa: E731
+    return n, pad(c), A, pad(b), pad(e if e is not None else [])
 
 
-@njit(cache=True, fastmath=FAST, inline="always")
-def step_rk4(m, t, y, dt, s):
-    """The classical Runge-Kutta step; s[0] holds k1 = f(t, y)."""
-    k1, k2, k3, k4, yt = s[0], s[1], s[2], s[3], s[6]
-    _axpy(yt, y, dt, k1, 0.5)
-    rhs(t + 0.5 * dt, yt, k2, m)
-    _axpy(yt, y, dt, k2, 0.5)
-    rhs(t + 0.5 * dt, yt, k3, m)
-    _axpy(yt, y, dt, k3, 1.0)
-    rhs(t + dt, yt, k4, m)
-    for i in range(y.size):
-        y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+TABLEAUX = {
+    # Heun: Euler's predictor, the trapezoidal corrector (B.8.3)
+    PCE: _tableau([0.0, 1.0], [[1.0]], [0.5, 0.5]),
+    # classical RK4 (B.8.4)
+    RK4: _tableau([0.0, 0.5, 0.5, 1.0], [[0.5], [0.0, 0.5], [0.0, 0.0, 1.0]], [1 / 6, 1 / 3, 1 / 3, 1 / 6]),
+    # Merson (B.8.5): y + h (k1 + 4 k4 + k5)/6, E = h (2 k1 - 9 k3 + 8 k4 - k5)/30
+    RKM: _tableau([0.0, 1 / 3, 1 / 3, 0.5, 1.0],
+                  [[1 / 3], [1 / 6, 1 / 6], [1 / 8, 0.0, 3 / 8], [0.5, 0.0, -1.5, 2.0]],
+                  [1 / 6, 0.0, 0.0, 2 / 3, 1 / 6], [2 / 30, 0.0, -9 / 30, 8 / 30, -1 / 30]),
+    # Fehlberg 4(5) (B.8.6): advanced with the 5th-order weights, E = y5 - y4
+    RKF45: _tableau([0.0, 1 / 4, 3 / 8, 12 / 13, 1.0, 0.5],
+                    [[1 / 4], [3 / 32, 9 / 32], [1932 / 2197, -7200 / 2197, 7296 / 2197],
+                     [439 / 216, -8.0, 3680 / 513, -845 / 4104], [-8 / 27, 2.0, -3544 / 2565, 1859 / 4104, -11 / 40]],
+                    [16 / 135, 0.0, 6656 / 12825, 28561 / 56430, -9 / 50, 2 / 55],
+                    np.subtract([16 / 135, 0.0, 6656 / 12825, 28561 / 56430, -9 / 50, 2 / 55],
+                                [25 / 216, 0.0, 1408 / 2565, 2197 / 4104, -1 / 5, 0.0])),
+}
+TABLEAUX[PCA] = TABLEAUX[RK4]    # pca's starter
+
+Method = kernel_tuple("Method", ["code", "stages", "c", "a", "b", "e", "adaptive"], __name__)
+
+
+def integrator(code: int) -> Method:
+    """The compiled march's argument for a method code of :data:`METHODS`: its code, its
+    tableau (:data:`TABLEAUX`) and whether it estimates its error (rkm, rkf45)."""
+    n, c, a, b, e = TABLEAUX[code]
+    return Method(code, n, c, a, b, e, bool(np.any(e != 0.0)))
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
@@ -95,78 +104,39 @@ def _err_norm(e, y, tol):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def try_rkm(m, t, y, dt, s, ynew, tol):
-    """One Merson step from (t, y) into ynew (s[0] holds k1 = f(t, y)); returns the scaled
-    error estimate."""
-    k1, k2, k3, k4, k5, yt = s[0], s[1], s[2], s[3], s[4], s[6]
-    h = dt
-    for i in range(y.size):
-        yt[i] = y[i] + h * k1[i] / 3.0
-    rhs(t + h / 3.0, yt, k2, m)
-    for i in range(y.size):
-        yt[i] = y[i] + h * (k1[i] + k2[i]) / 6.0
-    rhs(t + h / 3.0, yt, k3, m)
-    for i in range(y.size):
-        yt[i] = y[i] + h * (k1[i] + 3.0 * k3[i]) / 8.0
-    rhs(t + 0.5 * h, yt, k4, m)
-    for i in range(y.size):
-        yt[i] = y[i] + h * (0.5 * k1[i] - 1.5 * k3[i] + 2.0 * k4[i])
-    rhs(t + h, yt, k5, m)
-    for i in range(y.size):
-        ynew[i] = y[i] + h * (k1[i] + 4.0 * k4[i] + k5[i]) / 6.0
-        yt[i] = h * (2.0 * k1[i] - 9.0 * k3[i] + 8.0 * k4[i] - k5[i]) / 30.0
-    return _err_norm(yt, ynew, tol if tol > 0 else 1.0)
+def try_rk(m, method, t, y, h, s):
+    """One explicit Runge-Kutta step of the method's tableau from (t, y) over h: s[0] holds
+    k1 = f(t, y), the stages go to s[1:], the new state to s[7] and the error estimate
+    h sum e_j k_j to s[6] (zeros for a method without one)."""
+    ny = y.size
+    yt, ynew = s[6], s[7]
+    a, c, b, e = method.a, method.c, method.b, method.e
+    for i in range(1, method.stages):
+        for q in range(ny):
+            acc = 0.0
+            for j in range(i):
+                acc += a[i, j] * s[j, q]
+            yt[q] = y[q] + h * acc
+        rhs(t + c[i] * h, yt, s[i], m)
+    for q in range(ny):
+        acc = 0.0
+        err = 0.0
+        for j in range(method.stages):
+            acc += b[j] * s[j, q]
+            err += e[j] * s[j, q]
+        ynew[q] = y[q] + h * acc
+        yt[q] = h * err
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def try_rkf45(m, t, y, dt, s, ynew, tol):
-    """One Fehlberg 4(5) step into ynew (5th-order solution; s[0] holds k1 = f(t, y)); returns
-    the scaled error."""
-    k1, k2, k3, k4, k5, k6, yt = s[0], s[1], s[2], s[3], s[4], s[5], s[6]
-    h = dt
-    for i in range(y.size):
-        yt[i] = y[i] + h * k1[i] / 4.0
-    rhs(t + h / 4.0, yt, k2, m)
-    for i in range(y.size):
-        yt[i] = y[i] + h * (3.0 * k1[i] + 9.0 * k2[i]) / 32.0
-    rhs(t + 3.0 * h / 8.0, yt, k3, m)
-    for i in range(y.size):
-        yt[i] = y[i] + h * (1932.0 * k1[i] - 7200.0 * k2[i] + 7296.0 * k3[i]) / 2197.0
-    rhs(t + 12.0 * h / 13.0, yt, k4, m)
-    for i in range(y.size):
-        yt[i] = y[i] + h * (439.0 / 216.0 * k1[i] - 8.0 * k2[i] + 3680.0 / 513.0 * k3[i] - 845.0 / 4104.0 * k4[i])
-    rhs(t + h, yt, k5, m)
-    for i in range(y.size):
-        yt[i] = y[i] + h * (-8.0 / 27.0 * k1[i] + 2.0 * k2[i] - 3544.0 / 2565.0 * k3[i]
-                            + 1859.0 / 4104.0 * k4[i] - 11.0 / 40.0 * k5[i])
-    rhs(t + 0.5 * h, yt, k6, m)
-    for i in range(y.size):
-        y5 = y[i] + h * (16.0 / 135.0 * k1[i] + 6656.0 / 12825.0 * k3[i] + 28561.0 / 56430.0 * k4[i]
-                         - 9.0 / 50.0 * k5[i] + 2.0 / 55.0 * k6[i])
-        y4 = y[i] + h * (25.0 / 216.0 * k1[i] + 1408.0 / 2565.0 * k3[i] + 2197.0 / 4104.0 * k4[i]
-                         - 0.2 * k5[i])
-        ynew[i] = y5
-        yt[i] = y5 - y4
-    return _err_norm(yt, ynew, tol if tol > 0 else 1.0)
-
-
-@njit(cache=True, fastmath=FAST, inline="always")
-def step_embedded(m, t, y, dt, s, tol, which, counter):
-    """Advance y by dt with an embedded method (s[0] holds k1 = f(t, y)); with tol > 0
-    subdivide by halving (Zarnick).
-
-    counter[0] accumulates the sub-steps taken, counter[1] the rejected attempts.
-    """
+def step_rk(m, method, t, y, dt, s, tol, counter):
+    """Advance y by dt with a Runge-Kutta method (s[0] holds k1 = f(t, y)).  A method with an
+    error estimate and tol > 0 subdivides by halving (Zarnick): a step is retried at half its
+    length until the scaled error is below tol (or h reaches dt/1024), and doubled back when
+    it is 32 times smaller; otherwise the one step dt.  counter[0] accumulates the sub-steps
+    taken, counter[1] the rejected attempts."""
+    adaptive = method.adaptive and tol > 0.0
     ynew = s[7]
-    if tol <= 0.0:
-        if which == RKM:
-            try_rkm(m, t, y, dt, s, ynew, tol)
-        else:
-            try_rkf45(m, t, y, dt, s, ynew, tol)
-        for i in range(y.size):
-            y[i] = ynew[i]
-        counter[0] += 1
-        return
     t_end = t + dt
     h = dt
     hmin = dt / 1024.0
@@ -177,16 +147,14 @@ def step_embedded(m, t, y, dt, s, tol, which, counter):
         if not first:
             rhs(t, y, s[0], m)
         first = False
-        if which == RKM:
-            err = try_rkm(m, t, y, h, s, ynew, tol)
-        else:
-            err = try_rkf45(m, t, y, h, s, ynew, tol)
+        try_rk(m, method, t, y, h, s)
+        err = _err_norm(s[6], ynew, tol) if adaptive else 0.0
         if err <= 1.0 or h <= hmin:
             for i in range(y.size):
                 y[i] = ynew[i]
             t += h
             counter[0] += 1
-            if err < 1.0 / 32.0 and h < dt:
+            if adaptive and err < 1.0 / 32.0 and h < dt:
                 h *= 2.0
         else:
             h *= 0.5
@@ -194,64 +162,27 @@ def step_embedded(m, t, y, dt, s, tol, which, counter):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def step_pca(m, t, y, dt, s, hist, nhist):
-    """Adams-Bashforth-Moulton 4 (PECE).  hist[0..3] hold f_n, f_{n-1}, f_{n-2}, f_{n-3};
-    nhist[0] counts the valid entries (restart: set it to 0).  RK4 starts the history."""
-    if nhist[0] == 0:
-        rhs(t, y, hist[0], m)
-        nhist[0] = 1
-    if nhist[0] < 4:
-        rhs(t, y, s[0], m)
-        step_rk4(m, t, y, dt, s)
-        for j in range(3, 0, -1):
-            hist[j, :] = hist[j - 1, :]
-        rhs(t + dt, y, hist[0], m)
-        nhist[0] += 1
-        return
+def _shift_history(hist, ny):
+    """f_n, f_{n-1}, f_{n-2} one place down (element by element: a slice assignment compiles
+    numpy's shape-mismatch message, seconds of a first compile)."""
+    for j in range(3, 0, -1):
+        for i in range(ny):
+            hist[j, i] = hist[j - 1, i]
+
+
+@njit(cache=True, fastmath=FAST, inline="always")
+def step_abm(m, t, y, dt, s, hist):
+    """Adams-Bashforth-Moulton 4 (PECE), pca's step once hist[0..3] hold f_n, f_{n-1}, f_{n-2},
+    f_{n-3}: predict, evaluate, correct, evaluate (into hist[0])."""
+    ny = y.size
     yp, fp = s[6], s[5]
-    for i in range(y.size):
+    for i in range(ny):
         yp[i] = y[i] + dt / 24.0 * (55.0 * hist[0, i] - 59.0 * hist[1, i] + 37.0 * hist[2, i] - 9.0 * hist[3, i])
     rhs(t + dt, yp, fp, m)
-    for i in range(y.size):
+    for i in range(ny):
         y[i] += dt / 24.0 * (9.0 * fp[i] + 19.0 * hist[0, i] - 5.0 * hist[1, i] + hist[2, i])
-    for j in range(3, 0, -1):
-        hist[j, :] = hist[j - 1, :]
+    _shift_history(hist, ny)
     rhs(t + dt, y, hist[0], m)
-
-
-def step(m, method, t, y, dt, s, tol, hist, nhist, counter):  # pragma: no cover - compiled
-    """Advance (t, y) by one nominal step dt with the method (an :func:`integrator`); for every
-    method but pca, s[0] holds k1 = f(t, y), made by :func:`march`.  Compiled callers
-    dispatch on the method's type."""
-    raise TypeError("step is called from compiled code only")
-
-
-_JIT = {"cache": True, "fastmath": FAST}
-
-
-@overload(step, jit_options=_JIT)
-def _step(m, method, t, y, dt, s, tol, hist, nhist, counter):
-    kind = getattr(method, "instance_class", None)
-    if kind is Pce:
-        def step_with_pce(m, method, t, y, dt, s, tol, hist, nhist, counter):
-            step_pce(m, t, y, dt, s)
-            counter[0] += 1
-        return step_with_pce
-    if kind is Pca:
-        def step_with_pca(m, method, t, y, dt, s, tol, hist, nhist, counter):
-            step_pca(m, t, y, dt, s, hist, nhist)
-            counter[0] += 1
-        return step_with_pca
-    if kind is Rk4:
-        def step_with_rk4(m, method, t, y, dt, s, tol, hist, nhist, counter):
-            step_rk4(m, t, y, dt, s)
-            counter[0] += 1
-        return step_with_rk4
-    if kind is Rkm or kind is Rkf45:
-        def step_with_embedded(m, method, t, y, dt, s, tol, hist, nhist, counter):
-            step_embedded(m, t, y, dt, s, tol, method.code, counter)
-        return step_with_embedded
-    return None
 
 
 @njit(cache=True, fastmath=FAST)
@@ -273,16 +204,32 @@ def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, count
     s = np.zeros((8, ny))
     t = t0
     irec = 0
+    pca = method.code == PCA
     for n in range(n_steps):
-        made = method.code != PCA   # pca starts from its history: no first stage
+        # pca: Adams-Bashforth-Moulton once its history holds 4 evaluations (nhist[0] counts them;
+        # 0 restarts it), started by the Runge-Kutta step of its tableau (RK4)
+        abm = pca and nhist[0] >= 4
+        made = not abm     # the first stage k1 = f(t, y) of a Runge-Kutta step
         if made:
             rhs(t, y, s[0], m)
         if rec_every > 0 and irec < rec.shape[0] and ((n == 0 and rec_first) or (n > 0 and n % rec_every == 0)):
-            if not made:     # (pca: an evaluation of the record's own, s[0] is scratch to it)
+            if not made:     # (an evaluation of the record's own, s[0] is scratch to ABM)
                 rhs(t, y, s[0], m)
             record_evaluated(t, y, s[0], m, rec[irec])
             irec += 1
-        step(m, method, t, y, dt, s, tol, hist, nhist, counter)
+        if abm:
+            step_abm(m, t, y, dt, s, hist)
+            counter[0] += 1
+        else:
+            if pca and nhist[0] == 0:
+                for i in range(ny):
+                    hist[0, i] = s[0, i]
+                nhist[0] = 1
+            step_rk(m, method, t, y, dt, s, tol, counter)
+            if pca:
+                _shift_history(hist, ny)
+                rhs(t + dt, y, hist[0], m)
+                nhist[0] += 1
         t = t0 + (n + 1) * dt
         for i in range(ny):
             if not math.isfinite(y[i]):
