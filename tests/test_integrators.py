@@ -93,3 +93,31 @@ def test_recording_does_not_change_the_march(smooth_model, method, tol):
         _, y, _ = integrate(smooth_model, _y0(smooth_model), 0.0, dt, n, method=method, tol=tol, rec_every=every)
         finals.append(y)
     assert np.array_equal(finals[0], finals[1]) and np.array_equal(finals[0], finals[2])
+
+
+@pytest.mark.parametrize("code", sorted(I.TABLEAUX))
+def test_each_tableau_meets_its_order_conditions(code):
+    """The Butcher tableau a method marches with (planing.dynamics.integrators.TABLEAUX): the
+    row sums are the nodes, the weights meet the order conditions up to the method's order
+    (order 4 for pca's RK4 starter; order 5 for rkf45's weights, Fehlberg's local extrapolation),
+    and an error estimate is the difference of two solutions: its weights sum to 0."""
+    n, c, a, b, e = I.TABLEAUX[code]
+    name = {v: k for k, v in I.METHODS.items()}[code]
+    order = 4 if name == "pca" else I.ORDER[name]
+    a, c, b = a[:n, :n], c[:n], b[:n]
+    assert np.allclose(a.sum(axis=1), c, atol=1e-15) and np.all(np.triu(a) == 0.0)    # explicit
+    conditions = [(1, b.sum()), (1 / 2, b @ c)]
+    if order >= 3:
+        conditions += [(1 / 3, b @ c ** 2), (1 / 6, b @ a @ c)]
+    if order >= 4:
+        conditions += [(1 / 4, b @ c ** 3), (1 / 8, (b * c) @ a @ c), (1 / 12, b @ a @ c ** 2), (1 / 24, b @ a @ a @ c)]
+    if order >= 5:
+        conditions += [(1 / 5, b @ c ** 4), (1 / 10, (b * c ** 2) @ a @ c), (1 / 15, (b * c) @ a @ c ** 2),
+                       (1 / 30, (b * c) @ a @ a @ c), (1 / 20, b @ (a @ c) ** 2), (1 / 20, b @ a @ c ** 3),
+                       (1 / 40, b @ a @ (c * (a @ c))), (1 / 60, b @ a @ a @ c ** 2), (1 / 120, b @ a @ a @ a @ c)]
+    for want, got in conditions:
+        assert got == pytest.approx(want, abs=1e-14), (name, want, got)
+    # and not the next order's first condition (the order is the method's, not higher)
+    assert b @ c ** order != pytest.approx(1 / (order + 1), abs=1e-6)
+    assert abs(e.sum()) < 1e-15 and (np.any(e != 0.0) == (name in ("rkm", "rkf45")))
+    assert I.integrator(code).adaptive == (name in ("rkm", "rkf45"))
