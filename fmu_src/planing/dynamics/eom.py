@@ -350,29 +350,10 @@ def prescribed(t, y, qdd, m):
     totals(t, y, qdd, m)
 
 
-@njit(cache=True, fastmath=FAST)
-def record_evaluated(t, y, ydot, m, row):
-    """One record row (time, the state, its accelerations, then the o-slots of m.out_slots) of
-    (t, y) from its evaluation ydot = f(t, y), just made by ``rhs`` (the loads it left in m's work
-    arrays)."""
-    n2 = y.size
-    n = n2 // 2
-    totals(t, y, ydot[n:], m)
-    row[0] = t
-    for i in range(n2):
-        row[1 + i] = y[i]
-    for i in range(n):
-        row[1 + n2 + i] = ydot[n + i]
-    o = m.o
-    k0 = 1 + n2 + n
-    for j in range(OUT_SLOTS.size):
-        row[k0 + j] = o[OUT_SLOTS[j]]
-
-
-@njit(cache=True, fastmath=FAST)
-def record_prescribed(t, y, qdd, m, row):
-    """The record row of a prescribed motion."""
-    prescribed(t, y, qdd, m)
+@njit(cache=True, fastmath=FAST, inline="always")
+def _fill_row(t, y, qdd, m, row):
+    """A record row (time, the state, its accelerations qdd, then the o-slots of m.out_slots)
+    from the outputs of m's last evaluation, completed by :func:`totals`."""
     n2 = y.size
     n = n2 // 2
     row[0] = t
@@ -384,6 +365,23 @@ def record_prescribed(t, y, qdd, m, row):
     k0 = 1 + n2 + n
     for j in range(OUT_SLOTS.size):
         row[k0 + j] = o[OUT_SLOTS[j]]
+
+
+@njit(cache=True, fastmath=FAST)
+def record_evaluated(t, y, ydot, m, row):
+    """One record row of (t, y) from its evaluation ydot = f(t, y), just made by ``rhs`` (the
+    loads it left in m's work arrays)."""
+    n = y.size // 2
+    totals(t, y, ydot[n:], m)
+    _fill_row(t, y, ydot[n:], m, row)
+
+
+@njit(cache=True, fastmath=FAST)
+def record_loaded(t, y, qdd, m, row):
+    """The record row of a prescribed motion from its loads, just made by :func:`prescribed`.
+    (The row is a function of its own, not prescribed's caller: only rhs, prescribed and the
+    march link the body's forces, each a recompile of them on a first use.)"""
+    _fill_row(t, y, qdd, m, row)
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
@@ -453,18 +451,11 @@ def valid(t, y, m):
 
 
 @njit(cache=True, fastmath=FAST)
-def sectional_loads(t, y, m):
+def sectional_loads(qdd, m):
     """Fill m.wk[K_FH] with the sectional hydrodynamic force per length (continuous form, with the
-    acceleration part and C_tr), the accelerations solved from the equations of motion."""
-    n = m.dofs.n
-    rhs(t, y, m.ydot, m)
-    totals(t, y, m.ydot[n:], m)
-    sectional_load_distribution(m.st, m.wk, m.dofs, m.ydot[n:])
-
-
-@njit(cache=True, fastmath=FAST)
-def sectional_loads_prescribed(t, y, qdd, m):
-    """:func:`sectional_loads` of a prescribed motion, its accelerations qdd given (a function of
-    its own: a free body's first run does not compile the prescribed path, nor the other way)."""
-    prescribed(t, y, qdd, m)
+    acceleration part and C_tr) from m's last evaluation (``rhs``, its accelerations solved, or
+    ``prescribed``) and its accelerations qdd.  (A function of its own, not the evaluation's
+    caller: only rhs, prescribed and the march link the body's forces, each a compile of them.)"""
     sectional_load_distribution(m.st, m.wk, m.dofs, qdd)
+
+

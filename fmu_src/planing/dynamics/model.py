@@ -328,7 +328,7 @@ class Model:
         row = np.zeros(self.layout.n_cols)
         qdd = np.array(accelerations, dtype=float).ravel()
         require(qdd.size == self.layout.n, "accelerations", qdd.tolist(), f"{self.layout.acceleration_names}")
-        eom.record_prescribed(float(t), self._y(y), qdd, self.m, row)
+        self.prescribed_row(t, self._y(y), qdd, row)
         out = self._named(row)
         out.update({"Q_z": float(self.m.o[O_QZ]), "Q_theta": float(self.m.o[O_QT])})
         return out
@@ -340,8 +340,10 @@ class Model:
         eom.record_evaluated(float(t), y, self.m.ydot, self.m, row)
 
     def prescribed_row(self, t: float, y, qdd, row):
-        """One record row for a prescribed motion (y and its accelerations qdd given)."""
-        eom.record_prescribed(float(t), y, qdd, self.m, row)
+        """One record row for a prescribed motion (y and its accelerations qdd given): its loads,
+        then the row made from them (two compiled calls, as :meth:`record_row`)."""
+        eom.prescribed(float(t), y, qdd, self.m)
+        eom.record_loaded(float(t), y, qdd, self.m, row)
 
     def generalised_forces(self) -> dict[str, float]:
         """Q_z, Q_theta of the last evaluation."""
@@ -350,12 +352,15 @@ class Model:
     def sectional_loads(self, t: float, y, accelerations=None) -> np.ndarray:
         """Sectional hydrodynamic force per unit length (N/m) at each station, seed Fig. 3.4; the
         accelerations are solved, or given (in DoF order) for a prescribed motion."""
-        if accelerations is None:
-            eom.sectional_loads(float(t), self._y(y), self.m)
+        y = self._y(y)
+        if accelerations is None:      # (an evaluation, then the loads made from it: as record_row)
+            eom.rhs(float(t), y, self.m.ydot, self.m)
+            qdd = self.m.ydot[self.layout.n:]
         else:
             qdd = np.array(accelerations, dtype=float).ravel()
             require(qdd.size == self.layout.n, "accelerations", qdd.tolist(), f"{self.layout.acceleration_names}")
-            eom.sectional_loads_prescribed(float(t), self._y(y), qdd, self.m)
+            eom.prescribed(float(t), y, qdd, self.m)
+        eom.sectional_loads(qdd, self.m)
         f = self.m.wk[K_FH]
         if self._tail is not None:          # a separated tail's strips carry their attached share only
             f[:self.ns][self._tail] *= self.tail_attachment
