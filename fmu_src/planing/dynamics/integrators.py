@@ -25,7 +25,7 @@ starter.  So one compiled march serves every method, and its code holds one call
 right-hand side per stage loop: a first compile is one march per body, whichever methods its
 runs use (a method as a type of its own compiled a march per method, 4-12 s each).
 
-The step loop allocates nothing; scratch is allocated once per call of :func:`march`.
+The march allocates nothing: its scratch is the caller's (:func:`new_scratch`).
 """
 from __future__ import annotations
 
@@ -186,7 +186,7 @@ def step_abm(m, t, y, dt, s, hist):
 
 
 @njit(cache=True, fastmath=FAST)
-def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, counter, rec_first=True):
+def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, counter, s, rec_first=True):
     """March n_steps of dt from (t0, y) in place with the method (an :func:`integrator`),
     recording every rec_every steps.
 
@@ -197,11 +197,11 @@ def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, count
     evaluation the step uses, so recording cannot change the march, bit for bit, whatever the
     compiler inlined where.  The record after the last step makes an evaluation of its own (a
     next march makes its own first stage), and so does a record of pca's.
-    Scratch is allocated here, once, before the step loop.
+    ``s`` is the march's scratch (:func:`new_scratch`: the stages, the stage state and the new
+    state), the caller's, so a march allocates nothing (an FMU marches every communication step).
     Returns (status, steps done, code): status OK, NOT_FINITE or INVALID.
     """
     ny = y.size
-    s = np.zeros((8, ny))
     t = t0
     irec = 0
     pca = method.code == PCA
@@ -242,6 +242,13 @@ def march(m, method, t0, y, dt, n_steps, tol, rec_every, rec, hist, nhist, count
         rhs(t, y, s[0], m)
         record_evaluated(t, y, s[0], m, rec[irec])
     return OK, n_steps, 0
+
+
+def new_scratch(ny: int):
+    """The march's scratch for a state of ny values: MAX_STAGES stages, the stage state (or the
+    error estimate) and the new state, rows 0-5, 6 and 7 (its contents are not carried between
+    marches)."""
+    return np.zeros((MAX_STAGES + 2, ny))
 
 
 def new_integrator_state(ny: int):

@@ -405,6 +405,7 @@ class Marcher:
         self.integrator = I.integrator(I.METHODS[method])    # the compiled march's method argument
         self.tol = float(tol)
         self.hist, self.nhist, self.counter = I.new_integrator_state(self.y.size)
+        self._scratch = I.new_scratch(self.y.size)
         self._entry = None      # the compiled march's entry point for this run's types (_march)
         self._y_prev = np.zeros_like(self.y)
         model.m.o[O_DECK_STEPS:O_DECK_WET + 1] = 0.0     # a new run: no deck wetting yet
@@ -430,7 +431,7 @@ class Marcher:
         by set_state); a record array that is not a writeable C-contiguous float64 2-D one goes
         through the dispatcher."""
         args = (self.model.m, self.integrator, float(t0), self.y, float(dt), int(n_steps), self.tol, int(rec_every),
-                rec, self.hist, self.nhist, self.counter, bool(rec_first))
+                rec, self.hist, self.nhist, self.counter, self._scratch, bool(rec_first))
         if not (isinstance(rec, np.ndarray) and rec.dtype == np.float64 and rec.ndim == 2 and rec.flags.c_contiguous
                 and rec.flags.writeable and rec.flags.aligned):
             return I.march(*args)
