@@ -1,5 +1,7 @@
 """Section laws of a wedge entering the water: pile-up, added-mass coefficient, friction line,
-near-transom correction.  Scalar, compiled, selected by name through registries.
+near-transom correction.  Scalar, selected by name through registries.  The friction line is
+compiled (the kernel's friction reads it at every evaluation); the others are evaluated in Python
+when a body is packed, per station (compiling them cost every first run about 0.5 s for nothing).
 
 All angles in radians.  References are to the seed thesis (Kanyoo) unless stated.
 """
@@ -14,7 +16,6 @@ CM_LAWS = {"zarnick": 0, "payne": 1, "vorus": 2, "faltinsen": 3}
 DMDX_METHODS = {"continuous": 0, "by_parts": 1}
 
 
-@njit(cache=True)
 def pile_up_factor(beta):
     """Payne's (1994) pile-up factor, seed eq. 3.17: ``Cpu = pi/2 - beta (1 - 2/pi)``.
 
@@ -24,7 +25,6 @@ def pile_up_factor(beta):
     return 0.5 * math.pi - beta * (1.0 - 2.0 / math.pi)
 
 
-@njit(cache=True)
 def added_mass_coefficient(beta, law, k_ar):
     """Sectional added-mass coefficient Cm in ``m_a = Cm (pi/2) rho b^2`` (seed 3.14, B.3.1).
 
@@ -63,7 +63,6 @@ def ittc57_friction(reynolds):
     return 0.075 / (d * d)
 
 
-@njit(cache=True)
 def transom_factor(x_from_transom, beam, speed, g):
     """Garme's (2005) near-transom correction, seed eq. 3.9, and its x'-derivative.
 
