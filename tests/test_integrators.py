@@ -121,3 +121,70 @@ def test_each_tableau_meets_its_order_conditions(code):
     assert b @ c ** order != pytest.approx(1 / (order + 1), abs=1e-6)
     assert abs(e.sum()) < 1e-15 and (np.any(e != 0.0) == (name in ("rkm", "rkf45")))
     assert I.integrator(code).adaptive == (name in ("rkm", "rkf45"))
+
+
+def test_one_compiled_march_serves_every_method(smooth_model):
+    """Every method is the same type to the compiled march (its tableau is data): a run with another
+    integrator compiles nothing more."""
+    import numba
+    assert len({numba.typeof(I.integrator(code)) for code in I.METHODS.values()}) == 1
+    for method in sorted(I.METHODS):
+        _solve(smooth_model, method, 0.02)
+    body = numba.typeof(smooth_model.m)     # (the worker's other tests compile it for other bodies)
+    assert len([sig for sig in I.march.signatures if sig[0] == body]) == 1, I.march.signatures
+
+
+ALLOCATIONS = r"""
+import json, sys
+import numpy as np
+from numba.core.runtime import rtsys
+sys.path.insert(0, sys.argv[1])
+import test_integrators as T
+from planing.dynamics.model import Marcher
+from planing.geometry import hull_from_dict
+from planing.dynamics.model import Model, ModelOptions
+from planing.sea import regular_wave
+d = T.wedge_hull_dict(20.0, mass=25.0)
+d["geometry"]["depth"] = 0.6
+model = Model(hull_from_dict(d), 41, 3.0, regular_wave(0.02, wavelength=2.0),
+              ModelOptions(cdc=0.0, transom_correction=False, cm_law="payne"))
+out = {}
+for method, tol in (("pca", 0.0), ("rk4", 0.0), ("rkf45", 1e-7)):
+    marcher = Marcher(model, T._y0(model), dt=0.005, method=method, tol=tol)
+    rec = np.zeros((3, model.layout.n_cols))
+    marcher.march(2, 1, rec)                     # (compiled, and its entry point made)
+    counts = []
+    for n in (10, 100):
+        before = rtsys.get_allocation_stats()
+        status, done, _ = marcher.march(n, n // 2, rec, False)
+        after = rtsys.get_allocation_stats()
+        counts.append([status, done, after.alloc - before.alloc, after.mi_alloc - before.mi_alloc])
+    arrays = lambda x: (isinstance(x, np.ndarray) or (sum(map(arrays, x)) if isinstance(x, tuple) else 0))  # noqa: E731
+    # the arrays that cross into compiled code: the body's, the method's tableau, the state, the record,
+    # the integrator's state and the scratch
+    crossing = int(arrays((model.m, marcher.integrator, marcher.y, rec, marcher.hist, marcher.nhist,
+                           marcher.counter, marcher._scratch)))
+    out[method] = counts + [crossing]
+print("RESULT", json.dumps(out))
+"""
+
+
+def test_a_march_allocates_nothing():
+    """The march's scratch, history and counters are the marcher's: the steps of a march, of each
+    kind of method, make no allocation of numba's runtime (its statistics, NUMBA_NRT_STATS, count
+    every array and buffer the compiled code makes; they are on from a process's start only)."""
+    import json
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+    env = dict(os.environ, NUMBA_NRT_STATS="1")
+    p = subprocess.run([sys.executable, "-c", ALLOCATIONS, str(Path(__file__).parent)], capture_output=True,
+                       text=True, env=env, timeout=600)
+    assert p.returncode == 0, p.stderr[-3000:]
+    out = json.loads(next(x for x in p.stdout.splitlines() if x.startswith("RESULT "))[len("RESULT "):])
+    for method, (short, long, crossing) in out.items():
+        assert short[:2] == [I.OK, 10] and long[:2] == [I.OK, 100], (method, short, long)
+        # one wrapper per argument array as it crosses into compiled code, for 10 steps as for 100:
+        # nothing allocated by the march or its steps
+        assert short[2:] == long[2:] == [crossing, crossing], (method, short, long, crossing)
