@@ -33,7 +33,7 @@ from ..kernel.layout import (kernel_tuple, K_DJ, K_DQ, K_H, K_J, K_Q, K_WMA, N_O
                      O_MROLL_REST, O_QT, O_QZ, O_RES, O_SW, OUTPUT_SLOTS, P_BEAM, P_FZ_EXT, P_G,
                      P_IXX, P_IYY, P_MASS, P_MX_EXT, P_MY_EXT, P_NS, P_NWAVE, P_PITCH_LIMIT, P_RAMP, P_RHO,
                      P_ROLL_BL, P_ROLL_BQ, P_ROLL_DAMP, P_ROLL_INERTIA, P_ROLL_LIMIT, P_SINB0, P_STOP_DECK, P_U0, P_XACC, P_XD,
-                     P_XG0, S_BC, S_DEPTH, S_SIDE, S_X)
+                     S_BC, S_DEPTH, S_SIDE, S_X)
 
 # The compiled body: section law parameters and its auxiliary array (tables), DoF positions, station data, waves (and the lateral
 # phase factors of oblique components at each strip, wl), parameters,
@@ -45,7 +45,7 @@ Body = kernel_tuple("Body", ["law", "aux", "dofs", "st", "wv", "wl", "p", "wk", 
 
 # The body's form, fixed when it is packed: its strips (whole sections, or the port and starboard
 # halves of a heeled or rolling body) and its d(m_a V)/dx' (continuous, or Zarnick's integration
-# by parts).  Each form is a type of its own, as each integrator is (dynamics/integrators.py):
+# by parts).  Each form is a type of its own, as each section law is (hydro/sections.py):
 # numba compiles body_forces, and what calls it, once per form a model uses, with only that form's
 # paths in it.  Branched on at run time, every body compiled all four: 40 % of a first compile.
 WholeContinuous, WholeByParts, HalvesContinuous, HalvesByParts = (
@@ -352,7 +352,7 @@ def prescribed(t, y, qdd, m):
 
 @njit(cache=True, fastmath=FAST, inline="always")
 def _fill_row(t, y, qdd, m, row):
-    """A record row (time, the state, its accelerations qdd, then the o-slots of m.out_slots)
+    """A record row (time, the state, its accelerations qdd, then the o-slots of :data:`OUT_SLOTS`)
     from the outputs of m's last evaluation, completed by :func:`totals`."""
     n2 = y.size
     n = n2 // 2

@@ -63,6 +63,9 @@ def _tableau(c, a, b, e=None):
     return n, pad(c), A, pad(b), pad(e if e is not None else [])
 
 
+_FEHLBERG_5 = [16 / 135, 0.0, 6656 / 12825, 28561 / 56430, -9 / 50, 2 / 55]    # rkf45's weights, 5th order
+_FEHLBERG_4 = [25 / 216, 0.0, 1408 / 2565, 2197 / 4104, -1 / 5, 0.0]             # and 4th (its error estimate)
+
 TABLEAUX = {
     # Heun: Euler's predictor, the trapezoidal corrector (B.8.3)
     PCE: _tableau([0.0, 1.0], [[1.0]], [0.5, 0.5]),
@@ -76,9 +79,7 @@ TABLEAUX = {
     RKF45: _tableau([0.0, 1 / 4, 3 / 8, 12 / 13, 1.0, 0.5],
                     [[1 / 4], [3 / 32, 9 / 32], [1932 / 2197, -7200 / 2197, 7296 / 2197],
                      [439 / 216, -8.0, 3680 / 513, -845 / 4104], [-8 / 27, 2.0, -3544 / 2565, 1859 / 4104, -11 / 40]],
-                    [16 / 135, 0.0, 6656 / 12825, 28561 / 56430, -9 / 50, 2 / 55],
-                    np.subtract([16 / 135, 0.0, 6656 / 12825, 28561 / 56430, -9 / 50, 2 / 55],
-                                [25 / 216, 0.0, 1408 / 2565, 2197 / 4104, -1 / 5, 0.0])),
+                    _FEHLBERG_5, np.subtract(_FEHLBERG_5, _FEHLBERG_4)),
 }
 TABLEAUX[PCA] = TABLEAUX[RK4]    # pca's starter
 

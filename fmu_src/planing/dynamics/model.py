@@ -11,7 +11,7 @@ integrator state and is the only caller of the compiled march: the native runner
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
