@@ -1,15 +1,20 @@
 """Every example command of the README runs as written, in a copy of the checkout: each
 ``.venv/bin/planing run|animate|experiment|fmu|verify|bench`` line of its shell blocks exits 0, and a
 ``run`` leaves a plot.  The long ones are shortened by their documented options (README): the
-Fridsma B verification by ``--duration 4``, the benchmarks by ``--duration 4 --no-cold``."""
+Fridsma B verification by ``--duration 4``, the benchmarks by ``--duration 4 --no-cold``.  Each runs
+in this process through the console script's entry point (``planing.cli:main``, the
+``[project.scripts]`` of pyproject.toml, checked here), with the command's words and from the
+checkout's folder: a fresh interpreter per line cost about 3 s of imports each, 70 s in all; the
+subprocess path is tests/test_cli.py's (the default scenario, a bad scenario, a run that stops)."""
 import re
 import shlex
 import shutil
-import subprocess
-import sys
+import tomllib
 from pathlib import Path
 
 import pytest
+
+from conftest import run_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 SUBCOMMANDS = ("run", "animate", "experiment", "fmu", "verify", "bench")
@@ -26,6 +31,13 @@ def readme_commands() -> list[str]:
             if len(words) > 1 and words[0] == ".venv/bin/planing" and words[1] in SUBCOMMANDS:
                 out.append(" ".join(words))
     return out
+
+
+def test_the_readme_commands_are_the_console_script_run_here():
+    """`.venv/bin/planing` is the console script of pyproject.toml, and it calls `planing.cli:main`,
+    the function the examples below are run through."""
+    scripts = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]
+    assert scripts == {"planing": "planing.cli:main"}
 
 
 def test_the_readme_has_its_examples():
@@ -86,8 +98,7 @@ def test_a_readme_example_runs_as_written(cmd, checkout):
     args = shlex.split(cmd)[1:]
     args += SHORTER.get(args[1], []) if args[0] in ("verify", "run") else []
     args += ["--duration", "4", "--no-cold"] if args[0] == "bench" else []
-    p = subprocess.run([sys.executable, "-m", "planing.cli", *args], cwd=checkout, capture_output=True, text=True,
-                       timeout=900)
+    p = run_cli(args, checkout)
     assert p.returncode == 0, f"{cmd}\n{p.stdout[-2000:]}\n{p.stderr[-3000:]}"
     if args[0] == "run":
         out = Path(args[args.index("-o") + 1]) if "-o" in args else Path("out") / Path(args[1]).stem
