@@ -215,6 +215,22 @@ def test_the_host_check_names_an_old_python_or_package(monkeypatch):
     assert "the package no_such_package_here (>= 1) is not installed" in host.problems({"no_such_package_here": "1"})[0]
 
 
+def test_the_host_check_remembers_what_this_python_has_not_what_it_lacks(monkeypatch):
+    """Needs once met are not looked up again in this process (the metadata search costs each
+    instantiation about 40 ms); what was lacking is (it may have been installed since)."""
+    from importlib import metadata
+    from planing.fmus import host
+    monkeypatch.setattr(host, "_MET", set())
+    looked = []
+    real = metadata.version
+    monkeypatch.setattr(metadata, "version", lambda dist: looked.append(dist) or real(dist))
+    assert host.problems({"numpy": "1.0", "scipy": "1.0"}) == [] and looked == ["numpy", "scipy"]
+    assert host.problems({"scipy": "1.0", "numpy": "1.0"}) == [] and looked == ["numpy", "scipy"]
+    assert host.problems({"numpy": "99"}) and host.problems({"numpy": "99"}) and looked[2:] == ["numpy", "numpy"]
+    monkeypatch.setattr(sys, "version_info", (3, 10, 12, "final", 0))     # an old Python is always named
+    assert host.problems({"numpy": "1.0", "scipy": "1.0"})[0].startswith("it needs CPython >= 3.11")
+
+
 ANNOUNCE = r"""
 import json, sys
 import fmpy

@@ -29,11 +29,21 @@ def _release(v):
     return tuple(out)
 
 
+# the needs this process's Python was found to meet: a package found at a version stays found in
+# a process (an imported module is not unloaded), so a later instantiation need not look again (the
+# distributions' metadata is searched on every sys.path entry: about 40 ms per instantiation).
+# What was lacking is looked up again next time (it may have been installed meanwhile).
+_MET = set()
+
+
 def problems(needs):
     """What this Python lacks of ``needs`` ({distribution: minimum version}), as sentences."""
     out = []
     if sys.version_info[:2] < MIN_PYTHON:
         out.append("it needs CPython >= %d.%d, this is %s" % (MIN_PYTHON + (platform.python_version(),)))
+    key = tuple(sorted(needs.items()))
+    if not out and key in _MET:
+        return out
     import importlib.util
     try:
         from importlib import metadata
@@ -55,6 +65,8 @@ def problems(needs):
             continue
         if _release(have) < _release(least):
             out.append("the package %s is %s, older than the %s needed" % (dist, have, least))
+    if not out:
+        _MET.add(key)
     return out
 
 
