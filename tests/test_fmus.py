@@ -61,9 +61,26 @@ def test_a_body_fmus_external_loads_are_its_dofs_declarations(fmus, name, dofs):
         assert v.unit == DOFS[d].load_unit and v.description == DOFS[d].load_description
 
 
+_NAMES_PARSED = set()      # the lists of variable names fmpy's grammar has parsed in this process
+
+
 @pytest.mark.parametrize("name", ALL)
 def test_fmpy_validate_reports_no_problem(fmus, name):
-    assert validate_fmu(str(fmus[name])) == []
+    """fmpy's validation of every FMU: file paths, the XML schema, the model structure, start values,
+    causality and variability, units, and the structured variable names.  The names' check (a
+    grammar parse of each name, about 1 s an FMU) reads the names alone, so it runs once per
+    distinct list of them: fmpy's whole validate_fmu on the first FMU that has it, every check but
+    that one on the others (the hulls share one list)."""
+    md = read_model_description(str(fmus[name]), validate=False)
+    names = (md.variableNamingConvention, tuple(v.name for v in md.modelVariables))
+    if names not in _NAMES_PARSED:
+        assert validate_fmu(str(fmus[name])) == []
+        _NAMES_PARSED.add(names)
+        return
+    with zipfile.ZipFile(fmus[name]) as z:              # validate_fmu's file-path check
+        assert not [f.orig_filename for f in z.filelist if "\\" in f.orig_filename]
+    read_model_description(str(fmus[name]), validate=True, validate_variable_names=False,    # raises its problems
+                           validate_model_structure=True)
 
 
 def test_units_and_display_units(fmus):
