@@ -3,14 +3,13 @@ recommendation, diverged runs marked, resumption."""
 import json
 import math
 import re
-import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from conftest import run_cli
 from planing.verification.verify import Grid, analyse, case_key, pareto_front
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -59,8 +58,8 @@ def test_verify_cli_end_to_end_and_resume(tmp_path):
     fmu.parent.mkdir(parents=True)
     fmu.write_text("not an FMU")
     (out / ".planing-output").write_text("")
-    cmd = [sys.executable, "-m", "planing.cli", "verify", str(f), "-o", str(out), "--workers", "2"]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    cmd = ["verify", str(f), "-o", str(out), "--workers", "2"]     # (in this process: tests/test_readme.py's path)
+    p = run_cli(cmd, tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
     assert "building FridsmaB.fmu again" in p.stderr and zipfile.is_zipfile(fmu)
     s = json.loads((out / "summary.json").read_text())
@@ -85,7 +84,7 @@ def test_verify_cli_end_to_end_and_resume(tmp_path):
         assert (out / name).exists(), name
     # run again: every case is stored, nothing is recomputed
     stamps = {q.name: q.stat().st_mtime_ns for q in (out / "cases").glob("*.npz")}
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    p = run_cli(cmd, tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
     assert {q.name: q.stat().st_mtime_ns for q in (out / "cases").glob("*.npz")} == stamps
 
