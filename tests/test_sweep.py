@@ -114,15 +114,18 @@ def test_pool_workers_exit_when_their_master_is_killed(tmp_path):
         assert ready, f"worker {pid} still runs after its master was killed"
 
 
-def test_an_unreachable_scheduler_is_reported_quickly(tmp_path):
+def test_an_unreachable_scheduler_is_reported_quickly(tmp_path, monkeypatch):
+    """Refused after the sweep's scheduler time-out (here shortened from its SCHEDULER_TIMEOUT_S to
+    0.5 s: the wait proves nothing more at 5 s), with the address and the reason."""
     from planing.checks import DefinitionError
-    from planing.verification.sweep import SCHEDULER_TIMEOUT_S
+    from planing.verification import sweep
     pytest.importorskip("distributed")
     import time
+    monkeypatch.setattr(sweep, "SCHEDULER_TIMEOUT_S", 0.5)
     t0 = time.monotonic()
     with pytest.raises(DefinitionError, match=r"--scheduler 'tcp://127.0.0.1:1': no Dask scheduler answered"):
         run_sweep(native_case, _cases(1, 1.0), tmp_path, scheduler="tcp://127.0.0.1:1", progress=False)
-    assert time.monotonic() - t0 < SCHEDULER_TIMEOUT_S + 10.0
+    assert time.monotonic() - t0 < 0.5 + 5.0
 
 
 @pytest.mark.parametrize("workers", [1, 2])
