@@ -4,7 +4,7 @@
 Fridsma B verification by ``--duration 4``, the benchmarks by ``--duration 4 --no-cold``.  Each runs
 in this process through the console script's entry point (``planing.cli:main``, the
 ``[project.scripts]`` of pyproject.toml, checked here), with the command's words and from the
-checkout's folder: a fresh interpreter per line cost about 3 s of imports each, 70 s in all; the
+checkout's folder: a fresh interpreter per line cost about 3 s of imports each, 60 s in all; the
 subprocess path is tests/test_cli.py's (the default scenario, a bad scenario, a run that stops)."""
 import re
 import shlex
