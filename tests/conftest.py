@@ -87,7 +87,7 @@ else:
 def pytest_sessionstart(session):
     """With pytest-xdist, compile the two body kernels (the wedge hull's, the circle fuselage's)
     before the workers start, one per core, into the shared compile cache: otherwise every
-    worker's first tests compile the same kernel at the same moment (about 40 s each on this
+    worker's first tests compile the same kernel at the same moment (about 10-20 s each on this
     2-core machine, the work done twice).  A warm cache makes this a load (about 3 s).  Runs
     nothing of the tests; a failure here is left to the tests to report."""
     import subprocess

@@ -51,7 +51,7 @@ def numba_cache_dir() -> Path:
 
 def kernel_cached() -> bool:
     """Has this copy's compiled kernel been cached on this machine (by an earlier run, or by
-    ``planing fmu prepare``)?  False: the first model built will compile it (20-30 s here, for each form of body: whole or
+    ``planing fmu prepare``)?  False: the first model built will compile it (about 10-20 s on 2 cores, for each form of body: whole or
     half sections, continuous or by-parts d(m_a V)/dx')."""
     try:
         return any(numba_cache_dir().rglob("*.nbi"))

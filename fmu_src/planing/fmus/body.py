@@ -99,7 +99,7 @@ class BodySlave(PlaningSlave):
         from .. import kernel_cached
         if self.resources and not kernel_cached():
             self.log(f"{self.instance_name}: the compiled kernel of this FMU build is not cached on this machine: "
-                     "the initialisation compiles it once (about 20-30 s on 2 cores; later instantiations load it "
+                     "the initialisation compiles it once (about 10-20 s on 2 cores; later instantiations load it "
                      "in about 1 s). `planing fmu prepare DIR` compiles it ahead.", Fmi2Status.warning)
 
     # --- what a body subclass provides --------------------------------------------------------------

@@ -127,7 +127,7 @@ HOST = ("Platform: Linux x86-64 only (binaries/linux64). Host: any FMI 2.0 co-si
 
 
 FIRST_USE = ("First use on a machine: a hull or fuselage FMU compiles its kernel in its first initialisation (about "
-             "20-30 s on a 2-core machine, announced by a warning at instantiation); every later instantiation of the "
+             "10-20 s on a 2-core machine, announced by a warning at instantiation); every later instantiation of the "
              "same build, in a fresh unpack too, loads it in about 1 s. (A heel, a roll DoF or Zarnick's by-parts "
              "d(m_a V)/dx' is another form of the kernel, compiled once on its first use.) `planing fmu build` compiles it when it builds, "
              "`planing fmu prepare DIR` does it for FMUs built elsewhere. The wave generators, the prescribed motion and "
