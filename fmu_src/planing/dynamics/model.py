@@ -302,6 +302,12 @@ class Model:
                 f"{self.layout.state_names}")
         return y
 
+    def _qdd(self, accelerations):
+        """Given accelerations (a prescribed motion's, in DoF order) as the kernel reads them."""
+        qdd = np.array(accelerations, dtype=float).ravel()
+        require(qdd.size == self.layout.n, "accelerations", qdd.tolist(), f"{self.layout.acceleration_names}")
+        return qdd
+
     def derivatives(self, t: float, y) -> np.ndarray:
         yd = np.zeros(2 * self.layout.n)
         eom.rhs(float(t), self._y(y), yd, self.m)
@@ -326,8 +332,7 @@ class Model:
         """Loads for a prescribed motion (no equation of motion solved): the recorded quantities
         plus the generalised forces Q_z (N, + down) and Q_theta (N m, bow-up +)."""
         row = np.zeros(self.layout.n_cols)
-        qdd = np.array(accelerations, dtype=float).ravel()
-        require(qdd.size == self.layout.n, "accelerations", qdd.tolist(), f"{self.layout.acceleration_names}")
+        qdd = self._qdd(accelerations)
         self.prescribed_row(t, self._y(y), qdd, row)
         out = self._named(row)
         out.update({"Q_z": float(self.m.o[O_QZ]), "Q_theta": float(self.m.o[O_QT])})
@@ -357,8 +362,7 @@ class Model:
             eom.rhs(float(t), y, self.m.ydot, self.m)
             qdd = self.m.ydot[self.layout.n:]
         else:
-            qdd = np.array(accelerations, dtype=float).ravel()
-            require(qdd.size == self.layout.n, "accelerations", qdd.tolist(), f"{self.layout.acceleration_names}")
+            qdd = self._qdd(accelerations)
             eom.prescribed(float(t), y, qdd, self.m)
         eom.sectional_loads(qdd, self.m)
         f = self.m.wk[K_FH]
