@@ -217,3 +217,20 @@ def test_the_transom_variants_share_the_calm_water_attitude_and_differ_in_waves(
     assert abs(off.theta - atts["all"].theta) > math.radians(0.3)   # the correction matters in calm water
     r = {t: _steady(fridsma_b, 0.111 * fridsma_b.beam, transom_terms=t)[1]["pitch_rao"] for t in ("all", "running_lift")}
     assert r["running_lift"] < 0.95 * r["all"], r
+
+
+@pytest.mark.parametrize("call, args, field", [
+    ("prescribed_loads", ([0.0, 0.0, 0.0, 0.0], 0.0), "accelerations"),          # one acceleration short
+    ("prescribed_loads", ([0.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0), "accelerations"),  # one too many
+    ("sectional_loads", ([0.0, 0.0, 0.0, 0.0], [0.0]), "accelerations"),
+    ("sectional_loads", ([0.0, 0.0, 0.0, 0.0], np.zeros((3, 3))), "accelerations"),
+    ("prescribed_loads", ([0.0, 0.0, 0.0], 0.0, 0.0), "state"),
+    ("sectional_loads", ([0.0] * 5,), "state"),
+])
+def test_a_prescribed_motion_of_the_wrong_size_is_refused_by_name(fridsma_b, call, args, field):
+    """The state and the given accelerations reach the compiled kernel only at the body's sizes
+    (2 DoFs: 4 state values, 2 accelerations); otherwise the refusal names the field and its size."""
+    from planing.checks import DefinitionError
+    m = calm(fridsma_b, ns=20)
+    with pytest.raises(DefinitionError, match=rf"^{field} = .*: must be .*(heave|zG)"):
+        getattr(m, call)(0.0, *args)
