@@ -140,9 +140,8 @@ import numpy as np
 from numba.core.runtime import rtsys
 sys.path.insert(0, sys.argv[1])
 import test_integrators as T
-from planing.dynamics.model import Marcher
+from planing.dynamics.model import Marcher, Model, ModelOptions
 from planing.geometry import hull_from_dict
-from planing.dynamics.model import Model, ModelOptions
 from planing.sea import regular_wave
 d = T.wedge_hull_dict(20.0, mass=25.0)
 d["geometry"]["depth"] = 0.6

@@ -121,11 +121,12 @@ def test_an_unreachable_scheduler_is_reported_quickly(tmp_path, monkeypatch):
     from planing.verification import sweep
     pytest.importorskip("distributed")
     import time
-    monkeypatch.setattr(sweep, "SCHEDULER_TIMEOUT_S", 0.5)
+    timeout = 0.5
+    monkeypatch.setattr(sweep, "SCHEDULER_TIMEOUT_S", timeout)
     t0 = time.monotonic()
     with pytest.raises(DefinitionError, match=r"--scheduler 'tcp://127.0.0.1:1': no Dask scheduler answered"):
         run_sweep(native_case, _cases(1, 1.0), tmp_path, scheduler="tcp://127.0.0.1:1", progress=False)
-    assert time.monotonic() - t0 < 0.5 + 5.0
+    assert time.monotonic() - t0 < timeout + 5.0
 
 
 @pytest.mark.parametrize("workers", [1, 2])
