@@ -285,7 +285,7 @@ def test_bad_files_are_refused_naming_them(tmp_path):
     (tmp_path / "utf16.toml").write_bytes('[scenario]\nkind = "rao"\n'.encode("utf-16"))
     (tmp_path / "dir.toml").mkdir()
     for f, text in (("bin.toml", "must be UTF-8 text"), ("utf16.toml", "must be UTF-8 text"),
-                    ("dir.toml", "must be a file"), ("none.toml", "not found")):
+                    ("dir.toml", r"must be a TOML file \(it is a folder\)"), ("none.toml", "not found")):
         with pytest.raises(DefinitionError, match=text):
             load_scenario(tmp_path / f)
     hull = (ROOT / "models" / "FridsmaB.toml").read_text()
@@ -425,7 +425,7 @@ def test_output_folders_that_cannot_be_or_would_lose_a_file_are_refused_before_a
 @pytest.mark.parametrize("make, text", [
     (lambda p: p.write_text("not an FMU"), "must be an FMU (a zip archive)"),
     (lambda p: __import__("zipfile").ZipFile(p, "w").writestr("x.txt", "x"), "has no modelDescription.xml"),
-    (lambda p: p.mkdir(), "this is a folder"),
+    (lambda p: p.mkdir(), "must be an FMU file (it is a folder)"),
 ])
 def test_a_component_that_is_not_an_fmu_is_refused_naming_it(tmp_path, make, text):
     from planing.checks import DefinitionError

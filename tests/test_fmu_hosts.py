@@ -272,7 +272,10 @@ def test_fmu_prepare_runs_the_body_fmus_and_refuses_what_is_not_an_fmu(fmus, tmp
     ready = prepare([fmus["FridsmaB"], fmus["RegularWave"]], echo=lambda *_: None)
     assert list(ready) == ["FridsmaB"] and ready["FridsmaB"] < 120      # (the cache filled by the session)
     (tmp_path / "x.fmu").write_text("not a zip")
-    with pytest.raises(DefinitionError, match="is not an FMU or a folder holding FMUs"):
+    with pytest.raises(DefinitionError, match=r"fmu prepare = .*x.fmu': must be an FMU \(a zip archive\)"):
         prepare_main([str(tmp_path / "x.fmu")])
-    with pytest.raises(DefinitionError, match="is not an FMU or a folder holding FMUs"):
+    with pytest.raises(DefinitionError, match=r"fmu prepare = .*nothing-here': must be an FMU file \(it was not found"):
         prepare_main([str(tmp_path / "nothing-here")])
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(DefinitionError, match="is not an FMU or a folder holding FMUs"):
+        prepare_main([str(tmp_path / "empty")])

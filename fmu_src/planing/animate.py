@@ -62,7 +62,9 @@ def _write_gif(fig, artists, update, n: int, path: Path):
             fig.draw_artist(a)
         rgba = Image.frombuffer("RGBA", size, bytes(fig.canvas.buffer_rgba()), "raw", "RGBA", 0, 1)
         frames.append(rgba.convert("RGB").quantize(colors=128, method=Image.Quantize.MEDIANCUT))
-    frames[0].save(path, save_all=True, append_images=frames[1:], duration=int(round(1000 / FPS)), loop=0)
+    from .outputs import write_whole
+    write_whole(path, lambda p: frames[0].save(p, save_all=True, append_images=frames[1:],
+                                               duration=int(round(1000 / FPS)), loop=0))
 
 
 def _load(path: Path):
@@ -77,9 +79,12 @@ def animate(out_dir: Path, path: Path | None = None, frames: int = FRAMES) -> Pa
     require(isinstance(frames, int) and 2 <= frames <= 2000, "--frames", frames, "an integer in [2, 2000]")
     from .outputs import prepare_output
     out_dir = Path(out_dir)
+    from .outputs import is_incomplete
     require((out_dir / "summary.json").is_file(), "OUT_DIR", str(out_dir), "a folder a run wrote (with summary.json)")
+    require(not is_incomplete(out_dir), "OUT_DIR", str(out_dir), "a folder whose run finished (its last run did not: "
+            "run it again)")
     if path is None:       # (the GIF goes beside the run's files: a folder of this program's, not the user's)
-        prepare_output(out_dir, flag="OUT_DIR")
+        prepare_output(out_dir, flag="OUT_DIR", adding=True)
     s = json.loads((out_dir / "summary.json").read_text())
     kind = s.get("kind")
     path = Path(path) if path else out_dir / "animation.gif"

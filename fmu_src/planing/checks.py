@@ -14,22 +14,97 @@ def require(ok: bool, field_name: str, value, allowed: str):
         raise DefinitionError(f"{field_name} = {value!r}: must be {allowed}")
 
 
+MAX_INPUT_BYTES = 16 * 1024 ** 2       # a scenario, body, motion table or signal file: at most 16 MiB
+
+
+def check_input_file(path, field: str, what: str = "a file"):
+    """``path`` as a Path if it names a regular file (a link to one counts); DefinitionError naming
+    ``field`` otherwise: missing, a folder, a device, a FIFO, a socket, a link loop or a dangling
+    link, each by name.  Only the file's type is looked at (os.stat), nothing is opened: a FIFO or
+    a device is never read."""
+    import errno
+    import os
+    import stat
+    from pathlib import Path
+    p = Path(path)
+    shown = f"{field} = {str(p)!r}"
+    try:
+        st = os.stat(p)
+    except OSError as e:
+        if e.errno == errno.ELOOP:
+            raise DefinitionError(f"{shown}: must be {what} (it is a loop of symbolic links)") from None
+        if e.errno == errno.ENOENT and os.path.islink(p):
+            raise DefinitionError(f"{shown}: must be {what} (it is a link to {os.readlink(p)!r}, which does "
+                                  "not exist)") from None
+        if e.errno in (errno.ENOENT, errno.ENOTDIR):
+            raise DefinitionError(f"{shown}: must be {what} (it was not found)") from None
+        raise DefinitionError(f"{shown}: cannot be read: {e.strerror or e}") from None
+    except ValueError:            # a NUL in the name
+        raise DefinitionError(f"{shown}: must be {what} (the name holds a NUL)") from None
+    kind = (None if stat.S_ISREG(st.st_mode) else "a folder" if stat.S_ISDIR(st.st_mode) else
+            "a character device" if stat.S_ISCHR(st.st_mode) else "a block device" if stat.S_ISBLK(st.st_mode)
+            else "a FIFO (named pipe)" if stat.S_ISFIFO(st.st_mode) else
+            "a socket" if stat.S_ISSOCK(st.st_mode) else "not a regular file")
+    if kind:
+        raise DefinitionError(f"{shown}: must be {what} (it is {kind})")
+    return p
+
+
+def check_folder(path, field: str):
+    """``path`` as a Path if it names a folder or nothing yet (a folder to be made); DefinitionError
+    naming ``field`` if it is a file, a device, a FIFO, a socket, a link loop or a dangling link."""
+    import errno
+    import os
+    import stat
+    from pathlib import Path
+    p = Path(path)
+    shown = f"{field} = {str(p)!r}"
+    try:
+        st = os.stat(p)
+    except OSError as e:
+        if e.errno == errno.ELOOP:
+            raise DefinitionError(f"{shown}: must be a folder (it is a loop of symbolic links)") from None
+        if e.errno == errno.ENOENT and os.path.islink(p):
+            raise DefinitionError(f"{shown}: must be a folder (it is a link to {os.readlink(p)!r}, which does not "
+                                  "exist)") from None
+        if e.errno == errno.ENOENT:
+            return p
+        raise DefinitionError(f"{shown}: cannot be used as a folder: {e.strerror or e}") from None
+    except ValueError:
+        raise DefinitionError(f"{shown}: must be a folder (the name holds a NUL)") from None
+    if not stat.S_ISDIR(st.st_mode):
+        kind = ("a file" if stat.S_ISREG(st.st_mode) else "a character device" if stat.S_ISCHR(st.st_mode) else
+                "a block device" if stat.S_ISBLK(st.st_mode) else "a FIFO (named pipe)" if stat.S_ISFIFO(st.st_mode)
+                else "a socket")
+        raise DefinitionError(f"{shown}: must be a folder (it is {kind})")
+    return p
+
+
+def read_input_bytes(path, field: str, what: str = "a file", max_bytes: int = MAX_INPUT_BYTES) -> bytes:
+    """The bytes of the regular file ``path`` (:func:`check_input_file`), at most ``max_bytes``:
+    a larger file is refused by its size, read no further than one byte past the cap."""
+    p = check_input_file(path, field, what)
+    try:
+        with open(p, "rb") as f:
+            data = f.read(max_bytes + 1)
+    except OSError as e:        # (EIO, EACCES, ...): the read failed
+        raise DefinitionError(f"{field} = {str(p)!r}: cannot be read: {e.strerror or e}") from None
+    if len(data) > max_bytes:
+        raise DefinitionError(f"{field} = {str(p)!r}: more than {max_bytes} bytes: must be at most "
+                              f"{max_bytes // 1024 ** 2} MiB")
+    return data
+
+
 def read_toml(path, what: str) -> dict:
-    """A TOML file as a dict, or DefinitionError naming the file: missing, a directory, not UTF-8
-    text (binary, UTF-16), or not valid TOML."""
+    """A TOML file as a dict, or DefinitionError naming the file: missing, not a regular file (a
+    folder, a device, a FIFO, a link loop), over 16 MiB, not UTF-8 text (binary, UTF-16), or not
+    valid TOML."""
     import tomllib
     from pathlib import Path
     p = Path(path)
-    if not p.exists():
+    if not p.exists() and not p.is_symlink():
         raise DefinitionError(f"{what} {str(p)!r} not found")
-    if not p.is_file():
-        raise DefinitionError(f"{what} {str(p)!r}: must be a file (it is a directory or a device)")
-    try:
-        data = p.read_bytes()
-    except OSError as e:        # (EIO, EACCES, ...): the read failed
-        raise DefinitionError(f"{what} {str(p)!r}: cannot be read: {e.strerror or e}") from None
-    if len(data) > 16 * 1024 ** 2:
-        raise DefinitionError(f"{what} {str(p)!r}: {len(data)} bytes: must be at most 16 MiB of TOML")
+    data = read_input_bytes(p, what, "a TOML file")
     try:
         return tomllib.loads(data.decode("utf-8"))
     except RecursionError:       # tables or arrays nested thousands deep
@@ -86,18 +161,9 @@ def read_csv_table(path, field: str, columns, *, optional=(), min_rows: int = 1)
     import numpy as np
     p = Path(path)
     shown = f"{field} = {str(p)!r}"
+    data = read_input_bytes(p, field, "a CSV file")
     try:
-        exists, is_file = p.exists(), p.is_file()
-    except (OSError, ValueError):
-        exists = is_file = False
-    if not exists:
-        raise DefinitionError(f"{shown}: must be an existing CSV file (it was not found)")
-    if not is_file:
-        raise DefinitionError(f"{shown}: must be a CSV file (it is a folder or a device)")
-    try:
-        text = p.read_bytes().decode("utf-8")
-    except OSError as e:
-        raise DefinitionError(f"{shown}: cannot be read: {e.strerror or e}") from None
+        text = data.decode("utf-8")
     except UnicodeDecodeError:
         raise DefinitionError(f"{shown}: must be a CSV table of UTF-8 text (it is binary or another encoding)") \
             from None
@@ -125,24 +191,6 @@ def read_csv_table(path, field: str, columns, *, optional=(), min_rows: int = 1)
         n, line = lines[1 + int(bad[0][0])]
         raise DefinitionError(f"{field} {header[int(bad[0][1])]}, line {n} = {line[:80]!r}: must be finite numbers")
     return {c: a[:, header.index(c)] for c in (*columns, *optional) if c in header}
-
-
-def check_fmu(path, field: str = "FMU"):
-    """DefinitionError naming the field unless ``path`` is an FMU file (a zip archive holding
-    modelDescription.xml and a binary for this platform)."""
-    import zipfile
-    from pathlib import Path
-    p = Path(path)
-    require(p.exists(), field, str(p), "an existing FMU file")
-    require(p.is_file(), field, str(p), "an FMU file (this is a folder)")
-    try:
-        with zipfile.ZipFile(p) as z:
-            names = set(z.namelist())
-    except (zipfile.BadZipFile, OSError) as e:
-        raise DefinitionError(f"{field} = {str(p)!r}: must be an FMU (a zip archive): {e}") from None
-    require("modelDescription.xml" in names, field, str(p), "an FMU (the archive has no modelDescription.xml)")
-    require(any(n.startswith("binaries/linux64/") and n.endswith(".so") for n in names), field, str(p),
-            "an FMU with a Linux x86-64 binary (binaries/linux64/*.so)")
 
 
 # --- a key of a scenario table, declared once -----------------------------------------------------

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import io
 import math
 import json
 import sys
@@ -229,11 +230,75 @@ def main(argv=None) -> int:
                    "with --fmu: through the Fuselage FMU in fmpy)")
     b.set_defaults(func=_bench)
     args = ap.parse_args(argv)
+    from .outputs import OutputError, close_outputs
+    code = 1
+    out = _GuardedStdout(sys.stdout)
+    sys.stdout = out
     try:
-        return args.func(args)
+        code = args.func(args)
+        out.flush()
     except DefinitionError as e:
-        print(f"planing: invalid input: {e}", file=sys.stderr)
-        return 2
+        code = 2
+        _say_error(f"planing: invalid input: {e}")
+    except OutputError as e:        # a full disk, a size limit: the path, one line, no truncated file left
+        code = 4
+        _say_error(f"planing: {e.strerror}")
+    except OSError as e:
+        code = 4
+        _say_error(f"planing: {e.filename + ': ' if e.filename else ''}{e.strerror or e}")
+    finally:
+        sys.stdout = out.real
+        close_outputs(complete=code in (0, 3))      # (a run that stopped wrote its record up to the stop)
+    if out.lost:
+        out.silence()
+        if code == 0 and args.cmd == "bench":    # (its results were only to be printed)
+            return 1
+    return code
+
+
+class _GuardedStdout:
+    """The standard output of a command: a write or flush that fails (a closed pipe, ``| head -c 1``,
+    ``> /dev/full``) marks it lost and is dropped, so that the command ends quietly; its exit status
+    stays the command's when its results went to files, and is 1 when they were only to be printed
+    (bench's JSON)."""
+
+    def __init__(self, real):
+        self.real, self.lost = real, False
+
+    def write(self, text):
+        if not self.lost:
+            try:
+                self.real.write(text)
+            except (OSError, ValueError):
+                self.lost = True
+        return len(text)
+
+    def flush(self):
+        if not self.lost:
+            try:
+                self.real.flush()
+            except (OSError, ValueError):
+                self.lost = True
+
+    def silence(self):
+        """Nothing more reaches the lost output, not even the interpreter's flush at exit."""
+        import os
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self.real.fileno())
+            os.close(devnull)
+        except (OSError, ValueError, AttributeError, io.UnsupportedOperation):
+            pass
+
+    def __getattr__(self, name):
+        return getattr(self.real, name)
+
+
+def _say_error(text: str):
+    try:
+        print(text, file=sys.stderr)
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":

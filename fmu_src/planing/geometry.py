@@ -26,6 +26,7 @@ Lengths in metres, angles in degrees in the file and radians inside.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -380,10 +381,18 @@ def resolve_model(name: str | Path) -> Path:
     if not all(len(part) <= 255 for part in p.parts):
         raise DefinitionError(f"hull {str(name)[:60]!r}...: must be a model name or path whose parts are at most "
                               "255 characters")
+    named_path = len(p.parts) > 1 or os.path.lexists(p)        # (a path the user wrote, not a model name)
+    if p.suffix != ".toml" and named_path and os.path.lexists(p):
+        from .checks import check_input_file
+        check_input_file(p, "hull", "a body file (TOML)")      # a device, a FIFO, a loop: refused by type
+        return p
     if p.suffix != ".toml":
         p = models_dir() / f"{name}.toml"
     elif not path_exists(p) and path_exists(models_dir() / p.name):
         p = models_dir() / p.name
+    if os.path.islink(p) and not path_exists(p):
+        from .checks import check_input_file
+        check_input_file(p, "hull", "a body file (TOML)")      # a dangling link or a loop, named
     if not path_exists(p):
         known = sorted(q.stem for q in models_dir().glob("*.toml"))
         raise DefinitionError(f"hull {str(name)!r} not found; known models: {known}")

@@ -9,11 +9,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .outputs import write_whole  # noqa: E402
+
 
 def _save(fig, path: Path, title: str = ""):
     fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110, bbox_inches="tight")    # (legends outside the axes included)
+    write_whole(path, lambda p: fig.savefig(p, dpi=110, bbox_inches="tight"))   # (legends outside the axes included)
     plt.close(fig)
 
 
@@ -127,7 +129,7 @@ def load_distribution(x, loads, path: Path, title: str = "", labels=None):
         legend_beside(ax)
     ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    write_whole(path, lambda p: fig.savefig(p, dpi=110, bbox_inches="tight"))
     plt.close(fig)
 
 

@@ -88,12 +88,17 @@ def read_motion_table(path, field: str, smoothing: float = 0.0) -> MotionTable:
 
 
 def _header_of(path):
+    """The table's header names, read from its first 64 KiB of a regular file only (never the
+    whole file, never a device or a FIFO), or None."""
+    from .checks import check_input_file
     try:
-        for line in Path(path).read_text(encoding="utf-8").splitlines():
-            if line.strip() and not line.lstrip().startswith("#"):
-                return [h.strip() for h in line.split(",")]
-    except (OSError, ValueError):
+        with open(check_input_file(path, "motion.table"), "rb") as f:
+            text = f.read(64 * 1024).decode("utf-8", errors="replace")
+    except (DefinitionError, OSError):
         return None
+    for line in text.splitlines():
+        if line.strip() and not line.lstrip().startswith("#"):
+            return [h.strip() for h in line.split(",")]
     return None
 
 

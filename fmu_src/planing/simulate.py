@@ -124,6 +124,7 @@ def write_dataset(ds: xr.Dataset, stem: Path) -> list[Path]:
     stem.parent.mkdir(parents=True, exist_ok=True)
     nc = stem.with_suffix(".nc")
     csv = stem.with_suffix(".csv")
-    ds.to_netcdf(nc, engine="scipy")
-    ds.to_dataframe().to_csv(csv, float_format="%.8g")
+    from .outputs import write_whole
+    write_whole(nc, lambda p: ds.to_netcdf(p, engine="scipy"))
+    write_whole(csv, lambda p: ds.to_dataframe().to_csv(p, float_format="%.8g"))
     return [nc, csv]

@@ -24,7 +24,7 @@ from .constants import DEFAULT_STOP_SPEED, G_STANDARD, speed_from_v_over_sqrtL, 
 from .scenario import CALM_KEYS, RAO_KEYS, RUN_KEYS, Scenario
 from .sea import SEA_KEYS, checked_height
 from .dynamics.model import SimulationInvalid
-from .outputs import strict_json
+from .outputs import strict_json, write_text_whole, write_whole
 from .simulate import deck_wetting_summary, run, running_attitude, write_dataset
 
 
@@ -144,8 +144,9 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
     header = ",".join(f"f_h_N_per_m at {lab}" for lab in labels)
     plots.load_distribution(model.x, loads, out / "load_distribution.png",
                             f"{title}: sectional hydrodynamic load at the end of the run", labels)
-    np.savetxt(out / "load_distribution.csv", np.column_stack([model.x] + loads), delimiter=",", fmt="%.8g",
-               header="x_from_transom_m," + header, comments="")
+    write_whole(out / "load_distribution.csv", lambda p: np.savetxt(
+        p, np.column_stack([model.x] + loads), delimiter=",", fmt="%.8g", header="x_from_transom_m," + header,
+        comments=""))
     s = _common(sc)
     s["running_attitude"] = _attitude_summary(att)
     s["duration_s"] = dur
@@ -495,7 +496,7 @@ def _write_summary(sc, out: Path, summary: dict) -> dict:
     if sc.path is not None:
         summary["scenario_file"] = str(sc.path)
     summary = strict_json(summary)
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=_jsonable, allow_nan=False))
+    write_text_whole(out / "summary.json", json.dumps(summary, indent=2, default=_jsonable, allow_nan=False))
     return summary
 
 

@@ -17,11 +17,12 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-from fmpy import extract, read_model_description
+from fmpy import read_model_description
 from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2ValueReference, free)
 
-from ..checks import DefinitionError, check_fmu, require
+from ..checks import DefinitionError, require
+from ..fmus.archive import check_fmu
 from .system import System
 
 _EXTRACTED: dict[Path, str] = {}
@@ -38,7 +39,7 @@ def ensure_fmus(system: System):
     from ..fmus.build import OTHERS, build_all, built_from
     from ..geometry import models_dir
     known = {p.stem for p in models_dir().glob("*.toml")} | set(OTHERS)
-    missing = [c.fmu for c in system.components if not Path(c.fmu).suffix and not system.fmu_path(c).exists()]
+    missing = [c.fmu for c in system.components if not system.names_a_file(c) and not system.fmu_path(c).exists()]
     bad = [m for m in missing if m not in known]
     require(not bad, "cosim.components.fmu", bad, f"FMUs in {system.fmu_dir} or project FMUs {sorted(known)}")
     stale = [c.fmu for c in system.components if c.fmu in known and c.fmu not in missing
@@ -52,14 +53,16 @@ def ensure_fmus(system: System):
         check_fmu(system.fmu_path(c), f"cosim.components[{c.name}].fmu")
 
 
-def _extract(path: Path) -> str:
-    """The FMU unpacked once per process and per content: a file rebuilt at the same path (a new
-    GUID) is unpacked again."""
+def _extract(path: Path, field: str) -> str:
+    """The FMU unpacked once per process and per content (a file rebuilt at the same path, a new
+    GUID, is unpacked again) by the guarded unpacker (planing.fmus.archive.extract_fmu: every entry
+    inside its folder, sizes bounded), into a folder removed when the process ends."""
+    from ..fmus.archive import extract_fmu
     path = path.resolve()
     st = path.stat()
     key = (path, st.st_mtime_ns, st.st_size)
     if key not in _EXTRACTED:
-        _EXTRACTED[key] = extract(str(path))
+        _EXTRACTED[key] = str(extract_fmu(path, field))
     return _EXTRACTED[key]
 
 
@@ -140,7 +143,7 @@ class FmpyMaster:
             inst = Instance(comp.name, md, None)
             cb = _logger_callbacks(inst.log)
             self._callbacks.append(cb)
-            slave = FMU2Slave(guid=md.guid, unzipDirectory=_extract(path),
+            slave = FMU2Slave(guid=md.guid, unzipDirectory=_extract(path, f"cosim.components[{comp.name}].fmu"),
                               modelIdentifier=md.coSimulation.modelIdentifier, instanceName=comp.name)
             slave.instantiate(callbacks=cb, loggingOn=True)
             inst.slave = slave

@@ -246,6 +246,8 @@ def configured_fmu(src: Path, dst: Path, parameters: dict) -> Path:
     when named at init) then runs the configured case; one that sets them sets the same values."""
     import json
     import zipfile
+    from ..fmus.archive import check_fmu
+    check_fmu(src, "cosim.components.fmu")        # (every entry inside the FMU, sizes bounded)
     with zipfile.ZipFile(src) as z:
         entries = {n: z.read(n) for n in z.namelist()}
     root = ET.fromstring(entries["modelDescription.xml"])
@@ -281,7 +283,7 @@ def export_bundle(system: System, out_dir: Path) -> dict:
         src = system.fmu_path(c)
         if c.parameters:      # a copy configured with the component's values: every importer runs them
             dst = configured_fmu(src, out_dir / f"{c.name}.fmu", c.parameters)
-        else:
+        else:   # (ensure_fmus checked every component's archive: libcosim's unpacker honours '..')
             dst = out_dir / src.name
             if src.resolve() != dst.resolve():
                 shutil.copy2(src, dst)

@@ -24,7 +24,7 @@ import fnmatch
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..checks import Key, check_table, keys_of, require
+from ..checks import Key, check_folder, check_table, keys_of, require
 
 ALGORITHMS = ("gauss_seidel", "jacobi")
 MAX_COMMUNICATION_STEPS = 10_000_000   # stop_time / step: the records are kept in memory
@@ -68,9 +68,15 @@ class System:
     fmu_dir: Path = Path("build/fmus")
     record: list[str] = field(default_factory=list)
 
-    def fmu_path(self, comp: Component) -> Path:
+    @staticmethod
+    def names_a_file(comp: Component) -> bool:
+        """Whether the component's ``fmu`` is a path (a .fmu file, or any name with a folder or a
+        suffix: a device or a link is then refused as the file it names) rather than an FMU's name."""
         p = Path(comp.fmu)
-        return p if p.suffix == ".fmu" else self.fmu_dir / f"{comp.fmu}.fmu"
+        return bool(p.suffix) or len(p.parts) > 1
+
+    def fmu_path(self, comp: Component) -> Path:
+        return Path(comp.fmu) if self.names_a_file(comp) else self.fmu_dir / f"{comp.fmu}.fmu"
 
     def pairs(self, conn: Connection, outputs: list[str], inputs: list[str]) -> list[tuple[str, str]]:
         """The (output name, input name) pairs of a connection, given the two FMUs' variables."""
@@ -125,7 +131,8 @@ def system_from_dict(d: dict, base: Path | None = None) -> System:
     require(isinstance(fmu_dir, str) and fmu_dir, "cosim.fmu_dir", fmu_dir, "a folder name")
     fmu_dir = Path(fmu_dir)
     if base is not None and not fmu_dir.is_absolute():
-        fmu_dir = (base / fmu_dir) if (base / fmu_dir).exists() else fmu_dir
+        fmu_dir = (base / fmu_dir) if (base / fmu_dir).exists() or (base / fmu_dir).is_symlink() else fmu_dir
+    check_folder(fmu_dir, "cosim.fmu_dir")     # (a device, a FIFO or a link loop refused by name)
     rec = SYSTEM_KEYS["record"].get(d)
     require(isinstance(rec, list), "cosim.record", rec, "a list of 'component.variable'")
     size = (int(stop / step) + 1) * max(len(rec) or DEFAULT_RECORDED, 1) * 8

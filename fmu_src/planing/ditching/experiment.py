@@ -210,26 +210,31 @@ def synthetic_signals(*, trim_deg: float = 10.0, carriage: float = 0.0, h0: floa
 
 def write_signals(signals: dict, path: Path, header: str = ""):
     """The signals as the CSV :func:`read_signals` reads (``header``: # comment lines first)."""
+    from ..outputs import write_whole
     lines = "".join(f"# {h}\n" for h in header.splitlines())
-    with open(path, "w") as f:
-        f.write(lines)
-        np.savetxt(f, np.column_stack([signals[c] for c in COLUMNS]), delimiter=",", header=",".join(COLUMNS),
-                   comments="", fmt="%.10g")
+
+    def write(p):
+        with open(p, "w") as f:
+            f.write(lines)
+            np.savetxt(f, np.column_stack([signals[c] for c in COLUMNS]), delimiter=",", header=",".join(COLUMNS),
+                       comments="", fmt="%.10g")
+    write_whole(path, write)
 
 
 def write_outputs(r: dict, out: Path, title: str = "") -> dict:
     """experiment.csv (the processed signals), fft.csv, summary.json's figures, experiment.png."""
     import json
     from .. import plots
-    from ..outputs import strict_json
+    from ..outputs import strict_json, write_text_whole, write_whole
     out.mkdir(parents=True, exist_ok=True)
     keys = ("time_s", "displacement_envelope_m", "velocity_mps", "acceleration_derived_mps2",
             "acceleration_filtered_mps2", "load_cell_filtered_N", "F_h_N", "F_f_N")
-    np.savetxt(out / "experiment.csv", np.column_stack([r[k] for k in keys]), delimiter=",", fmt="%.9g",
-               header=",".join(keys), comments="")
-    np.savetxt(out / "fft.csv", np.column_stack([r["fft_frequency_Hz"], r["fft_amplitude"]]), delimiter=",",
-               fmt="%.9g", header="frequency_Hz,acceleration_amplitude_mps2", comments="")
+    write_whole(out / "experiment.csv", lambda p: np.savetxt(p, np.column_stack([r[k] for k in keys]), delimiter=",",
+                                                             fmt="%.9g", header=",".join(keys), comments=""))
+    write_whole(out / "fft.csv", lambda p: np.savetxt(p, np.column_stack([r["fft_frequency_Hz"], r["fft_amplitude"]]),
+                                                      delimiter=",", fmt="%.9g",
+                                                      header="frequency_Hz,acceleration_amplitude_mps2", comments=""))
     s = strict_json({"kind": "experiment", **r["summary"]})
-    (out / "summary.json").write_text(json.dumps(s, indent=2))
     plots.experiment(r, out / "experiment.png", title)
+    write_text_whole(out / "summary.json", json.dumps(s, indent=2))      # (the summary last)
     return s

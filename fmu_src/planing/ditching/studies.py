@@ -60,8 +60,9 @@ def study_section_drop(sc, out: Path) -> dict:
     ds.attrs.update({"shape": d.shape, "law": d.law_name, "drop_mode": d.mode, "water_density": d.rho})  # (not "mode": scipy's netCDF writer keeps global attributes on its file object)
     stem = out / "section_drop"
     out.mkdir(parents=True, exist_ok=True)
-    ds.to_netcdf(stem.with_suffix(".nc"), engine="scipy")
-    ds.to_dataframe().to_csv(stem.with_suffix(".csv"), float_format="%.10g")
+    from ..outputs import write_whole
+    write_whole(stem.with_suffix(".nc"), lambda p: ds.to_netcdf(p, engine="scipy"))
+    write_whole(stem.with_suffix(".csv"), lambda p: ds.to_dataframe().to_csv(p, float_format="%.10g"))
     s = {"kind": "section_drop", "shape": d.shape, "law": d.law_name, "mode": d.mode, "water_density": d.rho,
          "peak_force_N_per_m": float(np.max(r["force_N_per_m"])),
          "peak_force_time_s": float(r["time_s"][int(np.argmax(r["force_N_per_m"]))]),

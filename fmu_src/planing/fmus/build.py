@@ -368,7 +368,7 @@ def body_fmu(source: Path | str, store: Path | str, *, sections: int = 9, echo=N
     sources is there already.  A file there that is not one (garbage, a partial write, another
     build's) is built again; a folder of that name is refused (it is not removed)."""
     from ..checks import DefinitionError
-    from ..checks import check_fmu
+    from .archive import check_fmu
     fmu = body_fmu_path(source, store)
     if fmu.exists() or fmu.is_symlink():
         if not fmu.is_file():
@@ -452,8 +452,10 @@ def prepare(fmus: list[Path], echo=print) -> dict[str, float]:
     times = [line.split()[1] for line in r.stdout.splitlines() if line.startswith("planing-prepare-seconds ")]
     if r.returncode != 0:
         from ..checks import DefinitionError
+        lines = [ln.strip() for ln in r.stderr.splitlines() if ln.strip()]
+        reason = lines[-1][:500] if lines else f"exit status {r.returncode}"    # (its message, not its traceback)
         raise DefinitionError(f"fmu prepare: {bodies[len(times)] if len(times) < len(bodies) else bodies[-1]} did not "
-                              f"run: {r.stderr.strip()[-1500:]}")
+                              f"run: {reason}")
     out = {}
     for f, t in zip(bodies, times):
         out[f.stem] = float(t)
@@ -485,12 +487,15 @@ def prepare_main(argv=None):
                                  description="compile the FMUs' kernel on this machine ahead of their first use")
     ap.add_argument("paths", nargs="+", help="FMU files or folders of them")
     a = ap.parse_args(argv)
+    from ..checks import DefinitionError
+    from .archive import check_fmu
     fmus = []
     for p in map(Path, a.paths):
-        found = sorted(p.glob("*.fmu")) if p.is_dir() else [p]
-        if not found or not all(f.is_file() and zipfile.is_zipfile(f) for f in found):
-            from ..checks import DefinitionError
+        found = sorted(p.glob("*.fmu")) if p.is_dir() and not p.is_symlink() else [p]
+        if not found:
             raise DefinitionError(f"fmu prepare: {str(p)!r} is not an FMU or a folder holding FMUs")
+        for f in found:    # each a regular file and a safe archive before a host unpacks it
+            check_fmu(f, "fmu prepare")
         fmus += found
     prepare(fmus)
 

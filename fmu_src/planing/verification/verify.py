@@ -24,6 +24,7 @@ import numpy as np
 import xarray as xr
 
 from ..checks import require
+from ..outputs import write_text_whole, write_whole
 from ..constants import G_STANDARD
 from ..scenario import VERIFY_KEYS
 from .sweep import run_sweep
@@ -185,7 +186,7 @@ def write_tables(ds: xr.Dataset, out: Path):
                 v = ds[f"rmse_{q}"].values[i, j]
                 cells += ["diverged" if ds.diverged.values[i, j] else f"{v:.6f}", f"{ds.tcs.values[i, j]:.2f}"]
             lines.append(f"{n}," + ",".join(cells))
-        (out / f"table_{q}.csv").write_text("\n".join(lines) + "\n")
+        write_text_whole(out / f"table_{q}.csv", "\n".join(lines) + "\n")
 
 
 def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
@@ -196,7 +197,7 @@ def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
         if not np.any(ds[f"rmse_{q}"].values > 0):      # a held DoF (the rig's pitch): nothing on log axes
             for a in ax:
                 a.text(0.5, 0.5, f"RMSE of {q} is 0 everywhere (held)", ha="center", transform=a.transAxes)
-            fig.savefig(out / f"error_pareto_{q}.png", dpi=110)
+            write_whole(out / f"error_pareto_{q}.png", lambda p: fig.savefig(p, dpi=110))
             plt.close(fig)
             continue
         for i, n in enumerate(ds.Ns.values):
@@ -216,7 +217,7 @@ def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
         legend_beside(ax[1], fontsize=7)
         fig.suptitle(f"{title}: {q}")
         fig.tight_layout()
-        fig.savefig(out / f"error_pareto_{q}.png", dpi=110, bbox_inches="tight")
+        write_whole(out / f"error_pareto_{q}.png", lambda p: fig.savefig(p, dpi=110, bbox_inches="tight"))
         plt.close(fig)
 
 
@@ -356,7 +357,7 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
     wall = _time.perf_counter() - t0
     ds, summary = analyse(results, grid, H=H, lam=lam, t_steady=t_steady, target_rmse=target, g=g)
     ds.attrs.update({"hull": sc.hull.name, "integrator": grid.integrator, "H_m": H, "lambda_m": lam})
-    ds.to_netcdf(out / "verification.nc", engine="scipy")
+    write_whole(out / "verification.nc", lambda p: ds.to_netcdf(p, engine="scipy"))
     write_tables(ds, out)
     what = f"{sc.motion.kind} ditching" if sc.hull.is_fuselage else ("irregular" if irregular else "regular") + " sea"
     plot(ds, summary, out, f"{sc.hull.name} {what}")
@@ -371,7 +372,7 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
                     "master_overhead_s": ds.master_overhead_s.values.tolist(), "Ns": grid.ns, "dt_s": sorted(grid.dt, reverse=True)})
     if integrators:
         st = integrator_study(results, integrators, ins, grid.dt, H=H, lam=lam, t_steady=t_steady, g=g)
-        st.to_netcdf(out / "integrators.nc", engine="scipy")
+        write_whole(out / "integrators.nc", lambda p: st.to_netcdf(p, engine="scipy"))
         summary["integrators"] = {m: {f"{d:g}": float(x) for d, x in zip(st.dt.values, st.rmse_heave.values[i])}
                                   for i, m in enumerate(st.integrator.values)}
         _plot_integrators(st, out / "integrators.png", f"{sc.hull.name}: integrators against RK4 at Ns {ins}")
@@ -383,7 +384,7 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
                                            "mean_dt_s": duration / steps if steps else float("nan"),
                                            "status": str(r["status"])}
     from ..outputs import strict_json
-    (out / "summary.json").write_text(json.dumps(strict_json(summary), indent=2, allow_nan=False, default=float))
+    write_text_whole(out / "summary.json", json.dumps(strict_json(summary), indent=2, allow_nan=False, default=float))
     return summary
 
 
@@ -399,5 +400,5 @@ def _plot_integrators(st, path, title=""):
     legend_beside(ax)
     ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    write_whole(path, lambda p: fig.savefig(p, dpi=110, bbox_inches="tight"))
     plt.close(fig)

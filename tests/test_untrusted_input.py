@@ -1,0 +1,314 @@
+"""Untrusted input, table-driven: FMU archives that would write outside their folder or blow up,
+input files that are not files, output folders two runs share or a run leaves half-written, and a
+standard output that is closed or full.  Every refusal names the field (and the archive's entry),
+is no traceback, and leaves nothing written where it should not be."""
+import fcntl
+import os
+import signal
+import socket
+import stat
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from conftest import run_cli
+
+ROOT = Path(__file__).resolve().parents[1]
+SIGNALS = ROOT / "data" / "samples" / "rig_drop_synthetic.csv"
+EXPERIMENT = ["experiment", str(SIGNALS), "--model-mass", "9.3", "--trim-deg", "8"]
+
+
+@pytest.fixture
+def bounded():
+    """Fail (not hang) a test whose call blocks: a FIFO opened, a device read to its end."""
+    def expire(*_):
+        raise TimeoutError("a refusal took longer than 60 s: the input was read or waited on")
+    old = signal.signal(signal.SIGALRM, expire)
+    signal.alarm(60)
+    yield
+    signal.alarm(0)
+    signal.signal(signal.SIGALRM, old)
+
+
+# --- FMU archives ------------------------------------------------------------------------------
+
+def _fmu(path: Path, extra):
+    """A minimal FMU-shaped archive (modelDescription.xml, a linux64 binary) plus ``extra(z)``."""
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("modelDescription.xml", "<fmiModelDescription/>")
+        z.writestr("binaries/linux64/x.so", b"\x7fELF")
+        extra(z)
+    return path
+
+
+def _symlink_entry(z):
+    info = zipfile.ZipInfo("resources/link")
+    info.external_attr = (stat.S_IFLNK | 0o777) << 16
+    z.writestr(info, "/etc/passwd")
+
+
+def _duplicate(z):
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")       # (zipfile warns of the duplicate it writes)
+        z.writestr("resources/a.txt", "1")
+        z.writestr("resources/a.txt", "2")
+
+
+# (entries added, the text of the refusal, monkeypatched limits)
+BAD_ARCHIVES = [
+    (lambda z: z.writestr("../../../../outside/x", "x"), "entry '../../../../outside/x': a '..' part", {}),
+    (lambda z: z.writestr("resources/../../../../../outside/y", "y"), "a '..' part", {}),
+    (lambda z: z.writestr("/tmp/planing-absolute-entry", "x"), "an absolute name", {}),
+    (lambda z: z.writestr("C:/x", "x"), "an absolute name", {}),
+    (lambda z: z.writestr("resources\\..\\..\\x", "x"), "a backslash in the name", {}),
+    (_symlink_entry, "entry 'resources/link': a symbolic link", {}),
+    (_duplicate, "entry 'resources/a.txt': a second entry of that name", {}),
+    (lambda z: (z.writestr("resources/f", "file"), z.writestr("resources/f/g", "in it")),
+     "entry 'resources/f': both a file and the folder of 'resources/f/g'", {}),
+    (lambda z: z.writestr("resources/zeros.bin", bytes(8 * 2**20)), "entry 'resources/zeros.bin': packed", {}),
+    (lambda z: z.writestr("resources/big.bin", os.urandom(4096)), "4096 bytes unpacked (at most 1000)",
+     {"MAX_ENTRY_BYTES": 1000}),
+    (lambda z: z.writestr("resources/big.bin", os.urandom(4096)), "bytes unpacked in all", {"MAX_TOTAL_BYTES": 2000}),
+    (lambda z: [z.writestr(f"resources/{k}", "x") for k in range(5)], "7 entries (at most 4)", {"MAX_ENTRIES": 4}),
+]
+
+
+@pytest.mark.parametrize("extra, text, limits", BAD_ARCHIVES)
+def test_an_fmu_archive_that_could_write_outside_or_blow_up_is_refused_naming_the_entry(tmp_path, monkeypatch,
+                                                                                         extra, text, limits):
+    from planing.checks import DefinitionError
+    from planing.fmus import archive
+    for k, v in limits.items():
+        monkeypatch.setattr(archive, k, v)
+    fmu = _fmu(tmp_path / "evil.fmu", extra)
+    before = set(Path(os.sep, "tmp").iterdir())
+    with pytest.raises(DefinitionError, match="evil.fmu.*not a safe FMU archive") as e:
+        archive.extract_fmu(fmu, "cosim.components[x].fmu")
+    assert text in str(e.value) and "cosim.components[x].fmu" in str(e.value), e.value
+    assert set(Path(os.sep, "tmp").iterdir()) <= before       # nothing unpacked, nothing left
+
+
+@pytest.mark.parametrize("master", ["fmpy", "libcosim", "ecos"])
+def test_a_cosimulation_of_an_archive_with_climbing_entries_writes_nothing_outside(tmp_path, master):
+    """The issue's case: a [cosim] component whose entries climb out, run by each master: exit 2
+    before any master unpacks it, and nothing written outside the output folder."""
+    work = tmp_path / "a" / "b" / "c" / "d"
+    work.mkdir(parents=True)
+    fmu = _fmu(work / "evil.fmu", lambda z: (z.writestr("../../../../outside/x", "x"),
+                                             z.writestr("resources/../../../../../outside/y", "y")))
+    scen = work / "evil.toml"
+    scen.write_text(f'[scenario]\nkind = "cosim"\n[cosim]\nstep = 0.01\nstop_time = 0.1\nmaster = "{master}"\n'
+                    f'fmu_dir = "{work / "fmus"}"\nrecord = []\n[[cosim.components]]\nname = "x"\nfmu = "{fmu}"\n')
+    p = run_cli(["run", scen, "-o", work / "out"], work)
+    assert p.returncode == 2 and "not a safe FMU archive" in p.stderr and "Traceback" not in p.stderr, p.stderr
+    assert not (tmp_path / "outside").exists() and not (tmp_path / "a" / "outside").exists()
+    assert not list(tmp_path.rglob("x")) and not list(tmp_path.rglob("y"))
+
+
+def test_a_safe_archive_is_unpacked_inside_its_folder_and_removed_at_exit_or_by_the_next_process(tmp_path):
+    from planing.fmus import archive
+    fmu = _fmu(tmp_path / "ok.fmu", lambda z: (z.writestr("resources/a/b.txt", "b"), z.writestr("documentation/", "")))
+    d = archive.extract_fmu(fmu)
+    assert (d / "resources" / "a" / "b.txt").read_text() == "b" and (d / "binaries" / "linux64" / "x.so").is_file()
+    assert d.name.startswith(f"planing-fmu-{os.getpid()}-")
+    archive._remove_unpacked([d])             # (what the process's exit runs, for every one)
+    assert not d.exists()
+    # a folder left by a process that was killed (its pid no longer runs) goes with the next unpack
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    stale = Path(archive.tempfile.gettempdir()) / f"planing-fmu-{int(dead.stdout)}-stale"
+    stale.mkdir()
+    d = archive.extract_fmu(fmu)
+    assert not stale.exists() and d.exists()
+    archive._remove_unpacked([d])
+
+
+# --- input files that are not files --------------------------------------------------------------
+
+def _fifo(d: Path) -> Path:
+    os.mkfifo(d / "fifo")
+    return d / "fifo"
+
+
+def _socket(d: Path) -> Path:
+    s = socket.socket(socket.AF_UNIX)
+    s.bind(str(d / "sock"))
+    d.joinpath("sock.keep").write_text("")        # (the socket file stays after the object goes)
+    s.close()
+    return d / "sock"
+
+
+def _loop(d: Path) -> Path:
+    (d / "loop1").symlink_to(d / "loop2")
+    (d / "loop2").symlink_to(d / "loop1")
+    return d / "loop1"
+
+
+def _link_to_urandom(d: Path) -> Path:
+    (d / "random.csv").symlink_to("/dev/urandom")
+    return d / "random.csv"
+
+
+NOT_FILES = [
+    (lambda d: Path("/dev/zero"), "it is a character device"),
+    (_link_to_urandom, "it is a character device"),
+    (_fifo, "it is a FIFO (named pipe)"),
+    (_socket, "it is a socket"),
+    (_loop, "it is a loop of symbolic links"),
+]
+
+
+def _ditching_with_motion_file(d: Path, f: Path) -> Path:
+    scen = d / "motion.toml"
+    scen.write_text(f'[scenario]\nkind = "ditching"\nhull = "Fuselage23"\n[motion]\nkind = "table"\nfile = "{f}"\n')
+    return scen
+
+
+# (which input, how the command line is made from the bad file)
+READERS = [
+    ("scenario", lambda d, f: ["run", f, "-o", d / "o"], "scenario file"),
+    ("hull", lambda d, f: ["run", _scenario_with(d, f'hull = "{f}"'), "-o", d / "o"], "body file"),
+    ("motion table", lambda d, f: ["run", _ditching_with_motion_file(d, f), "-o", d / "o"], "motion.file"),
+    ("signals", lambda d, f: ["experiment", f, "--model-mass", "9", "-o", d / "o"], "SIGNALS"),
+    ("component FMU", lambda d, f: ["run", _cosim_with(d, f'fmu = "{f}"', "build/fmus"), "-o", d / "o"],
+     "cosim.components[x].fmu"),
+    ("fmu_dir", lambda d, f: ["run", _cosim_with(d, 'fmu = "RegularWave"', f), "-o", d / "o"], "cosim.fmu_dir"),
+]
+
+
+def _scenario_with(d: Path, hull_line: str) -> Path:
+    s = (ROOT / "scenarios" / "fridsma_b_calm.toml").read_text()
+    lines = [line for line in s.splitlines() if not line.startswith("hull")]
+    i = lines.index("[scenario]")
+    lines.insert(i + 1, hull_line)
+    p = d / "hull.toml"
+    p.write_text("\n".join(lines) + "\n")
+    return p
+
+
+def _cosim_with(d: Path, fmu_line: str, fmu_dir) -> Path:
+    p = d / "cosim.toml"
+    p.write_text(f'[scenario]\nkind = "cosim"\n[cosim]\nstep = 0.01\nstop_time = 0.1\nmaster = "fmpy"\n'
+                 f'fmu_dir = "{fmu_dir}"\nrecord = []\n[[cosim.components]]\nname = "x"\n{fmu_line}\n')
+    return p
+
+
+@pytest.mark.parametrize("make, kind", NOT_FILES, ids=["device", "link-to-device", "fifo", "socket", "link-loop"])
+@pytest.mark.parametrize("reader, command, field", READERS, ids=[r[0] for r in READERS])
+def test_an_input_that_is_not_a_regular_file_is_refused_by_type_without_reading_it(tmp_path, bounded, make, kind,
+                                                                                  reader, command, field):
+    f = make(tmp_path)
+    p = run_cli(command(tmp_path, f), tmp_path)
+    expected = kind.replace("a FIFO (named pipe)", "a FIFO") if reader == "fmu_dir" else kind
+    assert p.returncode == 2 and "Traceback" not in p.stderr, p.stderr[-2000:]
+    assert field in p.stderr and expected.split(" (")[0] in p.stderr, p.stderr[-2000:]
+
+
+def test_a_file_over_the_size_cap_is_refused_by_its_size_reading_no_further(tmp_path, monkeypatch):
+    from planing import checks
+    monkeypatch.setattr(checks, "MAX_INPUT_BYTES", 1000)
+    monkeypatch.setattr(checks.read_input_bytes, "__defaults__", ("a file", 1000))
+    big = tmp_path / "big.toml"
+    big.write_text("# " + "x" * 5000 + "\n")
+    p = run_cli(["run", big, "-o", tmp_path / "o"], tmp_path)
+    assert p.returncode == 2 and "more than 1000 bytes" in p.stderr, p.stderr
+
+
+# --- outputs written whole or not at all ---------------------------------------------------------
+
+def test_a_second_run_into_a_folder_another_run_is_writing_is_refused_naming_it(tmp_path):
+    out = tmp_path / "o"
+    out.mkdir()
+    holder = subprocess.Popen([sys.executable, "-c", (
+        "import fcntl, os, sys\n"
+        f"fd = os.open({str(out / '.planing-output.lock')!r}, os.O_RDWR | os.O_CREAT)\n"
+        "fcntl.flock(fd, fcntl.LOCK_EX); os.write(fd, b'pid 4242'); print('held', flush=True); sys.stdin.read()")],
+        stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        p = run_cli([*EXPERIMENT, "-o", out], tmp_path)
+        assert p.returncode == 2 and "another run of planing (pid 4242) is writing into this folder" in p.stderr, \
+            p.stderr
+        assert not (out / "summary.json").exists() and not (out / "experiment.csv").exists()
+    finally:
+        holder.stdin.close()
+        holder.wait(timeout=30)
+    p = run_cli([*EXPERIMENT, "-o", out], tmp_path)          # the lock is the process's: gone with it
+    assert p.returncode == 0, p.stderr
+
+
+def test_a_rerun_that_fails_half_way_leaves_the_folder_marked_incomplete_without_the_old_summary(tmp_path,
+                                                                                                 monkeypatch):
+    from planing import plots
+    from planing.outputs import INCOMPLETE, is_incomplete
+    out = tmp_path / "o"
+    assert run_cli([*EXPERIMENT, "-o", out], tmp_path).returncode == 0
+    assert (out / "summary.json").is_file() and not is_incomplete(out)
+
+    def killed(*a, **k):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(plots, "experiment", killed)
+    with pytest.raises(KeyboardInterrupt):
+        run_cli([*EXPERIMENT, "-o", out], tmp_path)
+    assert is_incomplete(out) and "has not finished" in (out / INCOMPLETE).read_text()
+    assert not (out / "summary.json").exists()               # no summary beside the new time histories
+    assert (out / "experiment.csv").read_text().endswith("\n")    # (which are whole: written, then renamed)
+    assert not [p for p in out.iterdir() if p.name.startswith(".tmp-")]
+    p = run_cli(["animate", out], tmp_path)
+    assert p.returncode == 2 and "a run wrote (with summary.json)" in p.stderr, p.stderr
+
+
+def _experiment_subprocess(out: Path, **kw):
+    return subprocess.run([sys.executable, "-m", "planing.cli", *EXPERIMENT, "-o", str(out)], text=True,
+                          stderr=subprocess.PIPE, timeout=300, **kw)
+
+
+def test_a_file_size_limit_is_one_line_naming_the_path_and_leaves_no_truncated_file(tmp_path):
+    import resource
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))
+    out = tmp_path / "o"
+    p = _experiment_subprocess(out, stdout=subprocess.PIPE, preexec_fn=limit)
+    assert p.returncode == 4 and "Traceback" not in p.stderr, p.stderr[-2000:]
+    assert "experiment.csv: cannot be written: File too large" in p.stderr, p.stderr
+    assert not (out / "experiment.csv").exists() and not (out / "summary.json").exists()
+    assert not [f for f in out.iterdir() if f.name.startswith(".tmp-")]
+    assert (out / ".planing-incomplete").exists()
+
+
+@pytest.mark.parametrize("stdout", ["/dev/full", "closed pipe"])
+def test_a_full_or_broken_standard_output_ends_quietly_when_the_results_are_written(tmp_path, stdout):
+    out = tmp_path / "o"
+    if stdout == "/dev/full":
+        with open("/dev/full", "w") as f:
+            p = _experiment_subprocess(out, stdout=f)
+    else:
+        r, w = os.pipe()
+        os.close(r)                     # (the reader is gone before the first line: as `| head -c 0`)
+        try:
+            p = _experiment_subprocess(out, stdout=w)
+        finally:
+            os.close(w)
+    assert p.returncode == 0 and p.stderr == "", p.stderr[-2000:]
+    assert (out / "summary.json").is_file() and not (out / ".planing-incomplete").exists()
+
+
+def test_a_lost_standard_output_is_dropped_and_marked_not_raised():
+    from planing.cli import _GuardedStdout
+
+    class Lost:
+        def write(self, text):
+            raise BrokenPipeError(32, "Broken pipe")
+
+        def flush(self):
+            raise OSError(28, "No space left on device")
+    g = _GuardedStdout(Lost())
+    assert g.write("results in out/\n") == 16 and g.lost
+    g.flush()
+    g = _GuardedStdout(Lost())
+    g.flush()
+    assert g.lost
