@@ -19,3 +19,10 @@ def square_case(params):
     if params["n"] == params.get("die_at"):
         os._exit(9)                       # a worker killed mid-case
     return {"x": float(params["n"]) ** 2}
+
+
+def wandering_case(params):
+    """x = n^2, computed by a worker that has moved to another working directory (as a Dask worker
+    started elsewhere stands in its own): what it stores must still land in the client's store."""
+    os.chdir(params["elsewhere"])
+    return {"x": float(params["n"]) ** 2}

@@ -348,3 +348,81 @@ def test_a_force_beyond_a_ditchings_is_a_discarded_step_at_the_last_good_point(f
     assert _step_discarded(ra, 0.0, 0.01)
     assert _logged(ra, "beyond a ditching's 150 m/s") and ra.get("h") == h
     ra.free()
+
+
+# --- what the binary takes from its host: the resource location, setters, freed instances --------
+
+def _raw_instantiate(fmu, uri: bytes):
+    """fmi2Instantiate called on the FMU's binary with this resource location: (component or None,
+    the messages it logged)."""
+    from ctypes import byref
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    from planing.cosim.master import _logger_callbacks
+    md = read_model_description(str(fmu))
+    d = Slave._dirs.setdefault(fmu, extract(str(fmu)))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="u")
+    log = []
+    cb = _logger_callbacks(log)
+    comp = s.fmi2Instantiate(b"u", 1, md.guid.encode(), uri, byref(cb), 0, 0)
+    return comp, [m for _, _, m in log], s, cb, d
+
+
+# (resource location, the text of the refusal)
+BAD_RESOURCE_LOCATIONS = [
+    (b"file://otherhost/tmp/x/resources", "names another host"),
+    (b"http://example.invalid/resources", "is not a file: URI"),
+    (b"resources", "is not a file: URI"),
+    (b"file:///tmp/x%00/resources", "holds %00"),
+    (b"file:///tmp/x%4/resources", "has a % not followed by two hex digits"),
+    (b"file:///tmp/x%zz/resources", "has a % not followed by two hex digits"),
+    (b"file://" + b"/" * 5000, "is longer than"),
+    (b"file:relative/resources", "is not a file: URI"),
+]
+
+
+@pytest.mark.parametrize("uri, text", BAD_RESOURCE_LOCATIONS)
+def test_a_resource_location_fmi_does_not_allow_is_refused_naming_it(fmus, uri, text):
+    comp, log, *_ = _raw_instantiate(fmus["RegularWave"], uri)
+    assert not comp, log
+    # (the logger's message is a format string: the binary writes a % as %%, FMI 2.0 2.1.5)
+    assert any("fmi2Instantiate refused" in m and text in m.replace("%%", "%") for m in log), log
+
+
+def test_a_local_file_uri_in_each_allowed_form_instantiates(fmus):
+    from pathlib import Path
+    res = str(Path(_raw_instantiate(fmus["RegularWave"], b"x")[4]) / "resources")
+    pct = res[:-len("resources")] + "%72esources"          # (%72: an 'r', percent-encoded)
+    for uri in (f"file://{res}", f"file://localhost{res}", f"file:{res}", f"file://{res}/", f"file://{pct}"):
+        comp, log, s, cb, _ = _raw_instantiate(fmus["RegularWave"], uri.encode())
+        assert comp, (uri, log)
+        s.fmi2FreeInstance(comp)
+
+
+def test_a_setter_on_an_output_is_refused_naming_the_variable_and_its_causality(fmus):
+    sl = Slave(fmus["RegularWave"])
+    out = next(v for v in sl.md.modelVariables if v.causality == "output" and v.type == "Real")
+    assert _error(lambda: sl.s.setReal([out.valueReference], [1.0]))
+    assert _logged(sl, f"fmi2SetReal: {out.name} has causality output"), sl.log[-3:]
+    sl.s.terminate()
+    sl.s.fmi2FreeInstance(sl.s.component)
+
+
+def test_a_call_on_a_freed_instance_is_refused_not_followed(fmus):
+    """FMI leaves a call after fmi2FreeInstance undefined; the binary's registry of live instances
+    refuses it (fmi2Error) instead of following a freed pointer (a segfault before)."""
+    from ctypes import POINTER, c_double, c_int, c_size_t, c_uint, c_void_p
+    sl = Slave(fmus["RegularWave"])
+    sl.init()
+    comp = sl.s.component
+    sl.s.terminate()
+    sl.s.fmi2FreeInstance(comp)
+    dll = sl.s.dll
+    step, get, free = dll.fmi2DoStep, dll.fmi2GetReal, dll.fmi2FreeInstance
+    step.argtypes, step.restype = [c_void_p, c_double, c_double, c_int], c_int
+    get.argtypes, get.restype = [c_void_p, POINTER(c_uint), c_size_t, POINTER(c_double)], c_int
+    free.argtypes, free.restype = [c_void_p], None
+    vr, val = (c_uint * 1)(0), (c_double * 1)(0.0)
+    assert step(comp, 0.0, 0.01, 1) == 3
+    assert get(comp, vr, 1, val) == 3
+    free(comp)                               # (a second free: ignored)

@@ -4,6 +4,7 @@ standard output that is closed or full.  Every refusal names the field (and the 
 is no traceback, and leaves nothing written where it should not be."""
 import fcntl
 import os
+import re
 import signal
 import socket
 import stat
@@ -312,3 +313,126 @@ def test_a_lost_standard_output_is_dropped_and_marked_not_raised():
     g = _GuardedStdout(Lost())
     g.flush()
     assert g.lost
+
+
+# --- waits that are bounded, paths that are the client's -------------------------------------------
+
+BAD_SCHEDULERS = [
+    ("tcp://", "must be a Dask scheduler address, tcp://host:port"),
+    ("tcp://localhost", "must be a Dask scheduler address, tcp://host:port"),
+    ("tcp://localhost:0", "a port 1-65535"),
+    ("tcp://localhost:99999", "a port 1-65535"),
+    ("tcp://a b:8786", "must be a Dask scheduler address"),
+    ("tls://localhost:8786", "a tls:// address needs a TLS security context"),
+    ("ucx://localhost:8786", "a ucx:// address is a transport this command does not use"),
+    ("inproc://10.0.0.1/1/2", "a inproc:// address names a scheduler inside another process's memory"),
+    ("localhost:8786", "must be a Dask scheduler address"),
+]
+
+
+@pytest.mark.parametrize("address, text", BAD_SCHEDULERS)
+def test_a_malformed_scheduler_address_is_refused_by_name_before_anything_runs(tmp_path, address, text):
+    p = run_cli(["verify", ROOT / "scenarios" / "verify_fridsma_b_regular.toml", "--scheduler", address,
+                 "-o", tmp_path / "o"], tmp_path)
+    assert p.returncode == 2 and f"--scheduler {address!r}" in p.stderr and text in p.stderr, p.stderr
+    assert not (tmp_path / "o" / "cases").exists()
+
+
+def _silent_server():
+    """A loopback TCP server that accepts and never answers."""
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(4)
+    return srv, f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+
+
+def _chatty_server():
+    """A loopback TCP server that is not Dask: it answers every connection with an HTTP error."""
+    import threading
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(4)
+    srv.settimeout(20.0)
+
+    def serve():
+        for _ in range(4):              # (bounded: a few connections, then it stops)
+            try:
+                c, _ = srv.accept()
+            except OSError:
+                return
+            c.sendall(b"HTTP/1.0 400 Bad Request\r\n\r\nnot a scheduler\n" * 20)
+            c.close()
+    threading.Thread(target=serve, daemon=True).start()
+    return srv, f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+
+
+@pytest.mark.parametrize("make", [_silent_server, _chatty_server], ids=["never-answers", "not-dask"])
+def test_a_scheduler_address_that_does_not_answer_as_dask_is_refused_within_its_bound(tmp_path, make):
+    import time
+    from planing.checks import DefinitionError
+    from planing.verification.cases import native_case
+    from planing.verification.sweep import run_sweep
+    pytest.importorskip("distributed")
+    srv, address = make()
+    try:
+        t0 = time.monotonic()
+        with pytest.raises(DefinitionError, match=rf"--scheduler '{address}': no Dask scheduler answered there "
+                                                  r"within 1 s"):
+            run_sweep(native_case, {"a": {"scenario": "x", "seed": 1, "duration": 1.0, "record_dt": 0.01}},
+                      tmp_path, scheduler=address, progress=False, scheduler_timeout=1.0)
+        assert time.monotonic() - t0 < 10.0
+    finally:
+        srv.close()
+
+
+def test_a_scheduler_with_no_worker_is_refused_within_its_bound(tmp_path):
+    import time
+    distributed = pytest.importorskip("distributed")
+    from planing.checks import DefinitionError
+    from planing.verification.sweep import run_sweep
+    from sweep_cases import square_case
+    with distributed.LocalCluster(n_workers=0, processes=True, dashboard_address=None) as cl:
+        t0 = time.monotonic()
+        with pytest.raises(DefinitionError, match="the scheduler answered but has no worker after 1 s"):
+            run_sweep(square_case, {"n1": {"n": 1}}, tmp_path, scheduler=cl.scheduler_address, progress=False,
+                      scheduler_timeout=1.0)
+        assert time.monotonic() - t0 < 10.0
+
+
+def test_a_dask_worker_in_another_folder_stores_its_cases_in_the_clients_store(tmp_path, monkeypatch):
+    """A relative store is the client's: resolved before a case is sent, so a worker standing in
+    another working directory writes nothing there."""
+    distributed = pytest.importorskip("distributed")
+    from planing.verification.sweep import case_path, run_sweep
+    from sweep_cases import wandering_case
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(tmp_path)
+    cases = {f"n{n}": {"n": n, "elsewhere": str(elsewhere)} for n in range(2)}
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+        r = run_sweep(wandering_case, cases, "store", scheduler=cl.scheduler_address, progress=False)
+    assert {k: float(v["x"]) for k, v in r.items()} == {"n0": 0.0, "n1": 1.0}
+    assert all(case_path(tmp_path / "store", k).is_file() for k in cases)
+    assert not list(elsewhere.iterdir())
+
+
+# --- bodies the model cannot float or hold -----------------------------------------------------------
+
+# (model, a line replaced in its body file, the text of the refusal)
+BAD_BODIES = [
+    ("FuselageRig", ("mass = 9.30246", "mass = 1e-6"), "mass.mass = 1e-06: must be a mass in [0.0018"),
+    ("FuselageRig", ("mass = 9.30246", "mass = 1e6"), "below the water its whole volume"),
+    ("FridsmaB", ("vcg = 0.06", "vcg = 50.0"), "mass.vcg = 50.0: must be <= geometry.depth = 0.17145 m"),
+]
+
+
+@pytest.mark.parametrize("model, change, text", BAD_BODIES)
+def test_a_body_the_model_cannot_float_or_hold_is_refused_naming_the_field(tmp_path, model, change, text):
+    src = (ROOT / "models" / f"{model}.toml").read_text()
+    assert change[0] in src
+    body = tmp_path / f"{model}.toml"
+    body.write_text(src.replace(change[0], change[1], 1))
+    from planing.checks import DefinitionError
+    from planing.geometry import load_hull
+    with pytest.raises(DefinitionError, match=re.escape(text)):
+        load_hull(body)

@@ -82,8 +82,12 @@ def _verify(args) -> int:
         raise DefinitionError(f"scenario.kind = {sc.kind!r}: planing verify needs kind = \"verify\"")
     if args.workers is not None and not 1 <= args.workers <= 256:
         raise DefinitionError(f"--workers {args.workers}: must be an integer in [1, 256]")
-    if args.scheduler is not None and not args.scheduler.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
-        raise DefinitionError(f"--scheduler {args.scheduler!r}: must be a Dask scheduler address, tcp://host:port")
+    if args.scheduler is not None:
+        from .verification.sweep import check_scheduler_address
+        check_scheduler_address(args.scheduler)
+    if args.scheduler_timeout is not None and not (math.isfinite(args.scheduler_timeout)
+                                                   and 0.1 <= args.scheduler_timeout <= 3600):
+        raise DefinitionError(f"--scheduler-timeout {args.scheduler_timeout!r}: must be in [0.1, 3600] s")
     if args.duration is not None:     # a quick look at the whole grid: every case shorter
         v = dict(sc.table("verify"))
         full = float(v.get("duration", 100.0))
@@ -97,7 +101,7 @@ def _verify(args) -> int:
     out = _output_dir(args, sc)
     from .verification.sweep import SweepInterrupted, SweepWorkerDied
     try:
-        s = verify(sc, out, scheduler=args.scheduler, workers=args.workers)
+        s = verify(sc, out, scheduler=args.scheduler, workers=args.workers, scheduler_timeout=args.scheduler_timeout)
     except SweepInterrupted as e:
         print(f"planing: {e}", file=sys.stderr)
         return 130
@@ -187,6 +191,8 @@ def main(argv=None) -> int:
     v.add_argument("scenario")
     v.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
     v.add_argument("--scheduler", help="Dask scheduler address, tcp://host:port (default: a local process pool)")
+    v.add_argument("--scheduler-timeout", type=float, help="seconds to wait for the scheduler to answer and to have "
+                   "a worker (default 10)")
     v.add_argument("--workers", type=int, help="local worker processes (default: the number of cores)")
     v.add_argument("--duration", type=float, help="simulate this many seconds per case instead of [verify] duration "
                    "(a quick look at the whole grid; the steady part then starts at a fifth of it, unless [verify] "

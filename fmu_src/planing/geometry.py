@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable
 
@@ -348,9 +348,43 @@ def hull_from_dict(d: dict, source: str = "") -> Hull:
         acc = L - acc        # given aft of the nose
     cond = d.get("condition", {})
     speed = finite_number(cond, "speed", "condition", lo=0.0) if "speed" in cond else None
+    if isinstance(g.get("depth"), (int, float)) and not isinstance(g.get("depth"), bool) and radius is None:
+        require(vcg <= g["depth"], "mass.vcg", vcg, f"<= geometry.depth = {g['depth']!r} m (the CG inside the body, "
+                "between its keel and its deck)")
     depth = bk.depth(g, "geometry", vcg, keel, radius)
-    return Hull(d["name"], L, x, beta, hb, keel, mass, lcg, vcg, ryy, water, acc, speed, depth,
+    hull = Hull(d["name"], L, x, beta, hb, keel, mass, lcg, vcg, ryy, water, acc, speed, depth,
                 d.get("description", ""), source, law, rxx, radius, strips_from, bk.name)
+    _check_floats(hull, "mass.mass" if "mass" in m else "mass.load_coefficient")
+    return hull
+
+
+MIN_MASS_SHARE = 1e-4      # of the water the whole body displaces: a lighter body floats on its keel line
+
+
+def body_volume(hull: Hull, n: int = 801) -> float:
+    """The body's whole volume (m^3), keel to deck: each station's section area (a wedge's V below
+    the chine and the walls up to the deck; a fuselage's ellipse pi R_y R_z) on its strip weight."""
+    s = replace(hull, strips_from=0.0).stations(n) if hull.radius_table is not None else hull.stations(n)
+    b, w = s["half_beam"], s["weight"]
+    if "radius" in s:
+        area = math.pi * b * s["radius"]
+    else:
+        tb = np.tan(s["beta"])
+        a = b * tb                                      # chine height above the keel
+        D = s["depth"]
+        area = np.where(D >= a, b * a + 2.0 * b * (D - a), D * D / np.maximum(tb, 1e-12))
+    return float(np.sum(w * np.maximum(area, 0.0)))
+
+
+def _check_floats(hull: Hull, field: str):
+    """A body whose mass it cannot float (more than the water its whole volume displaces) or that
+    floats on its keel line (less than MIN_MASS_SHARE of it: no force of the model holds it, and a
+    step throws it off at any speed) is refused naming the mass's field and the allowed range."""
+    full = hull.water.density * body_volume(hull)
+    require(MIN_MASS_SHARE * full <= hull.mass < full, field, round(hull.mass, 9),
+            f"a mass in [{MIN_MASS_SHARE * full:.4g}, {full:.6g}) kg for this body: below the water its whole "
+            f"volume {full / hull.water.density:.4g} m^3 displaces (else it sinks), at least {MIN_MASS_SHARE:g} of it "
+            "(else it floats on its keel line)")
 
 
 def _laws():

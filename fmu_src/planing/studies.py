@@ -213,7 +213,8 @@ def irregular_study(sc, out: Path, ds, t0: float, att, Te: float, wall_per_s: fl
     seeds = [int(x) for x in RUN_KEYS["seeds"].get(sc.table("run"))]
     if seeds and sc.path is not None:
         dur = float(sc.table("run").get("duration", 300.0))
-        cases = {f"seed{x:04d}": {"scenario": str(sc.path), "seed": x, "duration": dur, "record_dt": sc.record_dt}
+        cases = {f"seed{x:04d}": {"scenario": str(Path(sc.path).resolve()), "seed": x, "duration": dur,
+                                  "record_dt": sc.record_dt}
                  for x in seeds}
         if wall_per_s > 0:
             print(seeds_estimate(len(seeds), dur, wall_per_s, min(len(seeds), os.cpu_count() or 1)), file=sys.stderr)

@@ -36,7 +36,7 @@ MARKER = "__complete__"
 FINGERPRINT = "__fingerprint__"
 CHECKSUM = "__checksum__"
 RESERVED = (MARKER, FINGERPRINT, CHECKSUM)
-SCHEDULER_TIMEOUT_S = 5.0   # a Dask scheduler that does not answer within this is reported, not waited for
+SCHEDULER_TIMEOUT_S = 10.0  # a Dask scheduler that does not answer (or has no worker) within this is reported
 
 
 class SweepInterrupted(Exception):
@@ -49,6 +49,59 @@ class SweepWorkerDied(Exception):
 
 class SchedulerUnreachable(DefinitionError):
     """The Dask scheduler named by --scheduler did not answer (bad input: exit 2, the flag named)."""
+
+
+def check_scheduler_address(address: str) -> str:
+    """A Dask scheduler address this sweep can reach: ``tcp://HOST:PORT`` (a host name or address,
+    a port 1-65535).  ``tls://`` (it needs a security context this command does not take),
+    ``ucx://``, ``inproc://`` (another process's memory) and anything else are refused by name."""
+    import re
+    shown = f"--scheduler {address!r}"
+    scheme = address.split("://", 1)[0] if "://" in address else ""
+    if scheme in ("tls", "ucx", "inproc", "ws", "wss"):
+        why = {"tls": "needs a TLS security context (certificates), which this command does not take",
+               "inproc": "names a scheduler inside another process's memory, which this process cannot reach"
+               }.get(scheme, "is a transport this command does not use")
+        raise DefinitionError(f"{shown}: a {scheme}:// address {why}: give tcp://host:port")
+    m = re.fullmatch(r"tcp://(\[[0-9a-fA-F:]+\]|[A-Za-z0-9.-]{1,253}):([0-9]{1,5})", address)
+    if not m or not 1 <= int(m.group(2)) <= 65535:
+        raise DefinitionError(f"{shown}: must be a Dask scheduler address, tcp://host:port (a host name or address, "
+                              "a port 1-65535)")
+    return address
+
+
+def connect(address: str, timeout: float | None = None):
+    """A dask.distributed Client of the scheduler at ``address`` with at least one worker, or
+    SchedulerUnreachable naming the address within ``timeout`` s (SCHEDULER_TIMEOUT_S by default):
+    nothing answers there, something that is not a Dask scheduler does, or the scheduler has no
+    worker.  The connection is made in a thread of its own, so that no handshake can outlast the
+    bound."""
+    from distributed import Client
+    timeout = SCHEDULER_TIMEOUT_S if timeout is None else timeout
+    box: dict = {}
+
+    def attempt():
+        try:
+            box["client"] = Client(address, timeout=timeout)
+        except BaseException as e:       # (OSError, TimeoutError, a protocol error of a foreign server)
+            box["error"] = e
+    th = threading.Thread(target=attempt, daemon=True)
+    th.start()
+    th.join(timeout + 1.0)
+    if "client" not in box:
+        e = box.get("error")
+        why = f"{type(e).__name__}" if e is not None else "no answer"
+        raise SchedulerUnreachable(f"--scheduler {address!r}: no Dask scheduler answered there within {timeout:g} s "
+                                   f"({why}); --scheduler-timeout waits longer")
+    client = box["client"]
+    try:
+        client.wait_for_workers(1, timeout=timeout)
+    except Exception:
+        client.close()
+        raise SchedulerUnreachable(f"--scheduler {address!r}: the scheduler answered but has no worker after "
+                                   f"{timeout:g} s: start one (dask worker {address}) or give --scheduler-timeout "
+                                   "longer") from None
+    return client
 
 
 def checksum(arrays: dict) -> str:
@@ -136,9 +189,11 @@ def _run_and_store(fn, key, params, store):
 
 
 def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str | None = None,
-              workers: int | None = None, progress: bool = True, desc: str = "cases") -> dict[str, dict]:
-    """Run every case not already stored; return all results by key."""
-    store = _case_store(Path(store), cases)
+              workers: int | None = None, progress: bool = True, desc: str = "cases",
+              scheduler_timeout: float | None = None) -> dict[str, dict]:
+    """Run every case not already stored; return all results by key.  The store's path is the
+    client's, resolved here (a worker elsewhere never writes relative to its own folder)."""
+    store = _case_store(Path(store).resolve(), cases)
     results = {}
     todo = {}
     for key, params in cases.items():
@@ -152,12 +207,8 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
     from concurrent.futures.process import BrokenProcessPool
     try:
         if todo and scheduler:
-            from distributed import Client, as_completed as dask_completed
-            try:
-                client = Client(scheduler, timeout=SCHEDULER_TIMEOUT_S)
-            except (OSError, TimeoutError) as e:
-                raise SchedulerUnreachable(f"--scheduler {scheduler!r}: no Dask scheduler answered there within "
-                                           f"{SCHEDULER_TIMEOUT_S:g} s ({type(e).__name__})") from None
+            from distributed import as_completed as dask_completed
+            client = connect(check_scheduler_address(scheduler), scheduler_timeout)
             with client:
                 futs = [client.submit(_run_and_store, fn, k, p, str(store), key=f"planing-{store.name}-{k}", pure=False)
                         for k, p in todo.items()]

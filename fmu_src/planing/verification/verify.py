@@ -340,11 +340,14 @@ def _fuselage_plan(sc, fmu_dir, fmu_name, v, grid, step, duration, target) -> Pl
                 sc.hull.water.gravity)
 
 
-def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None = None) -> dict:
-    """Run the verification study of a ``kind = "verify"`` scenario into out/."""
+def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None = None,
+           scheduler_timeout: float | None = None) -> dict:
+    """Run the verification study of a ``kind = "verify"`` scenario into out/.  Every path a case
+    names is the client's, resolved here (a Dask worker elsewhere writes nothing where it stands)."""
+    import sys
     from ..fmus.build import body_fmu
 
-    out = Path(out)
+    out = Path(out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     pl = plan(sc, out / "fmus")
     body_fmu(sc.hull.source_file, out / "fmus")
@@ -352,8 +355,13 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
     step, duration, target, integrators, ins, mtol = (pl.step, pl.duration, pl.target, pl.integrators,
                                                        pl.integrator_ns, pl.merson_tolerance)
     irregular = pl.irregular
+    steps = sum(p["duration"] / p["dt"] * p["Ns"] for p in cases.values() if "dt" in p and "Ns" in p)
+    print(f"planing: {len(cases)} verification cases of {duration:g} s each ({steps:.3g} strip-steps); the progress "
+          "bar gives the time left once the first cases are done (stored cases are loaded, not run; Ctrl-C keeps "
+          "what is stored)", file=sys.stderr)
     t0 = _time.perf_counter()
-    results = run_sweep(fmu_case, cases, out / "cases", scheduler=scheduler, workers=workers, desc="verify")
+    results = run_sweep(fmu_case, cases, out / "cases", scheduler=scheduler, workers=workers, desc="verify",
+                        scheduler_timeout=scheduler_timeout)
     wall = _time.perf_counter() - t0
     ds, summary = analyse(results, grid, H=H, lam=lam, t_steady=t_steady, target_rmse=target, g=g)
     ds.attrs.update({"hull": sc.hull.name, "integrator": grid.integrator, "H_m": H, "lambda_m": lam})

@@ -28,6 +28,8 @@
 #define _GNU_SOURCE
 #include <dlfcn.h>
 #include <errno.h>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <limits.h>
 #include <pthread.h>
 #include <stdarg.h>
@@ -230,6 +232,24 @@ static void shell_quote(char *dst, size_t n, const char *s) {   /* 'single-quote
     dst[j] = 0;
 }
 
+/* A configuration file opened for reading only if it is a regular file of at most 64 KiB: a FIFO, a
+   device or a link loop is never waited on or read (opened non-blocking, its type checked first). */
+static FILE *open_regular(const char *path) {
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0) return NULL;
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > 65536) {
+        close(fd);
+        errno = EINVAL;       /* (not a regular file of at most 64 KiB) */
+        return NULL;
+    }
+    int flags = fcntl(fd, F_GETFL);
+    if (flags >= 0) fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+    FILE *f = fdopen(fd, "r");
+    if (!f) close(fd);
+    return f;
+}
+
 /* The Python to start: PLANING_FMU_PYTHON, the user's file, or the builder's (resources/python.txt). */
 static int find_python(const char *resources, PyInfo *info, char *source, size_t nsource, char *why, size_t nwhy) {
     char exe[PATH_MAX] = "", path[PATH_MAX];
@@ -241,7 +261,7 @@ static int find_python(const char *resources, PyInfo *info, char *source, size_t
         const char *xdg = getenv("XDG_CONFIG_HOME"), *home = getenv("HOME");
         if (xdg && *xdg) snprintf(path, sizeof path, "%s/planing/fmu-python", xdg);
         else snprintf(path, sizeof path, "%s/.config/planing/fmu-python", home ? home : "");
-        FILE *f = fopen(path, "r");
+        FILE *f = open_regular(path);
         if (f) {
             if (fgets(exe, sizeof exe, f)) exe[strcspn(exe, "\r\n")] = 0;
             fclose(f);
@@ -266,7 +286,7 @@ static int find_python(const char *resources, PyInfo *info, char *source, size_t
         return 1;
     }
     snprintf(path, sizeof path, "%s/python.txt", resources);
-    FILE *f = fopen(path, "r");
+    FILE *f = open_regular(path);
     if (!f) { snprintf(why, nwhy, "%.2048s cannot be read (%s)", path, strerror(errno)); return 0; }
     int ok = parse_info(f, info, why, nwhy);
     fclose(f);
@@ -371,7 +391,41 @@ static long finish(Instance *c, PyObject *r, const char *call) {
     return v;
 }
 
-#define ENTER(c, fallback) Instance *c = (Instance *)comp_; if (c == NULL || !py_ready) return fallback; \
+/* The instances this binary made and has not freed: a call on anything else (a freed instance, a
+   stray pointer) is refused with the fallback status, never followed. */
+#define MAX_LIVE 4096
+static Instance *live[MAX_LIVE];
+static size_t n_live;
+static pthread_mutex_t live_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static int live_add(Instance *c) {
+    pthread_mutex_lock(&live_lock);
+    int ok = n_live < MAX_LIVE;
+    if (ok) live[n_live++] = c;
+    pthread_mutex_unlock(&live_lock);
+    return ok;
+}
+
+static int live_has(const Instance *c) {
+    pthread_mutex_lock(&live_lock);
+    int found = 0;
+    for (size_t i = 0; i < n_live && !found; i++) found = live[i] == c;
+    pthread_mutex_unlock(&live_lock);
+    return found;
+}
+
+static int live_remove(const Instance *c) {
+    pthread_mutex_lock(&live_lock);
+    int found = 0;
+    for (size_t i = 0; i < n_live; i++)
+        if (live[i] == c) { live[i] = live[--n_live]; found = 1; break; }
+    pthread_mutex_unlock(&live_lock);
+    return found;
+}
+
+/* (the interpreter may have been finalised by a host whose Python ended first: nothing is called then) */
+#define ENTER(c, fallback) Instance *c = (Instance *)comp_; \
+    if (c == NULL || !py_ready || !py.IsInitialized() || !live_has(c)) return fallback; \
     int gil_ = py.GILState_Ensure()
 #define LEAVE() py.GILState_Release(gil_)
 
@@ -416,26 +470,60 @@ static fmi2Status simple_call(fmi2Component comp_, const char *method) {
 EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
 EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
 
-static char *uri_to_path(const char *uri) {
+/* The resource location as a local path, or NULL with the reason in why: FMI 2.0 gives it as a
+   file: URI (RFC 8089); only a local one is taken (file:/path, file:///path, file://localhost/path),
+   percent-decoded strictly (every % followed by two hex digits, no %00), absolute, and short enough
+   for the paths made from it. */
+static char *uri_to_path(const char *uri, char *why, size_t nwhy) {
     const char *p = uri;
+    size_t len = strnlen(uri, PATH_MAX + 1);
+    if (len > PATH_MAX) { snprintf(why, nwhy, "the resource location is longer than %d characters", PATH_MAX); return NULL; }
     if (!strncmp(p, "file://", 7)) {
         p += 7;
         if (!strncmp(p, "localhost/", 10)) p += 9;
-    } else if (!strncmp(p, "file:", 5)) p += 5;
+        else if (*p != '/') {
+            snprintf(why, nwhy, "the resource location %.200s names another host: only a local file: URI (file:///path "
+                     "or file://localhost/path) is taken", uri);
+            return NULL;
+        }
+    } else if (!strncmp(p, "file:/", 6)) p += 5;
+    else {
+        snprintf(why, nwhy, "the resource location %.200s is not a file: URI (FMI 2.0: file:///path to the FMU's "
+                 "resources folder)", uri);
+        return NULL;
+    }
     size_t n = strlen(p);
     char *out = malloc(n + 1), *o = out;
-    if (!out) return NULL;
-    for (size_t i = 0; i < n; i++) {   /* percent-decoding */
-        if (p[i] == '%' && i + 2 < n + 0 + 1 && p[i + 1] && p[i + 2]) {
-            char hex[3] = {p[i + 1], p[i + 2], 0};
+    if (!out) { snprintf(why, nwhy, "out of memory"); return NULL; }
+    for (size_t i = 0; i < n; i++) {   /* percent-decoding, strict */
+        if (p[i] == '%') {
+            char hex[3] = {p[i + 1], p[i + 1] ? p[i + 2] : 0, 0};
             char *end;
-            long v = strtol(hex, &end, 16);
-            if (*end == 0) { *o++ = (char)v; i += 2; continue; }
+            long v = (hex[0] && hex[1]) ? strtol(hex, &end, 16) : -1;
+            if (v < 0 || *end != 0 || hex[0] == '+' || hex[0] == '-') {
+                snprintf(why, nwhy, "the resource location %.200s has a %% not followed by two hex digits", uri);
+                free(out);
+                return NULL;
+            }
+            if (v == 0) {
+                snprintf(why, nwhy, "the resource location %.200s holds %%00 (a NUL in a path)", uri);
+                free(out);
+                return NULL;
+            }
+            *o++ = (char)v;
+            i += 2;
+            continue;
         }
         *o++ = p[i];
     }
     *o = 0;
     while (o > out + 1 && o[-1] == '/') *--o = 0;
+    if (out[0] != '/' || strlen(out) > PATH_MAX - 64) {
+        snprintf(why, nwhy, "the resource location %.200s is not an absolute path of at most %d characters", uri,
+                 PATH_MAX - 64);
+        free(out);
+        return NULL;
+    }
     return out;
 }
 
@@ -456,11 +544,17 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, 
                  "fmi2Instantiate needs the resource location and the GUID");
         return NULL;
     }
-    char *resources = uri_to_path(resourceLocation);
-    if (!resources || !ensure_python(resources, why, sizeof why)) {
+    char *resources = uri_to_path(resourceLocation, why, sizeof why);
+    if (!resources) {
+        char msg[4600];
+        snprintf(msg, sizeof msg, "%s: fmi2Instantiate refused: %s", name, why);
+        host_log(&cb, cb.componentEnvironment, name, fmi2Error, "logStatusError", msg);
+        return NULL;
+    }
+    if (!ensure_python(resources, why, sizeof why)) {
         char msg[4600];
         snprintf(msg, sizeof msg, "%s cannot start Python: %s. Set PLANING_FMU_PYTHON to a Python (>= 3.11) with the "
-                 "packages of the FMU's resources/requirements.txt", name, resources ? why : "out of memory");
+                 "packages of the FMU's resources/requirements.txt", name, why);
         host_log(&cb, cb.componentEnvironment, name, fmi2Error, "logStatusError", msg);
         free(resources);
         return NULL;
@@ -501,17 +595,29 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, 
     }
     py.GILState_Release(gil);
     free(resources);
+    if (!live_add(c)) {
+        logf_(c, fmi2Error, "%s: more than %d live instances of this FMU in one process", name, MAX_LIVE);
+        gil = py.GILState_Ensure();
+        py.DecRef(c->adapter);
+        py.GILState_Release(gil);
+        free(c->name);
+        free(c);
+        return NULL;
+    }
     return c;
 }
 
 EXPORT void fmi2FreeInstance(fmi2Component comp_) {
     if (comp_ == NULL || !py_ready) return;
     Instance *c = (Instance *)comp_;
-    int gil = py.GILState_Ensure();
-    PyObject *r = py.Object_CallMethod(c->adapter, "free", NULL);
-    if (r) py.DecRef(r); else py.Err_Clear();
-    py.DecRef(c->adapter);
-    py.GILState_Release(gil);
+    if (!live_remove(c)) return;          /* freed already, or never ours: nothing to follow */
+    if (py.IsInitialized()) {             /* (a host whose Python ended first: its objects are gone with it) */
+        int gil = py.GILState_Ensure();
+        PyObject *r = py.Object_CallMethod(c->adapter, "free", NULL);
+        if (r) py.DecRef(r); else py.Err_Clear();
+        py.DecRef(c->adapter);
+        py.GILState_Release(gil);
+    }
     free(c->strings);
     free(c->string_ptrs);
     free(c->blob);

@@ -287,10 +287,36 @@ class Instance:
             return self._refuse(ERROR, "fmi2Get%s failed: %s" % (kind, _text(e)))
         return self._done(OK) if (self.slave.log_queue or self.logs) else OK
 
+    def _settable(self):
+        """The value references a host may set: inputs and parameters that are not constants (FMI 2.0,
+        2.2.7: an output, a local, a calculated parameter or a constant is the FMU's to compute)."""
+        slave = self.slave
+        if getattr(slave, "_planing_settable", None) is None:
+            def name(x):
+                return getattr(x, "name", str(x))
+            slave._planing_settable = {vr for vr, v in slave.vars.items()
+                                       if name(v.causality) in ("input", "parameter")
+                                       and name(getattr(v, "variability", "")) != "constant"}
+        return slave._planing_settable
+
+    def _refuse_unsettable(self, kind, refs):
+        settable = self._settable()
+        bad = [r for r in refs if r not in settable]
+        if not bad:
+            return None
+        v = self.slave.vars[bad[0]]
+        name = lambda x: getattr(x, "name", str(x))
+        return self._refuse(ERROR, "fmi2Set%s: %s has causality %s and variability %s: the FMU computes it, a host "
+                            "sets only inputs and parameters that are not constants"
+                            % (kind, v.name, name(v.causality), name(v.variability)))
+
     def _set(self, kind, code, vrs, values, convert):
         refs, bad = self._vrs(vrs)
         if bad:
             return self._refuse(ERROR, "fmi2Set%s: value references %s are not variables of this FMU" % (kind, bad[:5]))
+        refused = self._refuse_unsettable(kind, refs)
+        if refused is not None:
+            return refused
         vals = [convert(v) for v in _fmt(code, len(refs)).unpack_from(values)] if refs else []
         _, st = self._call("fmi2Set" + kind, getattr(self.slave, "set_" + kind.lower()), refs, vals)
         return self._done(st)
@@ -326,6 +352,9 @@ class Instance:
         refs, bad = self._vrs(vrs)
         if bad:
             return self._refuse(ERROR, "fmi2SetString: value references %s are not variables of this FMU" % bad[:5])
+        refused = self._refuse_unsettable("String", refs)
+        if refused is not None:
+            return refused
         parts = bytes(buf).split(b"\0")[:len(refs)]
         try:
             vals = [p.decode("utf-8") for p in parts]
