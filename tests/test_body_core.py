@@ -16,7 +16,8 @@ from planing.dynamics.model import Model, ModelOptions
 from planing.fmus.fuselage import FuselageSlave
 from planing.fmus.hull import HullSlave
 from planing.geometry import hull_from_dict, load_hull, models_dir
-from planing.hydro.laws import CM_LAWS, added_mass_coefficient
+from planing.hydro.laws import (CM_LAWS, added_mass_coefficient, buoyancy_factor, similarity_pile_up_factor,
+                                volume_froude)
 from planing.hydro.sections import SectionLaw, register_section_law
 from planing.options import MODEL_OPTIONS, OPTIONS
 from planing.scenario import scenario_from_dict
@@ -28,7 +29,8 @@ from conftest import wedge_hull_dict
 from harness import Slave, python_slave
 
 # a non-default value of every option of the table
-NON_DEFAULT = {"cm_law": "vorus", "k_ar": 0.4, "cdc": 1.0, "abf": 0.3, "transom_correction": False, "transom_terms": "all",
+NON_DEFAULT = {"cm_law": "vorus", "pile_up": "similarity", "k_ar": 0.4, "cdc": 1.0, "abf": 0.3, "abf_law": "froude",
+               "abf_fn_displacement": 0.5, "abf_fn_planing": 6.0, "transom_correction": False, "transom_terms": "all",
                "dmdx": "by_parts", "ramp_time": 2.5, "heel": 0.05, "roll_damping": "linear_quadratic",
                "roll_damping_linear": 0.5, "roll_damping_quadratic": 0.1, "roll_added_inertia": "brown_klosinski",
                "roll_pile_up": "each_side", "stop_on_deck_wetting": True,
@@ -56,7 +58,14 @@ def _kernel_sees(model: Model, marcher=None, numerics=None):
     beta = math.radians(20.0)
     cm = added_mass_coefficient(beta, CM_LAWS[NON_DEFAULT["cm_law"]], NON_DEFAULT["k_ar"])
     assert model.m.st[L.S_CM, 0] == pytest.approx(cm, rel=1e-14)           # cm_law and k_ar
-    assert model.m.law.cdc == NON_DEFAULT["cdc"] and model.m.law.abf == NON_DEFAULT["abf"]
+    # pile_up: the similarity solution's Cpu; the abf_law's a_bf of the volume Froude number (abf its planing end)
+    assert model.m.st[L.S_CPU, 0] == pytest.approx(similarity_pile_up_factor(beta), rel=1e-14)
+    h = model.hull
+    fn = volume_froude(model.speed, h.mass, h.water.density, h.water.gravity)
+    abf = buoyancy_factor(fn, NON_DEFAULT["abf_fn_displacement"], NON_DEFAULT["abf_fn_planing"], NON_DEFAULT["abf"])
+    assert NON_DEFAULT["abf"] < abf < 1.0
+    assert model.m.law.cdc == NON_DEFAULT["cdc"] and model.m.law.abf == pytest.approx(abf, rel=1e-14)
+    assert model.m.p[L.P_ABF] == model.m.law.abf
     assert np.all(model.m.st[L.S_CTR] == 1.0)                               # no transom correction
     assert model.m.form.by_parts is True                                      # by parts: the compiled form
     assert model.m.p[L.P_RAMP] == NON_DEFAULT["ramp_time"]
@@ -112,7 +121,8 @@ def test_every_option_reaches_the_kernel_through_planing_verify(tmp_path):
     _kernel_sees(s.model, s.marcher)
 
 
-BAD = {"cm_law": "magic", "k_ar": 1.5, "cdc": 3.0, "abf": -0.1, "transom_correction": 1, "transom_terms": "some",
+BAD = {"cm_law": "magic", "pile_up": "none", "k_ar": 1.5, "cdc": 3.0, "abf": -0.1, "abf_law": "linear",
+       "abf_fn_displacement": -1.0, "abf_fn_planing": 0.0, "transom_correction": 1, "transom_terms": "some",
        "dmdx": "diff",
        "ramp_time": -1.0, "heel": 45.0, "roll_damping": "lots", "roll_damping_linear": -1.0,
        "roll_damping_quadratic": float("nan"), "roll_added_inertia": "guess", "roll_pile_up": "none",

@@ -29,7 +29,7 @@ def runs(fridsma_b):
     waves = regular_wave(H, wavelength=4 * fridsma_b.length)
 
     def go(ns, dt):
-        m = Model(fridsma_b, ns, fridsma_b.design_speed, waves, ModelOptions(ramp_time=1.5))
+        m = Model(fridsma_b, ns, fridsma_b.design_speed, waves, ModelOptions(ramp_time=1.5, abf_law="constant"))
         return run(m, T_END, dt=dt, record_dt=0.01)
 
     ref = go(200, 0.0002)

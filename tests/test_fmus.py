@@ -31,7 +31,8 @@ def test_every_model_and_generator_has_an_fmu(fmus):
 
 
 @pytest.mark.parametrize("name, law_options", [
-    ("FridsmaB", {"cm_law", "k_ar", "transom_correction", "transom_terms", "heel", "roll_damping",
+    ("FridsmaB", {"cm_law", "pile_up", "k_ar", "abf_law", "abf_fn_displacement", "abf_fn_planing",
+                  "transom_correction", "transom_terms", "heel", "roll_damping",
                   "roll_damping_linear", "roll_damping_quadratic", "roll_added_inertia", "roll_pile_up",
                   "stop_on_deck_wetting"}),
     ("Fuselage23", {"water_entry", "circle_buoyancy", "low_speed_tail"})])

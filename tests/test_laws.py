@@ -48,3 +48,81 @@ def test_transom_factor_and_derivative():
     # seed 3.9: the argument is 2.5 (x' - x'_tr) / (0.34 B C_v)
     cv = U / math.sqrt(g * B)
     assert transom_factor(x, B, U, g)[0] == pytest.approx(math.tanh(2.5 * x / (0.34 * B * cv)))
+
+
+# --- the similarity solution's wetted width (Zhao & Faltinsen 1993; Faltinsen 2005 Table 8.3) ---
+
+def _similarity_table():
+    import csv
+    from pathlib import Path
+    rows = (Path(__file__).resolve().parents[1] / "data" / "wedge_water_entry_similarity.csv").read_text()
+    lines = [ln for ln in rows.splitlines() if ln and not ln.startswith("#")]
+    return [{k: (float(v) if v else None) for k, v in r.items()} for r in csv.DictReader(lines)]
+
+
+def test_the_similarity_law_holds_the_published_spray_root_heights():
+    from planing.hydro.laws import SIMILARITY_SPRAY_ROOT, similarity_pile_up_factor
+    table = _similarity_table()
+    assert SIMILARITY_SPRAY_ROOT == tuple((r["deadrise_deg"], r["z_max_over_Vt"]) for r in table)
+    for r in table:     # c = (1 + z_max/Vt) V t / tan(beta): Cpu = 1 + z_max/Vt at each tabulated deadrise
+        assert similarity_pile_up_factor(math.radians(r["deadrise_deg"])) == pytest.approx(1 + r["z_max_over_Vt"],
+                                                                                          rel=1e-12)
+
+
+def test_the_similarity_law_tends_to_wagner_at_small_deadrise_and_to_a_wall_at_90_deg():
+    from planing.hydro.laws import pile_up, similarity_pile_up_factor
+    assert similarity_pile_up_factor(0.0) == pytest.approx(math.pi / 2, rel=1e-15)
+    assert similarity_pile_up_factor(math.radians(1.0)) == pytest.approx(math.pi / 2, abs=1e-3)
+    assert similarity_pile_up_factor(math.radians(90.0)) == pytest.approx(1.0)
+    grid = [math.radians(d) for d in range(0, 91)]
+    values = [similarity_pile_up_factor(b) for b in grid]
+    assert all(a >= b for a, b in zip(values, values[1:]))          # falls with deadrise, never rises
+    assert pile_up(0.3, "wagner") == math.pi / 2 and pile_up(0.3, "payne") == pile_up_factor(0.3)
+
+
+def test_the_peak_pressure_the_similarity_width_implies_is_the_exact_solutions():
+    """Wagner's outer solution with a wetted half-width c(t) gives the peak pressure coefficient
+    p_max / (rho V^2 / 2) = (c_dot / V)^2 + 1 (the table's note; = C^2 + 1 with Wagner's c), with
+    c_dot = Cpu V / tan(beta).  With the similarity law's Cpu it is within 3 % of the exact
+    similarity solution (Dobrovol'skaya; Jain et al. 2022 Table 1) at every tabulated deadrise
+    (0.7-2.8 %), where Payne's pile-up is 2.4-6 % off (beyond 3 % at three of the five) and
+    Wagner's 2-22 %."""
+    from planing.hydro.laws import pile_up
+    errors = {"similarity": [], "payne": [], "wagner": []}
+    for r in _similarity_table():
+        if r["cp_max_exact"] is None:
+            continue
+        b = math.radians(r["deadrise_deg"])
+        for law, e in errors.items():
+            e.append(abs(((pile_up(b, law) / math.tan(b)) ** 2 + 1.0) / r["cp_max_exact"] - 1.0))
+    assert len(errors["similarity"]) == 5
+    assert max(errors["similarity"]) < 0.03, errors
+    assert sum(e > 0.03 for e in errors["payne"]) == 3 and max(errors["wagner"]) > 0.2, errors
+    assert sum(errors["similarity"]) < sum(errors["payne"]) < sum(errors["wagner"]), errors
+
+
+def test_the_buoyancy_factor_goes_from_full_hydrostatics_to_its_planing_value():
+    from planing.hydro.laws import buoyancy_factor
+    assert buoyancy_factor(0.5, 1.0, 4.0, 0.5) == 1.0            # displacement speeds: full hydrostatics
+    assert buoyancy_factor(1.0, 1.0, 4.0, 0.5) == 1.0
+    assert buoyancy_factor(4.0, 1.0, 4.0, 0.5) == 0.5            # planing: Zarnick's 0.5
+    assert buoyancy_factor(9.0, 1.0, 4.0, 0.5) == 0.5
+    assert buoyancy_factor(2.5, 1.0, 4.0, 0.5) == pytest.approx(0.75, rel=1e-15)   # linear between
+    fns = [0.1 * k for k in range(60)]
+    vals = [buoyancy_factor(f, 1.0, 4.0, 0.5) for f in fns]
+    assert all(a >= b for a, b in zip(vals, vals[1:]))
+
+
+def test_a_model_packs_the_buoyancy_factor_of_its_speed_and_a_fuselage_keeps_its_own():
+    from planing.dynamics.model import Model, ModelOptions
+    from planing.geometry import load_hull
+    from planing.hydro.laws import buoyancy_factor, volume_froude
+    from planing.sea import WaveComponents
+    h = load_hull("FridsmaA")
+    for U in (2.0, 4.0, 6.0):
+        m = Model(h, 20, U, WaveComponents.calm(), ModelOptions(abf_law="froude"))
+        fn = volume_froude(U, h.mass, h.water.density, h.water.gravity)
+        assert m.abf == buoyancy_factor(fn, 0.0, 23.3, 0.5) and m.m.law.abf == m.abf
+    assert Model(h, 20, 4.0, WaveComponents.calm()).abf == 0.5      # the default: the seed's constant
+    fus = load_hull("Fuselage23")
+    assert Model(fus, 20, 10.0, WaveComponents.calm(), ModelOptions.for_body(fus, abf_law="froude")).abf == 1.0

@@ -112,3 +112,49 @@ def test_one_impact_per_encounter():
     allm = all_positive_maxima(a)
     assert len(heights) <= pk.size <= 2 * len(heights) + 2
     assert allm.size > 10 * len(heights) and allm.mean() < 0.5 * np.mean(heights)
+
+
+# --- the accelerometer's measurement model ------------------------------------------------------
+
+@pytest.mark.parametrize("order", [1, 2, 4])
+def test_the_accelerometer_passes_its_band_and_halves_the_power_at_its_cut_off(order):
+    """A Butterworth low-pass: DC through unchanged, a sinusoid at the cut-off at gain 1/sqrt(2)
+    (whatever the order), one a decade below at ~1, one a decade above at ~10^-order."""
+    from planing.analysis.statistics import accelerometer
+    fs, fc = 20000.0, 50.0                  # (far above the band: the bilinear transform's warping negligible)
+    t = np.arange(0, 4.0, 1 / fs)
+    late = t > 2.0                          # (its start-up transient gone)
+    assert np.allclose(accelerometer(t, np.full(t.size, 9.81), fc, order), 9.81, rtol=1e-12)
+    for f, gain, tol in ((fc, 2 ** -0.5, 0.01), (fc / 10, 1.0, 0.01), (fc * 10, (1 + 100.0 ** order) ** -0.5, 0.05)):
+        y = accelerometer(t, np.sin(2 * np.pi * f * t), fc, order)
+        assert np.max(np.abs(y[late])) == pytest.approx(gain, rel=tol), (f, order)
+
+
+def test_the_accelerometer_lowers_a_short_impact_and_keeps_a_long_one():
+    """A half-sine pulse of 10 ms (a slam at model scale): a 20 Hz gauge records a fraction of its
+    peak, a 500 Hz one nearly all of it; a 1 s swell passes any of them."""
+    from planing.analysis.statistics import accelerometer
+    fs = 5000.0
+    t = np.arange(0, 1.0, 1 / fs)
+    pulse = np.where((t > 0.2) & (t < 0.21), np.sin(np.pi * (t - 0.2) / 0.01), 0.0)
+    assert accelerometer(t, pulse, 20.0).max() < 0.5
+    assert accelerometer(t, pulse, 500.0).max() > 0.95
+    swell = np.sin(2 * np.pi * t)
+    assert np.abs(accelerometer(t, swell, 20.0)[t > 0.2]).max() == pytest.approx(1.0, abs=0.01)
+
+
+def test_a_cut_off_at_or_above_nyquist_or_an_uneven_record_is_refused():
+    from planing.analysis.statistics import accelerometer
+    from planing.checks import DefinitionError
+    t = np.arange(0, 1.0, 0.01)
+    with pytest.raises(DefinitionError, match=r"accelerometer_cutoff_hz = 50.0: must be in \(0, 50\) Hz"):
+        accelerometer(t, np.zeros(t.size), 50.0)
+    with pytest.raises(DefinitionError, match="evenly sampled"):
+        accelerometer(np.r_[t, 1.5], np.zeros(t.size + 1), 10.0)
+
+
+def test_froude_scaling_of_a_bandwidth():
+    from planing.analysis.statistics import froude_scaled_frequency
+    # times scale as sqrt(L): a 100 Hz gauge on a 1.14 m model is 100 sqrt(1.14 / 18.24) = 25 Hz at 16x
+    assert froude_scaled_frequency(100.0, 1.14, 18.24) == pytest.approx(25.0)
+    assert froude_scaled_frequency(froude_scaled_frequency(40.0, 1.0, 9.0), 9.0, 1.0) == pytest.approx(40.0)

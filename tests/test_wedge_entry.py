@@ -17,11 +17,12 @@ BETA = 20.0
 V = 1.5  # m/s downward
 
 
-def _model(dmdx="continuous", cm_law="zarnick"):
-    hull = hull_from_dict(wedge_hull_dict(BETA))
+def _model(dmdx="continuous", cm_law="zarnick", beta=BETA, **opts):
+    hull = hull_from_dict(wedge_hull_dict(beta))
     # no drag, no buoyancy, no transom correction: the pure momentum force
     return Model(hull, 41, 1e-3, WaveComponents.calm(),
-                 ModelOptions(cm_law=cm_law, cdc=0.0, abf=0.0, transom_correction=False, dmdx=dmdx))
+                 ModelOptions(cm_law=cm_law, cdc=0.0, abf=0.0, abf_law="constant", transom_correction=False, dmdx=dmdx,
+                              **opts))
 
 
 def _state(model, h):
@@ -76,3 +77,21 @@ def test_added_mass_force_of_an_accelerating_section():
     assert a1["F_h"] - a0["F_h"] == pytest.approx(a0["A_zz"] * acc, rel=1e-12)
     # generalised heave force is minus the normal force at theta = 0 (z down, force up)
     assert a1["Q_z"] == pytest.approx(-a1["F_h"], rel=1e-12)
+
+
+@pytest.mark.parametrize("beta_deg, z_max", [(10.0, 0.5556), (20.0, 0.5087), (30.0, 0.4243)])
+def test_the_similarity_pile_up_wets_the_similarity_solutions_width_and_its_force_follows(beta_deg, z_max):
+    """pile_up = similarity: the strips' added mass is Wagner's on the wetted half-width
+    c = (1 + z_max/Vt) V t / tan(beta) of Zhao & Faltinsen's similarity solution (Faltinsen 2005
+    Table 8.3, the spray-root heights z_max/Vt), read back from the body's added mass, and the
+    slamming force is its rate d(m_a)/dt V."""
+    m = _model(pile_up="similarity", beta=beta_deg)
+    beta = math.radians(beta_deg)
+    rho, length = m.hull.water.density, m.hull.length
+    h_chine = 0.5 * m.hull.beam * math.tan(beta) / (1 + z_max)       # (the spray root at the chine)
+    for h in (0.1 * h_chine, 0.4 * h_chine, 0.9 * h_chine):     # h = V t: a constant-speed entry's
+        out = m.prescribed_loads(0.0, _state(m, h), 0.0, 0.0)
+        c = math.sqrt(out["A_zz"] / (0.5 * math.pi * rho * length))       # Cm = 1 (zarnick)
+        assert c * math.tan(beta) / h - 1.0 == pytest.approx(z_max, rel=1e-9)
+        f = math.pi * rho * c * ((1 + z_max) / math.tan(beta)) * V * V * length
+        assert out["F_h"] == pytest.approx(f, rel=1e-9)

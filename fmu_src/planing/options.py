@@ -13,7 +13,7 @@ from dataclasses import dataclass, fields, replace
 
 from .checks import DefinitionError
 from .kernel.layout import DOF_ORDER, DOF_SETS, METHODS, StateLayout
-from .hydro.laws import CM_LAWS, DMDX_METHODS
+from .hydro.laws import CM_LAWS, DMDX_METHODS, PILE_UP_LAWS
 from .hydro.sections import section_law
 
 
@@ -115,11 +115,24 @@ class Option:
 MODEL_OPTIONS = (
     Option("cm_law", "choice", "payne", "added-mass coefficient law of the wedge section",
            "3.14-3.16, B.10 (Zarnick Cm = 1, Payne 3.16, Vorus, Faltinsen)", choices=tuple(CM_LAWS), laws=("wedge",)),
+    Option("pile_up", "choice", "payne", "pile-up of the wedge section's wetted half-width c = Cpu h / tan(beta): "
+           "Payne's Cpu = pi/2 - beta (1 - 2/pi) (the seed's), Wagner's pi/2, or the similarity solution's "
+           "1 + z_max/(V t) (Zhao & Faltinsen 1993; Faltinsen 2005 Table 8.3)", "3.17",
+           choices=PILE_UP_LAWS, laws=("wedge",)),
     Option("k_ar", "real", 0.0, "Vorus' added-mass correction factor K_AR (cm_law = vorus)", "B.3.1", lo=0.0, hi=1.0,
            laws=("wedge",)),
     Option("cdc", "real", 1.33, "cross-flow drag coefficient C_Dc (Keuning 1.33, Zarnick 1.0)", "3.31",
            lo=0.0, hi=3.0, hi_open=True),
     Option("abf", "real", 0.5, "buoyancy coefficient a_bf", "3.33", lo=0.0, hi=1.0),
+    Option("abf_law", "choice", "constant", "buoyancy coefficient: constant (a_bf, the seed's) or falling with the "
+           "volume Froude number Fn_Vol from 1 (full hydrostatics) at abf_fn_displacement to a_bf at "
+           "abf_fn_planing, linear between (planing.hydro.laws.buoyancy_factor; evaluated at the speed the model "
+           "is built for)", "3.33", choices=("constant", "froude"), bodies=("hull",)),
+    Option("abf_fn_displacement", "real", 0.0, "abf_law = froude: the volume Froude number at and below which "
+           "a_bf = 1 (fitted: docs/validation.md)", "3.33", lo=0.0, hi=10.0, bodies=("hull",)),
+    Option("abf_fn_planing", "real", 23.3, "abf_law = froude: the volume Froude number at and above which "
+           "a_bf takes the abf value (fitted: docs/validation.md)", "3.33", lo=0.0, hi=50.0, lo_open=True,
+           bodies=("hull",)),
     Option("transom_correction", "boolean", True, "Garme's near-transom correction C_tr (on the terms transom_terms names)",
            "3.9", bodies=("hull",)),
     Option("transom_terms", "choice", "running_lift", "what Garme's C_tr corrects: all = every sectional term at every "
@@ -184,9 +197,13 @@ class ModelOptions:
     """Run options of the strip model.  Defaults are the seed's present model (ch. 3), from the
     options table; ``drag_lever``, ``force_ext`` and ``moment_ext`` are run inputs, not options."""
     cm_law: str = "payne"
+    pile_up: str = "payne"
     k_ar: float = 0.0
     cdc: float = 1.33
     abf: float = 0.5
+    abf_law: str = "constant"
+    abf_fn_displacement: float = 0.0
+    abf_fn_planing: float = 23.3
     transom_correction: bool = True
     transom_terms: str = "running_lift"
     dmdx: str = "continuous"

@@ -58,7 +58,11 @@ RUN_KEYS = keys_of(
     Key("duration", "real", None, "s", 0.0, 1e5, True, False, description="100 s regular, 300 s irregular"),
     Key("settle", "real", None, "s", 0.0, description="before the statistics (default 3 ramp times irregular, "
         "0 regular); at most the duration"),
-    Key("seeds", "integer_list", [], "-", 0, 2 ** 32 - 1, description="more random-phase seeds (irregular)"))
+    Key("seeds", "integer_list", [], "-", 0, 2 ** 32 - 1, description="more random-phase seeds (irregular)"),
+    Key("accelerometer_cutoff_hz", "real", 0.0, "Hz", 0.0, 1e4, False, True, description="the impact "
+        "statistics of a low-pass filtered record beside the raw (irregular; 0: raw only): a causal Butterworth "
+        "at the body's scale, below the record's Nyquist frequency"),
+    Key("accelerometer_order", "integer", 2, "-", 1, 8, description="the accelerometer filter's order"))
 # [verify]: the grid (Ns, dt: lists of the options table's ns and dt, its integrator(s): the
 # options table's names) and its times; the ranges that depend on another key (step, steady_after,
 # ramp_time below the duration) are checked with it

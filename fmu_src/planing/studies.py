@@ -173,7 +173,9 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
         t0 = max(settle, model.options.ramp_time)
         sel = ds.where(ds.time >= t0, drop=True)
         Te = peak_encounter_period(waves, sc.speed, sc.hull.water.gravity)
-        s["statistics"] = peak_statistics(sel, Te)
+        run_t = sc.table("run")
+        s["statistics"] = peak_statistics(sel, Te, float(RUN_KEYS["accelerometer_cutoff_hz"].get(run_t)),
+                                          int(RUN_KEYS["accelerometer_order"].get(run_t)))
         s["seed_statistics"] = irregular_study(sc, out, ds, t0, att, Te, (time.perf_counter() - wall0) / dur)
     return s
 
@@ -255,11 +257,15 @@ def seeds_estimate(n: int, duration: float, wall_per_s: float, workers: int) -> 
             "loaded, not run; Ctrl-C keeps what is stored)")
 
 
-def peak_statistics(ds, encounter_period: float) -> dict:
+def peak_statistics(ds, encounter_period: float, accelerometer_cutoff_hz: float = 0.0,
+                    accelerometer_order: int = 2) -> dict:
     """Plain statistics of an irregular record: mean, std, extremes; the impact accelerations (one
     peak per encounter, as Fridsma 1971 and Savitsky & Brown 1976 count them) with their count,
     mean, median, 90 % value, significant and 1/10-highest values, in g; and, under
-    ``all_maxima``, the same of every positive local maximum (every wiggle: not the impacts)."""
+    ``all_maxima``, the same of every positive local maximum (every wiggle: not the impacts).
+    With an accelerometer cut-off (Hz, > 0), ``accelerometer`` holds the impact statistics of the
+    filtered record (planing.analysis.statistics.accelerometer) beside the raw ones."""
+    from .analysis.statistics import accelerometer
     out = {}
     for k, scale in (("heave", 1.0), ("theta_deg", 1.0)):
         v = ds[k].values * scale
@@ -274,6 +280,11 @@ def peak_statistics(ds, encounter_period: float) -> dict:
                             "significant_g": allm["impact_significant"],
                             "tenth_highest_g": allm["impact_tenth_highest"], "max_g": allm["impact_max"]}
         st["encounter_period_s"] = encounter_period
+        if accelerometer_cutoff_hz > 0.0:
+            af = accelerometer(t, a, accelerometer_cutoff_hz, accelerometer_order)
+            st["accelerometer"] = {"cutoff_hz": accelerometer_cutoff_hz, "order": accelerometer_order,
+                                   **{f"{x}_g" if x != "impacts" else x: v for x, v in
+                                      impact_statistics(impacts_per_encounter(t, af, encounter_period)).items()}}
         out[k] = st
     return out
 

@@ -183,6 +183,39 @@ def fit_exponential(peaks: np.ndarray) -> dict:
             "max": float(p[0])}
 
 
+def accelerometer(t: np.ndarray, a: np.ndarray, cutoff_hz: float, order: int = 2) -> np.ndarray:
+    """The record an accelerometer would give of the computed acceleration ``a(t)``: a causal
+    Butterworth low-pass of ``order`` and cut-off ``cutoff_hz`` (scipy.signal.butter, second-order
+    sections), started at rest on the record's first value.  The rigid-body model's impacts are
+    sharper than any transducer records them (its pressure rises within one strip's wetting): a
+    gauge and its amplifier pass only their bandwidth, so the filtered record is the measurement
+    model, reported beside the raw figures, never instead of them.
+
+    The cut-off is at the scale of the body simulated; a model-scale bandwidth f_m is
+    f_m sqrt(L_m / L) at a length L (Froude scaling: :func:`froude_scaled_frequency`).  The
+    record must be sampled evenly, the cut-off below its Nyquist frequency."""
+    from scipy.signal import butter, sosfilt, sosfilt_zi
+    from ..checks import require
+    t = np.asarray(t, dtype=float)
+    a = np.asarray(a, dtype=float)
+    require(t.size >= 2 and a.size == t.size, "accelerometer record", t.size, "at least 2 samples, as many as times")
+    dt = np.diff(t)
+    require(np.all(dt > 0) and np.ptp(dt) <= 1e-6 * dt.mean(), "accelerometer record", "uneven sampling",
+            "evenly sampled")
+    fs = 1.0 / dt.mean()
+    require(0.0 < cutoff_hz < 0.5 * fs, "accelerometer_cutoff_hz", cutoff_hz,
+            f"in (0, {0.5 * fs:g}) Hz (below the record's Nyquist frequency, its sampling {fs:g} Hz)")
+    sos = butter(int(order), cutoff_hz, fs=fs, output="sos")
+    y, _ = sosfilt(sos, a, zi=sosfilt_zi(sos) * a[0])
+    return y
+
+
+def froude_scaled_frequency(f_hz: float, length_from: float, length_to: float) -> float:
+    """A frequency at one length scale carried to another by Froude scaling: times scale as
+    sqrt(L), so f_to = f_from sqrt(L_from / L_to)."""
+    return f_hz * math.sqrt(length_from / length_to)
+
+
 def irregular_statistics(ds, *, beam: float, t_start: float = 0.0, encounter_period: float) -> dict:
     """The seed's irregular-sea statistics of a record: pitch in degrees, heave / (2 B)... as the
     seed normalises them (heave divided by twice the beam), accelerations in g: the exponential

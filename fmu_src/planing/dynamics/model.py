@@ -117,6 +117,19 @@ class Model:
         return min(math.radians(30.0), float(self._stations["beta"].min()) - math.radians(1.0))
 
     # --- packing -----------------------------------------------------------------------------
+    def buoyancy_coefficient(self) -> float:
+        """a_bf of this body at the speed it is built for: the options' abf, or with abf_law = froude
+        planing.hydro.laws.buoyancy_factor of its volume Froude number (a hull only: a fuselage's
+        kind sets its own)."""
+        o, h = self.options, self.hull
+        if o.abf_law != "froude" or h.is_fuselage:
+            return float(o.abf)
+        from ..hydro.laws import buoyancy_factor, volume_froude
+        require(o.abf_fn_planing > o.abf_fn_displacement, "model.abf_fn_planing", o.abf_fn_planing,
+                f"> abf_fn_displacement = {o.abf_fn_displacement:g}")
+        fn = volume_froude(self.speed, h.mass, h.water.density, h.water.gravity)
+        return buoyancy_factor(fn, o.abf_fn_displacement, o.abf_fn_planing, o.abf)
+
     def _pack(self):
         """Station data (through the section law), parameters, scratch: the compiled Body."""
         k = self.nsides
@@ -135,7 +148,9 @@ class Model:
         st[S_W] = stn["weight"] / k
         st[S_YW] = side * 0.5 * stn["half_beam"]
         st[S_DEPTH] = stn["depth"]
-        law_params, law_aux = self.law.pack(self.options, stn, st)
+        from dataclasses import replace as _replace
+        self.abf = self.buoyancy_coefficient()
+        law_params, law_aux = self.law.pack(_replace(self.options, abf=self.abf), stn, st)
         self.st = st
         self._set_transom_factor()
         h, o, p = self.hull, self.options, self.p
@@ -163,7 +178,7 @@ class Model:
         p[P_SINB0] = math.sin(float(self._stations["beta"][0]))
         p[P_ROLL_LIMIT] = self.roll_limit
         p[P_STOP_DECK] = 1.0 if o.stop_on_deck_wetting else 0.0
-        p[P_ABF] = o.abf
+        p[P_ABF] = self.abf
         p[P_FUSELAGE] = 1.0 if h.is_fuselage else 0.0
         for d in self.held:
             p[P_FIXED + self.layout.dof(d)] = 1.0

@@ -14,6 +14,14 @@ from numba import njit
 # --- registries (selection by table, not by if-chains at call sites) -----------------------
 CM_LAWS = {"zarnick": 0, "payne": 1, "vorus": 2, "faltinsen": 3}
 DMDX_METHODS = {"continuous": 0, "by_parts": 1}
+PILE_UP_LAWS = ("payne", "wagner", "similarity")
+
+# Zhao & Faltinsen's (1993) similarity solution of a wedge entering calm water at constant speed V:
+# the spray root's height above the undisturbed surface z_max / (V t) at each deadrise (deg), as
+# tabulated by Faltinsen (2005), Hydrodynamics of High-Speed Marine Vehicles, Table 8.3.  The same
+# numbers as data/wedge_water_entry_similarity.csv (a test holds them equal).
+SIMILARITY_SPRAY_ROOT = ((4.0, 0.5695), (7.5, 0.5623), (10.0, 0.5556), (15.0, 0.5361), (20.0, 0.5087),
+                         (25.0, 0.4709), (30.0, 0.4243), (40.0, 0.2866))
 
 
 def pile_up_factor(beta):
@@ -23,6 +31,36 @@ def pile_up_factor(beta):
     this is Wagner's flat-plate value pi/2; at beta = pi/2 it gives 1 (no pile-up on a wall).
     """
     return 0.5 * math.pi - beta * (1.0 - 2.0 / math.pi)
+
+
+def similarity_pile_up_factor(beta):
+    """The pile-up factor of the similarity solution (Zhao & Faltinsen 1993; Faltinsen 2005, Table
+    8.3): the wetted half-width of a wedge at submergence h = V t is ``c = (1 + z_max/Vt) h /
+    tan(beta)``, so ``Cpu = 1 + z_max/(V t)``, interpolated linearly in beta between the tabulated
+    deadrises (4-40 deg).  Below 4 deg it goes linearly to Wagner's flat-plate limit pi/2 at beta 0
+    (the table's 4 deg value, 1.5695, is within 0.1 % of it); above 40 deg linearly to 1 at 90 deg,
+    a wall with no pile-up (the same end as Payne's law; no source tabulates that range, and no
+    hull of the project has it).
+    """
+    deg = math.degrees(beta)
+    pts = ((0.0, 0.5 * math.pi - 1.0),) + SIMILARITY_SPRAY_ROOT + ((90.0, 0.0),)
+    if deg <= 0.0:
+        return 0.5 * math.pi
+    for (b0, z0), (b1, z1) in zip(pts[:-1], pts[1:]):
+        if deg <= b1:
+            return 1.0 + z0 + (z1 - z0) * (deg - b0) / (b1 - b0)
+    return 1.0
+
+
+def pile_up(beta, law: str):
+    """The pile-up factor Cpu of a wedge section by the options' ``pile_up`` law: ``payne``
+    (seed 3.17, :func:`pile_up_factor`), ``wagner`` (pi/2 at every deadrise: Wagner 1932's flat
+    plate, the seed's Zarnick model) or ``similarity`` (:func:`similarity_pile_up_factor`)."""
+    if law == "wagner":
+        return 0.5 * math.pi
+    if law == "similarity":
+        return similarity_pile_up_factor(beta)
+    return pile_up_factor(beta)
 
 
 def added_mass_coefficient(beta, law, k_ar):
@@ -82,6 +120,22 @@ def displacement_speed(mass, density, g):
     volume Froude number 1, the boundary of the displacement regime, below which the hydrostatic
     pressure carries the weight (Faltinsen 2005, High-speed marine vehicles, ch. 1)."""
     return math.sqrt(g * (mass / density) ** (1.0 / 3.0))
+
+
+def buoyancy_factor(fn_vol, fn_displacement, fn_planing, a_planing):
+    """A speed-dependent buoyancy factor a_bf (seed 3.33's coefficient) of the volume Froude number
+    Fn_Vol = U / sqrt(g Vol^(1/3)) (:func:`volume_froude`): 1, full hydrostatics, at and below
+    ``fn_displacement`` (the hull floats: the pressure on its bottom is hydrostatic); ``a_planing``
+    (Zarnick's 0.5) at and above ``fn_planing``, where the flow leaves the chines and the transom dry
+    and the hydrostatic pressure is the smaller share of the bottom's (Savitsky 1964: the buoyant
+    lift falls with the speed coefficient); linear in Fn_Vol between.  The form is an empirical law,
+    its two ends fitted to the development data (docs/validation.md: model A's calm trim and
+    Savitsky's trim over V/sqrt(L) 2-6 for Fridsma's hulls)."""
+    if fn_vol <= fn_displacement:
+        return 1.0
+    if fn_vol >= fn_planing:
+        return a_planing
+    return 1.0 + (a_planing - 1.0) * (fn_vol - fn_displacement) / (fn_planing - fn_displacement)
 
 
 def volume_froude(speed, mass, density, g):

@@ -40,7 +40,7 @@ from numba.extending import overload
 from ..checks import require
 from ..kernel.layout import S_A, fingerprinted_apart, kernel_tuple, S_BC, S_BETA, S_CM, S_CMT, S_COSB, S_CPU, S_SIDE, S_SINB, S_TANB
 from ..kernel.fast import FAST
-from .laws import CM_LAWS, added_mass_coefficient, pile_up_factor
+from .laws import CM_LAWS, added_mass_coefficient, pile_up
 
 
 @dataclass(frozen=True)
@@ -368,7 +368,9 @@ def _table_at(table, b):
 
 
 def _pack_wedge(options, stations, st):
-    """Cm (the options' law, seed 3.14-3.16) and Payne's Cpu (3.17) at each station's deadrise."""
+    """Cm (the options' law, seed 3.14-3.16) and Cpu (the options' pile-up law: Payne's 3.17, Wagner's
+    pi/2 or the similarity solution's) at each station's deadrise.  A heeled half changes its Cpu
+    with its effective deadrise at Payne's slope dCpu/dbeta = -(1 - 2/pi) (seed 5.25) whichever law."""
     law = CM_LAWS[options.cm_law]
     beta = stations["beta"]
     st[S_TANB] = np.tan(beta)
@@ -376,7 +378,7 @@ def _pack_wedge(options, stations, st):
     st[S_SINB] = np.sin(beta)
     st[S_A] = stations["half_beam"] * np.tan(beta)
     st[S_CM] = [added_mass_coefficient(b, law, options.k_ar) for b in beta]
-    st[S_CPU] = [pile_up_factor(b) for b in beta]
+    st[S_CPU] = [pile_up(b, options.pile_up) for b in beta]
     grid = np.arange(N_CM) * CM_DBETA
     table = np.array([added_mass_coefficient(max(b, 1e-6), law, options.k_ar) for b in grid])
     st[S_CMT] = [_table_at(table, b) for b in beta]
@@ -386,6 +388,6 @@ def _pack_wedge(options, stations, st):
 
 WEDGE = register_section_law(SectionLaw(
     "wedge", WedgeSection, wedge_section, _pack_wedge,
-    "Wagner/von Karman wedge with Payne's pile-up, the options' Cm law, cross-flow drag and buoyancy "
+    "Wagner/von Karman wedge with the options' pile-up (Payne's by default) and Cm law, cross-flow drag and buoyancy "
     "(Zarnick 1978; seed 3.10-3.33); heeled halves after the seed's ch. 5", half_wedge, half_wedge_heel))
 
