@@ -17,11 +17,11 @@ def require(ok: bool, field_name: str, value, allowed: str):
 MAX_INPUT_BYTES = 16 * 1024 ** 2       # a scenario, body, motion table or signal file: at most 16 MiB
 
 
-def check_input_file(path, field: str, what: str = "a file"):
-    """``path`` as a Path if it names a regular file (a link to one counts); DefinitionError naming
-    ``field`` otherwise: missing, a folder, a device, a FIFO, a socket, a link loop or a dangling
-    link, each by name.  Only the file's type is looked at (os.stat), nothing is opened: a FIFO or
-    a device is never read."""
+def _file_type(path, field: str, what: str, missing_ok: bool = False):
+    """(Path, the kind of file it names: None for a regular file, "a folder", "a character device",
+    ... ; "missing" when ``missing_ok`` and nothing is there), by os.stat alone (nothing is opened:
+    a FIFO or a device is never read); a link loop, a dangling link, a NUL in the name or a path
+    that cannot be looked at is DefinitionError naming ``field`` and what it must be."""
     import errno
     import os
     import stat
@@ -36,47 +36,36 @@ def check_input_file(path, field: str, what: str = "a file"):
         if e.errno == errno.ENOENT and os.path.islink(p):
             raise DefinitionError(f"{shown}: must be {what} (it is a link to {os.readlink(p)!r}, which does "
                                   "not exist)") from None
+        if e.errno == errno.ENOENT and missing_ok:
+            return p, "missing"
         if e.errno in (errno.ENOENT, errno.ENOTDIR):
             raise DefinitionError(f"{shown}: must be {what} (it was not found)") from None
-        raise DefinitionError(f"{shown}: cannot be read: {e.strerror or e}") from None
+        raise DefinitionError(f"{shown}: cannot be used: {e.strerror or e}") from None
     except ValueError:            # a NUL in the name
         raise DefinitionError(f"{shown}: must be {what} (the name holds a NUL)") from None
-    kind = (None if stat.S_ISREG(st.st_mode) else "a folder" if stat.S_ISDIR(st.st_mode) else
-            "a character device" if stat.S_ISCHR(st.st_mode) else "a block device" if stat.S_ISBLK(st.st_mode)
-            else "a FIFO (named pipe)" if stat.S_ISFIFO(st.st_mode) else
-            "a socket" if stat.S_ISSOCK(st.st_mode) else "not a regular file")
+    m = st.st_mode
+    return p, (None if stat.S_ISREG(m) else "a folder" if stat.S_ISDIR(m) else
+               "a character device" if stat.S_ISCHR(m) else "a block device" if stat.S_ISBLK(m)
+               else "a FIFO (named pipe)" if stat.S_ISFIFO(m) else "a socket" if stat.S_ISSOCK(m)
+               else "not a regular file")
+
+
+def check_input_file(path, field: str, what: str = "a file"):
+    """``path`` as a Path if it names a regular file (a link to one counts); DefinitionError naming
+    ``field`` otherwise: missing, a folder, a device, a FIFO, a socket, a link loop or a dangling
+    link, each by name (:func:`_file_type`: nothing is opened)."""
+    p, kind = _file_type(path, field, what)
     if kind:
-        raise DefinitionError(f"{shown}: must be {what} (it is {kind})")
+        raise DefinitionError(f"{field} = {str(p)!r}: must be {what} (it is {kind})")
     return p
 
 
 def check_folder(path, field: str):
     """``path`` as a Path if it names a folder or nothing yet (a folder to be made); DefinitionError
     naming ``field`` if it is a file, a device, a FIFO, a socket, a link loop or a dangling link."""
-    import errno
-    import os
-    import stat
-    from pathlib import Path
-    p = Path(path)
-    shown = f"{field} = {str(p)!r}"
-    try:
-        st = os.stat(p)
-    except OSError as e:
-        if e.errno == errno.ELOOP:
-            raise DefinitionError(f"{shown}: must be a folder (it is a loop of symbolic links)") from None
-        if e.errno == errno.ENOENT and os.path.islink(p):
-            raise DefinitionError(f"{shown}: must be a folder (it is a link to {os.readlink(p)!r}, which does not "
-                                  "exist)") from None
-        if e.errno == errno.ENOENT:
-            return p
-        raise DefinitionError(f"{shown}: cannot be used as a folder: {e.strerror or e}") from None
-    except ValueError:
-        raise DefinitionError(f"{shown}: must be a folder (the name holds a NUL)") from None
-    if not stat.S_ISDIR(st.st_mode):
-        kind = ("a file" if stat.S_ISREG(st.st_mode) else "a character device" if stat.S_ISCHR(st.st_mode) else
-                "a block device" if stat.S_ISBLK(st.st_mode) else "a FIFO (named pipe)" if stat.S_ISFIFO(st.st_mode)
-                else "a socket")
-        raise DefinitionError(f"{shown}: must be a folder (it is {kind})")
+    p, kind = _file_type(path, field, "a folder", missing_ok=True)
+    if kind not in ("a folder", "missing"):
+        raise DefinitionError(f"{field} = {str(p)!r}: must be a folder (it is {'a file' if kind is None else kind})")
     return p
 
 
