@@ -436,3 +436,17 @@ def test_a_body_the_model_cannot_float_or_hold_is_refused_naming_the_field(tmp_p
     from planing.geometry import load_hull
     with pytest.raises(DefinitionError, match=re.escape(text)):
         load_hull(body)
+
+
+def test_no_planing_equilibrium_names_the_speed_first_and_then_the_option_that_needs_it():
+    """Fridsma's model P (LCG 47.5 % L) under the fitted buoyancy law has no planing equilibrium at
+    its V/sqrt(L) 4 (docs/validation.md): the refusal names the speed, the cause, before the
+    transom option that needs the equilibrium (which the body file does not set)."""
+    from planing.checks import DefinitionError
+    from planing.dynamics.model import Model, ModelOptions
+    from planing.geometry import load_hull
+    from planing.sea import WaveComponents
+    h = load_hull("FridsmaP")
+    with pytest.raises(DefinitionError, match=r"^speed = 3.98487 m/s \(V/sqrt\(L\) = 4\): must be a speed at which "
+                                              r"the hull planes.*transom_terms = 'running_lift' \(the default\)"):
+        Model(h, 40, h.design_speed, WaveComponents.calm(), ModelOptions(abf_law="froude"))
