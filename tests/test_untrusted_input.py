@@ -450,3 +450,14 @@ def test_no_planing_equilibrium_names_the_speed_first_and_then_the_option_that_n
     with pytest.raises(DefinitionError, match=r"^speed = 3.98487 m/s \(V/sqrt\(L\) = 4\): must be a speed at which "
                                               r"the hull planes.*transom_terms = 'running_lift' \(the default\)"):
         Model(h, 40, h.design_speed, WaveComponents.calm(), ModelOptions(abf_law="froude"))
+
+
+def test_a_large_sweep_prints_its_size_and_time_estimate_after_its_first_case(tmp_path, monkeypatch, capsys):
+    from planing.verification import sweep
+    from sweep_cases import square_case
+    monkeypatch.setattr(sweep, "LARGE_SWEEP", 3)
+    sweep.run_sweep(square_case, {f"n{n}": {"n": n} for n in range(5)}, tmp_path, workers=1, progress=False)
+    err = capsys.readouterr().err
+    assert "planing: cases: 5 cases to run (0 stored); the first took" in err and "more on 1 worker" in err, err
+    sweep.run_sweep(square_case, {f"n{n}": {"n": n} for n in range(2)}, tmp_path / "b", workers=1, progress=False)
+    assert "cases to run" not in capsys.readouterr().err          # (a small sweep says nothing more)

@@ -204,6 +204,19 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
             results[key] = r
     bar = tqdm(total=len(cases), initial=len(results), desc=desc, unit="case", file=sys.stderr,
                disable=None if progress else True)
+    import time as _time
+    started, told = _time.monotonic(), [len(todo) <= LARGE_SWEEP]
+
+    def tell(done_now: int, parallel: int):
+        """A large sweep's estimate, once its first case is done (printed whether or not a bar shows)."""
+        if told[0] or done_now < 1:
+            return
+        told[0] = True
+        per = (_time.monotonic() - started) / done_now
+        left = per * (len(todo) - done_now) / max(parallel, 1)
+        print(f"planing: {desc}: {len(todo)} cases to run ({len(results) - done_now} stored); the first took "
+              f"{per * max(parallel, 1):.3g} s: about {_duration(left)} more on {parallel} worker"
+              f"{'s' if parallel > 1 else ''} (Ctrl-C keeps what is stored)", file=sys.stderr)
     from concurrent.futures.process import BrokenProcessPool
     try:
         if todo and scheduler:
@@ -212,25 +225,29 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
             with client:
                 futs = [client.submit(_run_and_store, fn, k, p, str(store), key=f"planing-{store.name}-{k}", pure=False)
                         for k, p in todo.items()]
-                for f in dask_completed(futs):
+                n_dask = max(len(client.scheduler_info().get("workers", {})), 1)
+                for i, f in enumerate(dask_completed(futs)):
                     k = f.result()
                     results[k] = load_case(case_path(store, k))
                     bar.update(1)
+                    tell(i + 1, n_dask)
         elif todo:
             n = workers or min(len(todo), os.cpu_count() or 1)
             if n <= 1:
-                for k, p in todo.items():
+                for i, (k, p) in enumerate(todo.items()):
                     _run_and_store(fn, k, p, store)
                     results[k] = load_case(case_path(store, k))
                     bar.update(1)
+                    tell(i + 1, 1)
             else:
                 with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"),
                                          initializer=_exit_with_parent) as ex:
                     futs = {ex.submit(_run_and_store, fn, k, p, store): k for k, p in todo.items()}
-                    for f in as_completed(futs):
+                    for i, f in enumerate(as_completed(futs)):
                         k = f.result()
                         results[k] = load_case(case_path(store, k))
                         bar.update(1)
+                        tell(i + 1, n)
     except KeyboardInterrupt:
         raise SweepInterrupted(f"interrupted: {_stored(store, cases)} of {len(cases)} cases are stored in {store} "
                                "(an interrupted case is never stored); run the same command again to resume: only the "
@@ -242,6 +259,14 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
     finally:
         bar.close()
     return {k: results[k] for k in cases}
+
+
+LARGE_SWEEP = 200      # a sweep of more cases to run prints its time estimate after its first case
+
+
+def _duration(s: float) -> str:
+    h, rest = divmod(s, 3600.0)
+    return f"{int(h)} h {rest / 60:.0f} min" if h else f"{rest / 60:.1f} min" if rest >= 60 else f"{rest:.0f} s"
 
 
 def _case_store(store: Path, cases: dict) -> Path:
