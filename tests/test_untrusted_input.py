@@ -439,7 +439,7 @@ def test_a_body_the_model_cannot_float_or_hold_is_refused_naming_the_field(tmp_p
 
 
 def test_no_planing_equilibrium_names_the_speed_first_and_then_the_option_that_needs_it():
-    """Fridsma's model P (LCG 47.5 % L) under the fitted buoyancy law has no planing equilibrium at
+    """Fridsma's model P (LCG 52.5 % L aft of the stem) under the fitted buoyancy law has no planing equilibrium at
     its V/sqrt(L) 4 (docs/validation.md): the refusal names the speed, the cause, before the
     transom option that needs the equilibrium (which the body file does not set)."""
     from planing.checks import DefinitionError

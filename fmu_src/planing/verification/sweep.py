@@ -82,7 +82,9 @@ def connect(address: str, timeout: float | None = None):
 
     def attempt():
         try:
-            box["client"] = Client(address, timeout=timeout)
+            # (not the process's default client: dask's global scheduler setting stays as it was, so xarray
+            # and dask elsewhere in this process never look for a client that is gone)
+            box["client"] = Client(address, timeout=timeout, set_as_default=False)
         except BaseException as e:       # (OSError, TimeoutError, a protocol error of a foreign server)
             box["error"] = e
     th = threading.Thread(target=attempt, daemon=True)
@@ -226,7 +228,7 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
                 futs = [client.submit(_run_and_store, fn, k, p, str(store), key=f"planing-{store.name}-{k}", pure=False)
                         for k, p in todo.items()]
                 n_dask = max(len(client.scheduler_info().get("workers", {})), 1)
-                for i, f in enumerate(dask_completed(futs)):
+                for i, f in enumerate(dask_completed(futs, loop=client.loop)):
                     k = f.result()
                     results[k] = load_case(case_path(store, k))
                     bar.update(1)
