@@ -461,3 +461,18 @@ def test_a_large_sweep_prints_its_size_and_time_estimate_after_its_first_case(tm
     assert "planing: cases: 5 cases to run (0 stored); the first took" in err and "more on 1 worker" in err, err
     sweep.run_sweep(square_case, {f"n{n}": {"n": n} for n in range(2)}, tmp_path / "b", workers=1, progress=False)
     assert "cases to run" not in capsys.readouterr().err          # (a small sweep says nothing more)
+
+
+@pytest.mark.parametrize("model", ["FridsmaB", "FuselageRig"])
+def test_a_vertical_speed_no_load_of_the_model_makes_leaves_its_validity(model):
+    """A body moving vertically faster than MAX_VERTICAL_SPEED (a tenth of water's sound speed) is
+    outside the model whatever threw it: the run stops with the reason, hull or fuselage."""
+    from planing.dynamics.eom import MAX_VERTICAL_SPEED
+    from planing.dynamics.model import Model, ModelOptions
+    from planing.geometry import load_hull
+    from planing.sea import WaveComponents
+    h = load_hull(model)
+    m = Model(h, 40, 3.0, WaveComponents.calm(), ModelOptions.for_body(h))
+    for v, text in ((0.9 * MAX_VERTICAL_SPEED, ""), (-1.1 * MAX_VERTICAL_SPEED, "vertical speed beyond 150 m/s")):
+        y = m.layout.state(zG=-0.1, zG_dot=v)          # (the CG 0.1 m above the water)
+        assert text in m.validity(0.0, y) and (bool(text) == bool(m.validity(0.0, y))), (v, m.validity(0.0, y))

@@ -64,6 +64,11 @@ OUT_SLOTS = np.array(OUTPUT_SLOTS, dtype=np.int64)
 
 # validity codes of the planing model (what ``valid`` returns; 0 inside)
 PITCH_LIMIT_LEFT, DECK_WETTED, THROWN_CLEAR, ROLL_LIMIT_LEFT, HULL_SUBMERGED, FUSELAGE_SUBMERGED = 1, 2, 3, 4, 5, 6
+VERTICAL_SPEED_LEFT = 7
+# the vertical speed beyond which no load of the model can have thrown the body (m/s): the water-entry
+# laws are incompressible, valid while the speed is small beside water's sound speed (~1480 m/s; a
+# tenth of it here); the fastest ditching or slam the project models is some tens of m/s
+MAX_VERTICAL_SPEED = 150.0
 VALIDITY = {
     PITCH_LIMIT_LEFT: "pitch left the model's limit (|theta| > 34.4 deg): outside the small-angle strip model",
     DECK_WETTED: "water over the deck: a section is submerged deeper than the hull depth (stop_on_deck_wetting = "
@@ -75,6 +80,9 @@ VALIDITY = {
                         "water-entry model",
     ROLL_LIMIT_LEFT: "roll left the model's limit (the effective deadrise of a half section would vanish, or |phi| > "
                      "30 deg)",
+    VERTICAL_SPEED_LEFT: f"vertical speed beyond {MAX_VERTICAL_SPEED:g} m/s: no load of the model throws a body so "
+                         "fast (a body too light for its volume, or a step too long), and incompressible water-entry "
+                         "laws end there",
 }
 
 # roll-damping laws (options.roll_damping), as the packed body carries them (P_ROLL_DAMP)
@@ -420,6 +428,8 @@ def valid(t, y, m):
     p, st, dofs = m.p, m.st, m.dofs
     if abs(y[dofs.pitch]) > p[P_PITCH_LIMIT]:
         return PITCH_LIMIT_LEFT
+    if abs(y[dofs.n + dofs.heave]) > MAX_VERTICAL_SPEED:
+        return VERTICAL_SPEED_LEFT
     phi, _ = heel_of(y, dofs, p)
     if abs(phi) > p[P_ROLL_LIMIT]:
         return ROLL_LIMIT_LEFT
