@@ -126,3 +126,11 @@ def test_a_model_packs_the_buoyancy_factor_of_its_speed_and_a_fuselage_keeps_its
     assert Model(h, 20, 4.0, WaveComponents.calm()).abf == 0.5      # the default: the seed's constant
     fus = load_hull("Fuselage23")
     assert Model(fus, 20, 10.0, WaveComponents.calm(), ModelOptions.for_body(fus, abf_law="froude")).abf == 1.0
+
+
+@pytest.mark.parametrize("s_over_D, cs", [(0.025, 3.5053), (0.05, 2.6685), (0.10, 1.8309), (0.15, 1.4202)])
+def test_campbell_weynberg_is_dnvs_formula_in_h_over_r(s_over_D, cs):
+    """DNV-RP-C205's C_s = 5.15/(1 + 19 s/D) + 0.55 s/D, evaluated by hand at s/D 0.025-0.15 (h/R
+    0.05-0.3), is the plotted curve at h/R = 2 s/D (the plot had 9.5 h/(2R): twice too slow a fall)."""
+    from planing.hydro.laws import campbell_weynberg_slamming
+    assert campbell_weynberg_slamming(2 * s_over_D) == pytest.approx(cs, abs=1e-4)

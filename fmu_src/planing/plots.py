@@ -223,7 +223,8 @@ def section_drop(curves: dict, path: Path, title: str = "", reference=None):
     for lab, (x, y) in curves.items():
         ax.plot(x, y, label=lab)
     x = np.linspace(0.0, 1.0, 200)
-    ax.plot(x, 5.15 / (1 + 9.5 * x / 2) + 0.275 * x / 2, "k:", label="Campbell & Weynberg (1980), h/D = h/(2R)")
+    from .hydro.laws import campbell_weynberg_slamming
+    ax.plot(x, campbell_weynberg_slamming(x), "k:", label="Campbell & Weynberg (1980), DNV-RP-C205")
     ax.axhline(np.pi, color="grey", ls="--", lw=0.8)
     ax.axhline(2 * np.pi, color="grey", ls="-.", lw=0.8)
     ax.text(0.98, np.pi, "von Karman pi", ha="right", va="bottom", fontsize=8)

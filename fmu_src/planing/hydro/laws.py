@@ -138,6 +138,14 @@ def buoyancy_factor(fn_vol, fn_displacement, fn_planing, a_planing):
     return 1.0 + (a_planing - 1.0) * (fn_vol - fn_displacement) / (fn_planing - fn_displacement)
 
 
+def campbell_weynberg_slamming(h_over_R):
+    """Campbell & Weynberg's (1980) empirical slamming coefficient of a circular cylinder entering
+    calm water, C_s = F / (rho V^2 R) (F per length; = F / (0.5 rho D V^2)), as DNV-RP-C205 (2010,
+    eq. 8.x) writes it in the submergence over the diameter s/D: ``C_s = 5.15 / (1 + 19 s/D) +
+    0.55 s/D``; here in h/R = 2 s/D: ``5.15 / (1 + 9.5 h/R) + 0.275 h/R``."""
+    return 5.15 / (1.0 + 9.5 * h_over_R) + 0.275 * h_over_R
+
+
 def volume_froude(speed, mass, density, g):
     """The volume Froude number ``Fn_Vol = U / sqrt(g Vol^(1/3))`` (:func:`displacement_speed`;
     Faltinsen 2005, ch. 1: displacement below 1, semi-displacement 1 to 3, planing above 3)."""
