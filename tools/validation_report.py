@@ -14,8 +14,9 @@ Compared:
 - Savitsky (1964) beside the strip model: running trim of model A against V/sqrt(L).
 - The seed's Table 3.3 (RMSE of heave/H against the finest run, beta 20 deg, H/B 0.1, lambda/L 4)
   beside the project's grid (native runs of 20 s, steady after 5 s: the seed's are 100 s).
-The data are development data: they check the model and choose between documented options; no
-coefficient is fitted to them.
+The data are development data: they check the model and choose between documented options, and the
+buoyancy law's two ends are fitted to them (tools/calibration.py: the law, its fit and the objective
+every option set is scored by, written into the report's calibration section).
 """
 from __future__ import annotations
 
@@ -40,6 +41,7 @@ FIGS = DOCS / "validation"
 # the option sets compared: name -> (model options, what it is)
 OPTION_SETS = {
     "default (running_lift)": ({}, "Garme's C_tr on the calm-water running attitude's lift only (the default)"),
+    "a_bf(Fn_Vol)": ({"abf_law": "froude"}, "the default with the fitted buoyancy law (abf_law = froude)"),
     "seed (all)": ({"transom_terms": "all"}, "C_tr on every sectional term at every instant (seed 3.9)"),
     "convective": ({"transom_terms": "convective"}, "C_tr on -U d(m_a V)/dx', drag and buoyancy"),
     "no correction": ({"transom_correction": False}, "C_tr = 1"),
@@ -191,6 +193,128 @@ def convergence(hull):
     return rows
 
 
+def calibration_section():
+    """The buoyancy law's fit, the objective of every option set, the accelerometer's sensitivity
+    and the goals' status for the defaults (tools/calibration.py)."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    import calibration as C
+    from planing.options import OPTIONS
+    b = C.buoyancy_report()
+    f = b["fit"]
+    sets = {**C.OPTION_SETS, **C.MORE_SETS}
+    figs = C.all_figures(sets)
+    scores = {n: C.objective(fig) for n, fig in figs.items()}
+    best = min(scores.values())[0]
+    default, fitted = "seed", "froude buoyancy"
+    assert OPTIONS["abf_law"].default == "constant" and OPTIONS["pile_up"].default == "payne"
+    assert (OPTIONS["abf_fn_displacement"].default, OPTIONS["abf_fn_planing"].default) == (f["fn_displacement"],
+                                                                                          f["fn_planing"]), \
+        "the options' defaults are not the fit's: set them to the fitted ends"
+    rows = [[n, d, f"{scores[n][0]:.3f}", f"{scores[n][1]:.2f}",
+             "yes" if scores[n][0] <= 1.1 * best else ""] for n, (_, d) in sets.items()]
+    sens = []
+    for cut in ("raw", *C.FILTERS_HZ):
+        j, mx = C.objective(figs[fitted], cut)
+        irr = figs[fitted]["irregular"]
+        cells = [f"{irr[h]['a_cg'][cut]:.2f} / {irr[h]['a_bow'][cut]:.2f}" for h in sorted(irr)]
+        sens.append([cut if cut == "raw" else f"{cut:g} Hz", *cells, f"{j:.3f}", f"{mx:.2f}"])
+    goals = [[label, f"{c:.3f}", f"{a:.3f}", f"{m:.3f}", f"{e:+.2f}", f"{ea:+.2f}"]
+             for (label, c, m, e), (_, a, _, ea) in zip(C.scaled_errors(figs[default]), C.scaled_errors(figs[fitted]))]
+    by_speed = [[f"{v:g}", str(n), f"{a:.2f}", f"{bb:.2f}"] for v, (n, a, bb) in b["by_speed"].items()]
+    impact_ok = [n for n, fig in figs.items()
+                 if all(abs(e) <= 1 for lab, _, _, e in C.scaled_errors(fig) if lab.startswith("impact"))]
+    worst_other = "; ".join(
+        f"{n}: {sum(abs(e) > 1 for lab, _, _, e in C.scaled_errors(figs[n]) if not lab.startswith('impact'))} of the "
+        "other figures, the worst " + max(((abs(e), f"{lab} {c:.2f} against {m:.2f}") for lab, c, m, e in
+                                            C.scaled_errors(figs[n]) if not lab.startswith("impact")))[1]
+        for n in impact_ok)
+    seas = sorted(figs[default]["irregular"])
+    growth = {n: figs[n]["irregular"][seas[-1]]["a_cg"]["raw"] / figs[n]["irregular"][seas[0]]["a_cg"]["raw"]
+              for n in (default, fitted)}
+    md = [
+        "## Calibration",
+        "",
+        "### The buoyancy law a_bf(Fn_Vol)",
+        "",
+        "The seed's a_bf 0.5 halves the hydrostatic lift at every speed; model A's calm trim comes out 6.26 deg "
+        "against 4.00 measured. The law `abf_law = \"froude\"` (planing.hydro.laws.buoyancy_factor) is 1 (full "
+        "hydrostatics) at and below the volume Froude number Fn_d, Zarnick's 0.5 at and above Fn_p, linear "
+        "between. Its two ends are fitted by least squares on the running trim to model A's measured calm trim "
+        "at V/sqrt(L) 4 (weighted as all Savitsky points together) and to Savitsky's (1964) trim at V/sqrt(L) "
+        f"2-6 for the Fridsma (1969) hulls of models/ where his method is in range ({b['n_savitsky']} points on "
+        f"{b['hulls']} hulls):",
+        "",
+        f"- **fitted: Fn_d = {f['fn_displacement']:g}, Fn_p = {f['fn_planing']:g}** (`abf_fn_displacement`, "
+        "`abf_fn_planing`), i.e. a_bf = 1 - 0.5 Fn_Vol / "
+        f"{f['fn_planing'] - f['fn_displacement']:g}: 0.97 at V/sqrt(L) 2, 0.94 at 4, 0.91 at 6 for model A.",
+        f"- fit error: RMS trim error against Savitsky {b['rms_savitsky_constant']:.2f} deg (a_bf 0.5) -> "
+        f"{b['rms_savitsky']:.2f} deg; model A measured {b['model_A_measured_constant']:+.2f} -> "
+        f"{b['model_A_measured']:+.2f} deg.",
+        "- The data want a_bf near 0.9 over the whole range: the fit puts the displacement end at the grid's "
+        "lowest Froude number and the planing end (0.5) far beyond V/sqrt(L) 6, where no data are: the form's "
+        "planing end is not supported by these data, only its slope over Fn_Vol 1.4-4.3.",
+        "- The seed's choice is one option away: `abf_law = \"constant\"` (then `abf`, 0.5, at every speed).",
+        "",
+        _table(["V/sqrt(L)", "points", "RMS trim error, a_bf 0.5 (deg)", "fitted law (deg)"], by_speed),
+        "",
+        "### The objective and every option set's score",
+        "",
+        "J = the root mean square, over the 27 development figures (model A's regular waves at lambda/L 1-6: "
+        "heave/H, pitch ratio, CG and bow accelerations; model A's calm trim at V/sqrt(L) 4; Fridsma 1971 mean "
+        "impacts at the CG and the bow at H1/3/B 0.222, 0.444, 0.667), of each figure's error divided by its "
+        "goal's tolerance (impacts 25 %; regular accelerations 25 % or 0.05 g below 0.2 g; trim 0.5 deg; heave "
+        "and pitch 25 % or 0.1 below 0.4). J = 1: every figure at its tolerance; max: the worst figure.",
+        "",
+        "The rule: a default changes only where another set scores J more than 10 % lower (sets within 10 % "
+        "of the best are marked: the data cannot tell them apart), and only if every shipped body still has "
+        "its running attitude under it.",
+        "",
+        _table(["option set", "what", "J", "max |error| / tol", "within 10 % of the best"], rows),
+        "",
+        "The buoyancy law is what model A's data demand (J 1.52 -> 1.00: the calm trim and the short-wave CG "
+        "acceleration come right); the pile-up law (Payne's, the similarity solution's, Wagner's), the Cm law, "
+        "C_Dc 1.0 or 1.33, the by-parts d(m_a V)/dx' and the transom terms (running_lift, all, convective) "
+        "score within 6 % of each other with it: the data cannot tell them apart. **The law is not the "
+        "default**: under it Fridsma's model P (LCG 52.5 % L aft of the stem) has no planing equilibrium at its V/sqrt(L) 4 "
+        "(the trim falls to -0.4 deg; the strip model holds one up to a_bf 0.70, at 3.3 deg, beside "
+        "Savitsky's 3.2 deg), while model A wants a_bf 0.95 at the same speed: a law of the speed alone "
+        "cannot serve both hulls, and the hull FMU of P would refuse to start. The defaults stay the seed's "
+        "(`abf_law = \"constant\"`, a_bf 0.5, `pile_up = \"payne\"`, `transom_terms = \"running_lift\"`); "
+        "`abf_law = \"froude\"` is the option for hulls like model A: every other shipped hull (Fridsma A-O, LCG 58-68 % "
+        "L aft of the stem, the irregular-run hulls, Rosen & Garme's) keeps its running attitude at its design "
+        "speed under it, P at 52.5 % does not. The similarity pile-up "
+        "reproduces the wedge's published spray root and peak pressure (tests/test_laws.py: within 3 % of the "
+        "exact peak pressure at 4-40 deg, where Payne's is 2.4-6 % off).",
+        "",
+        "### The accelerometer's measurement model",
+        "",
+        "`[run] accelerometer_cutoff_hz` reports the impact statistics of a causal Butterworth low-pass record "
+        "(order 2) beside the raw ones (planing.analysis.statistics.accelerometer). No source at hand gives "
+        "Fridsma's (1971) instrument bandwidth (searched: Fridsma 1971 accelerometer frequency response, the "
+        "NSWCCD trials guide of Riley et al. 2016 treats full-scale craft), so the default is raw. The "
+        "sensitivity of the mean impacts (CG / bow, g, model scale) and of J with the buoyancy law:",
+        "",
+        _table(["cut-off", *[f"H1/3/B {h:g}" for h in sorted(figs[default]['irregular'])], "J", "max"], sens),
+        "",
+        "### The goals: the defaults and the buoyancy law",
+        "",
+        "Error / tolerance: within +-1 the goal is met. The bow impacts at H1/3/B 0.444 and 0.667 and the CG "
+        "impact at 0.667 are not met by the defaults nor by the buoyancy law"
+        + (("; the sets that meet every impact goal (" + ", ".join(impact_ok) + ") miss "
+            + f"{worst_other}: ") if impact_ok else ", and no option set meets every impact goal: ")
+        + "from H1/3/B 0.222 to 0.667 the model's mean CG impact "
+        f"grows {growth[default]:.1f} times with the defaults and {growth[fitted]:.1f} times with the buoyancy "
+        "law, the measured 2.3 times (Savitsky & Brown's empirical law, fitted to Fridsma's data, 2.45 times): "
+        "no coefficient that scales every impact fits every sea state; the 20 Hz accelerometer brings them "
+        f"closest (J {C.objective(figs[fitted], 20.0)[0]:.2f}).",
+        "",
+        _table(["figure", "defaults", "a_bf(Fn_Vol)", "measured", "defaults: error / tol", "a_bf(Fn_Vol): error / tol"],
+               goals),
+        "",
+    ]
+    return md
+
+
 def _table(head, rows):
     out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     out += ["| " + " | ".join(r) + " |" for r in rows]
@@ -206,6 +330,7 @@ def main() -> int:
     calm = calm_water(hull)
     irr = irregular()
     conv = convergence(load_hull("FridsmaB"))
+    cal = calibration_section()
     names = list(OPTION_SETS)
     md = [
         "# Validation report",
@@ -216,9 +341,11 @@ def main() -> int:
         "",
         *[f"- **{n}**: {d}" for n, (_, d) in OPTION_SETS.items()],
         "",
-        "The data check the model and choose between documented options; no coefficient is fitted to them. "
-        "Other conditions of the same experiments are held back to test predictions.",
+        "The data check the model and choose between documented options; the buoyancy law's two ends are "
+        "fitted to them (the calibration section below). Other conditions of the same experiments are held "
+        "back to test predictions.",
         "",
+        *cal,
         "## Fridsma (1969) model A, V/sqrt(L) 4, regular head waves, H/B 0.111",
         "",
         "![regular waves](validation/fridsma_A_regular.png)",
