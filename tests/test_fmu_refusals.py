@@ -331,10 +331,11 @@ def test_a_time_beyond_a_billion_seconds_is_refused(fmus):
 
 
 def test_a_force_beyond_a_ditchings_is_a_discarded_step_at_the_last_good_point(fmus):
-    """1e12 N forward on the Fuselage23 (free, 30 m/s): the step that would pass 150 m/s is
+    """1e12 N forward on the Fuselage23 (free, 30 m/s, level: a body-axis force of a pitched body would
+    also throw it upward, which the vertical-speed limit stops first): the step that would pass 150 m/s is
     discarded and the outputs stay at the last good point; the same for the RigidAircraft under a
     lift of 1e9 N on 1 kg."""
-    sl = Slave(fmus["Fuselage23"], "f", mode="free", h0=1.0, xG_dot0=30.0, zG_dot0=1.0, theta0=0.1, held="pitch")
+    sl = Slave(fmus["Fuselage23"], "f", mode="free", h0=1.0, xG_dot0=30.0, zG_dot0=1.0, theta0=0.0, held="pitch")
     sl.init()
     sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
     u = sl.get("xG_dot")
