@@ -92,9 +92,71 @@ def test_no_cycle_between_the_packages_rooms_counting_deferred_imports():
 def test_the_kernel_package_is_the_ground_floor_and_hydro_sits_under_dynamics():
     mods = _modules()
     deps = {m: {_room(t) for t in _imports(m, f, mods, deferred=True)} - {_room(m)} for m, f in mods.items()}
+    assert deps["planing"] == set()     # (the package's root: the compiled cache's place, importing nothing)
     for m, d in deps.items():
         if m.startswith("planing.kernel"):
-            assert d <= {"planing.checks"}, (m, d)
+            assert d <= {"planing.checks", "planing"}, (m, d)
         if m.startswith("planing.hydro"):
-            assert d <= {"planing.kernel", "planing.checks", "planing.constants"}, (m, d)
+            assert d <= {"planing.kernel", "planing.checks", "planing.constants", "planing"}, (m, d)
     assert "planing.hydro" in deps["planing.dynamics.eom"] and "planing.kernel" in deps["planing.hydro.forces"]
+
+
+# --- what a command loads before it refuses its input (issue 38: a refusal within a second) -------
+
+HEAVY = ("numba", "scipy", "xarray", "matplotlib", "dask", "distributed", "jsbsim", "fmpy", "libcosimpy")
+
+PROBE = r"""
+import sys, contextlib, io
+from planing.cli import main
+with contextlib.redirect_stderr(io.StringIO()), contextlib.redirect_stdout(io.StringIO()):
+    try:
+        code = main(sys.argv[1:])
+    except SystemExit as e:     # (--help)
+        code = e.code
+print(code, *sorted({m.split(".")[0] for m in sys.modules} & set(sys.argv[0].split(","))))
+"""
+
+
+def test_a_refusal_or_a_help_text_loads_no_heavy_library(tmp_path):
+    """--help, a missing scenario or signals file and an unknown key are answered before the compiled
+    core, scipy, xarray, the plots, Dask, JSBSim or the FMI hosts load (each a few tenths of a second
+    to seconds of a command's start), and `import planing` hashes no source."""
+    import subprocess
+    import sys
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[scenario]\nkind = "regular"\nhull = "FridsmaB"\nbogus = 1\n')
+    cases = [(["--help"], 0), (["run", "--help"], 0), (["run", str(tmp_path / "missing.toml")], 2),
+             (["verify", str(tmp_path / "missing.toml")], 2), (["run", str(bad)], 2),
+             (["experiment", str(tmp_path / "missing.csv"), "--model-mass", "1"], 2)]
+    for argv, code in cases:
+        r = subprocess.run([sys.executable, "-c", PROBE.replace("sys.argv[0]", repr(",".join(HEAVY))), *argv],
+                           capture_output=True, text=True, timeout=60)
+        assert r.returncode == 0, r.stderr
+        assert r.stdout.split() == [str(code)], (argv, r.stdout)
+    r = subprocess.run([sys.executable, "-c", "import planing, sys; print('SOURCE_HASH' in vars(planing), "
+                        "'KERNEL_HASH' in vars(planing), 'numba' in sys.modules)"], capture_output=True, text=True,
+                       timeout=60)
+    assert r.stdout.split() == ["False", "False", "False"], r.stderr
+    import planing
+    assert len(planing.SOURCE_HASH) == len(planing.KERNEL_HASH) == 16
+
+
+def test_every_compiled_function_is_cached_under_the_kernels_hash():
+    """Every module that caches a compiled function is one of planing.KERNEL_FILES (its source and
+    the globals numba freezes into the code key the cache: an edit of a row number serves no stale
+    kernel) and imports kernel.fast before its first definition (which points numba's cache at the
+    package's own place); a module outside the list caches nothing."""
+    import re
+    import planing
+    listed = {f for p in planing.KERNEL_FILES for f in ROOT.glob(p)}
+    assert ROOT / "kernel" / "layout.py" in listed and ROOT / "kernel" / "fast.py" in listed
+    for f in ROOT.rglob("*.py"):
+        src = f.read_text()
+        first = re.search(r"@njit\([^)]*cache=True", src)
+        if first is None:
+            continue
+        assert f in listed, f"{f.relative_to(ROOT)} caches compiled code but is not in KERNEL_FILES"
+        if f.name != "fast.py":
+            fast = re.search(r"from \.+(kernel\.)?fast import|from \.+kernel import fast", src)
+            assert fast and fast.start() < first.start(), f"{f.relative_to(ROOT)} defines a cached function before " \
+                                                          "importing kernel.fast"

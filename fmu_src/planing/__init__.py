@@ -20,11 +20,12 @@ import sys
 from pathlib import Path
 
 
-# The files the compiled functions are defined in or read at compile time (their globals): the
+# The files the compiled functions are defined in or read at compile time (their globals, such as
+# the kernel's row numbers and fast-math flags, which numba freezes into the compiled code): the
 # kernel's sub-packages and the modules they import.  A change elsewhere (the FMU slaves, the CLI,
-# the studies, the plots) leaves the compiled cache valid.
-KERNEL_FILES = ("hydro/*.py", "dynamics/*.py", "__init__.py", "checks.py", "constants.py", "options.py", "sea.py",
-                "geometry.py", "bench.py")
+# the studies, the plots, the benchmark) leaves the compiled cache valid.
+KERNEL_FILES = ("kernel/*.py", "hydro/*.py", "dynamics/*.py", "__init__.py", "checks.py", "constants.py", "options.py",
+                "sea.py", "geometry.py")
 
 
 def _source_hash(patterns=("**/*.py",)) -> str:
@@ -37,16 +38,31 @@ def _source_hash(patterns=("**/*.py",)) -> str:
     return h.hexdigest()[:16]
 
 
-SOURCE_HASH = _source_hash()   # of this copy's sources: names a bundled copy
-KERNEL_HASH = _source_hash(KERNEL_FILES)   # of the compiled kernel's sources: keys the compiled cache
+_HASHES = {"SOURCE_HASH": ("**/*.py",),     # of this copy's sources: names a bundled copy
+           "KERNEL_HASH": KERNEL_FILES}     # of the compiled kernel's sources: keys the compiled cache
+
+
+def _hash(name: str) -> str:
+    value = globals().get(name)
+    if value is None:
+        value = globals()[name] = _source_hash(_HASHES[name])
+    return value
+
+
+def __getattr__(name):
+    """SOURCE_HASH and KERNEL_HASH, hashed on first use (not at import: a command that only
+    refuses its input reads no source)."""
+    if name in _HASHES:
+        return _hash(name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def numba_cache_dir() -> Path:
     """Where the compiled core of this copy of the package is cached."""
     if os.environ.get("NUMBA_CACHE_DIR"):
-        return Path(os.environ["NUMBA_CACHE_DIR"]) / KERNEL_HASH / __name__
+        return Path(os.environ["NUMBA_CACHE_DIR"]) / _hash("KERNEL_HASH") / __name__
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    return base / "planing" / "numba" / KERNEL_HASH / __name__
+    return base / "planing" / "numba" / _hash("KERNEL_HASH") / __name__
 
 
 def kernel_cached() -> bool:
@@ -71,6 +87,7 @@ def _register_cache_locator(cache: Path) -> bool:
     except (ImportError, AttributeError):
         return False
     root = Path(__file__).resolve().parent
+    stamp = _hash("KERNEL_HASH")
 
     class PackageCacheLocator(base):
         def __init__(self, py_func, rel: Path, py_file: str):
@@ -82,7 +99,7 @@ def _register_cache_locator(cache: Path) -> bool:
             return self._path
 
         def get_source_stamp(self):
-            return KERNEL_HASH
+            return stamp
 
         def get_disambiguator(self):
             return str(self._lineno)
@@ -110,7 +127,16 @@ def _register_cache_locator(cache: Path) -> bool:
     return True
 
 
-def _configure_numba_cache():
+_CONFIGURED = []
+
+
+def configure_numba_cache():
+    """Point numba's cache of this package's compiled functions at :func:`numba_cache_dir`; once
+    per process, before the first compiled function is defined (kernel/fast.py calls it, and every
+    module with compiled functions imports that first)."""
+    if _CONFIGURED:
+        return
+    _CONFIGURED.append(True)
     d = numba_cache_dir()
     try:
         d.mkdir(parents=True, exist_ok=True)
@@ -118,5 +144,3 @@ def _configure_numba_cache():
         return
     _register_cache_locator(d)
 
-
-_configure_numba_cache()

@@ -28,7 +28,7 @@ print(time.perf_counter() - t0)
 """
 
 
-@njit(cache=True)
+@njit(cache=False)    # (not cached: the benchmark is not of the kernel's files, planing.KERNEL_FILES)
 def _eval_loop(rhs, m, y, n):
     yd = np.zeros(y.size)
     acc = 0.0
@@ -282,3 +282,31 @@ def ditching_cosim_bench(stop: float = 10.0, step: float = 0.01) -> dict:
             "wall_s": round(wall, 3), "real_time_factor": round(stop / wall, 2),
             "peak_F_z_N": float(ds["fuselage.F_z"].values.max()),
             "max_wetted_length_m": float(ds["fuselage.L_wet"].values.max())}
+
+
+STARTUP = {"import numpy": ["-c", "import numpy"],
+           "planing --help": ["-m", "planing.cli", "--help"],
+           "planing run --help": ["-m", "planing.cli", "run", "--help"],
+           "planing run of a missing scenario": ["-m", "planing.cli", "run", "missing-scenario.toml"],
+           "planing run of a scenario with an unknown key": ["-m", "planing.cli", "run", "{bad}"]}
+
+
+def startup_bench(repeats: int = 5) -> dict:
+    """A command's start as a user feels it: the wall time of a fresh process answering --help, a
+    missing scenario and an unknown key, beside `python -c "import numpy"` measured in the same
+    run (the median of ``repeats``, interleaved so that a machine's load falls on all alike).  The
+    aim (issue 38): each at most 5x the import of numpy."""
+    with tempfile.TemporaryDirectory() as d:
+        bad = Path(d) / "bad.toml"
+        bad.write_text('[scenario]\nkind = "regular"\nhull = "FridsmaB"\nbogus = 1\n')
+        times: dict[str, list[float]] = {k: [] for k in STARTUP}
+        for _ in range(repeats):
+            for name, argv in STARTUP.items():
+                t0 = time.perf_counter()
+                subprocess.run([sys.executable, *[a.replace("{bad}", str(bad)) for a in argv]], cwd=d,
+                               capture_output=True, timeout=120)
+                times[name].append(time.perf_counter() - t0)
+    med = {k: float(np.median(v)) for k, v in times.items()}
+    base = med["import numpy"]
+    return {"repeats": repeats, "median_wall_s": med,
+            "over_import_numpy": {k: v / base for k, v in med.items() if k != "import numpy"}}

@@ -8,7 +8,7 @@ import json
 import sys
 from pathlib import Path
 
-from .geometry import DefinitionError
+from .checks import DefinitionError
 from .headline import headline
 
 
@@ -48,11 +48,9 @@ def _output_dir(args, sc=None) -> Path:
 
 
 def _run(args) -> int:
-    from .dynamics.model import SimulationInvalid
     from .scenario import load_scenario
-    from .studies import run_scenario
 
-    sc = load_scenario(args.scenario)
+    sc = load_scenario(args.scenario)      # (a refusal comes before the compiled core, plots and data load)
     if args.stop_time is not None:     # a shorter look at a co-simulation: the same run, ended earlier
         if sc.kind != "cosim":
             raise DefinitionError(f"--stop-time: for a co-simulation scenario (kind = 'cosim'), not {sc.kind!r}")
@@ -63,6 +61,8 @@ def _run(args) -> int:
         sc.system.stop_time = float(args.stop_time)
     out = _output_dir(args, sc)
     from .cosim.master import CosimError
+    from .dynamics.model import SimulationInvalid
+    from .studies import run_scenario
     try:
         summary = run_scenario(sc, out)
     except (SimulationInvalid, CosimError) as e:
@@ -75,7 +75,6 @@ def _run(args) -> int:
 
 def _verify(args) -> int:
     from .scenario import load_scenario
-    from .verification.verify import verify
 
     sc = load_scenario(args.scenario)
     if sc.kind != "verify":
@@ -100,6 +99,7 @@ def _verify(args) -> int:
         sc.raw["verify"] = v
     out = _output_dir(args, sc)
     from .verification.sweep import SweepInterrupted, SweepWorkerDied
+    from .verification.verify import verify
     try:
         s = verify(sc, out, scheduler=args.scheduler, workers=args.workers, scheduler_timeout=args.scheduler_timeout)
     except SweepInterrupted as e:
@@ -163,7 +163,10 @@ def _bench(args) -> int:
 
     from .bench import verify_grid_bench
 
-    if args.verify_grid:
+    if args.startup:
+        from .bench import startup_bench
+        r = startup_bench()
+    elif args.verify_grid:
         r = verify_grid_bench(duration=args.duration)
     elif args.ditching_cosim:
         from .bench import ditching_cosim_bench
@@ -229,6 +232,8 @@ def main(argv=None) -> int:
                    "empty and a filled compile cache)")
     b.add_argument("--fmu", action="store_true", help="the standard case through the hull FMU in fmpy")
     b.add_argument("--verify-grid", action="store_true", help="the full 5 x 5 verification grid of the standard case")
+    b.add_argument("--startup", action="store_true", help="a command's start: --help, a missing scenario, an unknown "
+                   "key, each beside `python -c 'import numpy'` (median of 5 fresh processes)")
     b.add_argument("--dofs", type=int, choices=(2, 3), default=2, help="2: heave-pitch; 3: heave-roll-pitch")
     b.add_argument("--ditching-cosim", action="store_true", help="a 10 s ditching co-simulation: JSBSim Global 5000 "
                    "and the fuselage FMU in fmpy")

@@ -12,9 +12,14 @@ import math
 from dataclasses import dataclass, fields, replace
 
 from .checks import DefinitionError
-from .kernel.layout import DOF_ORDER, DOF_SETS, METHODS, StateLayout
-from .hydro.laws import CM_LAWS, DMDX_METHODS, PILE_UP_LAWS
-from .hydro.sections import section_law
+from .kernel.layout import CM_LAWS, DMDX_METHODS, DOF_ORDER, DOF_SETS, METHODS, PILE_UP_LAWS, StateLayout
+
+
+def section_law(name: str):
+    """The registered section law of this name (the compiled core loads on the first call: a
+    scenario's own keys are checked without it)."""
+    from .hydro.sections import section_law as registered
+    return registered(name)
 
 
 @dataclass(frozen=True)

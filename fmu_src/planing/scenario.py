@@ -22,14 +22,17 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .checks import DefinitionError, Key, check_table, finite_number, keys_of, read_toml, require
 from .constants import DEFAULT_STOP_SPEED, speed_from_v_over_sqrtL
-from .dynamics.model import Model
 from .geometry import Hull, load_hull, path_exists
 from .options import NUMERICS, OPTIONS, ModelOptions, options_from_table, refuse_unread
 from .cosim.system import SYSTEM_KEYS
 from .sea import SEA_KEYS, WaveComponents, sea_from_dict
+
+if TYPE_CHECKING:     # (the compiled core loads when a model is built, not when a scenario is read)
+    from .dynamics.model import Model
 
 KINDS = ("rao", "calm_sweep", "regular", "irregular", "run", "cosim", "verify", "ditching", "section_drop")
 SCENARIO_KEYS = keys_of(
@@ -129,6 +132,7 @@ class Scenario:
     dofs: tuple = ("heave", "pitch")
 
     def model(self, waves: WaveComponents | None = None, speed: float | None = None) -> Model:
+        from .dynamics.model import Model
         return Model(self.hull, self.ns, self.speed if speed is None else speed,
                      waves if waves is not None else WaveComponents.calm(), ModelOptions(**vars(self.options)),
                      self.dofs)

@@ -36,8 +36,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
-from scipy.signal import butter, filtfilt
 
 from ..checks import DefinitionError, read_csv_table, require
 from ..constants import G_STANDARD
@@ -87,6 +85,7 @@ def upper_envelope(t: np.ndarray, x: np.ndarray, window: float) -> np.ndarray:
     idx = np.unique(idx)
     if idx.size < 2:
         return np.full_like(x, x.max())
+    from scipy.interpolate import PchipInterpolator     # (scipy loads when a run is processed, not to refuse one)
     return PchipInterpolator(t[idx], x[idx], extrapolate=False)(np.clip(t, t[idx[0]], t[idx[-1]]))
 
 
@@ -103,6 +102,7 @@ def derivatives(t: np.ndarray, x: np.ndarray, smooth: float) -> tuple[np.ndarray
 
 def butterworth(x: np.ndarray, fs: float, fc: float, order: int = 4) -> np.ndarray:
     """Zero-phase Butterworth low-pass (scipy's butter + filtfilt)."""
+    from scipy.signal import butter, filtfilt
     b, a = butter(order, fc / (0.5 * fs))
     return filtfilt(b, a, x)
 

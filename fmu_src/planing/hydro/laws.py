@@ -11,10 +11,9 @@ import math
 
 from numba import njit
 
+from ..kernel.fast import FAST  # noqa: F401  (first: the compiled cache's place is set before any njit)
 # --- registries (selection by table, not by if-chains at call sites) -----------------------
-CM_LAWS = {"zarnick": 0, "payne": 1, "vorus": 2, "faltinsen": 3}
-DMDX_METHODS = {"continuous": 0, "by_parts": 1}
-PILE_UP_LAWS = ("payne", "wagner", "similarity")
+from ..kernel.layout import CM_LAWS, DMDX_METHODS, PILE_UP_LAWS  # noqa: F401,E402
 
 # Zhao & Faltinsen's (1993) similarity solution of a wedge entering calm water at constant speed V:
 # the spray root's height above the undisturbed surface z_max / (V t) at each deadrise (deg), as

@@ -21,6 +21,12 @@ from dataclasses import dataclass
 
 from ..checks import require
 
+# --- the integer codes of the kernel's law choices (the packed body carries them) ------------
+# (here, not in hydro/laws.py, so that a scenario is checked without loading the compiled core)
+CM_LAWS = {"zarnick": 0, "payne": 1, "vorus": 2, "faltinsen": 3}
+DMDX_METHODS = {"continuous": 0, "by_parts": 1}
+PILE_UP_LAWS = ("payne", "wagner", "similarity")
+
 # --- degrees of freedom ----------------------------------------------------------------------
 # (roll: the right-hand rule about x' forward, so phi > 0 puts the STARBOARD side down; the seed's
 # chapter 5 states the opposite sign, port down.  Its port/starboard formulas are mirrored here.)
