@@ -284,12 +284,13 @@ def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
 
 @pytest.fixture
 def ecos():
-    """ecospy, or a skip naming why it cannot load (Debian needs libtbb12: .ci/run installs it)."""
+    """ecospy, its TBB runtime from the package index's tbb wheel (no system package), or a skip
+    naming why it cannot load (a platform without those wheels)."""
+    from planing.cosim.osp import EngineMissing, load_ecos
     try:
-        import ecospy
-    except (ImportError, OSError) as e:
-        pytest.skip(f"Ecos cannot load here: {e}")
-    return ecospy
+        return load_ecos()
+    except EngineMissing as e:
+        pytest.skip(str(e))
 
 
 def test_fmpy_libcosim_and_ecos_agree_on_the_exported_ssp(fmus, tmp_path, ecos):
@@ -329,7 +330,8 @@ def test_the_ecos_command_line_runs_the_exported_ssp_and_exits_cleanly(fmus, tmp
     sysm = _system(fmus, stop=0.3)
     files = export_bundle(sysm, tmp_path / "bundle")
     ref = run_fmpy(sysm)
-    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON")}
+    from planing.cosim.osp import ecos_environment
+    env = ecos_environment({k: v for k, v in os.environ.items() if not k.startswith("PYTHON")})
     for k in range(3):
         run = tmp_path / f"run{k}"
         run.mkdir()
@@ -341,3 +343,34 @@ def test_the_ecos_command_line_runs_the_exported_ssp_and_exits_cleanly(fmus, tmp
     t, z = head.index("time"), head.index("hull::zG[REAL]")
     for row in rows[5::5]:       # (the CSV holds 6 decimals)
         assert float(row[z]) == pytest.approx(float(ref["hull.zG"].sel(time=float(row[t]), method="nearest")), abs=2e-6)
+
+
+def test_a_master_that_cannot_load_is_skipped_by_name_and_a_later_failure_loses_no_result(fmus, tmp_path,
+                                                                                          monkeypatch, capsys):
+    """master = "all" on a machine where Ecos cannot load: fmpy's and libcosim's results are written
+    and summarised, Ecos is skipped with its reason (stderr and summary); a master that fails
+    outright after the others leaves their records and plots written (issue 38, item 1)."""
+    from pathlib import Path
+    import planing.cosim.osp as osp
+    from planing.scenario import load_scenario
+    from planing.studies import run_scenario
+    root = Path(__file__).resolve().parents[1]
+    sc = load_scenario(root / "scenarios" / "cosim_fridsma_b_regular.toml")
+    sc.master, sc.system.stop_time = "all", 0.3
+    sc.system.fmu_dir = fmus["FridsmaB"].parent
+
+    def missing():
+        raise osp.EngineMissing("Ecos (ecospy) cannot load here: libtbb.so.12: cannot open shared object file")
+    monkeypatch.setattr(osp, "load_ecos", missing)
+    s = run_scenario(sc, tmp_path / "skipped")
+    assert set(s["masters"]) == {"fmpy", "libcosim"} and "libtbb.so.12" in s["skipped"]["ecos"]
+    assert "ecos skipped: Ecos (ecospy) cannot load here" in capsys.readouterr().err
+    assert s["fmpy"]["final"]["hull.zG"] == pytest.approx(s["libcosim"]["final"]["hull.zG"], abs=1e-9)
+
+    def broken(system, work_dir):
+        raise RuntimeError("the engine fell over")
+    monkeypatch.setattr(osp, "run_ecos", broken)
+    with pytest.raises(RuntimeError, match="fell over"):
+        run_scenario(sc, tmp_path / "failed")
+    for name in ("time_history_fmpy.nc", "time_history_fmpy.png", "time_history_libcosim.nc"):
+        assert (tmp_path / "failed" / name).is_file(), name

@@ -295,7 +295,7 @@ def study_cosim(sc, out: Path) -> dict:
     the record up to the last good communication point is written and summarised with the reason
     (``stopped``), then the refusal is raised (the command line's exit 3)."""
     from .cosim.master import CosimError, run_fmpy
-    from .cosim.osp import export_bundle, run_ecos, run_libcosim
+    from .cosim.osp import EngineMissing, export_bundle, run_ecos, run_libcosim
     from .scenario import MASTERS
     system = sc.system
     masters = MASTERS[sc.master]
@@ -303,26 +303,13 @@ def study_cosim(sc, out: Path) -> dict:
                "components": {c.name: {"fmu": c.fmu, "parameters": c.parameters} for c in system.components},
                "files": {}}
     runs, stops = {}, {}
-
-    def attempt(name, run):
-        try:
-            runs[name] = run()
-        except CosimError as e:
-            if getattr(e, "dataset", None) is None or e.dataset.sizes["time"] < 2:
-                raise
-            runs[name], stops[name] = e.dataset, e
-
-    if "fmpy" in masters:
-        attempt("fmpy", lambda: run_fmpy(system))
-    bundle = export_bundle(system, out / "osp")     # self-contained: the FMUs copied in, movable
-    if "libcosim" in masters:
-        attempt("libcosim", lambda: run_libcosim(system, out / "libcosim"))
-    if "ecos" in masters:
-        attempt("ecos", lambda: run_ecos(system, out / "ecos"))
-    summary["files"].update({k: str(v) for k, v in bundle.items()})
     floating_body = _floating_body(system)
-    for name, ds in runs.items():
-        stem = out / ("time_history" if len(runs) == 1 else f"time_history_{name}")
+    several = len(masters) > 1
+
+    def finish(name, ds):
+        """A master's record, plot and figures, written as soon as it has run (a later master's
+        failure loses nothing of it)."""
+        stem = out / (f"time_history_{name}" if several else "time_history")
         write_dataset(ds, stem)
         plots.records(ds, stem.with_suffix(".png"), f"co-simulation ({name})")
         summary[name] = {"wall_s": ds.attrs.get("wall_s"),
@@ -336,6 +323,30 @@ def study_cosim(sc, out: Path) -> dict:
         summary[name].update(figures)
         if figures:
             plots.ditching_cosim(ds, out / f"ditching_{name}.png", f"ditching co-simulation ({name})", figures)
+
+    def attempt(name, run):
+        try:
+            runs[name] = run()
+        except CosimError as e:
+            if getattr(e, "dataset", None) is None or e.dataset.sizes["time"] < 2:
+                raise
+            runs[name], stops[name] = e.dataset, e
+        except EngineMissing as e:      # an optional engine this machine lacks: the others' results stand
+            if not several:
+                raise CosimError(str(e)) from None
+            summary.setdefault("skipped", {})[name] = str(e)
+            print(f"planing: {name} skipped: {e}", file=sys.stderr)
+            return
+        finish(name, runs[name])
+
+    if "fmpy" in masters:
+        attempt("fmpy", lambda: run_fmpy(system))
+    bundle = export_bundle(system, out / "osp")     # self-contained: the FMUs copied in, movable
+    summary["files"].update({k: str(v) for k, v in bundle.items()})
+    if "libcosim" in masters:
+        attempt("libcosim", lambda: run_libcosim(system, out / "libcosim"))
+    if "ecos" in masters:
+        attempt("ecos", lambda: run_ecos(system, out / "ecos"))
     # each master's figures side by side: fmpy exchanges Gauss-Seidel, libcosim and Ecos Jacobi (the
     # motion a communication step late), so with a two-way coupling their peaks differ
     figure_keys = ("first_impact_load_factor_g", "first_impact_Fz_N", "peak_load_factor_g",

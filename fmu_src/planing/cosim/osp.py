@@ -359,12 +359,65 @@ def _run_libcosim(system: System, work_dir: Path):
     return ds, None
 
 
+class EngineMissing(RuntimeError):
+    """An optional co-simulation engine cannot load on this machine (the reason says why)."""
+
+
+def tbb_library_dir() -> Path | None:
+    """The folder holding Intel TBB's runtime (libtbb.so.12, which Ecos's libraries link) as the
+    ``tbb`` wheel of the package index installs it (``<prefix>/lib``), or None where that wheel is
+    not installed."""
+    from importlib import metadata
+    try:
+        files = metadata.files("tbb") or []
+        dist = metadata.distribution("tbb")
+    except metadata.PackageNotFoundError:
+        return None
+    for f in files:
+        if f.name == "libtbb.so.12":
+            path = Path(dist.locate_file(f)).resolve()
+            return path.parent if path.is_file() else None
+    return None
+
+
+def ecos_environment(env: dict | None = None) -> dict:
+    """The environment for Ecos's command-line programs: the TBB wheel's folder on the library path
+    (the system's libtbb12, where installed, is found as before)."""
+    env = dict(os.environ if env is None else env)
+    d = tbb_library_dir()
+    if d is not None:
+        env["LD_LIBRARY_PATH"] = os.pathsep.join([str(d), *filter(None, [env.get("LD_LIBRARY_PATH")])])
+    return env
+
+
+def load_ecos():
+    """ecospy, its libraries' TBB runtime taken from the ``tbb`` wheel when the system has none
+    (loaded first, globally, so that the dynamic linker finds libtbb.so.12 by its name); raises
+    :class:`EngineMissing` with the reason when Ecos cannot load."""
+    import ctypes
+    try:
+        ctypes.CDLL("libtbb.so.12", mode=ctypes.RTLD_GLOBAL)
+    except OSError:
+        d = tbb_library_dir()
+        if d is not None:
+            try:
+                ctypes.CDLL(str(d / "libtbb.so.12"), mode=ctypes.RTLD_GLOBAL)
+            except OSError:
+                pass
+    try:
+        import ecospy
+    except (ImportError, OSError) as e:
+        raise EngineMissing(f"Ecos (ecospy) cannot load here: {e}") from None
+    return ecospy
+
+
 def run_ecos(system: System, work_dir: Path) -> xr.Dataset:
     """Export the system as a self-contained folder (:func:`export_bundle`) in work_dir and run its
     system.ssp in Ecos (NTNU's co-simulation engine, ``ecospy``), in this process, with Ecos's plain
     ``init()``: the configured FMUs of the bundle carry the components' parameters.  Ecos's master
-    is a fixed-step Jacobi exchange, as libcosim's."""
-    from ecospy import EcosSimulation
+    is a fixed-step Jacobi exchange, as libcosim's.  Raises :class:`EngineMissing` where Ecos
+    cannot load."""
+    EcosSimulation = load_ecos().EcosSimulation
     files = export_bundle(system, Path(work_dir))
     plan = []
     for full in system.record:

@@ -100,7 +100,9 @@ class BodySlave(PlaningSlave):
         if self.resources and not kernel_cached():
             self.log(f"{self.instance_name}: the compiled kernel of this FMU build is not cached on this machine: "
                      "the initialisation compiles it once (about 10-20 s on 2 cores; later instantiations load it "
-                     "in about 1 s). `planing fmu prepare DIR` compiles it ahead.", Fmi2Status.warning)
+                     "in about 1 s). To compile it ahead, run the FMU once for a few steps in any host (with fmpy: "
+                     f"`fmpy simulate {type(self).__name__}.fmu --stop-time 0.02`; where this project is installed, "
+                     "`planing fmu prepare DIR`).", Fmi2Status.warning)
 
     # --- what a body subclass provides --------------------------------------------------------------
     def make_model(self) -> Model:  # pragma: no cover - abstract
