@@ -62,6 +62,9 @@ def run_cli(args, cwd):
                 code = e.code if isinstance(e.code, int) else 2
     finally:
         os.chdir(here)
+    if code == 0 and str(args[0]) in ("run", "verify", "experiment"):     # every figure it printed has its unit
+        from headline_units import figures_without_units
+        assert figures_without_units(out.getvalue()) == [], out.getvalue()
     return CliResult(code, out.getvalue(), err.getvalue())
 
 

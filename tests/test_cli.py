@@ -44,8 +44,8 @@ def test_default_scenario_end_to_end(tmp_path):
     # what it prints is the headline: the running trim and each RAO's peak with its wavelength
     best = max(rao.values(), key=lambda r: r["heave_rao"])
     assert re.search(rf"running trim\s+{s['running_attitude']['trim_deg']:.4g} deg", p.stdout), p.stdout
-    assert re.search(rf"heave RAO peak\s+{best['heave_rao']:.4g} at lambda/L {best['wavelength_over_length']:g}\n",
-                     p.stdout), p.stdout
+    assert re.search(rf"heave RAO peak\s+{best['heave_rao']:.4g} x wave amplitude .* at wavelength "
+                     rf"{best['wavelength_over_length']:g} x hull length\n", p.stdout), p.stdout
     assert "bow acceleration peak" in p.stdout and f"results in {out}/" in p.stdout
 
 

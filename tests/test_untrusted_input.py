@@ -90,7 +90,10 @@ def test_an_fmu_archive_that_could_write_outside_or_blow_up_is_refused_naming_th
     with pytest.raises(DefinitionError, match="evil.fmu.*not a safe FMU archive") as e:
         archive.extract_fmu(fmu, "cosim.components[x].fmu")
     assert text in str(e.value) and "cosim.components[x].fmu" in str(e.value), e.value
-    assert set(Path(os.sep, "tmp").iterdir()) <= before       # nothing unpacked, nothing left
+    # nothing unpacked, nothing left: no new unpack folder (they carry the archive module's prefix; a
+    # test in another worker may make its own temporary folders meanwhile) and nothing outside
+    new = set(Path(os.sep, "tmp").iterdir()) - before
+    assert not [p for p in new if p.name.startswith(archive._PREFIX) or p.name == "outside"], new
 
 
 @pytest.mark.parametrize("master", ["fmpy", "libcosim", "ecos"])

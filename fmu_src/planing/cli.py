@@ -47,10 +47,40 @@ def _output_dir(args, sc=None) -> Path:
     return prepare_output(out, _input_files(args.scenario, sc))
 
 
-def _run(args) -> int:
-    from .scenario import load_scenario
+# what `planing run --duration S` sets, by scenario kind: (table, key)
+DURATION_KEYS = {"regular": ("run", "duration"), "irregular": ("run", "duration"), "run": ("run", "duration"),
+                 "ditching": ("motion", "duration"), "section_drop": ("drop", "duration"),
+                 "calm_sweep": ("calm", "porpoising_duration"), "cosim": ("cosim", "stop_time")}
 
-    sc = load_scenario(args.scenario)      # (a refusal comes before the compiled core, plots and data load)
+
+def _scenario_for_run(args):
+    """The scenario, with --duration S in place of the duration its kind reads (checked as the
+    scenario's own key is: a refusal names both)."""
+    from .checks import read_toml
+    from .scenario import load_scenario, scenario_from_dict
+    if args.duration is None:
+        return load_scenario(args.scenario)    # (a refusal comes before the compiled core, plots and data load)
+    path = Path(args.scenario)
+    d = read_toml(path, "scenario file")
+    kind = d.get("scenario", {}).get("kind") if isinstance(d.get("scenario"), dict) else None
+    if kind not in DURATION_KEYS:
+        what = ("a RAO sweep runs each wavelength for [rao] periods encounter periods: set those"
+                if kind == "rao" else "the verification study: planing verify --duration" if kind == "verify" else
+                "a scenario of a known kind")
+        raise DefinitionError(f"--duration: not for kind = {kind!r} ({what}); it sets "
+                              + ", ".join(f"{t}.{k} of {n}" for n, (t, k) in DURATION_KEYS.items()))
+    table, key = DURATION_KEYS[kind]
+    if not isinstance(d.get(table, {}), dict):
+        return scenario_from_dict(d, path)      # (refused there, naming the table)
+    d[table] = {**d.get(table, {}), key: args.duration}
+    try:
+        return scenario_from_dict(d, path)
+    except DefinitionError as e:
+        raise DefinitionError(f"--duration {args.duration!r} (the scenario's {table}.{key}): {e}") from None
+
+
+def _run(args) -> int:
+    sc = _scenario_for_run(args)
     if args.stop_time is not None:     # a shorter look at a co-simulation: the same run, ended earlier
         if sc.kind != "cosim":
             raise DefinitionError(f"--stop-time: for a co-simulation scenario (kind = 'cosim'), not {sc.kind!r}")
@@ -184,10 +214,17 @@ def _bench(args) -> int:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="planing", description="Strip-theory planing-hull simulations")
     sub = ap.add_subparsers(dest="cmd", required=True)
-    r = sub.add_parser("run", help="run a scenario file (calm-water sweep, RAO sweep, regular or irregular run, "
-                       "ditching, 2D section drop)")
-    r.add_argument("scenario")
+    r = sub.add_parser("run", help="run a scenario file (scenarios/ holds examples of every kind)",
+                       description="Run a scenario file: its [scenario] kind is one of rao (RAO sweep), calm_sweep "
+                       "(running attitude and porpoising by speed), regular or irregular (a run in head seas), run "
+                       "(calm water), ditching (a fuselage), section_drop (2D water entry), cosim (a system of "
+                       "FMUs) or verify (use planing verify).  scenarios/ holds an example of each; "
+                       "the README's 'Scenario files' section lists their tables.")
+    r.add_argument("scenario", help="the scenario's TOML file, e.g. scenarios/fridsma_b_regular.toml")
     r.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
+    r.add_argument("--duration", type=float, help="simulated seconds instead of the scenario's: [run] duration "
+                   "(regular, irregular, run), [motion] duration (ditching), [drop] duration (section_drop), "
+                   "[calm] porpoising_duration (calm_sweep), [cosim] stop_time (cosim)")
     r.add_argument("--stop-time", type=float, help="a co-simulation ended earlier than its [cosim] stop_time (s)")
     r.set_defaults(func=_run)
     v = sub.add_parser("verify", help="the Ns/dt verification study of a scenario (kind = verify)")

@@ -134,12 +134,16 @@ def load_distribution(x, loads, path: Path, title: str = "", labels=None):
 
 
 def records(ds, path: Path, title: str = ""):
-    """Every recorded variable of a co-simulation against time, one panel each (at most 8)."""
+    """Every recorded variable of a co-simulation against time, one panel each (at most 8); angles
+    in degrees (planing.headline.SHOWN)."""
+    from .headline import SHOWN
     names = list(ds.data_vars)[:8]
     fig, ax = plt.subplots(len(names), 1, figsize=(9, 1.8 * len(names) + 1), sharex=True, squeeze=False)
     for a, n in zip(ax[:, 0], names):
-        a.plot(ds.time.values, ds[n].values)
-        a.set_ylabel(f"{n}\n({ds[n].attrs.get('units', '')})", fontsize=8)
+        unit = ds[n].attrs.get("units", "")
+        shown, scale = SHOWN.get(unit, (unit, 1.0))
+        a.plot(ds.time.values, ds[n].values * scale)
+        a.set_ylabel(f"{n}\n({shown})", fontsize=8)
         a.grid(alpha=0.3)
     ax[-1, 0].set_xlabel("time (s)")
     _save(fig, path, title)

@@ -294,7 +294,7 @@ def study_cosim(sc, out: Path) -> dict:
     component that refuses a step (a motion outside its model's validity) ends that master's run:
     the record up to the last good communication point is written and summarised with the reason
     (``stopped``), then the refusal is raised (the command line's exit 3)."""
-    from .cosim.master import CosimError, run_fmpy
+    from .cosim.master import CosimError, recorded_units, run_fmpy
     from .cosim.osp import EngineMissing, export_bundle, run_ecos, run_libcosim
     from .scenario import MASTERS
     system = sc.system
@@ -305,14 +305,20 @@ def study_cosim(sc, out: Path) -> dict:
     runs, stops = {}, {}
     floating_body = _floating_body(system)
     several = len(masters) > 1
+    units = {}
 
     def finish(name, ds):
         """A master's record, plot and figures, written as soon as it has run (a later master's
         failure loses nothing of it)."""
         stem = out / (f"time_history_{name}" if several else "time_history")
+        if not units:
+            units.update(recorded_units(system))
+        for k in ds.data_vars:
+            if not ds[k].attrs.get("units") and units.get(k):
+                ds[k].attrs["units"] = units[k]
         write_dataset(ds, stem)
         plots.records(ds, stem.with_suffix(".png"), f"co-simulation ({name})")
-        summary[name] = {"wall_s": ds.attrs.get("wall_s"),
+        summary[name] = {"wall_s": ds.attrs.get("wall_s"), "units": {k: ds[k].attrs.get("units", "") for k in ds.data_vars},
                          "final": {k: float(ds[k].values[-1]) for k in ds.data_vars},
                          "max": {k: float(np.nanmax(ds[k].values)) for k in ds.data_vars},
                          "min": {k: float(np.nanmin(ds[k].values)) for k in ds.data_vars}}
@@ -428,13 +434,15 @@ def ditching_figures(ds, stop_speed: float = DEFAULT_STOP_SPEED, hydrostatics=No
         j = int(np.nanargmax(nx))
         out["peak_longitudinal_load_factor_g"], out["peak_longitudinal_load_factor_time_s"] = float(nx[j]), float(t[j])
     segs = sorted((k for k in ds.data_vars if ".segment.F[" in k), key=lambda k: int(k.split("[")[1].rstrip("]")))
-    if segs:                          # each recorded segment's highest load (normal to the centreline) and when
+    if segs:     # each recorded segment's load (normal to the centreline): the largest in size, and both extremes
+        from .analysis.statistics import signed_extremes
         out["peak_segment_loads"] = {}
         for k in segs:
             v = ds[k].values[:end]
             j = int(np.nanargmax(np.abs(v)))
-            out["peak_segment_loads"][f"segment {k.split('[')[1].rstrip(']')}"] = {"F_N": float(v[j]),
-                                                                                  "time_s": float(t[j])}
+            name = f"segment {k.split('[')[1].rstrip(']')}"
+            out["peak_segment_loads"][name] = {"F_N": float(v[j]), "time_s": float(t[j]),
+                                               **signed_extremes({name: v}, t, "N")[name]}
     from .flight.jsbsim_model import TRIM_OUTPUTS
     trim = {key: ds[keys[f"approach.{name}"]].values[0] for key, name, _, _ in TRIM_OUTPUTS
             if f"approach.{name}" in keys}

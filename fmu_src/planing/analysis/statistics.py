@@ -259,3 +259,20 @@ def savitsky_brown(*, mass: float, length: float, beam: float, beta_deg: float, 
     return {"n_cg_g": ncg, "n_bow_g": nbow, "C_Delta": cd, "valid": not outside,
             "outside_range": {k: float(v) for k, v in outside.items()},
             "parameters": {k: float(v) for k, (v, _, _) in checks.items()}}
+
+
+def signed_extremes(series: dict, t, unit: str) -> dict:
+    """Each named record's largest and smallest value with their times, for a load that can change
+    sign (a segment's bending force: a summary that kept only the maximum would report 0 N for a
+    segment carrying -430 kN): ``{name: {"max_<unit>", "max_time_s", "min_<unit>", "min_time_s"}}``,
+    NaN samples skipped (None where a record holds none)."""
+    out = {}
+    for name, v in series.items():
+        v = np.asarray(v, dtype=float)
+        if not np.isfinite(v).any():
+            out[name] = {f"max_{unit}": None, "max_time_s": None, f"min_{unit}": None, "min_time_s": None}
+            continue
+        i, j = int(np.nanargmax(v)), int(np.nanargmin(v))
+        out[name] = {f"max_{unit}": float(v[i]), "max_time_s": float(t[i]), f"min_{unit}": float(v[j]),
+                     "min_time_s": float(t[j])}
+    return out

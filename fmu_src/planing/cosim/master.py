@@ -327,3 +327,21 @@ def run_fmpy(system: System) -> xr.Dataset:
         return m.run()
     finally:
         m.terminate()
+
+
+def recorded_units(system: System) -> dict[str, str]:
+    """The unit of each recorded variable ('comp.var' -> its FMU's unit, '' where it declares none),
+    read from the components' model descriptions (libcosim's and Ecos's records carry none; the
+    archives were checked when the run began, planing.cosim.master.ensure_fmus)."""
+    units = {}
+    by_comp = {c.name: c for c in system.components}
+    descriptions = {}
+    for full in system.record:
+        comp, _, var = full.partition(".")
+        if comp not in by_comp:
+            continue
+        if comp not in descriptions:
+            descriptions[comp] = {v.name: v.unit or "" for v in
+                                  read_model_description(str(system.fmu_path(by_comp[comp]))).modelVariables}
+        units[full] = descriptions[comp].get(var, "")
+    return units

@@ -352,7 +352,9 @@ def to_dataset(r: DitchingRecord, model: Model, motion: Motion, dt: float, metho
 
 
 def summary(ds, motion: Motion, model: Model) -> dict:
-    """Peaks and the motion's end: the figures a ditching analyst reads first."""
+    """Peaks and the motion's end: the figures a ditching analyst reads first.  A load that changes
+    sign (a segment's, normal to the centreline) keeps both extremes with their times."""
+    from ..analysis.statistics import signed_extremes
     t = ds.time.values
     k = int(np.argmax(ds.F_z.values))
     s = {"motion": motion.kind, "theta_deg": math.degrees(motion.theta), "xG_dot_mps": motion.xG_dot,
@@ -361,7 +363,8 @@ def summary(ds, motion: Motion, model: Model) -> dict:
          "peak_F_x_N": float(ds.F_x.values[np.argmax(np.abs(ds.F_x.values))]),
          "peak_M_y_Nm": float(ds.M_y.values[np.argmax(np.abs(ds.M_y.values))]),
          "max_wetted_length_m": float(ds.L_wet.values.max()),
-         "peak_segment_loads_N": [float(ds[f"F_seg{i + 1}"].values.max()) for i in range(N_SEGMENTS)]}
+         "segment_loads": signed_extremes({f"segment {i + 1}": ds[f"F_seg{i + 1}"].values for i in range(N_SEGMENTS)},
+                                          t, "N")}
     wet = np.flatnonzero(ds.L_wet.values > 0)
     s["first_contact_time_s"] = float(t[wet[0]]) if wet.size else None
     if motion.kind != "table" and not motion.is_free:
