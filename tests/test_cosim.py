@@ -367,7 +367,7 @@ def test_a_master_that_cannot_load_is_skipped_by_name_and_a_later_failure_loses_
     assert "ecos skipped: Ecos (ecospy) cannot load here" in capsys.readouterr().err
     assert s["fmpy"]["final"]["hull.zG"] == pytest.approx(s["libcosim"]["final"]["hull.zG"], abs=1e-9)
 
-    def broken(system, work_dir):
+    def broken(system, work_dir, progress=False):
         raise RuntimeError("the engine fell over")
     monkeypatch.setattr(osp, "run_ecos", broken)
     with pytest.raises(RuntimeError, match="fell over"):

@@ -249,7 +249,7 @@ def _verify(s):
     tc = [x for row in s.get("tc_s", []) for x in row if isinstance(x, (int, float))]
     return [("recommended pair", f"Ns {rec.get('Ns')} strips, dt {quantity(rec.get('dt_s'), 's')} (cost Tcs "
                                  f"{quantity(rec.get('tcs'), 'x the cheapest case')}, heave RMSE "
-                                 f"{quantity(rec.get('rmse'), 'm')}, target met: {rec.get('meets_target')})"
+                                 f"{quantity(rec.get('rmse'), 'x wave height')} (of zG / H), target met: {rec.get('meets_target')})"
              if rec else "none"),
             ("Tc (the model's own CPU time)", span(min(tc), max(tc), "s") if tc else None),
             ("grid wall time", quantity(s.get("grid_wall_s"), "s")),

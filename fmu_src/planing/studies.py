@@ -346,13 +346,13 @@ def study_cosim(sc, out: Path) -> dict:
         finish(name, runs[name])
 
     if "fmpy" in masters:
-        attempt("fmpy", lambda: run_fmpy(system))
+        attempt("fmpy", lambda: run_fmpy(system, progress=True))
     bundle = export_bundle(system, out / "osp")     # self-contained: the FMUs copied in, movable
     summary["files"].update({k: str(v) for k, v in bundle.items()})
     if "libcosim" in masters:
-        attempt("libcosim", lambda: run_libcosim(system, out / "libcosim"))
+        attempt("libcosim", lambda: run_libcosim(system, out / "libcosim", progress=True))
     if "ecos" in masters:
-        attempt("ecos", lambda: run_ecos(system, out / "ecos"))
+        attempt("ecos", lambda: run_ecos(system, out / "ecos", progress=True))
     # each master's figures side by side: fmpy exchanges Gauss-Seidel, libcosim and Ecos Jacobi (the
     # motion a communication step late), so with a two-way coupling their peaks differ
     figure_keys = ("first_impact_load_factor_g", "first_impact_Fz_N", "peak_load_factor_g",

@@ -210,7 +210,7 @@ class FmpyMaster:
             if link.dst is inst:
                 self._transfer(link)
 
-    def run(self) -> xr.Dataset:
+    def run(self, progress: bool = False) -> xr.Dataset:
         if not self.instances:
             self.setup()
         sysm = self.system
@@ -226,6 +226,7 @@ class FmpyMaster:
         t0 = clock()
         done = n
         error = None
+        bar = progress_bar(sysm, "fmpy", progress)
         for k in range(n):
             t = k * sysm.step
             if sysm.algorithm == "jacobi":
@@ -249,6 +250,8 @@ class FmpyMaster:
                 done = k
                 break
             self._sample(rec, out[k + 1])
+            bar.update()
+        bar.close()
         wall = clock() - t0
         ds = self._dataset(rec, times[: done + 1], out[: done + 1])
         # wall_s: the stepping loop; doStep_wall_s_<component>: the time inside that component's
@@ -320,13 +323,25 @@ class FmpyMaster:
         self.links = []
 
 
-def run_fmpy(system: System) -> xr.Dataset:
+def run_fmpy(system: System, progress: bool = False) -> xr.Dataset:
+    """The system in the fmpy master; ``progress``: its simulated time as a bar on stderr (a terminal's)."""
     m = FmpyMaster(system)
     try:
         m.setup()
-        return m.run()
+        return m.run(progress)
     finally:
         m.terminate()
+
+
+def progress_bar(system: System, master: str, show: bool):
+    """A master's simulated time as a tqdm bar on stderr, shown when asked and stderr is a terminal
+    (a co-simulation's run: the verification's many short runs ask for none)."""
+    import sys
+    from tqdm import tqdm
+    n = int(round(system.stop_time / system.step))
+    return tqdm(total=n, desc=f"{master} co-simulation", unit_scale=system.step, file=sys.stderr,
+                disable=None if show else True,     # (counted in steps, shown in simulated seconds)
+                bar_format="{desc}: {n:.4g}/{total:.4g} simulated s |{bar}| {elapsed}<{remaining}")
 
 
 def recorded_units(system: System) -> dict[str, str]:

@@ -25,7 +25,7 @@ import xarray as xr
 from fmpy import read_model_description
 
 from ..checks import DefinitionError
-from .master import CosimError, ensure_fmus
+from .master import CosimError, ensure_fmus, progress_bar
 from .system import System
 
 OSP_NS = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
@@ -301,11 +301,11 @@ def export_bundle(system: System, out_dir: Path) -> dict:
     return files
 
 
-def run_libcosim(system: System, work_dir: Path) -> xr.Dataset:
+def run_libcosim(system: System, work_dir: Path, progress: bool = False) -> xr.Dataset:
     """Export the system as OspSystemStructure.xml in work_dir and run it in libcosim, in this
     process (each FMU imports its own bundled copy of the package, so a process in which fmpy has
     run the same FMUs runs them again in libcosim: tested)."""
-    ds, error = _run_libcosim(system, Path(work_dir))
+    ds, error = _run_libcosim(system, Path(work_dir), progress)
     if error:
         err = CosimError(error)
         err.dataset = ds
@@ -313,7 +313,7 @@ def run_libcosim(system: System, work_dir: Path) -> xr.Dataset:
     return ds
 
 
-def _run_libcosim(system: System, work_dir: Path):
+def _run_libcosim(system: System, work_dir: Path, progress: bool = False):
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
@@ -340,12 +340,15 @@ def _run_libcosim(system: System, work_dir: Path):
     step_ns = int(round(system.step * 1e9))
     t0 = _time.perf_counter()
     done = 0
+    bar = progress_bar(system, "libcosim", progress)
     for k in range(n):
         if not ex.step(1):
             break
         for j, (si, vr, _, typ) in enumerate(plan):     # (type 1: an Integer, as steps_taken)
             data[k, j] = (obs.last_integer_values if typ == 1 else obs.last_real_values)(si, [vr])[0]
         done = k + 1
+        bar.update()
+    bar.close()
     wall = _time.perf_counter() - t0
     times = np.arange(1, done + 1) * system.step   # libcosim reports after each step
     ds = xr.Dataset(coords={"time": ("time", times, {"units": "s"})})
@@ -411,7 +414,7 @@ def load_ecos():
     return ecospy
 
 
-def run_ecos(system: System, work_dir: Path) -> xr.Dataset:
+def run_ecos(system: System, work_dir: Path, progress: bool = False) -> xr.Dataset:
     """Export the system as a self-contained folder (:func:`export_bundle`) in work_dir and run its
     system.ssp in Ecos (NTNU's co-simulation engine, ``ecospy``), in this process, with Ecos's plain
     ``init()``: the configured FMUs of the bundle carry the components' parameters.  Ecos's master
@@ -429,11 +432,14 @@ def run_ecos(system: System, work_dir: Path) -> xr.Dataset:
     with EcosSimulation(ssp_path=str(files["ssp"]), step_size=system.step) as sim:
         sim.init()
         t0 = _time.perf_counter()
+        bar = progress_bar(system, "ecos", progress)
         for k in range(n):
             sim.step()
             for j, (ident, _) in enumerate(plan):
                 data[k, j] = sim.get_real(ident)
             done = k + 1
+            bar.update()
+        bar.close()
         wall = _time.perf_counter() - t0
         sim.terminate()
     times = np.arange(1, done + 1) * system.step
