@@ -427,3 +427,18 @@ def test_a_call_on_a_freed_instance_is_refused_not_followed(fmus):
     assert step(comp, 0.0, 0.01, 1) == 3
     assert get(comp, vr, 1, val) == 3
     free(comp)                               # (a second free: ignored)
+
+
+def test_a_prepare_that_fails_names_the_fmu_and_the_childs_last_message_not_its_traceback(tmp_path):
+    """fmu prepare of a body FMU whose run fails in the child process: one line naming the FMU and
+    the child's own message (read from its last lines, not its whole output), no traceback."""
+    import zipfile
+    from planing.checks import DefinitionError
+    from planing.fmus.build import prepare
+    bad = tmp_path / "Broken.fmu"
+    with zipfile.ZipFile(bad, "w") as z:
+        z.writestr("modelDescription.xml", "<not-a-model-description/>")
+        z.writestr("resources/Broken.toml", "")
+    with pytest.raises(DefinitionError, match=r"fmu prepare: .*Broken\.fmu did not run: ") as e:
+        prepare([bad], echo=lambda *_: None)
+    assert "Traceback" not in str(e.value) and "\n" not in str(e.value)

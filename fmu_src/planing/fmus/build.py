@@ -431,6 +431,9 @@ for path in sys.argv[1:]:
 """
 
 
+PREPARE_TIMEOUT_S = 1800.0     # the longest prepare of a whole build (its compiles), then it is stopped
+
+
 def has_kernel(fmu: Path) -> bool:
     """Does the FMU run the compiled kernel (a body: a hull or a fuselage)?"""
     with zipfile.ZipFile(fmu) as z:
@@ -444,16 +447,36 @@ def prepare(fmus: list[Path], echo=print) -> dict[str, float]:
     other (the FMUs of a build share its copy of the package: each section law compiles once).
     Returns the wall time per FMU."""
     import subprocess
+    import tempfile
+    import threading
+    from tqdm import tqdm
     bodies = [f for f in fmus if has_kernel(f)]
     if not bodies:
         return {}
-    r = subprocess.run([sys.executable, "-c", PREPARE, *map(str, bodies)], capture_output=True, text=True,
-                       timeout=1800)
-    times = [line.split()[1] for line in r.stdout.splitlines() if line.startswith("planing-prepare-seconds ")]
-    if r.returncode != 0:
+    times = []
+    with tempfile.TemporaryFile("w+b") as err:     # (a file: a full pipe of messages cannot stall the child)
+        child = subprocess.Popen([sys.executable, "-c", PREPARE, *map(str, bodies)], stdout=subprocess.PIPE,
+                                 stderr=err, text=True)
+        timer = threading.Timer(PREPARE_TIMEOUT_S, child.kill)     # every wait bounded
+        timer.start()
+        try:
+            with tqdm(total=len(bodies), desc="fmu prepare", unit="FMU", file=sys.stderr, disable=None) as bar:
+                for line in child.stdout:
+                    if line.startswith("planing-prepare-seconds "):
+                        times.append(line.split()[1])
+                        bar.update()
+            child.wait()
+        finally:
+            timer.cancel()
+        size = err.seek(0, 2)
+        err.seek(max(0, size - (1 << 20)))          # its last MiB holds its last message
+        stderr = err.read().decode(errors="replace")
+    if child.returncode != 0:
         from ..checks import DefinitionError
-        lines = [ln.strip() for ln in r.stderr.splitlines() if ln.strip()]
-        reason = lines[-1][:500] if lines else f"exit status {r.returncode}"    # (its message, not its traceback)
+        lines = [ln.strip() for ln in stderr.splitlines() if ln.strip()]
+        reason = lines[-1][:500] if lines else f"exit status {child.returncode}"    # (its message, not its traceback)
+        if child.returncode == -9 and len(times) < len(bodies):
+            reason = f"no answer within {PREPARE_TIMEOUT_S:g} s"
         raise DefinitionError(f"fmu prepare: {bodies[len(times)] if len(times) < len(bodies) else bodies[-1]} did not "
                               f"run: {reason}")
     out = {}
