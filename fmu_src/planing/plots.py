@@ -36,37 +36,65 @@ def _mark_stop(axes, stop):
     axes[0].set_title(f"stopped at t = {t:.4g} s: {why}", color="red", fontsize=8, loc="left")
 
 
-def time_history(ds, path: Path, title: str = "", stop=None):
+ZOOM_PERIODS = 5     # a long time history's right-hand column: its last few encounter periods
+
+
+def zoom_window(t, period: float | None) -> float | None:
+    """The length (s) of a long record's close-up, its last ZOOM_PERIODS encounter periods (10 s
+    without a wave), or None when the whole record is short enough to read (at most 3x that)."""
+    span = float(t[-1] - t[0]) if len(t) > 1 else 0.0
+    w = ZOOM_PERIODS * period if period and period > 0 else 10.0
+    return w if span > 3.0 * w else None
+
+
+def time_history(ds, path: Path, title: str = "", stop=None, period: float | None = None):
     """Heave and the wave at the CG, trim, the accelerations, the forces; and roll, when the body
-    rolls or is heeled."""
+    rolls or is heeled.  A long record (many encounter periods of ``period`` s) gets a second
+    column with its last few periods, where the cycles can be read; the CG acceleration is drawn
+    over the bow's (the bow's is the larger)."""
     roll = "phi" in ds
-    fig, ax = plt.subplots(5 if roll else 4, 1, figsize=(10, 11 if roll else 9), sharex=True)
     t = ds.time.values
-    if roll:
-        ax[4].plot(t, np.degrees(ds.phi.values))
-        ax[4].set_ylabel("roll (deg),\nstarboard down +")
-        ax[4].set_xlabel("time (s)")
-    ax[0].plot(t, ds.heave.values * 1e3, label="CG heave (up)")
-    ax[0].plot(t, ds.eta_cg.values * 1e3, lw=0.8, alpha=0.7, label="wave at CG")
-    ax[0].set_ylabel("elevation (mm)")
-    legend_beside(ax[0])
-    ax[1].plot(t, ds.theta_deg.values)
-    ax[1].set_ylabel("trim (deg)")
-    ax[2].plot(t, ds.a_cg.values, label="CG")
-    ax[2].plot(t, ds.a_bow.values, lw=0.8, label="bow")
-    ax[2].set_ylabel("vertical acceleration (g)")
-    legend_beside(ax[2])
-    ax[3].plot(t, ds.F_h.values, label="F_h")
-    ax[3].plot(t, ds.F_cfd.values, label="F_cfd")
-    ax[3].plot(t, ds.F_b.values, label="F_b")
-    ax[3].plot(t, ds.R.values, label="resistance")
-    ax[3].set_ylabel("force (N)")
-    if not roll:
-        ax[3].set_xlabel("time (s)")
-    legend_beside(ax[3])
-    for a in ax:
-        a.grid(alpha=0.3)
-    _mark_stop(ax, stop)
+    w = zoom_window(t, period)
+    rows = 5 if roll else 4
+    fig, axes = plt.subplots(rows, 2 if w else 1, figsize=(15 if w else 10, 11 if roll else 9), sharex="col",
+                             squeeze=False, gridspec_kw={"width_ratios": [2, 1]} if w else None)
+    for col in range(axes.shape[1]):
+        ax = axes[:, col]
+        last = col == 1
+        if roll:
+            ax[4].plot(t, np.degrees(ds.phi.values))
+            ax[4].set_ylabel("roll (deg),\nstarboard down +")
+        ax[0].plot(t, ds.heave.values * 1e3, label="CG heave (up)")
+        ax[0].plot(t, ds.eta_cg.values * 1e3, lw=0.8, alpha=0.7, label="wave at CG")
+        ax[0].set_ylabel("elevation (mm)")
+        ax[1].plot(t, ds.theta_deg.values)
+        ax[1].set_ylabel("trim (deg)")
+        ax[2].plot(t, ds.a_bow.values, lw=0.8, color="tab:orange", alpha=0.8, label="bow", zorder=2)
+        ax[2].plot(t, ds.a_cg.values, lw=1.2, color="tab:blue", label="CG", zorder=3)
+        ax[2].set_ylabel("vertical acceleration (g)")
+        for name, lab in (("F_h", "F_h"), ("F_cfd", "F_cfd"), ("F_b", "F_b"), ("R", "resistance")):
+            ax[3].plot(t, ds[name].values, label=lab)
+        ax[3].set_ylabel("force (N)")
+        ax[-1].set_xlabel("time (s)")
+        for a in ax:
+            a.grid(alpha=0.3)
+        if last:
+            ax[0].set_xlim(t[-1] - w, t[-1])
+            ax[0].set_title(f"the last {w:.3g} s" + (f" ({ZOOM_PERIODS} encounter periods)" if period else ""),
+                            fontsize=9)
+            for a in ax:        # each panel scaled to what the close-up shows
+                a.relim(visible_only=True)
+                lo = np.searchsorted(t, t[-1] - w)
+                ys = [ln.get_ydata()[lo:] for ln in a.get_lines()]
+                ys = [y for y in ys if len(y)]
+                if ys:
+                    y0, y1 = float(np.nanmin([np.nanmin(y) for y in ys])), float(np.nanmax([np.nanmax(y) for y in ys]))
+                    pad = 0.05 * (y1 - y0) or 0.05 * abs(y1) or 1.0
+                    a.set_ylim(y0 - pad, y1 + pad)
+    for a in axes[:, -1]:
+        if a.get_legend_handles_labels()[0] and len(a.get_lines()) > 1:
+            legend_beside(a)
+    _mark_stop(axes[:, 0], stop)
     _save(fig, path, title)
 
 
@@ -321,8 +349,8 @@ def ditching_cosim(ds, path: Path, title: str = "", figures: dict | None = None)
         eq = fl.get("hydrostatic")
         lines.append(f"afloat: CG {fl['cg_height_m']:.3g} m up, pitch {fl['pitch_deg']:.3g} deg"
                      + (f" (hydrostatic {eq['cg_height_m']:.3g} m, {eq['pitch_deg']:.3g} deg)" if eq else ""))
-    if f:
-        ax[2].text(0.01, 0.97, "\n".join(lines), transform=ax[2].transAxes, va="top", fontsize=7,
+    if f:       # beside the load-factor panel, never over its peaks
+        ax[2].text(1.01, 1.0, "\n".join(lines), transform=ax[2].transAxes, va="top", ha="left", fontsize=7,
                    bbox={"facecolor": "white", "alpha": 0.8, "lw": 0})
     for a in ax:
         a.grid(alpha=0.3)

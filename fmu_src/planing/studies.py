@@ -106,6 +106,13 @@ def study_calm(sc: Scenario, out: Path) -> dict:
     return s
 
 
+def _plot_period(sc, waves) -> float | None:
+    """The encounter period a time history's close-up counts in (its sea's peak; None in calm water)."""
+    if waves is None or len(waves.a) == 0 or not np.any(np.asarray(waves.a) > 0):
+        return None
+    return peak_encounter_period(waves, sc.speed, sc.hull.water.gravity)
+
+
 def _single(sc: Scenario, out: Path, mode: str) -> dict:
     """One time-domain run: ``regular`` (with the steady response), ``irregular`` (with the
     statistics) or ``run`` (any sea, calm water included: e.g. a roll decay)."""
@@ -125,11 +132,11 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
         e.summary = dict(_common(sc), running_attitude=_attitude_summary(att), duration_s=dur, stopped=str(e))
         if part is not None and part.time.size:
             write_dataset(part, out / "time_history")
-            plots.time_history(part, out / "time_history.png", title, stop=(e.t, str(e)))
+            plots.time_history(part, out / "time_history.png", title, stop=(e.t, str(e)), period=_plot_period(sc, waves))
         e.summary["stopped_at_s"] = e.t
         raise
     write_dataset(ds, out / "time_history")
-    plots.time_history(ds, out / "time_history.png", title)
+    plots.time_history(ds, out / "time_history.png", title, period=_plot_period(sc, waves))
     # sectional load distribution at a few instants of the last encounter period (seed Fig. 3.4)
     t_last = ds.time.values[-1]
     idx = [int(np.argmin(abs(ds.time.values - (t_last - f)))) for f in (0.3, 0.2, 0.1, 0.0)]

@@ -189,6 +189,13 @@ def write_tables(ds: xr.Dataset, out: Path):
         write_text_whole(out / f"table_{q}.csv", "\n".join(lines) + "\n")
 
 
+def on_log_axis(v):
+    """Values for a log axis: a zero or negative one (the reference case's error) as a gap, not a
+    line falling off the axis."""
+    v = np.asarray(v, dtype=float)
+    return np.where(v > 0, v, np.nan)
+
+
 def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
     from ..plots import legend_beside     # (it selects the Agg backend)
     import matplotlib.pyplot as plt
@@ -201,8 +208,9 @@ def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
             plt.close(fig)
             continue
         for i, n in enumerate(ds.Ns.values):
-            ax[0].loglog(ds.dt.values, ds[f"rmse_{q}"].values[i], "o-", label=f"Ns = {n}")
-            ax[1].loglog(ds.tcs.values[i], ds[f"rmse_{q}"].values[i], "o", label=f"Ns = {n}")
+            err = on_log_axis(ds[f"rmse_{q}"].values[i])     # (the reference case's 0: not drawn)
+            ax[0].loglog(ds.dt.values, err, "o-", label=f"Ns = {n}")
+            ax[1].loglog(ds.tcs.values[i], err, "o", label=f"Ns = {n}")
         fr = summary["pareto"][q]
         if fr:
             ax[1].loglog([p["tcs"] for p in fr], [p["rmse"] for p in fr], "k--", label="Pareto front")
@@ -401,7 +409,7 @@ def _plot_integrators(st, path, title=""):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6, 4))
     for i, m in enumerate(st.integrator.values):
-        ax.loglog(st.dt.values, st.rmse_heave.values[i], "o-", label=str(m).upper())
+        ax.loglog(st.dt.values, on_log_axis(st.rmse_heave.values[i]), "o-", label=str(m).upper())
     ax.set_xlabel("dt (s)")
     ax.set_ylabel("RMSE of heave / H against RK4 at the finest dt")
     ax.grid(alpha=0.3, which="both")
