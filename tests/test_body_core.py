@@ -179,7 +179,7 @@ def test_layout_by_name():
         L.StateLayout(("heave", "yaw"))
 
 
-# --- a toy section law, registered here only (README: "Add a section law") --------------------------
+# --- a toy section law, registered here only (docs/architecture.md: "Add a section law") --------------------------
 @njit(cache=False)
 def toy_plate(law, aux, st, i, h, h_dot, phi, phi_dot, rho, g):
     """A flat plate wetted over the whole chine beam as soon as the keel is under water: constant
@@ -275,7 +275,7 @@ def test_a_toy_section_law_runs_natively_and_in_an_fmu(tmp_path):
     assert np.max(np.abs(np.array(zs) - ds.zG.values)) < 1e-12
 
 
-# --- a toy body kind, registered here only (README: "Add a body type") ----------------------------
+# --- a toy body kind, registered here only (docs/architecture.md: "Add a body type") ----------------------------
 def _sled_table(g, where):
     """A flat sled: a rectangle of ``length`` x ``beam``, no deadrise (the toy plate ignores it), the
     keel straight; (L, x, beta, half_beam, keel, radius, strips_from) as every builder returns."""

@@ -185,6 +185,11 @@ def test_cosim_scenario_end_to_end(tmp_path, fmus):
     for name in ("time_history_fmpy.nc", "time_history_libcosim.csv", "osp/OspSystemStructure.xml",
                  "osp/SystemStructure.ssd", "time_history_fmpy.png"):
         assert (tmp_path / "out" / name).exists(), name
+    # a hull's co-simulation has no aircraft to animate: the refusal says which runs animate does
+    a = subprocess.run([sys.executable, "-m", "planing.cli", "animate", str(tmp_path / "out")], capture_output=True,
+                       text=True, timeout=600)
+    assert a.returncode == 2 and "recorded no aircraft motion" in a.stderr and "ditching co-simulation" in a.stderr
+    assert "Traceback" not in a.stderr and not (tmp_path / "out" / "animation.gif").exists()
 
 
 def test_a_stale_project_fmu_is_rebuilt_and_a_foreign_one_left_alone(fmus, tmp_path):

@@ -1,6 +1,8 @@
-"""Every example command of the README runs as written, in a copy of the checkout: each
-``.venv/bin/planing run|animate|experiment|fmu|verify|bench`` line of its shell blocks exits 0, and a
-``run`` leaves a plot.  The long ones are shortened by their documented options (README): the
+"""Every example command of the README and of its docs/ pages runs as written, in a copy of the
+checkout: each ``.venv/bin/planing run|animate|experiment|fmu|verify|bench`` line of their shell
+blocks exits 0 (once, where two pages show it), and a ``run`` leaves a plot; every figure it prints
+has its unit (conftest.run_cli).  The README stays a front door of about 200 lines; the scenario
+reference of docs/reference.md is the code's declarations.  The long ones are shortened by their documented options (README): the
 Fridsma B verification by ``--duration 4``, the benchmarks by ``--duration 4 --no-cold``.  Each runs
 in this process through the console script's entry point (``planing.cli:main``, the
 ``[project.scripts]`` of pyproject.toml, checked here), with the command's words and from the
@@ -20,17 +22,35 @@ ROOT = Path(__file__).resolve().parents[1]
 SUBCOMMANDS = ("run", "animate", "experiment", "fmu", "verify", "bench")
 
 
+PAGES = ["README.md", "docs/usage.md", "docs/reference.md", "docs/architecture.md", "docs/model-choices.md"]
+
+
 def readme_commands() -> list[str]:
-    """The README's example command lines (continuations joined, comments dropped), in order."""
-    text = (ROOT / "README.md").read_text()
+    """The example command lines of the README and its docs pages (continuations joined, comments
+    dropped), in order, each once."""
+    text = "\n".join((ROOT / page).read_text() for page in PAGES)
     out = []
     for block in re.findall(r"```sh\n(.*?)```", text, re.S):
         for line in block.replace("\\\n", " ").splitlines():
             line = line.split(" #")[0].strip()
             words = line.split()
-            if len(words) > 1 and words[0] == ".venv/bin/planing" and words[1] in SUBCOMMANDS:
+            if len(words) > 1 and words[0] == ".venv/bin/planing" and words[1] in SUBCOMMANDS \
+                    and " ".join(words) not in out:
                 out.append(" ".join(words))
     return out
+
+
+def test_the_readme_is_a_short_front_door_whose_links_resolve():
+    """At most about 200 lines: what it is, the two commands, three first runs, where to go next;
+    every page it or a docs page links to exists."""
+    text = (ROOT / "README.md").read_text()
+    assert len(text.splitlines()) <= 200
+    for heading in ("## The two commands", "## First runs", "## Where to go next"):
+        assert heading in text
+    for page in PAGES:
+        for link in re.findall(r"\]\(([^)#]+)\)", (ROOT / page).read_text()):
+            if not link.startswith("http"):
+                assert ((ROOT / page).parent / link).is_file(), (page, link)
 
 
 def test_the_readme_commands_are_the_console_script_run_here():
@@ -52,7 +72,7 @@ def test_the_readme_has_its_examples():
 @pytest.mark.parametrize("table", ["sea", "rao", "calm", "run", "motion", "verify", "section", "drop", "water", "cosim",
                                    "scenario"])
 def test_the_readme_scenario_reference_is_the_declared_table(table):
-    """The README's row of a scenario table is its declaration (planing.sea.SEA_KEYS,
+    """docs/reference.md's row of a scenario table is its declaration (planing.sea.SEA_KEYS,
     planing.scenario.STUDY_KEYS and VERIFY_KEYS, planing.ditching.fuselage.MOTION_KEYS, planing.ditching.section_drop's: the tables the reader, the studies, the wave FMUs and the checks
     share): every key named, every default it prints is the declared one, and every name in it is a
     key or a value the table allows."""
@@ -62,7 +82,7 @@ def test_the_readme_scenario_reference_is_the_declared_table(table):
     from planing.sea import SEA_KEYS
     keys = {"sea": SEA_KEYS, "motion": MOTION_KEYS, "verify": VERIFY_KEYS, "section": SECTION_KEYS, "drop": DROP_KEYS,
             "water": WATER_KEYS, "cosim": COSIM_KEYS, "scenario": SCENARIO_KEYS}.get(table) or STUDY_KEYS[table]
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "reference.md").read_text()
     row = next(line for line in text.splitlines() if line.startswith(f"| `[{table}]` |"))
     names = set(re.findall(r"`([A-Za-z_0-9]+)`", row)) | set(re.findall(r"`\[\[cosim\.([a-z]+)\]\]`", row))
     for key, k in keys.items():

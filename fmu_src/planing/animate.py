@@ -220,8 +220,13 @@ def _cosim(out_dir, s, path, frames):
     ds = _load(nc[0])
     xs = [k for k in ds.data_vars if k.endswith("motion.xG")]
     zs = [k for k in ds.data_vars if k.endswith("motion.zG")]
-    require(bool(xs and zs), "co-simulation record", sorted(ds.data_vars)[:8],
-            "an aircraft's motion.xG and motion.zG (a ditching co-simulation)")
+    if not (xs and zs):
+        raise DefinitionError(
+            f"planing animate: {out_dir} is a co-simulation that recorded no aircraft motion (it records "
+            f"{', '.join(sorted(ds.data_vars)[:6])}{', ...' if len(ds.data_vars) > 6 else ''}): animate takes a "
+            "ditching co-simulation (an aircraft's motion.xG and motion.zG recorded, as "
+            "scenarios/ditching_global5000.toml does) and the native regular, irregular, run, rao and ditching "
+            "runs; for a hull in waves, animate its native run (e.g. scenarios/fridsma_b_regular.toml)")
     t, x, h = ds.time.values, ds[xs[0]].values, -ds[zs[0]].values
     nz = [k for k in ds.data_vars if k.endswith("load_factor")]
     n = ds[nz[0]].values if nz else np.full(t.size, np.nan)
