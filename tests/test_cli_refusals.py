@@ -37,6 +37,17 @@ BAD_COMMANDS = [
      "--stop-time: for a co-simulation scenario (kind = 'cosim'), not 'calm_sweep'"),
     (["experiment", str(ROOT / "data" / "samples" / "rig_drop_synthetic.csv"), "--model-mass", "-1"],
      "--model-mass"),
+    (["bench", "--sea", "0"], "bench --sea [0]: each a number of components in [1, 4096]"),
+    (["bench", "--sea", "50", "100000"], "bench --sea [50, 100000]: each a number of components in [1, 4096]"),
+    (["run", str(ROOT / "scenarios" / "fridsma_b_regular.toml"), "--duration", "-1"],
+     "--duration -1.0 (the scenario's run.duration): run.duration = -1.0: must be > 0"),
+    (["run", str(ROOT / "scenarios" / "fridsma_b_regular.toml"), "--duration", "nan"], "--duration nan"),
+    (["run", str(ROOT / "scenarios" / "fridsma_b_regular.toml"), "--duration", "1e9"], "run.duration"),
+    (["run", str(ROOT / "scenarios" / "section_drop_cylinder.toml"), "--duration", "0"], "drop.duration"),
+    (["run", str(ROOT / "scenarios" / "fridsma_b_rao.toml"), "--duration", "5"],
+     "--duration: not for kind = 'rao' (a RAO sweep runs each wavelength for [rao] periods"),
+    (["run", str(ROOT / "scenarios" / "verify_fridsma_b_regular.toml"), "--duration", "5"],
+     "--duration: not for kind = 'verify' (the verification study: planing verify --duration)"),
 ]
 
 

@@ -310,3 +310,43 @@ def startup_bench(repeats: int = 5) -> dict:
     base = med["import numpy"]
     return {"repeats": repeats, "median_wall_s": med,
             "over_import_numpy": {k: v / base for k, v in med.items() if k != "import numpy"}}
+
+
+def sea_bench(components=(10, 50, 200), duration: float = 20.0, repeats: int = 3) -> dict:
+    """The standard case's cost in irregular seas (issue 40): Fridsma B, Ns 80, RK4, dt 2 ms, its
+    regular wave beside Pierson-Moskowitz seas of N components (H1/3 = 0.111 B, a sea of the same
+    height), measured side by side in one process, best of ``repeats``, alternating so that the
+    machine's load falls on all alike.  Prints each RTF, the cost relative to the regular wave, and
+    the wave sum's cost per component and station (its excess over the regular wave, per
+    right-hand-side evaluation: 4 per RK4 step)."""
+    from .dynamics.model import Model, ModelOptions, integrate
+    from .geometry import load_hull
+    from .sea import regular_wave, spectrum_components
+    from .simulate import running_attitude
+
+    h = load_hull("FridsmaB")
+    ns, dt = 80, 0.002
+    seas = {"regular": regular_wave(0.111 * h.beam, wavelength=3 * h.length)}
+    for n in components:
+        seas[f"pierson_moskowitz N={n}"] = spectrum_components("pierson_moskowitz", 0.111 * h.beam, n=n, seed=1)
+    models = {k: Model(h, ns, h.design_speed, w, ModelOptions(ramp_time=2.0)) for k, w in seas.items()}
+    y0 = running_attitude(models["regular"]).state(models["regular"])
+    steps = int(round(duration / dt))
+    for m in models.values():
+        integrate(m, y0, 0.0, dt, 10, method="rk4")        # (compiled and warm)
+    best = {k: float("inf") for k in models}
+    for _ in range(repeats):
+        for k, m in models.items():
+            t0 = time.perf_counter()
+            integrate(m, y0, 0.0, dt, steps, method="rk4", rec_every=5)
+            best[k] = min(best[k], time.perf_counter() - t0)
+    evals = 4 * steps
+    out = {"case": f"FridsmaB, Ns={ns}, dt={dt} s, RK4, {duration:g} s simulated, H1/3 = 0.111 B", "seas": {}}
+    for k, wall in best.items():
+        n = len(seas[k].a)
+        row = {"components": n, "wall_s": wall, "real_time_factor": duration / wall,
+               "cost_over_regular": wall / best["regular"]}
+        if n > 1:
+            row["ns_per_component_and_station"] = (wall - best["regular"]) / evals / ((n - 1) * ns) * 1e9
+        out["seas"][k] = row
+    return out

@@ -196,6 +196,11 @@ def _bench(args) -> int:
     if args.startup:
         from .bench import startup_bench
         r = startup_bench()
+    elif args.sea:
+        if not all(1 <= n <= 4096 for n in args.sea):
+            raise DefinitionError(f"bench --sea {args.sea}: each a number of components in [1, 4096]")
+        from .bench import sea_bench
+        r = sea_bench(tuple(args.sea), duration=min(args.duration, 20.0) if args.duration != 100.0 else 20.0)
     elif args.verify_grid:
         r = verify_grid_bench(duration=args.duration)
     elif args.ditching_cosim:
@@ -269,6 +274,9 @@ def main(argv=None) -> int:
                    "empty and a filled compile cache)")
     b.add_argument("--fmu", action="store_true", help="the standard case through the hull FMU in fmpy")
     b.add_argument("--verify-grid", action="store_true", help="the full 5 x 5 verification grid of the standard case")
+    b.add_argument("--sea", type=int, nargs="+", metavar="N", help="the standard case in its regular wave and in "
+                   "Pierson-Moskowitz seas of N components: RTF, cost over the regular wave, ns per component and "
+                   "station (20 s simulated, or --duration if shorter)")
     b.add_argument("--startup", action="store_true", help="a command's start: --help, a missing scenario, an unknown "
                    "key, each beside `python -c 'import numpy'` (median of 5 fresh processes)")
     b.add_argument("--dofs", type=int, choices=(2, 3), default=2, help="2: heave-pitch; 3: heave-roll-pitch")

@@ -182,7 +182,7 @@ class Model:
         p[P_FUSELAGE] = 1.0 if h.is_fuselage else 0.0
         for d in self.held:
             p[P_FIXED + self.layout.dof(d)] = 1.0
-        self.wl = np.zeros((2, self.wv.shape[1], k * self.ns))
+        self.wl = np.zeros((2, k * self.ns, self.wv.shape[1]))      # [cos|sin, strip, component]
         self.m = eom.allocate(law_params, np.ascontiguousarray(law_aux, dtype=float), self.layout.kernel, st,
                               self.wv, self.wl, p, eom.form(k, o.dmdx == "by_parts"))
         if self._tail is not None:
@@ -271,7 +271,7 @@ class Model:
         cap = max(n, capacity or 0, self.wv.shape[1])
         if self.wv.shape[1] < cap:
             self.wv = np.zeros((N_WV, cap))
-            self.wl = np.zeros((2, cap, self.st.shape[1]))
+            self.wl = np.zeros((2, self.st.shape[1], cap))
             self.m = self.m._replace(wv=self.wv, wl=self.wl)
         wv = self.wv
         wv[:] = 0.0
@@ -281,10 +281,10 @@ class Model:
         wv[W_PHASE, :n] = waves.phase
         wv[W_COSMU, :n] = np.cos(waves.heading)
         # oblique components: the phase k sin(mu) y' at each strip's lateral wave point (seed 5.7-5.8)
-        ky_y = np.outer(waves.k * np.sin(waves.heading), self.st[S_YW])
-        self.wl[:, n:] = 0.0
-        self.wl[0, :n] = np.cos(ky_y)
-        self.wl[1, :n] = np.sin(ky_y)
+        ky_y = np.outer(self.st[S_YW], waves.k * np.sin(waves.heading))      # [strip, component]
+        self.wl[:, :, n:] = 0.0
+        self.wl[0, :, :n] = np.cos(ky_y)
+        self.wl[1, :, :n] = np.sin(ky_y)
         self.p[P_OBLIQUE] = 1.0 if np.any(ky_y != 0.0) else 0.0
         self.waves = waves
         self.p[P_NWAVE] = n

@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from ..kernel.layout import (K_DJ, K_DUDX, K_DWDX, K_H, K_HDOT, K_J, K_JV, K_R, K_RD, K_U, K_V, K_VDR, K_WW,
                                K_WWD, P_HEEL, P_NS, P_NWAVE, P_OBLIQUE, P_RAMP, P_U0, P_XG0, S_X, S_ZK,
-                               W_A, W_COSMU, W_K, W_OMEGA, W_PHASE)
+                               W_A, W_C, W_CD, W_COSMU, W_K, W_OMEGA, W_PHASE, W_S, W_SD, W_WA, W_WAA,
+                               W_WAK, W_WAO, W_WAOA, W_WAOK)
 from ..kernel.fast import FAST
 
 
@@ -69,19 +71,10 @@ def wave_at(x, t, xdot, wv, n, R, Rd):
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
-def waves_along_keel(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique, wk):
-    """The wave kinematics of :func:`wave_at` at the ns strips i0 .. i0 + ns - 1 of one side.
-
-    The stations are equally spaced and the earth x of each section line,
-    ``x_e = xG - zG tan(theta) + x'/cos(theta)``, is linear in x' (so is its rate), so the phase
-    of a component advances by the same angle from station to station: cos and sin are carried
-    by rotation, two transcendental calls per component instead of two per station.
-    xe0, xed0: x_e and its rate at the first station; dxe, dxed: their increments per station.
-    In oblique seas the phase also holds ``k sin(mu) y'`` at the strip's lateral wave point (seed
-    5.7-5.8), a constant of the body: its cos and sin are precomputed per component and strip in
-    ``wl`` (the rate of that phase, from the small lateral motion of the point, is neglected as in
-    the seed).  Fills wk[K_R], wk[K_RD], wk[K_WW], wk[K_WWD], wk[K_DWDX].
-    """
+def _waves_by_component(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique, wk):
+    """:func:`waves_along_keel` for a few components: each component's phase rotated from station to
+    station in a serial chain, the station's rows updated in memory (the cheaper form below
+    VECTOR_MIN_COMPONENTS components, where the vector form's loops would run nearly empty)."""
     for i in range(i0, i0 + ns):
         wk[K_R, i] = 0.0
         wk[K_RD, i] = 0.0
@@ -105,8 +98,8 @@ def waves_along_keel(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique,
             for k in range(ns):
                 i = i0 + k
                 rate = kx * (xed0 + k * dxed) + om
-                cl = wl[0, j, i]
-                sl = wl[1, j, i]
+                cl = wl[0, i, j]
+                sl = wl[1, i, j]
                 c_ = cph * cl - sph * sl
                 s_ = sph * cl + cph * sl
                 rc = a * c_
@@ -133,6 +126,147 @@ def waves_along_keel(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique,
                 c2 = cph * cd - sph * sd
                 sph = sph * cd + cph * sd
                 cph = c2
+
+
+
+# pi/2 in four parts for the argument reduction, the first three of 26 significant bits, so that
+# each product q PIO2_i is exact for |q| < 2^27 (|x| < 2.1e8 rad); their sum is pi/2 to 2e-41.
+# (Hex floats: 0x1.921fb5p+0, 0x1.110b46p-26, 0x1.1a6263p-54, 0x1.8a2e03707344ap-81.)
+PIO2_1, PIO2_2 = 1.5707963109016418, 1.5893254712295857e-08
+PIO2_3, PIO2_4 = 6.123233932053594e-17, 6.36831716351095e-25
+TWO_OVER_PI = 6.36619772367581382433e-01
+# the minimax polynomials of sin and cos on [-pi/4, pi/4] (fdlibm's __kernel_sin S1..S6 and
+# __kernel_cos C1..C6, errors below one unit in the last place)
+SIN_POLY = (-1.66666666666666324348e-01, 8.33333333332248946124e-03, -1.98412698298579493134e-04,
+            2.75573137070700676789e-06, -2.50507602534068634195e-08, 1.58969099521155010221e-10)
+COS_POLY = (4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015872894767294178e-05,
+            -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11)
+# the argument reduction must be evaluated as written (reassociated, its four parts would fold
+# into one and lose the digits they carry): these flags allow the fused multiply-add, nothing else
+EXACT_ORDER = {"nsz", "contract"}
+
+
+@njit(cache=True, fastmath=EXACT_ORDER, inline="always")
+def sincos(x):
+    """sin(x) and cos(x) in arithmetic only, so that a loop of them vectorises (libm's sin and cos
+    are scalar calls, about 10 ns each here; numba's SVML path needs a patched LLVM, absent in
+    the wheels): the argument reduced by pi/2 (Cody-Waite, four parts, accurate to ~2e-16 for
+    |x| < 2^27 pi/2, 2.1e8 rad), the quadrant's polynomial, the quadrant's sign and swap as selects
+    (no integer conversion: AVX2 has no vector double -> int64).  Tested against math.sin/cos."""
+    q = np.rint(x * TWO_OVER_PI)
+    r = (((x - q * PIO2_1) - q * PIO2_2) - q * PIO2_3) - q * PIO2_4
+    z = r * r
+    S1, S2, S3, S4, S5, S6 = SIN_POLY
+    C1, C2, C3, C4, C5, C6 = COS_POLY
+    sr = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))))
+    cr = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))))
+    m = q - 4.0 * np.floor(q * 0.25)         # the quadrant, 0 .. 3
+    odd = (m == 1.0) | (m == 3.0)            # (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s)
+    sn = cr if odd else sr
+    cs = sr if odd else cr
+    sn = -sn if m >= 2.0 else sn
+    cs = -cs if (m == 1.0) | (m == 2.0) else cs
+    return sn, cs
+
+
+@njit(cache=True, fastmath=EXACT_ORDER)
+def component_phases(t, xe0, dxe, xed0, wv, n):
+    """The per-component rows of :func:`waves_along_keel`: the phase's cos and sin at the first
+    station (W_C, W_S), its rotation from station to station (W_CD, W_SD) and the sums' weights
+    (W_WA .. W_WAOK); one vectorised loop over the components (:func:`sincos`), compiled apart
+    with its own flags (not inlined: its reduction must keep its order)."""
+    for j in range(n):
+        a = wv[W_A, j]
+        om = wv[W_OMEGA, j]
+        kx = wv[W_K, j] * wv[W_COSMU, j]
+        wv[W_S, j], wv[W_C, j] = sincos(kx * xe0 + om * t + wv[W_PHASE, j])
+        wv[W_SD, j], wv[W_CD, j] = sincos(kx * dxe)
+        alpha = kx * xed0 + om
+        wv[W_WA, j] = a
+        wv[W_WAA, j] = a * alpha
+        wv[W_WAK, j] = a * kx
+        wv[W_WAO, j] = a * om
+        wv[W_WAOA, j] = a * om * alpha
+        wv[W_WAOK, j] = a * om * kx
+
+
+# below this many wave components the serial form is cheaper (a regular wave: one component)
+VECTOR_MIN_COMPONENTS = 8
+
+
+@njit(cache=True, fastmath=FAST)     # (not inlined: its loops vectorise best compiled on their own)
+def waves_along_keel(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique, wk):
+    """The wave kinematics of :func:`wave_at` at the ns strips i0 .. i0 + ns - 1 of one side.
+
+    The stations are equally spaced and the earth x of each section line,
+    ``x_e = xG - zG tan(theta) + x'/cos(theta)``, is linear in x' (so is its rate), so the phase
+    of a component advances by the same angle from station to station: cos and sin are carried
+    by rotation, two transcendental calls per component instead of two per station.
+    xe0, xed0: x_e and its rate at the first station; dxe, dxed: their increments per station.
+    In oblique seas the phase also holds ``k sin(mu) y'`` at the strip's lateral wave point (seed
+    5.7-5.8), a constant of the body: its cos and sin are precomputed per strip and component in
+    ``wl`` (the rate of that phase, from the small lateral motion of the point, is neglected as in
+    the seed).  Fills wk[K_R], wk[K_RD], wk[K_WW], wk[K_WWD], wk[K_DWDX].
+
+    The sum runs stations outside, components inside (from VECTOR_MIN_COMPONENTS components; a
+    few go by :func:`_waves_by_component`): the components are independent, so the inner loops
+    are SIMD streams over them, where a loop over stations inside is a serial chain of rotations.
+    The phase rate at station k is linear in k, ``kx (xed0 + k dxed) + omega = alpha + k dxed kx``,
+    so each sum splits into station-independent weights (rows W_WA .. W_WAOK, set once per call)
+    and k (S[w x] the sum over the components of w x, c and s the phase's cos and sin there):
+
+        r      = R S[a c]                     r_dot  = -R (S[a alpha s] + k dxed S[a kx s]) + Rd S[a c]
+        ww     = -R S[a omega s]              ww_dot = -R (S[a omega alpha c] + k dxed S[a omega kx c]) - Rd S[a omega s]
+        dww/dx = -R S[a omega kx c]
+
+    Per station, the sums in a loop that only loads (nothing stored that a load could alias: it
+    vectorises unconditionally), then the rotation to the next station in its own short loop (few
+    arrays: vectorised behind a cheap alias check).  (Two stations per pass, the second's phase
+    rotated in registers, measured slower: twelve accumulators spill.)
+    """
+    if n < VECTOR_MIN_COMPONENTS:
+        _waves_by_component(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique, wk)
+        return
+    component_phases(t, xe0, dxe, xed0, wv, n)
+    c_, s_, cd, sd = wv[W_C], wv[W_S], wv[W_CD], wv[W_SD]
+    wa, waa, wak, wao, waoa, waok = wv[W_WA], wv[W_WAA], wv[W_WAK], wv[W_WAO], wv[W_WAOA], wv[W_WAOK]
+    for k in range(ns):
+        i = i0 + k
+        # S[a c], S[a alpha s], S[a kx s], S[a om s], S[a om alpha c], S[a om kx c] at station i
+        sa_c = saa_s = sak_s = sao_s = saoa_c = saok_c = 0.0
+        # two copies of the sum on purpose: the head-sea one has no lateral factor to apply
+        if oblique:
+            cl, sl = wl[0, i], wl[1, i]
+            for j in range(n):
+                c = c_[j] * cl[j] - s_[j] * sl[j]
+                s = s_[j] * cl[j] + c_[j] * sl[j]
+                sa_c += wa[j] * c
+                saa_s += waa[j] * s
+                sak_s += wak[j] * s
+                sao_s += wao[j] * s
+                saoa_c += waoa[j] * c
+                saok_c += waok[j] * c
+        else:
+            for j in range(n):
+                c = c_[j]
+                s = s_[j]
+                sa_c += wa[j] * c
+                saa_s += waa[j] * s
+                sak_s += wak[j] * s
+                sao_s += wao[j] * s
+                saoa_c += waoa[j] * c
+                saok_c += waok[j] * c
+        kd = k * dxed
+        wk[K_R, i] = R * sa_c
+        wk[K_RD, i] = -R * (saa_s + kd * sak_s) + Rd * sa_c
+        wk[K_WW, i] = -R * sao_s
+        wk[K_WWD, i] = -R * (saoa_c + kd * saok_c) - Rd * sao_s
+        wk[K_DWDX, i] = -R * saok_c
+        for j in range(n):      # every phase on to the next station
+            c = c_[j]
+            s = s_[j]
+            c_[j] = c * cd[j] - s * sd[j]
+            s_[j] = s * cd[j] + c * sd[j]
 
 
 @njit(cache=True, fastmath=FAST, inline="always")

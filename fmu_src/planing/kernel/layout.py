@@ -178,7 +178,20 @@ W_OMEGA = 1  # circular frequency (rad/s)
 W_K = 2      # wave number (rad/m)
 W_PHASE = 3  # phase (rad)
 W_COSMU = 4  # cos(heading), heading 0 = head seas
-N_WV = 5
+# the rows below are the wave sum's scratch (hydro.kinematics.waves_along_keel), written at every
+# evaluation, one column per component: the phase's cos and sin at the current station, their
+# rotation per station, and the station-independent weights of the sums
+W_C = 5      # cos(phase) at the station being summed
+W_S = 6      # sin(phase) at it
+W_CD = 7     # cos of the phase step from station to station
+W_SD = 8     # sin of it
+W_WA = 9     # a
+W_WAA = 10   # a alpha, alpha = k cos(mu) x_e_dot(first station) + omega (the phase rate there)
+W_WAK = 11   # a k cos(mu)
+W_WAO = 12   # a omega
+W_WAOA = 13  # a omega alpha
+W_WAOK = 14  # a omega k cos(mu)
+N_WV = 15
 
 # --- parameters (p) ---------------------------------------------------------------------------
 P_MASS = 0
