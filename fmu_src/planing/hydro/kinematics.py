@@ -18,8 +18,8 @@ from numba import njit
 
 from ..kernel.layout import (K_DJ, K_DUDX, K_DWDX, K_H, K_HDOT, K_J, K_JV, K_R, K_RD, K_U, K_V, K_VDR, K_WW,
                                K_WWD, P_HEEL, P_NS, P_NWAVE, P_OBLIQUE, P_RAMP, P_U0, P_XG0, S_X, S_ZK,
-                               W_A, W_C, W_CD, W_COSMU, W_K, W_OMEGA, W_PHASE, W_S, W_SD, W_WA, W_WAA,
-                               W_WAK, W_WAO, W_WAOA, W_WAOK)
+                               W_A, W_C, W_CD, W_COSMU, W_K, W_OMEGA, W_PHASE, W_S, W_SD, W_WA, W_WAK,
+                               W_WAO, W_WAOK, W_WAOO)
 from ..kernel.fast import FAST
 
 
@@ -170,24 +170,22 @@ def sincos(x):
 
 
 @njit(cache=True, fastmath=EXACT_ORDER)
-def component_phases(t, xe0, dxe, xed0, wv, n):
+def component_phases(t, xe0, dxe, wv, n):
     """The per-component rows of :func:`waves_along_keel`: the phase's cos and sin at the first
     station (W_C, W_S), its rotation from station to station (W_CD, W_SD) and the sums' weights
-    (W_WA .. W_WAOK); one vectorised loop over the components (:func:`sincos`), compiled apart
-    with its own flags (not inlined: its reduction must keep its order)."""
+    (W_WA .. W_WAOO); one vectorised loop over the components (:func:`sincos`), compiled apart
+    with its own flags (not inlined: its argument reduction must keep its order)."""
     for j in range(n):
         a = wv[W_A, j]
         om = wv[W_OMEGA, j]
         kx = wv[W_K, j] * wv[W_COSMU, j]
         wv[W_S, j], wv[W_C, j] = sincos(kx * xe0 + om * t + wv[W_PHASE, j])
         wv[W_SD, j], wv[W_CD, j] = sincos(kx * dxe)
-        alpha = kx * xed0 + om
         wv[W_WA, j] = a
-        wv[W_WAA, j] = a * alpha
         wv[W_WAK, j] = a * kx
         wv[W_WAO, j] = a * om
-        wv[W_WAOA, j] = a * om * alpha
         wv[W_WAOK, j] = a * om * kx
+        wv[W_WAOO, j] = a * om * om
 
 
 # below this many wave components the serial form is cheaper (a regular wave: one component)
@@ -211,12 +209,13 @@ def waves_along_keel(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique,
     The sum runs stations outside, components inside (from VECTOR_MIN_COMPONENTS components; a
     few go by :func:`_waves_by_component`): the components are independent, so the inner loops
     are SIMD streams over them, where a loop over stations inside is a serial chain of rotations.
-    The phase rate at station k is linear in k, ``kx (xed0 + k dxed) + omega = alpha + k dxed kx``,
-    so each sum splits into station-independent weights (rows W_WA .. W_WAOK, set once per call)
-    and k (S[w x] the sum over the components of w x, c and s the phase's cos and sin there):
+    The phase rate at station k is ``kx v_k + omega``, v_k = xed0 + k dxed the station's x_e rate,
+    so each derivative following the station splits into station-independent weights (rows W_WA ..
+    W_WAOO, set once per call) and v_k: five sums per station (S[w x]: the sum over the components
+    of w x, c and s the phase's cos and sin there):
 
-        r      = R S[a c]                     r_dot  = -R (S[a alpha s] + k dxed S[a kx s]) + Rd S[a c]
-        ww     = -R S[a omega s]              ww_dot = -R (S[a omega alpha c] + k dxed S[a omega kx c]) - Rd S[a omega s]
+        r      = R S[a c]                 r_dot  = -R (v_k S[a kx s] + S[a omega s]) + Rd S[a c]
+        ww     = -R S[a omega s]          ww_dot = -R (v_k S[a omega kx c] + S[a omega^2 c]) - Rd S[a omega s]
         dww/dx = -R S[a omega kx c]
 
     Per station, the sums in a loop that only loads (nothing stored that a load could alias: it
@@ -227,13 +226,13 @@ def waves_along_keel(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique,
     if n < VECTOR_MIN_COMPONENTS:
         _waves_by_component(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique, wk)
         return
-    component_phases(t, xe0, dxe, xed0, wv, n)
+    component_phases(t, xe0, dxe, wv, n)
     c_, s_, cd, sd = wv[W_C], wv[W_S], wv[W_CD], wv[W_SD]
-    wa, waa, wak, wao, waoa, waok = wv[W_WA], wv[W_WAA], wv[W_WAK], wv[W_WAO], wv[W_WAOA], wv[W_WAOK]
+    wa, wak, wao, waok, waoo = wv[W_WA], wv[W_WAK], wv[W_WAO], wv[W_WAOK], wv[W_WAOO]
     for k in range(ns):
         i = i0 + k
-        # S[a c], S[a alpha s], S[a kx s], S[a om s], S[a om alpha c], S[a om kx c] at station i
-        sa_c = saa_s = sak_s = sao_s = saoa_c = saok_c = 0.0
+        # S[a c], S[a kx s], S[a om s], S[a om kx c], S[a om^2 c] at station i
+        sa_c = sak_s = sao_s = saok_c = saoo_c = 0.0
         # two copies of the sum on purpose: the head-sea one has no lateral factor to apply
         if oblique:
             cl, sl = wl[0, i], wl[1, i]
@@ -241,26 +240,24 @@ def waves_along_keel(t, xe0, dxe, xed0, dxed, i0, ns, wv, wl, n, R, Rd, oblique,
                 c = c_[j] * cl[j] - s_[j] * sl[j]
                 s = s_[j] * cl[j] + c_[j] * sl[j]
                 sa_c += wa[j] * c
-                saa_s += waa[j] * s
                 sak_s += wak[j] * s
                 sao_s += wao[j] * s
-                saoa_c += waoa[j] * c
                 saok_c += waok[j] * c
+                saoo_c += waoo[j] * c
         else:
             for j in range(n):
                 c = c_[j]
                 s = s_[j]
                 sa_c += wa[j] * c
-                saa_s += waa[j] * s
                 sak_s += wak[j] * s
                 sao_s += wao[j] * s
-                saoa_c += waoa[j] * c
                 saok_c += waok[j] * c
-        kd = k * dxed
+                saoo_c += waoo[j] * c
+        v = xed0 + k * dxed         # the station's x_e rate: its phase rate is kx v + omega
         wk[K_R, i] = R * sa_c
-        wk[K_RD, i] = -R * (saa_s + kd * sak_s) + Rd * sa_c
+        wk[K_RD, i] = -R * (v * sak_s + sao_s) + Rd * sa_c
         wk[K_WW, i] = -R * sao_s
-        wk[K_WWD, i] = -R * (saoa_c + kd * saok_c) - Rd * sao_s
+        wk[K_WWD, i] = -R * (v * saok_c + saoo_c) - Rd * sao_s
         wk[K_DWDX, i] = -R * saok_c
         for j in range(n):      # every phase on to the next station
             c = c_[j]

@@ -186,12 +186,11 @@ W_S = 6      # sin(phase) at it
 W_CD = 7     # cos of the phase step from station to station
 W_SD = 8     # sin of it
 W_WA = 9     # a
-W_WAA = 10   # a alpha, alpha = k cos(mu) x_e_dot(first station) + omega (the phase rate there)
-W_WAK = 11   # a k cos(mu)
-W_WAO = 12   # a omega
-W_WAOA = 13  # a omega alpha
-W_WAOK = 14  # a omega k cos(mu)
-N_WV = 15
+W_WAK = 10   # a k cos(mu)
+W_WAO = 11   # a omega
+W_WAOK = 12  # a omega k cos(mu)
+W_WAOO = 13  # a omega^2
+N_WV = 14
 
 # --- parameters (p) ---------------------------------------------------------------------------
 P_MASS = 0
