@@ -76,3 +76,21 @@ def test_the_ditching_text_box_covers_no_panel(figures):
 def test_a_log_axis_draws_no_zero():
     v = on_log_axis([0.0, 1e-3, -1.0, 2.0])
     assert np.isnan(v[0]) and np.isnan(v[2]) and v[1] == 1e-3 and v[3] == 2.0
+
+
+def test_the_section_drop_plot_draws_dnvs_campbell_weynberg_and_the_two_entry_limits(figures):
+    """The reference lines of the section-drop plot (seed Figure 6.8) are their sources' numbers:
+    Campbell & Weynberg's fit as DNV-RP-C205 (2010, 8.3.3.4) writes it in h/R, 5.15/(1 + 9.5 h/R)
+    + 0.275 h/R, evaluated here from the printed formula at h/R 0.05-0.3 (DNV's s/D 0.025-0.15),
+    and von Karman's pi and Wagner's 2 pi at entry."""
+    x = np.linspace(0.0, 0.5, 11)
+    plots.section_drop({"model": (x, 6.0 - 4.0 * x)}, None, "drop")
+    fig, = figures
+    ax = fig.axes[0]
+    cw = next(ln for ln in ax.get_lines() if "Campbell" in ln.get_label())
+    hr = np.array([0.05, 0.1, 0.15, 0.2, 0.25, 0.3])
+    dnv = np.array([5.15 / (1 + 9.5 * h) + 0.275 * h for h in hr])
+    assert np.interp(hr, cw.get_xdata(), cw.get_ydata()) == pytest.approx(dnv, rel=2e-3)
+    flat = sorted({round(float(ln.get_ydata()[0]), 12) for ln in ax.get_lines()
+                   if len(set(np.round(ln.get_ydata(), 12))) == 1})
+    assert flat == [round(np.pi, 12), round(2 * np.pi, 12)]

@@ -404,18 +404,22 @@ def build_all(dest: Path | str = "build/fmus", *, sections: int = 9, only: list[
         from ..checks import DefinitionError
         raise DefinitionError(f"fmu build --only {unknown}: not FMUs of this project; known: {known}")
     dest.mkdir(parents=True, exist_ok=True)
+    import importlib
+    from tqdm import tqdm
     out = []
-    for toml in sorted(models_dir().glob("*.toml")):
-        if only and toml.stem not in only:
-            continue
-        out.append(build_body(toml, dest, sections=sections))
-    for name, (module, base, doc) in OTHERS.items():
-        if only and name not in only:
-            continue
-        import importlib
-        cls = getattr(importlib.import_module(f"{__package__}.{module}"), base)
-        out.append(build_one(name, _script(OTHER_SCRIPT, name=name, module=module, base=base, doc=doc), [], dest,
-                             handle_state=bool(cls.STATE)))     # (JSBSim's state is not copied: Aircraft)
+    bodies = [t for t in sorted(models_dir().glob("*.toml")) if not only or t.stem in only]
+    others = [n for n in OTHERS if not only or n in only]
+    # (its FMUs done as a bar on stderr, a terminal's: the whole build takes some seconds)
+    with tqdm(total=len(bodies) + len(others), desc="fmu build", unit="FMU", file=sys.stderr, disable=None) as bar:
+        for toml in bodies:
+            out.append(build_body(toml, dest, sections=sections))
+            bar.update()
+        for name in others:
+            module, base, doc = OTHERS[name]
+            cls = getattr(importlib.import_module(f"{__package__}.{module}"), base)
+            out.append(build_one(name, _script(OTHER_SCRIPT, name=name, module=module, base=base, doc=doc), [], dest,
+                                 handle_state=bool(cls.STATE)))     # (JSBSim's state is not copied: Aircraft)
+            bar.update()
     return out
 
 
