@@ -144,3 +144,54 @@ def configure_numba_cache():
         return
     _register_cache_locator(d)
 
+
+
+COMPILE_WAIT_S = 900.0     # the longest wait for another process's compile of a form (then compile here)
+
+
+class compile_lock:
+    """A file lock in the compiled cache around a form's first compile (``with compile_lock(key):``),
+    so that the processes of one machine sharing a cache (pool workers, Dask workers, test workers)
+    compile each form once and the others, waiting, load what it wrote.  The wait is bounded
+    (COMPILE_WAIT_S; then this process compiles as it would have); where the cache folder cannot
+    hold a lock (not writable), there is none."""
+
+    def __init__(self, key: str):
+        self.key = hashlib.sha256(key.encode()).hexdigest()[:16]
+        self.fd = None
+
+    def __enter__(self):
+        import fcntl
+        import time
+        try:
+            d = numba_cache_dir()
+            d.mkdir(parents=True, exist_ok=True)
+            self.fd = os.open(d / f".compile-{self.key}.lock", os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o600)
+        except OSError:
+            self.fd = None
+            return self
+        deadline = time.monotonic() + COMPILE_WAIT_S
+        while True:
+            try:
+                fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                return self
+            except BlockingIOError:
+                if time.monotonic() > deadline:
+                    os.close(self.fd)
+                    self.fd = None
+                    return self
+                time.sleep(0.05)     # (another process compiles this form: a bounded poll)
+            except OSError:
+                os.close(self.fd)
+                self.fd = None
+                return self
+
+    def __exit__(self, *exc):
+        if self.fd is not None:
+            import fcntl
+            try:
+                fcntl.flock(self.fd, fcntl.LOCK_UN)
+            finally:
+                os.close(self.fd)
+                self.fd = None
+        return False

@@ -1,0 +1,31 @@
+"""One compile per machine (issue 39, item 2): processes that share a compiled cache and start
+together compile a form once; the others wait on its lock and load what it wrote."""
+import os
+import subprocess
+import sys
+
+PROBE = r"""
+from planing.dynamics import integrators as I
+from planing.dynamics.model import Model, integrate
+from planing.geometry import load_hull
+from planing.sea import WaveComponents
+h = load_hull("FridsmaB")
+m = Model(h, 40, h.design_speed, WaveComponents.calm())
+integrate(m, [-0.035, 0.076, 0.0, 0.0], 0.0, 0.002, 2)
+s = I.march.stats
+print("STATS", sum(s.cache_hits.values()), sum(s.cache_misses.values()))
+"""
+
+
+def test_two_processes_on_an_empty_cache_compile_the_march_once(tmp_path):
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    procs = [subprocess.Popen([sys.executable, "-c", PROBE], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              text=True) for _ in range(2)]
+    outs = [p.communicate(timeout=600) for p in procs]
+    assert all(p.returncode == 0 for p in procs), [e[-2000:] for _, e in outs]
+    stats = [tuple(int(x or 0) for x in next(ln for ln in o.splitlines() if ln.startswith("STATS")).split()[1:])
+             for o, _ in outs]
+    misses = sorted(m for _, m in stats)
+    assert misses == [0, 1], stats           # one compiled the march, the other loaded it
+    assert sorted(h for h, _ in stats) == [0, 1], stats
+    assert list((tmp_path / "cache").rglob(".compile-*.lock"))
