@@ -25,7 +25,7 @@ def _fake(ns, dt, wall, status="ok", noise=0.0):
     z = 0.01 * np.sin(3 * t) + noise * np.cos(7 * t)
     return {"time": t, "zG": z, "theta": 0.02 * np.sin(3 * t + 1) + noise, "a_cg": 3 * np.sin(3 * t) + noise,
             "a_bow": 5 * np.sin(3 * t) + noise, "tc_s": wall, "status": status,
-            "message": "" if status == "ok" else "t = 3 s: water over the deck"}
+            "steps_taken": np.round(t / dt), "message": "" if status == "ok" else "t = 3 s: water over the deck"}
 
 
 def test_analyse_marks_diverged_runs_and_recommends():
@@ -44,6 +44,31 @@ def test_analyse_marks_diverged_runs_and_recommends():
     assert ds.rmse_heave.sel(Ns=40, dt=0.01).item() == pytest.approx(1e-3 / 0.02 / math.sqrt(2), rel=0.02)
     rec = s["recommendation"]
     assert (rec["Ns"], rec["dt_s"]) == (40, 0.002) and rec["meets_target"]
+    # the deterministic cost: steps x RK4's 4 evaluations + one per record, x Ns
+    assert ds.cost.sel(Ns=40, dt=0.002).item() == (round(9.99 / 0.002) * 4 + 1000) * 40
+    assert s["recommended_by"].startswith("the deterministic cost")
+
+
+def test_the_recommendation_does_not_follow_the_machines_noise():
+    """Two runs of one grid whose measured Tc differ as a loaded machine's do (each case's Tc times a
+    random factor of 0.5-2, Ns 120 measured cheaper than Ns 40, as seen): the same Pareto front and
+    recommendation, chosen by the deterministic cost; without step counts the measured Tc chooses."""
+    grid = Grid([40, 80, 120], [0.01, 0.005, 0.002], "rk4")
+    noise = {40: 3e-4, 80: 1e-4, 120: 3e-5}
+    base = {case_key(n, d, "rk4"): _fake(n, d, n / d * 1e-5, noise=noise[n] * d / 0.002) for n in grid.ns
+            for d in grid.dt}
+    picks = set()
+    for seed in range(5):
+        rng = np.random.default_rng(seed)
+        res = {k: dict(r, tc_s=r["tc_s"] * rng.uniform(0.5, 2.0)) for k, r in base.items()}
+        res[case_key(120, 0.01, "rk4")]["tc_s"] = 0.1 * res[case_key(40, 0.01, "rk4")]["tc_s"]
+        _, s = analyse(res, grid, H=0.02, lam=3.0, t_steady=2.0, target_rmse=3e-3)
+        picks.add((s["recommendation"]["Ns"], s["recommendation"]["dt_s"], tuple((p["Ns"], p["dt_s"])
+                                                                            for p in s["pareto"]["heave"])))
+    assert len(picks) == 1, picks
+    no_steps = {k: {kk: vv for kk, vv in r.items() if kk != "steps_taken"} for k, r in base.items()}
+    _, s = analyse(no_steps, grid, H=0.02, lam=3.0, t_steady=2.0, target_rmse=3e-3)
+    assert s["recommended_by"].startswith("the measured Tc")
 
 
 def test_verify_cli_end_to_end_and_resume(tmp_path):

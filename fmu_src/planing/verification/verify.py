@@ -30,6 +30,39 @@ from ..scenario import VERIFY_KEYS
 from .sweep import run_sweep
 
 QUANTITIES = ("heave", "pitch", "a_cg", "a_bow")
+# right-hand-side evaluations per step of each method at a fixed step (the tableau's stages; pca's
+# Adams-Bashforth-Moulton after its RK4 start: predict, evaluate, correct, evaluate)
+EVALUATIONS_PER_STEP = {"pce": 2, "pca": 2, "rk4": 4, "rkm": 5, "rkf45": 6}
+RECOMMENDED_BY = ("the deterministic cost: right-hand-side evaluations x strips (the steps the body FMU took x "
+                  "its method's evaluations per step, plus one per record, x Ns), the same for every run of the "
+                  "grid on any machine; the measured Tc is reported beside it")
+
+
+def deterministic_cost(r: dict, ns: int, integrator: str) -> float:
+    """A case's cost in right-hand-side evaluations x strips (NaN without a step count): the model's
+    work, which two runs, a pool and a cluster agree on, where its CPU time varies with the machine's
+    load (issue 39: the recommendation flipped between runs on one machine)."""
+    steps = np.asarray(r.get("steps_taken", []), dtype=float)
+    if steps.size == 0 or not np.isfinite(steps[-1]):
+        return math.nan
+    return (float(steps[-1]) * EVALUATIONS_PER_STEP[integrator] + np.asarray(r["time"]).size) * int(ns)
+
+
+def calibrate_cost(hull, ns: int, speed: float, waves, duration: float = 1.0, dt: float = 0.002) -> float:
+    """Seconds of CPU per right-hand-side evaluation x strip on this machine: a short native RK4 run
+    (the best of three), the scale that turns the deterministic cost into seconds (once per run)."""
+    from ..dynamics.model import Model, integrate
+    from ..simulate import running_attitude
+    m = Model(hull, ns, speed, waves)
+    y0 = running_attitude(m).state(m)
+    n = max(1, int(round(duration / dt)))
+    integrate(m, y0, 0.0, dt, 2)
+    best = math.inf
+    for _ in range(3):
+        c0 = _time.thread_time()
+        integrate(m, y0, 0.0, dt, n, method="rk4", rec_every=n)
+        best = min(best, _time.thread_time() - c0)
+    return best / ((n * 4 + 2) * m.st.shape[1])
 SEED_NS = VERIFY_KEYS["ns"].default     # seed Table 3.3's grid
 SEED_DT = VERIFY_KEYS["dt"].default
 # what a case's Tc measures, part of every case's parameters (a stored case measured otherwise reruns)
@@ -142,6 +175,13 @@ def analyse(results: dict, grid: Grid, *, H: float, lam: float, t_steady: float,
                      for n in ns])
     ds["master_overhead_s"] = (("Ns", "dt"), over, {"units": "s", "long_name": "the master's time beside Tc "
                                                     "(transfers, records, its loop)"})
+    cost = np.array([[deterministic_cost(results[case_key(n, d, grid.integrator)], n, grid.integrator) for d in dts]
+                     for n in ns])
+    by_cost = bool(np.all(np.isfinite(cost)) and np.all(cost > 0))
+    ds["cost"] = (("Ns", "dt"), cost, {"long_name": "right-hand-side evaluations x strips"})
+    ds["costs"] = (("Ns", "dt"), cost / np.nanmin(cost) if by_cost else np.full_like(cost, np.nan),
+                   {"long_name": "cost / cost_min (deterministic)"})
+    choose = ds.costs if by_cost else ds.tcs          # (results without step counts: the measured Tc)
     status = np.array([[results[case_key(n, d, grid.integrator)]["status"] for d in dts] for n in ns])
     ds["diverged"] = (("Ns", "dt"), (status != "ok").astype(int))
     for q in QUANTITIES:
@@ -164,15 +204,16 @@ def analyse(results: dict, grid: Grid, *, H: float, lam: float, t_steady: float,
                 v = float(ds[f"rmse_{q}"].values[i, j])
                 if (n, d) == (ns[-1], dts[-1]) or not math.isfinite(v):
                     continue
-                pts.append((float(ds.tcs.values[i, j]), v))
-                labels.append((int(n), float(d)))
+                pts.append((float(choose.values[i, j]), v))
+                labels.append((int(n), float(d), float(ds.tcs.values[i, j]), float(ds.costs.values[i, j])))
         front = pareto_front(pts)
-        summary["pareto"][q] = [{"Ns": labels[k][0], "dt_s": labels[k][1], "tcs": pts[k][0], "rmse": pts[k][1]}
-                                for k in front]
+        summary["pareto"][q] = [{"Ns": labels[k][0], "dt_s": labels[k][1], "tcs": labels[k][2], "cost": labels[k][3],
+                                 "rmse": pts[k][1]} for k in front]
     heave_front = summary["pareto"]["heave"]
     ok = [p for p in heave_front if p["rmse"] <= target_rmse]
     rec = ok[0] if ok else (min(heave_front, key=lambda p: p["rmse"]) if heave_front else None)
     summary["recommendation"] = dict(rec, meets_target=bool(ok)) if rec else None
+    summary["recommended_by"] = RECOMMENDED_BY if by_cost else "the measured Tc (the results hold no step counts)"
     return ds, summary
 
 
@@ -199,6 +240,8 @@ def on_log_axis(v):
 def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
     from ..plots import legend_beside     # (it selects the Agg backend)
     import matplotlib.pyplot as plt
+    by_cost = summary.get("recommended_by") == RECOMMENDED_BY      # (the Pareto panel: the cost that chose)
+    x_cost, x_key = (ds.costs, "cost") if by_cost else (ds.tcs, "tcs")
     for q in QUANTITIES:
         fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
         if not np.any(ds[f"rmse_{q}"].values > 0):      # a held DoF (the rig's pitch): nothing on log axes
@@ -210,16 +253,16 @@ def plot(ds: xr.Dataset, summary: dict, out: Path, title: str):
         for i, n in enumerate(ds.Ns.values):
             err = on_log_axis(ds[f"rmse_{q}"].values[i])     # (the reference case's 0: not drawn)
             ax[0].loglog(ds.dt.values, err, "o-", label=f"Ns = {n}")
-            ax[1].loglog(ds.tcs.values[i], err, "o", label=f"Ns = {n}")
+            ax[1].loglog(x_cost.values[i], err, "o", label=f"Ns = {n}")
         fr = summary["pareto"][q]
         if fr:
-            ax[1].loglog([p["tcs"] for p in fr], [p["rmse"] for p in fr], "k--", label="Pareto front")
+            ax[1].loglog([p[x_key] for p in fr], [p["rmse"] for p in fr], "k--", label="Pareto front")
         rec = summary.get("recommendation")
         if q == "heave" and rec:
-            ax[1].loglog([rec["tcs"]], [rec["rmse"]], "r*", ms=14, label=f"recommended Ns {rec['Ns']}, dt {rec['dt_s']:g}")
+            ax[1].loglog([rec[x_key]], [rec["rmse"]], "r*", ms=14, label=f"recommended Ns {rec['Ns']}, dt {rec['dt_s']:g}")
         ax[0].set_xlabel("dt (s)")
         ax[0].set_ylabel(f"RMSE of normalised {q}")
-        ax[1].set_xlabel("Tcs = Tc / Tc_min")
+        ax[1].set_xlabel("cost / cost_min (evaluations x strips)" if x_key == "cost" else "Tcs = Tc / Tc_min")
         for a in ax:
             a.grid(alpha=0.3, which="both")
         legend_beside(ax[1], fontsize=7)
@@ -372,6 +415,12 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
                         scheduler_timeout=scheduler_timeout)
     wall = _time.perf_counter() - t0
     ds, summary = analyse(results, grid, H=H, lam=lam, t_steady=t_steady, target_rmse=target, g=g)
+    if not sc.hull.is_fuselage:     # the deterministic cost in seconds: one short calibration on this machine
+        c0 = calibrate_cost(sc.hull, sorted(grid.ns)[len(grid.ns) // 2], sc.speed, sc.waves())
+        ds["cost_s"] = (("Ns", "dt"), ds.cost.values * c0, {"units": "s", "long_name": "the deterministic cost "
+                                                             "in seconds of this machine's calibration"})
+        summary["cost_calibration_ns_per_evaluation_strip"] = c0 * 1e9
+        summary["cost_s"] = ds.cost_s.values.tolist()
     ds.attrs.update({"hull": sc.hull.name, "integrator": grid.integrator, "H_m": H, "lambda_m": lam})
     write_whole(out / "verification.nc", lambda p: ds.to_netcdf(p, engine="scipy"))
     write_tables(ds, out)
@@ -384,6 +433,7 @@ def verify(sc, out: Path, *, scheduler: str | None = None, workers: int | None =
                     "H_m": H, "lambda_m": lam, "duration_s": duration, "step_s": step, "grid_wall_s": wall,
                     "cases": len(cases), "tables": {q: ds[f"rmse_{q}"].values.tolist() for q in QUANTITIES},
                     "tcs": ds.tcs.values.tolist(), "tc_s": ds.tc_s.values.tolist(), "tc_measures": TC_MEASURE,
+                    "cost_evaluations_x_strips": ds.cost.values.tolist(), "costs": ds.costs.values.tolist(),
                     "doStep_wall_s": ds.doStep_wall_s.values.tolist(), "doStep_cpu_s": ds.doStep_cpu_s.values.tolist(),
                     "master_overhead_s": ds.master_overhead_s.values.tolist(), "Ns": grid.ns, "dt_s": sorted(grid.dt, reverse=True)})
     if integrators:
