@@ -279,3 +279,74 @@ def test_fmu_prepare_runs_the_body_fmus_and_refuses_what_is_not_an_fmu(fmus, tmp
     (tmp_path / "empty").mkdir()
     with pytest.raises(DefinitionError, match="is not an FMU or a folder holding FMUs"):
         prepare_main([str(tmp_path / "empty")])
+
+
+def test_every_call_after_the_hosts_python_has_ended_returns_cleanly(fmus, tmp_path):
+    """A C host that embeds Python, runs the hull FMU in it, ends its Python (Py_FinalizeEx), then
+    steps, terminates and frees the FMU (issue 41, item 2: OMSimulator's static destructors do so):
+    each call returns an error status without calling the ended interpreter, and the process exits 0,
+    three times in a row."""
+    import os
+    import shutil
+    import sysconfig
+    import zipfile
+    from pathlib import Path
+    import fmpy
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None or not sysconfig.get_config_var("Py_ENABLE_SHARED"):
+        pytest.skip("no C compiler or no shared libpython to embed")
+    libdir = sysconfig.get_config_var("LIBDIR")
+    ver = sysconfig.get_config_var("LDVERSION")
+    host = tmp_path / "fmi2_finalised_host"
+    subprocess.run([cc, "-O1", "-o", str(host), str(Path(__file__).parent / "hosts" / "fmi2_finalised_host.c"),
+                    f"-I{sysconfig.get_paths()['include']}", f"-L{libdir}", f"-lpython{ver}", "-ldl",
+                    f"-Wl,-rpath,{libdir}"], check=True)
+    fmu = fmus["FridsmaB"]
+    unz = tmp_path / "unz"
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(unz)
+    md = fmpy.read_model_description(str(fmu))
+    import sys
+    env = {"PATH": "/usr/bin:/bin", "PYTHONHOME": sys.base_prefix,      # (the embedded Python's own home)
+           **{k: v for k, v in os.environ.items() if k in ("HOME", "XDG_CACHE_HOME", "NUMBA_CACHE_DIR")}}
+    for _ in range(3):
+        p = subprocess.run([str(host), str(unz / "binaries" / "linux64" / "FridsmaB.so"), (unz / "resources").as_uri(),
+                            md.guid, sysconfig.get_paths()["purelib"]], capture_output=True, text=True, env=env,
+                           timeout=600)
+        assert p.returncode == 0, (p.returncode, p.stdout[-2000:], p.stderr[-3000:])
+        assert p.stdout.split("\n")[:4] == ["stepped", "finalised", "after: doStep 3 terminate 3", "closed"], p.stdout
+
+
+HOLDING = r"""
+import sys
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+fmu = sys.argv[1]
+md = read_model_description(fmu)
+keep = []
+for k in range(2):          # two live instances, never terminated nor freed: the script just ends
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu), modelIdentifier=md.coSimulation.modelIdentifier,
+                  instanceName=f"held{k}")
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    keep.append(s)
+print("ending")
+if sys.argv[2] == "raise":
+    raise SystemExit("an exception ends the script")
+"""
+
+
+@pytest.mark.parametrize("how", ["end", "raise"])
+def test_a_python_host_that_ends_holding_live_instances_exits_cleanly(fmus, tmp_path, how):
+    """A Python script (plain fmpy) that ends, or is ended by an exception, holding two initialised
+    hull instances it never terminates or frees: the interpreter's own end takes them down, and the
+    process exits with the script's status (0, or 1 for the exception), three times in a row."""
+    for _ in range(3):
+        p = subprocess.run([sys.executable, "-c", HOLDING, str(fmus["FridsmaB"]), how], capture_output=True,
+                           text=True, timeout=600)
+        assert p.stdout.strip() == "ending", p.stderr[-2000:]
+        assert p.returncode == (0 if how == "end" else 1), (p.returncode, p.stderr[-2000:])
+        assert "Segmentation" not in p.stderr and "Fatal Python error" not in p.stderr, p.stderr[-2000:]
