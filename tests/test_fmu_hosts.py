@@ -306,7 +306,6 @@ def test_every_call_after_the_hosts_python_has_ended_returns_cleanly(fmus, tmp_p
     with zipfile.ZipFile(fmu) as z:
         z.extractall(unz)
     md = fmpy.read_model_description(str(fmu))
-    import sys
     env = {"PATH": "/usr/bin:/bin", "PYTHONHOME": sys.base_prefix,      # (the embedded Python's own home)
            **{k: v for k, v in os.environ.items() if k in ("HOME", "XDG_CACHE_HOME", "NUMBA_CACHE_DIR")}}
     for _ in range(3):
