@@ -70,6 +70,9 @@ def test_unknown_keys_are_refused(table, key):
     ({"scenario": {"kind": "rao", "hull": "FridsmaB"}, "model": {"integrator": "euler"}}, "model.integrator"),
     ({"scenario": {"kind": "rao", "hull": "FridsmaB"}, "model": {"speed": -3.0}}, "model.speed"),
     ({"scenario": {"kind": "rao", "hull": "FridsmaB"}, "model": {"cdc": float("nan")}}, "model.cdc"),
+    # a regular run's default duration is 100 s: a settle of 200 s is past its end
+    ({"scenario": {"kind": "regular", "hull": "FridsmaB"}, "sea": {"kind": "regular"}, "run": {"settle": 200.0}},
+     "run.settle"),
 ])
 def test_bad_values_are_refused(d, field):
     with pytest.raises(DefinitionError, match=field.replace(".", r"\.")):

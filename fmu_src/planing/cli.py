@@ -119,7 +119,8 @@ def _verify(args) -> int:
         raise DefinitionError(f"--scheduler-timeout {args.scheduler_timeout!r}: must be in [0.1, 3600] s")
     if args.duration is not None:     # a quick look at the whole grid: every case shorter
         v = dict(sc.table("verify"))
-        full = float(v.get("duration", 100.0))
+        from .scenario import VERIFY_KEYS
+        full = float(VERIFY_KEYS["duration"].get(v))
         if not (math.isfinite(args.duration) and 0.0 < args.duration <= full):
             raise DefinitionError(f"--duration {args.duration!r}: must be in (0, {full:g}] s (the scenario's "
                                   "[verify] duration)")

@@ -57,8 +57,19 @@ CALM_KEYS = keys_of(
     Key("speeds", "real_list", None, "m/s", 1e-3, 200.0, description="speeds (instead of v_over_sqrtL)"),
     Key("porpoising", "bool", True, description="a free run at each speed to find porpoising"),
     Key("porpoising_duration", "real", 30.0, "s", 1.0, 3600.0, description="its duration"))
+# the simulated time of a run by kind when [run] duration is not given (s): a regular run needs its
+# steady response (periods), an irregular one its statistics (many encounters)
+DEFAULT_RUN_DURATION = {"regular": 100.0, "irregular": 300.0, "run": 300.0}
+
+
+def run_duration(kind: str, run: dict) -> float:
+    """[run] duration, or the kind's default (DEFAULT_RUN_DURATION): the one place that says it."""
+    return float(run["duration"]) if run.get("duration") is not None else DEFAULT_RUN_DURATION.get(kind, 300.0)
+
+
 RUN_KEYS = keys_of(
-    Key("duration", "real", None, "s", 0.0, 1e5, True, False, description="100 s regular, 300 s irregular"),
+    Key("duration", "real", None, "s", 0.0, 1e5, True, False,
+        description="default 100 s regular, 300 s irregular and run (DEFAULT_RUN_DURATION)"),
     Key("settle", "real", None, "s", 0.0, description="before the statistics (default 3 ramp times irregular, "
         "0 regular); at most the duration"),
     Key("seeds", "integer_list", [], "-", 0, 2 ** 32 - 1, description="more random-phase seeds (irregular)"),
@@ -279,7 +290,7 @@ def _check_study_tables(d: dict, kind: str):
         check_table(d.get(table, {}), keys, table)
     run = d.get("run", {})
     if "settle" in run:
-        dur = float(run.get("duration", 300.0))
+        dur = run_duration(kind, run)      # (a regular run's default is 100 s, not 300: its settle within it)
         finite_number(run, "settle", "run", lo=0.0, lo_open=False, hi=dur)
     sea_kind = d.get("sea", {}).get("kind", "calm")
     if kind == "regular":

@@ -21,7 +21,7 @@ from .analysis.response import rao_dataset, rao_sweep, steady_response
 from .analysis.statistics import (all_positive_maxima, impact_statistics, impacts_per_encounter,
                                   peak_encounter_period)
 from .constants import DEFAULT_STOP_SPEED, G_STANDARD, speed_from_v_over_sqrtL, v_over_sqrtL
-from .scenario import CALM_KEYS, RAO_KEYS, RUN_KEYS, Scenario
+from .scenario import CALM_KEYS, RAO_KEYS, RUN_KEYS, Scenario, run_duration
 from .sea import SEA_KEYS, checked_height
 from .dynamics.model import SimulationInvalid
 from .outputs import strict_json, write_text_whole, write_whole
@@ -120,7 +120,7 @@ def _single(sc: Scenario, out: Path, mode: str) -> dict:
     waves = sc.waves()
     model = sc.sea_model(waves)
     att = running_attitude(model)
-    dur = float(sc.table("run").get("duration", 100.0 if regular else 300.0))
+    dur = run_duration(mode, sc.table("run"))
     _check_duration(sc, model, waves, dur, mode)
     title = f"{sc.hull.name}  U = {sc.speed:.2f} m/s"
     wall0 = time.perf_counter()
@@ -221,7 +221,7 @@ def irregular_study(sc, out: Path, ds, t0: float, att, Te: float, wall_per_s: fl
                                                                                  encounter_period=Te)}
     seeds = [int(x) for x in RUN_KEYS["seeds"].get(sc.table("run"))]
     if seeds and sc.path is not None:
-        dur = float(sc.table("run").get("duration", 300.0))
+        dur = run_duration(sc.kind, sc.table("run"))
         cases = {f"seed{x:04d}": {"scenario": str(Path(sc.path).resolve()), "seed": x, "duration": dur,
                                   "record_dt": sc.record_dt}
                  for x in seeds}
