@@ -173,3 +173,27 @@ def test_a_case_store_that_is_a_file_or_a_case_file_that_is_a_folder_is_refused(
     with pytest.raises(DefinitionError, match=r"case file .*a.npz': must be a file \(it is a folder"):
         run_sweep(_never, {"a": {}}, store, progress=False)
     assert case_path(store, "a").is_dir()
+
+
+def test_on_a_dask_cluster_only_the_client_writes_the_store(tmp_path, monkeypatch):
+    """Dask workers started in an empty folder of their own return their results; the client stores
+    every case (its save_case, counted in this process, is called once per case) and the workers'
+    folder stays empty; the stored results load as the local pool's."""
+    distributed = pytest.importorskip("distributed")
+    import planing.verification.sweep as sw
+    cases = _cases(2, 1.0)
+    local = run_sweep(native_case, cases, tmp_path / "local", workers=1, progress=False)
+    saved = []
+    real = sw.save_case
+    monkeypatch.setattr(sw, "save_case", lambda path, result, fp=None: (saved.append(Path(path).name),
+                                                                         real(path, result, fp))[1])
+    where = tmp_path / "workers"
+    where.mkdir()
+    monkeypatch.chdir(where)        # (the worker processes start here)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  local_directory=str(tmp_path / "dask-scratch")) as cl:
+        remote = run_sweep(native_case, cases, tmp_path / "dask", scheduler=cl.scheduler_address, progress=False)
+    assert sorted(saved) == sorted(case_path(tmp_path / "dask", k).name for k in cases)
+    assert list(where.iterdir()) == []
+    for k in cases:
+        assert np.max(np.abs(local[k]["zG"] - remote[k]["zG"])) < 1e-12

@@ -11,8 +11,11 @@ content no longer matches the checksum stored with it (a file edited by hand).
 
 Cases run on a local process pool by default (processes: every FMU call holds the GIL) or on a
 Dask cluster when a scheduler address is given (``tcp://host:port``; ``dask.distributed``).
-The workers write the case files themselves, so what finished is kept even if the master dies;
-local workers exit when their master dies (they watch its process sentinel).
+Local pool workers (the client's machine and folders) write the case files themselves, so what
+finished is kept even if the master dies; they exit when their master dies (they watch its
+process sentinel).  A Dask worker, which may stand on another machine, returns each result to
+the client, which stores it: nothing is written where a worker stands (its working directory and
+file system are its own; the case parameters must still name files it can read, issue 39).
 """
 from __future__ import annotations
 
@@ -185,9 +188,16 @@ def _exit_with_parent():
 
 
 def _run_and_store(fn, key, params, store):
+    """A case run by a local worker process (the client's machine and folders): stored there."""
     result = fn(params)
     save_case(case_path(store, key), result, fingerprint(params))
     return key
+
+
+def _run_case(fn, key, params):
+    """A case run by a Dask worker, which may stand on another machine: its result is returned to
+    the client, which stores it (nothing is written where the worker stands)."""
+    return key, fn(params)
 
 
 def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str | None = None,
@@ -225,11 +235,12 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
             from distributed import as_completed as dask_completed
             client = connect(check_scheduler_address(scheduler), scheduler_timeout)
             with client:
-                futs = [client.submit(_run_and_store, fn, k, p, str(store), key=f"planing-{store.name}-{k}", pure=False)
+                futs = [client.submit(_run_case, fn, k, p, key=f"planing-{store.name}-{k}", pure=False)
                         for k, p in todo.items()]
                 n_dask = max(len(client.scheduler_info().get("workers", {})), 1)
                 for i, f in enumerate(dask_completed(futs, loop=client.loop)):
-                    k = f.result()
+                    k, result = f.result()
+                    save_case(case_path(store, k), result, fingerprint(todo[k]))     # only the client writes
                     results[k] = load_case(case_path(store, k))
                     bar.update(1)
                     tell(i + 1, n_dask)
