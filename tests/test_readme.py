@@ -35,9 +35,54 @@ def readme_commands() -> list[str]:
             line = line.split(" #")[0].strip()
             words = line.split()
             if len(words) > 1 and words[0] == ".venv/bin/planing" and words[1] in SUBCOMMANDS \
-                    and " ".join(words) not in out:
+                    and " ".join(words) not in out and "--scheduler" not in words:     # (the cluster's: below)
                 out.append(" ".join(words))
     return out
+
+
+def cluster_recipe() -> list[list[str]]:
+    """The shell block of docs/usage.md that starts a Dask cluster and runs a verification on it."""
+    text = (ROOT / "docs" / "usage.md").read_text()
+    block = next(b for b in re.findall(r"```sh\n(.*?)```", text, re.S) if "dask scheduler" in b)
+    return [shlex.split(line.split(" #")[0].strip().rstrip("&").strip()) for line in block.strip().splitlines()]
+
+
+def test_the_cluster_recipe_runs_as_written(checkout):
+    """docs/usage.md's local Dask cluster, as written: the scheduler and the workers started by
+    Dask's command line (in the checkout, as a user would), the verification run against it by its
+    address; its results land in -o and it exits 0; the cluster is stopped after."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    distributed = pytest.importorskip("distributed")
+    lines = cluster_recipe()
+    assert [w[0] for w in lines] == [".venv/bin/dask", ".venv/bin/dask", ".venv/bin/planing"]
+    venv_bin = Path(sys.executable).parent
+    procs = []
+    try:
+        for words in lines[:2]:
+            procs.append(subprocess.Popen([str(venv_bin / "dask"), *words[1:]], cwd=checkout, stdout=subprocess.DEVNULL,
+                                          stderr=subprocess.PIPE, start_new_session=True))
+        address = lines[2][lines[2].index("--scheduler") + 1]
+        with distributed.Client(address, timeout=60, set_as_default=False) as c:
+            c.wait_for_workers(2, timeout=120)         # (bounded waits: the cluster's start)
+        p = run_cli(lines[2][1:], checkout)
+        assert p.returncode == 0, p.stderr[-3000:]
+        out = checkout / lines[2][lines[2].index("-o") + 1]
+        assert (out / "summary.json").is_file() and list((out / "cases").glob("*.npz"))
+    finally:
+        for proc in procs:
+            try:
+                os.killpg(proc.pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+        for proc in procs:
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait(timeout=30)
 
 
 def test_the_readme_is_a_short_front_door_whose_links_resolve():
