@@ -197,3 +197,53 @@ def test_on_a_dask_cluster_only_the_client_writes_the_store(tmp_path, monkeypatc
     assert list(where.iterdir()) == []
     for k in cases:
         assert np.max(np.abs(local[k]["zG"] - remote[k]["zG"])) < 1e-12
+
+
+def test_a_dask_worker_runs_the_fmu_the_client_ships(tmp_path, monkeypatch):
+    """Verification cases on a Dask cluster whose FMU exists only where the client reads it: the
+    client ships its bytes (once, by content) and the workers run their own copy; the client's
+    folder, removed right after the shipping, is not needed again (a worker falling back to it
+    would have rebuilt it there); the results equal the local pool's."""
+    import shutil
+    distributed = pytest.importorskip("distributed")
+    import planing.verification.sweep as sw
+    from planing.fmus.build import body_fmu
+    from planing.scenario import load_scenario
+    from planing.verification.verify import fmu_case, plan
+    root = Path(__file__).resolve().parents[1]
+    sc = load_scenario(root / "scenarios" / "verify_fridsma_b_regular.toml")
+    pl = plan(sc, tmp_path / "fmus")
+    fmu = body_fmu(sc.hull.source_file, tmp_path / "fmus")
+    own = tmp_path / "client_only"
+    own.mkdir()
+    shutil.copy2(fmu, own / fmu.name)
+    cases = {k: dict(p, duration=0.3, fmu_dir=str(own)) for k, p in list(pl.cases.items())[:2]}
+    local = run_sweep(fmu_case, cases, tmp_path / "local", workers=1, progress=False)
+    real = sw.ship_fmus
+
+    def ship_then_remove(client, todo):
+        out = real(client, todo)
+        shutil.rmtree(own)
+        return out
+    monkeypatch.setattr(sw, "ship_fmus", ship_then_remove)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                                  local_directory=str(tmp_path / "dask-scratch")) as cl:
+        remote = run_sweep(fmu_case, cases, tmp_path / "dask", scheduler=cl.scheduler_address, progress=False)
+    assert not own.exists()
+    for k in cases:
+        assert remote[k]["status"] == "ok", remote[k]["message"]
+        assert np.max(np.abs(local[k]["zG"] - remote[k]["zG"])) < 1e-12
+
+
+@pytest.mark.parametrize("sha, name, data, field", [
+    ("0" * 64, "x.fmu", b"abc", "bytes that match their sha-256"),
+    ("../../etc", "x.fmu", b"abc", "a sha-256 in hexadecimal"),
+    (None, "../x.fmu", b"abc", "a bare file name"),
+    (None, "..", b"abc", "a bare file name"),
+])
+def test_a_shipped_file_is_refused_unless_its_name_is_bare_and_its_bytes_match(sha, name, data, field):
+    import hashlib
+    from planing.checks import DefinitionError
+    from planing.verification.sweep import shipped_file
+    with pytest.raises(DefinitionError, match=field):
+        shipped_file(sha or hashlib.sha256(data).hexdigest(), name, data)

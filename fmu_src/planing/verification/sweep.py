@@ -15,7 +15,9 @@ Local pool workers (the client's machine and folders) write the case files thems
 finished is kept even if the master dies; they exit when their master dies (they watch its
 process sentinel).  A Dask worker, which may stand on another machine, returns each result to
 the client, which stores it: nothing is written where a worker stands (its working directory and
-file system are its own; the case parameters must still name files it can read, issue 39).
+file system are its own): the FMU a case runs is shipped to the workers by its content, once
+per file (:func:`ship_fmus`); a case that names other files of the client (a scenario's) still
+needs them where the worker runs (issue 39).
 """
 from __future__ import annotations
 
@@ -33,7 +35,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from ..checks import DefinitionError
+from ..checks import DefinitionError, require
 
 MARKER = "__complete__"
 FINGERPRINT = "__fingerprint__"
@@ -194,10 +196,62 @@ def _run_and_store(fn, key, params, store):
     return key
 
 
-def _run_case(fn, key, params):
+def _run_case(fn, key, params, shipped=None):
     """A case run by a Dask worker, which may stand on another machine: its result is returned to
-    the client, which stores it (nothing is written where the worker stands)."""
+    the client, which stores it (nothing is written where the worker stands).  ``shipped``: the
+    FMU the case runs, as (its sha-256, its file name, its bytes), put where the worker keeps
+    shipped files (:func:`shipped_file`) and run from there."""
+    if shipped is not None:
+        sha, name, data = shipped
+        params = dict(params, fmu_dir=str(shipped_file(sha, name, data).parent))
     return key, fn(params)
+
+
+def shipped_file(sha: str, name: str, data: bytes) -> Path:
+    """A file the client shipped, kept once per machine under the temporary folder by its content
+    (``planing-shipped/<sha-256>/<name>``): written whole (a temporary name, then renamed) when it
+    is not there yet, its bytes checked against the hash."""
+    require(isinstance(sha, str) and len(sha) == 64 and all(c in "0123456789abcdef" for c in sha), "shipped file",
+            sha, "a sha-256 in hexadecimal")
+    require(Path(name).name == name and name not in ("", ".", ".."), "shipped file", name, "a bare file name")
+    require(hashlib.sha256(data).hexdigest() == sha, "shipped file", name, "bytes that match their sha-256")
+    dest = Path(tempfile.gettempdir()) / "planing-shipped" / sha / name
+    if not dest.is_file():
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{name}.", dir=dest.parent)
+        try:
+            with os.fdopen(fd, "wb") as f:
+                f.write(data)
+            os.replace(tmp, dest)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+    return dest
+
+
+def _fmu_of(params) -> Path | None:
+    """The FMU file a case runs (its ``fmu`` in its ``fmu_dir``), or None: what a worker elsewhere
+    lacks and the client ships."""
+    if isinstance(params, dict) and isinstance(params.get("fmu"), str) and isinstance(params.get("fmu_dir"), str):
+        f = Path(params["fmu_dir"]) / f"{params['fmu']}.fmu"
+        return f if f.is_file() else None
+    return None
+
+
+def ship_fmus(client, todo: dict) -> dict:
+    """Each case's FMU as (sha-256, name, a future of its bytes on every worker), one transfer per
+    distinct file (content-addressed): {case key: shipped}."""
+    by_path, out = {}, {}
+    for k, p in todo.items():
+        f = _fmu_of(p)
+        if f is None:
+            continue
+        if f not in by_path:
+            data = f.read_bytes()
+            by_path[f] = (hashlib.sha256(data).hexdigest(), f.name, client.scatter(data, broadcast=True, hash=False))
+        out[k] = by_path[f]
+    return out
 
 
 def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str | None = None,
@@ -235,7 +289,8 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
             from distributed import as_completed as dask_completed
             client = connect(check_scheduler_address(scheduler), scheduler_timeout)
             with client:
-                futs = [client.submit(_run_case, fn, k, p, key=f"planing-{store.name}-{k}", pure=False)
+                shipped = ship_fmus(client, todo)       # (a worker elsewhere lacks the client's files)
+                futs = [client.submit(_run_case, fn, k, p, shipped.get(k), key=f"planing-{store.name}-{k}", pure=False)
                         for k, p in todo.items()]
                 n_dask = max(len(client.scheduler_info().get("workers", {})), 1)
                 for i, f in enumerate(dask_completed(futs, loop=client.loop)):
