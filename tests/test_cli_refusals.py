@@ -226,6 +226,11 @@ BAD_COSIM = [
     ({"stop_speed": "slow"}, "cosim.stop_speed = 'slow': must be a number"),
     ({"stop_speed": float("nan")}, "cosim.stop_speed = nan: must be finite"),
     ({"stop_speed": True}, "cosim.stop_speed = True: must be a number"),
+    ({"components": [{"name": "my-hull", "fmu": "FridsmaB"}]},
+     "cosim.components[0].name = 'my-hull': must be an identifier: a letter or _, then letters, digits or _"),
+    ({"components": [{"name": "1hull", "fmu": "FridsmaB"}]}, "cosim.components[0].name = '1hull'"),
+    ({"components": [{"name": "h" * 65, "fmu": "FridsmaB"}]}, "(at most 64; SSP importers take no other)"),
+    ({"components": [{"name": "hüll", "fmu": "FridsmaB"}]}, "cosim.components[0].name = 'hüll'"),
 ]
 
 

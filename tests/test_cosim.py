@@ -379,3 +379,23 @@ def test_a_master_that_cannot_load_is_skipped_by_name_and_a_later_failure_loses_
         run_scenario(sc, tmp_path / "failed")
     for name in ("time_history_fmpy.nc", "time_history_fmpy.png", "time_history_libcosim.nc"):
         assert (tmp_path / "failed" / name).is_file(), name
+
+
+def test_the_exported_ssd_names_identifiers_and_carries_omsimulators_master(fmus, tmp_path):
+    """The SSD's model, system and component names are identifiers every SSP importer takes
+    (OMSimulator refused "planing-system"); the system carries OMSimulator's fixed-step master at the
+    communication step (its importer adds no system without one) beside libcosim's algorithm."""
+    import re
+    from xml.etree import ElementTree as ET
+    from planing.cosim.osp import OMS_NS, export_bundle
+    sysm = _system(fmus, stop=0.3)
+    files = export_bundle(sysm, tmp_path / "bundle")
+    root = ET.parse(files["ssd"]).getroot()
+    d = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
+    system = root.find(f"{d}System")
+    names = [root.get("name"), system.get("name")] + [e.get("name") for e in system.find(f"{d}Elements")]
+    assert all(re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", n) for n in names), names
+    master = system.find(f"{d}Annotations/{{http://ssp-standard.org/SSP1/SystemStructureCommon}}Annotation"
+                         f"[@type='org.openmodelica']/{{{OMS_NS}}}Annotations/{{{OMS_NS}}}SimulationInformation/"
+                         f"{{{OMS_NS}}}FixedStepMaster")
+    assert master is not None and float(master.get("stepSize")) == sysm.step

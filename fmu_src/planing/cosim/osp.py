@@ -33,6 +33,10 @@ SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSV_NS = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
 OSPA_NS = "http://opensimulationplatform.com/SSP/OSPAnnotations"
+# OMSimulator's annotations (its schema's address, as its exported SSDs name it)
+OMS_NS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
+# the SSD's model name: an identifier (OMSimulator refuses a name with a hyphen)
+SSD_NAME = "planing_system"
 
 
 def _variables(system: System):
@@ -105,10 +109,10 @@ def export_ssd(system: System, out_dir: Path, sources: dict | None = None) -> Pa
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     vars_ = _variables(system)
-    for p, ns in (("ssd", SSD_NS), ("ssc", SSC_NS), ("ssv", SSV_NS), ("osp", OSPA_NS)):
+    for p, ns in (("ssd", SSD_NS), ("ssc", SSC_NS), ("ssv", SSV_NS), ("osp", OSPA_NS), ("oms", OMS_NS)):
         ET.register_namespace(p, ns)
     d, c_, v_ = f"{{{SSD_NS}}}", f"{{{SSC_NS}}}", f"{{{SSV_NS}}}"
-    root = ET.Element(f"{d}SystemStructureDescription", version="1.0", name="planing-system")
+    root = ET.Element(f"{d}SystemStructureDescription", version="1.0", name=SSD_NAME)
     sysel = ET.SubElement(root, f"{d}System", name="system")
     elements = ET.SubElement(sysel, f"{d}Elements")
     conns = _resolved_connections(system, vars_)
@@ -139,6 +143,11 @@ def export_ssd(system: System, out_dir: Path, sources: dict | None = None) -> Pa
     ce = ET.SubElement(sysel, f"{d}Connections")
     for src, a, dst, b, _ in conns:
         ET.SubElement(ce, f"{d}Connection", startElement=src, startConnector=a, endElement=dst, endConnector=b)
+    # OMSimulator's own fixed-step master for the system (its importer adds no system without a
+    # master annotation; other importers ignore an annotation of a type not theirs)
+    sa = ET.SubElement(ET.SubElement(sysel, f"{d}Annotations"), f"{c_}Annotation", type="org.openmodelica")
+    si = ET.SubElement(ET.SubElement(sa, f"{{{OMS_NS}}}Annotations"), f"{{{OMS_NS}}}SimulationInformation")
+    ET.SubElement(si, f"{{{OMS_NS}}}FixedStepMaster", description="oms-ma", stepSize=repr(system.step))
     used_units = sorted({vars_[c][n].unit for c, names in used.items() for n in names if vars_[c][n].unit})
     if used_units:    # the SSD's own unit definitions (SSP 1.0, 5.5), from the FMUs' (SI base exponents)
         ue = ET.SubElement(root, f"{d}Units")

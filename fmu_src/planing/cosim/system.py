@@ -21,6 +21,7 @@ communication step and stop time, what to record.  Read from a scenario's [cosim
 from __future__ import annotations
 
 import fnmatch
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -41,6 +42,9 @@ SYSTEM_KEYS = keys_of(
     Key("components", "tables", None, description="[[cosim.components]]: name, fmu, parameters"),
     Key("connections", "tables", [], description="[[cosim.connections]]: from, to, variables"))
 COMPONENT_FIELDS = ("name", "fmu", "parameters")      # a [[cosim.components]] table's keys
+# a component's name: an identifier every SSP importer takes (OMSimulator refuses "planing-system"
+# as "not a valid ident"), at most 64 characters
+IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
 CONNECTION_FIELDS = ("from", "to", "variables")       # a [[cosim.connections]] table's
 
 
@@ -114,6 +118,8 @@ def system_from_dict(d: dict, base: Path | None = None) -> System:
                 f"cosim.components[{i}]", c, "a table with name and fmu")
         for k in c:
             require(k in COMPONENT_FIELDS, f"cosim.components[{i}].{k}", c[k], f"one of {list(COMPONENT_FIELDS)}")
+        require(IDENTIFIER.fullmatch(c["name"]) is not None, f"cosim.components[{i}].name", c["name"],
+                "an identifier: a letter or _, then letters, digits or _ (at most 64; SSP importers take no other)")
         require(isinstance(c.get("parameters", {}), dict), f"cosim.components[{i}].parameters", c.get("parameters"),
                 "a table")
         comps.append(Component(c["name"], c["fmu"], dict(c.get("parameters", {}))))
