@@ -66,9 +66,13 @@ def test_each_kinds_headline_carries_units_and_the_right_sense():
                "response": {"heave_rao": 1.35, "pitch_rao": 1.637, "a_cg_peak_g": 0.587, "a_bow_peak_g": 2.155,
                             "heave_pp_m": 0.0343, "pitch_pp_deg": 4.36, "heave_pp_cv": 1.7e-4, "periods": 4,
                             "encounter_period_s": 0.4136}}
-    verify = {"kind": "verify", "recommendation": {"Ns": 80, "dt_s": 0.002, "tcs": 1.2, "rmse": 1e-4,
+    verify = {"kind": "verify", "recommendation": {"Ns": 80, "dt_s": 0.002, "tcs": 1.2, "cost": 1.5, "rmse": 1e-4,
                                                    "meets_target": True}, "tc_s": [[1.0, 2.0]], "grid_wall_s": 60.0,
-              "cases": 25, "diverged": []}
+              "cases": 25, "diverged": [], "normalisation": "heave / H, pitch / (2 pi H / lambda), accelerations / g"}
+    rig = dict(verify, normalisation="heave / R, pitch / 1 rad, accelerations / g")
+    assert "0.0001 x the wave height H (heave / H)" in headline(verify)
+    assert "0.0001 x the section radius R (heave / R)" in headline(rig)
+    assert "cost 1.5 x the cheapest case in evaluations x strips, measured Tcs 1.2 x the cheapest" in headline(verify)
     experiment = {"kind": "experiment", "first_impact_time_s": 0.3, "max_impact_time_s": 0.31, "max_derived_g": 5.0,
                   "max_filtered_g": 4.2, "cutoff_Hz": 40.0, "impact_velocity_mps": 2.8, "peak_F_h_N": 900.0,
                   "mean_friction_before_impact_N": 8.0}

@@ -247,11 +247,14 @@ def _cosim(s):
 def _verify(s):
     rec = s.get("recommendation") or {}
     tc = [x for row in s.get("tc_s", []) for x in row if isinstance(x, (int, float))]
+    # the heave's normalisation (summary "normalisation"): by the wave height, or a fuselage's radius
+    scale = ("x the section radius R (heave / R)" if str(s.get("normalisation", "")).startswith("heave / R")
+             else "x the wave height H (heave / H)")
     cost = (f"cost {quantity(rec.get('cost'), 'x the cheapest case')} in evaluations x strips, measured Tcs "
             f"{quantity(rec.get('tcs'), 'x')} the cheapest" if isinstance(rec.get("cost"), (int, float))
             and math.isfinite(rec["cost"]) else f"cost Tcs {quantity(rec.get('tcs'), 'x the cheapest case')}")
     return [("recommended pair", f"Ns {rec.get('Ns')} strips, dt {quantity(rec.get('dt_s'), 's')} ({cost}, heave RMSE "
-                                 f"{quantity(rec.get('rmse'), 'x wave height')} (of zG / H), target met: {rec.get('meets_target')})"
+                                 f"{quantity(rec.get('rmse'), scale)}, target met: {rec.get('meets_target')})"
              if rec else "none"),
             ("Tc (the model's own CPU time)", span(min(tc), max(tc), "s") if tc else None),
             ("grid wall time", quantity(s.get("grid_wall_s"), "s")),
