@@ -6,37 +6,8 @@
    Usage: fmi2_finalised_host BINARY.so RESOURCE_URI GUID SITE_PACKAGES
    Prints "stepped", "finalised", the statuses after the end ("after: doStep D terminate T") and "closed". */
 #include <Python.h>
-#include <dlfcn.h>
-#include <stdio.h>
-#include <stdlib.h>
+#include "fmi2_host.h"
 
-typedef void *fmi2Component;
-typedef double fmi2Real;
-typedef int fmi2Boolean;
-typedef int fmi2Status;
-typedef void (*fmi2CallbackLogger)(void *, const char *, fmi2Status, const char *, const char *, ...);
-typedef struct {
-    fmi2CallbackLogger logger;
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, fmi2Status);
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
-
-static void logger(void *env, const char *name, fmi2Status st, const char *cat, const char *msg, ...) {
-    (void)env; (void)cat;
-    if (st >= 2) fprintf(stderr, "[%s] status %d: %s\n", name, st, msg);
-}
-
-typedef fmi2Component (*Instantiate)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *,
-                                     fmi2Boolean, fmi2Boolean);
-typedef fmi2Status (*Setup)(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real);
-typedef fmi2Status (*OneArg)(fmi2Component);
-typedef fmi2Status (*DoStep)(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean);
-typedef void (*Free)(fmi2Component);
-
-#define LOAD(var, type, sym) type var = (type)dlsym(lib, sym); if (!var) { fprintf(stderr, "no %s\n", sym); return 1; }
-#define CHECK(call) do { fmi2Status s_ = (call); if (s_ != 0) { fprintf(stderr, "%s -> %d\n", #call, s_); return 1; } } while (0)
 #define DO_STEPS 5
 
 int main(int argc, char **argv) {
