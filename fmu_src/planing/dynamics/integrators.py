@@ -93,6 +93,14 @@ def integrator(code: int) -> Method:
     return Method(code, n, c, a, b, e, bool(np.any(e != 0.0)))
 
 
+def evaluations_per_step(name: str) -> int:
+    """Right-hand-side evaluations of one fixed step of a method of :data:`METHODS`: its tableau's
+    stages, the first made by the march (k1 = f(t, y)); pca's after its RK4 start, 2 (:func:`step_abm`:
+    predict, evaluate, correct, evaluate)."""
+    code = METHODS[name]
+    return 2 if code == PCA else TABLEAUX[code][0]
+
+
 @njit(cache=True, fastmath=FAST, inline="always")
 def _err_norm(e, y, tol):
     err = 0.0

@@ -30,9 +30,10 @@ from ..scenario import VERIFY_KEYS
 from .sweep import run_sweep
 
 QUANTITIES = ("heave", "pitch", "a_cg", "a_bow")
-# right-hand-side evaluations per step of each method at a fixed step (the tableau's stages; pca's
-# Adams-Bashforth-Moulton after its RK4 start: predict, evaluate, correct, evaluate)
-EVALUATIONS_PER_STEP = {"pce": 2, "pca": 2, "rk4": 4, "rkm": 5, "rkf45": 6}
+SEED_NS = VERIFY_KEYS["ns"].default     # seed Table 3.3's grid
+SEED_DT = VERIFY_KEYS["dt"].default
+# what a case's Tc measures, part of every case's parameters (a stored case measured otherwise reruns)
+TC_MEASURE = "the body FMU's own CPU time computing its model (model_cpu_time)"
 RECOMMENDED_BY = ("the deterministic cost: right-hand-side evaluations x strips (the steps the body FMU took x "
                   "its method's evaluations per step, plus one per record, x Ns), the same for every run of the "
                   "grid on any machine; the measured Tc is reported beside it")
@@ -42,15 +43,17 @@ def deterministic_cost(r: dict, ns: int, integrator: str) -> float:
     """A case's cost in right-hand-side evaluations x strips (NaN without a step count): the model's
     work, which two runs, a pool and a cluster agree on, where its CPU time varies with the machine's
     load (issue 39: the recommendation flipped between runs on one machine)."""
+    from ..dynamics.integrators import evaluations_per_step
     steps = np.asarray(r.get("steps_taken", []), dtype=float)
     if steps.size == 0 or not np.isfinite(steps[-1]):
         return math.nan
-    return (float(steps[-1]) * EVALUATIONS_PER_STEP[integrator] + np.asarray(r["time"]).size) * int(ns)
+    return (float(steps[-1]) * evaluations_per_step(integrator) + np.asarray(r["time"]).size) * int(ns)
 
 
 def calibrate_cost(hull, ns: int, speed: float, waves, duration: float = 1.0, dt: float = 0.002) -> float:
     """Seconds of CPU per right-hand-side evaluation x strip on this machine: a short native RK4 run
     (the best of three), the scale that turns the deterministic cost into seconds (once per run)."""
+    from ..dynamics.integrators import evaluations_per_step
     from ..dynamics.model import Model, integrate
     from ..simulate import running_attitude
     m = Model(hull, ns, speed, waves)
@@ -62,11 +65,7 @@ def calibrate_cost(hull, ns: int, speed: float, waves, duration: float = 1.0, dt
         c0 = _time.thread_time()
         integrate(m, y0, 0.0, dt, n, method="rk4", rec_every=n)
         best = min(best, _time.thread_time() - c0)
-    return best / ((n * 4 + 2) * m.st.shape[1])
-SEED_NS = VERIFY_KEYS["ns"].default     # seed Table 3.3's grid
-SEED_DT = VERIFY_KEYS["dt"].default
-# what a case's Tc measures, part of every case's parameters (a stored case measured otherwise reruns)
-TC_MEASURE = "the body FMU's own CPU time computing its model (model_cpu_time)"
+    return best / ((n * evaluations_per_step("rk4") + 2) * m.st.shape[1])     # (+ the two records)
 
 
 def fmu_case_parameters(p: dict) -> dict:
