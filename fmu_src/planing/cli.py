@@ -201,7 +201,7 @@ def _bench(args) -> int:
         if not all(1 <= n <= 4096 for n in args.sea):
             raise DefinitionError(f"bench --sea {args.sea}: each a number of components in [1, 4096]")
         from .bench import sea_bench
-        r = sea_bench(tuple(args.sea), duration=min(args.duration, 20.0) if args.duration != 100.0 else 20.0)
+        r = sea_bench(tuple(args.sea), duration=min(args.duration, 20.0))     # (20 s unless --duration is shorter)
     elif args.verify_grid:
         r = verify_grid_bench(duration=args.duration)
     elif args.ditching_cosim:
@@ -225,7 +225,7 @@ def main(argv=None) -> int:
                        "(running attitude and porpoising by speed), regular or irregular (a run in head seas), run "
                        "(calm water), ditching (a fuselage), section_drop (2D water entry), cosim (a system of "
                        "FMUs) or verify (use planing verify).  scenarios/ holds an example of each; "
-                       "the README's 'Scenario files' section lists their tables.")
+                       "docs/reference.md lists their tables.")
     r.add_argument("scenario", help="the scenario's TOML file, e.g. scenarios/fridsma_b_regular.toml")
     r.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
     r.add_argument("--duration", type=float, help="simulated seconds instead of the scenario's: [run] duration "

@@ -48,7 +48,7 @@ def quantity(v, unit: str = "") -> str:
     return f"{number(v)} {unit}".rstrip()
 
 
-def height(z_down, unit_scale: float = 1.0) -> str:
+def height(z_down) -> str:
     """A CG position z (down +, the model's sign) as a height above or below the calm water."""
     if not isinstance(z_down, (int, float)) or not math.isfinite(z_down):
         return "-"
@@ -63,7 +63,8 @@ def span(lo, hi, unit: str) -> str:
 
 
 def key_unit(key: str) -> tuple[str, str]:
-    """A summary key's words and unit: ('impact_mean_g') -> ('impact mean', 'g')."""
+    """A summary key's words and unit: 'impact_mean_g' -> ('impact_mean', 'g') (:func:`label` says the
+    words)."""
     for suffix, unit in SUFFIX_UNITS:
         if key.endswith(suffix):
             return key[: -len(suffix)], unit
@@ -170,7 +171,7 @@ def _ditching(s):
             ("peak horizontal water load F_x (forward +)", quantity(s.get("peak_F_x_N"), "N")),
             ("peak pitching moment M_y (bow-up +)", quantity(s.get("peak_M_y_Nm"), "N m")),
             ("lowest CG", height(s.get("max_depth_cg_m")) if "max_depth_cg_m" in s else None),
-            ("largest segment load", _segments({k: v for k, v in s.get("segment_loads", {}).items()})),
+            ("largest segment load", _segments(s.get("segment_loads", {}))),
             ("stopped", f"{quantity(s.get('time_to_stop_s'), 's')} and {quantity(s.get('distance_to_stop_m'), 'm')} "
              "after the start" if s.get("time_to_stop_s") is not None else None)]
 
