@@ -99,8 +99,8 @@ def main(argv=None):
             print(json.dumps({"host": "libcosim", "fmu": name, "runs": a.runs,
                               "nonzero_exits": sum(c != 0 for c in codes), "codes": sorted(set(codes))}), flush=True)
     if "ecos" in hosts:
-        import ecospy
-        from planing.cosim.osp import export_bundle
+        from planing.cosim.osp import ecos_environment, export_bundle, load_ecos
+        ecospy = load_ecos()        # (its TBB runtime from the tbb wheel where the system has none)
         from planing.cosim.system import system_from_dict
         from planing.geometry import load_hull
         h = load_hull("FridsmaB")
@@ -117,7 +117,7 @@ def main(argv=None):
             run = work / f"ecos{k}"
             run.mkdir()
             codes.append(_run([str(exe), "simulate", "--path", str(ssp), "--stepSize", "0.01", "--stopTime", "0.3"],
-                              bare, cwd=run))
+                              ecos_environment(bare), cwd=run))
         print(json.dumps({"host": "ecos", "fmu": "RegularWave+FridsmaB (system.ssp)", "runs": a.runs,
                           "nonzero_exits": sum(c != 0 for c in codes), "codes": sorted(set(codes))}), flush=True)
     shutil.rmtree(work, ignore_errors=True)
