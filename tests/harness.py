@@ -102,3 +102,68 @@ def python_slave(cls, resources, name="py", **params):
     for k, value in params.items():
         by_name[k].setter(value)
     return inst
+
+
+def distributions_needed(dist: str) -> list[str]:
+    """dist and every distribution it needs (its requirements without extras, transitively), as
+    installed in this Python."""
+    import re
+    from importlib import metadata
+    seen, todo = [], [dist]
+    while todo:
+        d = todo.pop()
+        if d.lower() in (s.lower() for s in seen):
+            continue
+        try:
+            reqs = metadata.requires(d) or []
+        except metadata.PackageNotFoundError:
+            continue          # (a requirement for another platform or Python, not installed here)
+        seen.append(d)
+        for r in reqs:
+            if "extra ==" in r:
+                continue
+            marker = r.split(";", 1)[1] if ";" in r else ""
+            if marker and not _marker_holds(marker):
+                continue
+            todo.append(re.match(r"[A-Za-z0-9._-]+", r).group(0))
+    return seen
+
+
+def _marker_holds(marker: str) -> bool:
+    """A requirement's environment marker, for the markers fmpy's requirements carry (python and
+    platform versions); an unknown one is taken as holding."""
+    try:
+        from packaging.markers import Marker
+        return Marker(marker).evaluate()
+    except Exception:
+        return True
+
+
+def venv_with_only(dest, dist: str):
+    """A virtual environment at dest whose Python finds dist and what it needs, and nothing else of
+    this environment: made without pip, the distributions' installed files linked into one folder
+    named by a .pth (no network, about a second).  Its python executable."""
+    import os
+    import subprocess
+    import sys
+    import sysconfig
+    from importlib import metadata
+    from pathlib import Path
+    dest = Path(dest)
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(dest)], check=True)
+    only = dest / "only"
+    only.mkdir()
+    site = Path(sysconfig.get_paths()["purelib"])
+    for d in distributions_needed(dist):
+        for f in metadata.distribution(d).files or []:
+            top = f.parts[0]
+            if top in ("..", "__pycache__") or top.endswith(".pth"):      # (scripts, caches, path hooks)
+                continue
+            target = only / top
+            if not target.exists() and (site / top).exists():
+                os.symlink(site / top, target)
+    py = dest / "bin" / "python"
+    purelib = subprocess.run([str(py), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                             capture_output=True, text=True, check=True).stdout.strip()
+    Path(purelib, "only.pth").write_text(str(only) + "\n")
+    return py

@@ -100,6 +100,22 @@ def _c_host(tmp_path):
     return host
 
 
+def _group_members(pgid):
+    """The live processes of the process group pgid (a host started in a session of its own)."""
+    import os
+    out = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open(f"/proc/{d}/stat") as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[2]) == pgid and fields[0] != "Z":
+                out.append(int(d))
+    return out
+
+
 def _hull_push():
     h = load_hull("FridsmaB")
     return {"F_ext": 0.3 * h.mass * h.water.gravity}
@@ -114,12 +130,18 @@ C_HOST_CASES = [
 ]
 
 
-@pytest.mark.parametrize("name, starts, output", C_HOST_CASES, ids=[c[0] for c in C_HOST_CASES])
-def test_a_plain_c_host_runs_the_fmu_as_fmpy_does(fmus, tmp_path, name, starts, output):
+# the same in a worker process (PLANING_FMU_PROCESS=out): a hull and JSBSim
+C_HOST_RUNS = [c + ("auto",) for c in C_HOST_CASES] + [c + ("out",) for c in C_HOST_CASES if c[0] in ("FridsmaB", "Aircraft")]
+
+
+@pytest.mark.parametrize("name, starts, output, process", C_HOST_RUNS, ids=[f"{c[0]}-{c[3]}" for c in C_HOST_RUNS])
+def test_a_plain_c_host_runs_the_fmu_as_fmpy_does(fmus, tmp_path, name, starts, output, process):
     """A C FMI 2.0 host (tests/hosts/fmi2_host.c: dlopen, instantiate, setup, initialise, doStep,
     getReal, free, dlclose, exit) runs the FMU to fmpy's values to 1e-12 (relative to their range),
     three times in a row, each exiting 0.  The host's environment names no Python (no PYTHONHOME,
-    no PYTHONPATH): the binary starts the Python that built the FMU (resources/python.txt)."""
+    no PYTHONPATH): the binary starts the Python that built the FMU (resources/python.txt), in the
+    host's process or (PLANING_FMU_PROCESS=out) in a worker process, which has ended when the host
+    exits (the host's process group holds no process after it)."""
     import os
     import re
     import zipfile
@@ -132,18 +154,20 @@ def test_a_plain_c_host_runs_the_fmu_as_fmpy_does(fmus, tmp_path, name, starts, 
     md = fmpy.read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     start = starts()
-    env = {"PATH": "/usr/bin:/bin",
+    env = {"PATH": "/usr/bin:/bin", "PLANING_FMU_PROCESS": process,
            **{k: v for k, v in os.environ.items() if k in ("HOME", "XDG_CACHE_HOME", "NUMBA_CACHE_DIR")}}
     # fmpy first: it fills the compiled cache, so that the C host starts from it
     r = fmpy.simulate_fmu(str(fmu), stop_time=0.2, output_interval=0.01, start_values=start, output=[output])
     sets = [x for k, v in start.items() for x in (str(vr[k]), repr(float(v)))]
     for _ in range(3):
-        p = subprocess.run([str(host), str(unz / "binaries" / "linux64" / f"{name}.so"),
-                            (unz / "resources").as_uri(), md.guid, str(vr[output]), "0.01", "20", *sets],
-                           capture_output=True, text=True, env=env, timeout=600)
+        p = subprocess.Popen([str(host), str(unz / "binaries" / "linux64" / f"{name}.so"),
+                              (unz / "resources").as_uri(), md.guid, str(vr[output]), "0.01", "20", *sets],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, start_new_session=True)
+        p.stdout_text, p.stderr = p.communicate(timeout=600)
         # every call returned OK through dlclose ("closed"), and the process exited 0
         assert "closed" in p.stderr and p.returncode == 0, (p.returncode, p.stderr[-3000:])
-    c = [tuple(map(float, line.split())) for line in p.stdout.split("\n") if re.fullmatch(r"\S+ \S+", line)]
+        assert _group_members(p.pid) == [], "a process of the host outlived it"
+    c = [tuple(map(float, line.split())) for line in p.stdout_text.split("\n") if re.fullmatch(r"\S+ \S+", line)]
     assert len(c) == len(r) == 21
     x_c = np.array([x for _, x in c])
     scale = np.ptp(r[output])
@@ -185,12 +209,14 @@ os._exit(0)
     ("RegularWave", "jsbsim", None),                   # a wave generator does not need JSBSim
 ])
 def test_an_instantiation_in_a_host_without_a_package_says_which(fmus, name, missing, needle):
-    """The slave script checks the host's Python before importing the package: the instantiation
-    fails (NULL) with a message naming the package, the least version and this Python, through the
-    FMI logger at status error (with logging off: FMI 2.0 lets an FMU report errors at any time) and
-    on stderr."""
+    """The slave script checks the host's Python before importing the package: in process only
+    (PLANING_FMU_PROCESS=in; by default the FMU then runs in a worker, tests/test_fmu_out_of_process.py)
+    the instantiation fails (NULL) with a message naming the package, the least version and this
+    Python, through the FMI logger at status error (with logging off: FMI 2.0 lets an FMU report
+    errors at any time)."""
+    import os
     p = subprocess.run([sys.executable, "-c", MISSING, str(fmus[name]), missing], capture_output=True, text=True,
-                       timeout=600)
+                       timeout=600, env={**os.environ, "PLANING_FMU_PROCESS": "in"})
     ok, log = json.loads(next(x for x in p.stdout.splitlines() if x.startswith("RESULT "))[len("RESULT "):])
     if needle is None:
         assert ok, log
@@ -283,11 +309,14 @@ def test_fmu_prepare_runs_the_body_fmus_and_refuses_what_is_not_an_fmu(fmus, tmp
         prepare_main([str(tmp_path / "empty")])
 
 
-def test_every_call_after_the_hosts_python_has_ended_returns_cleanly(fmus, tmp_path):
+@pytest.mark.parametrize("process, after", [("in", "after: doStep 3 terminate 3"),
+                                            ("out", "after: doStep 0 terminate 0")])
+def test_every_call_after_the_hosts_python_has_ended_returns_cleanly(fmus, tmp_path, process, after):
     """A C host that embeds Python, runs the hull FMU in it, ends its Python (Py_FinalizeEx), then
     steps, terminates and frees the FMU (issue 41, item 2: OMSimulator's static destructors do so):
-    each call returns an error status without calling the ended interpreter, and the process exits 0,
-    three times in a row."""
+    in process, each call returns an error status without calling the ended interpreter; out of
+    process (PLANING_FMU_PROCESS=out) the model lives in its worker, which the host's Python never
+    was, and the calls succeed.  The process exits 0, three times in a row."""
     import os
     import shutil
     import sysconfig
@@ -309,13 +338,14 @@ def test_every_call_after_the_hosts_python_has_ended_returns_cleanly(fmus, tmp_p
         z.extractall(unz)
     md = fmpy.read_model_description(str(fmu))
     env = {"PATH": "/usr/bin:/bin", "PYTHONHOME": sys.base_prefix,      # (the embedded Python's own home)
+           "PLANING_FMU_PROCESS": process,
            **{k: v for k, v in os.environ.items() if k in ("HOME", "XDG_CACHE_HOME", "NUMBA_CACHE_DIR")}}
     for _ in range(3):
         p = subprocess.run([str(host), str(unz / "binaries" / "linux64" / "FridsmaB.so"), (unz / "resources").as_uri(),
                             md.guid, sysconfig.get_paths()["purelib"]], capture_output=True, text=True, env=env,
                            timeout=600)
         assert p.returncode == 0, (p.returncode, p.stdout[-2000:], p.stderr[-3000:])
-        assert p.stdout.split("\n")[:4] == ["stepped", "finalised", "after: doStep 3 terminate 3", "closed"], p.stdout
+        assert p.stdout.split("\n")[:4] == ["stepped", "finalised", after, "closed"], p.stdout
 
 
 HOLDING = r"""
@@ -340,14 +370,40 @@ if sys.argv[2] == "raise":
 """
 
 
+def _ended_within(pids, seconds):
+    """The processes pids (not our children) have ended within the bound: waited on by their pidfds."""
+    import os
+    import select
+    import time
+    end = time.monotonic() + seconds
+    for pid in pids:
+        try:
+            fd = os.pidfd_open(pid)
+        except ProcessLookupError:
+            continue
+        try:
+            if not select.select([fd], [], [], max(0.0, end - time.monotonic()))[0]:
+                return False
+        finally:
+            os.close(fd)
+    return True
+
+
+@pytest.mark.parametrize("process", ["auto", "out"])
 @pytest.mark.parametrize("how", ["end", "raise"])
-def test_a_python_host_that_ends_holding_live_instances_exits_cleanly(fmus, tmp_path, how):
+def test_a_python_host_that_ends_holding_live_instances_exits_cleanly(fmus, tmp_path, how, process):
     """A Python script (plain fmpy) that ends, or is ended by an exception, holding two initialised
     hull instances it never terminates or frees: the interpreter's own end takes them down, and the
-    process exits with the script's status (0, or 1 for the exception), three times in a row."""
+    process exits with the script's status (0, or 1 for the exception), three times in a row.  Out
+    of process (PLANING_FMU_PROCESS=out) each instance's worker reads the end of its socket and
+    exits: within 30 s no process of the host's is left."""
+    import os
     for _ in range(3):
-        p = subprocess.run([sys.executable, "-c", HOLDING, str(fmus["FridsmaB"]), how], capture_output=True,
-                           text=True, timeout=600)
-        assert p.stdout.strip() == "ending", p.stderr[-2000:]
-        assert p.returncode == (0 if how == "end" else 1), (p.returncode, p.stderr[-2000:])
-        assert "Segmentation" not in p.stderr and "Fatal Python error" not in p.stderr, p.stderr[-2000:]
+        p = subprocess.Popen([sys.executable, "-c", HOLDING, str(fmus["FridsmaB"]), how], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, start_new_session=True,
+                             env={**os.environ, "PLANING_FMU_PROCESS": process})
+        out, err = p.communicate(timeout=600)
+        assert out.strip() == "ending", err[-2000:]
+        assert p.returncode == (0 if how == "end" else 1), (p.returncode, err[-2000:])
+        assert "Segmentation" not in err and "Fatal Python error" not in err, err[-2000:]
+        assert _ended_within(_group_members(p.pid), 30.0), "a worker outlived its host"

@@ -119,11 +119,13 @@ OTHERS = {"RegularWave": ("waves", "RegularWaveSlave", "Regular deep-water wave 
 
 REQUIREMENTS = ("# the host's Python: CPython >= 3.11 (tomllib), tested 3.11-3.13, Linux x86-64 (no darwin or\n"
                 "# win64 binaries); these packages in it:\n"
-                "numpy>=1.26\nscipy>=1.11\nnumba>=0.59\nxarray>=2024.1\ntqdm>=4.66\njsbsim>=1.2\n")
+                "numpy>=1.26\nscipy>=1.11\nnumba>=0.59\nxarray>=2024.1\ntqdm>=4.66\npythonfmu>=0.7\njsbsim>=1.2\n")
 HOST = ("Platform: Linux x86-64 only (binaries/linux64). Host: any FMI 2.0 co-simulation host; the FMU runs in the "
-        "host's Python when it has one, else it starts the Python that built it (resources/python.txt) or the one "
-        "named by PLANING_FMU_PYTHON (or the file ~/.config/planing/fmu-python): CPython >= 3.11 (tested 3.11, 3.12, "
-        "3.13) with numpy, scipy, numba, xarray, tqdm and jsbsim (resources/requirements.txt).")
+        "host's Python when that Python has what it needs, else in a worker process (one per instance) of the Python that "
+        "built it (resources/python.txt) or of the one named by PLANING_FMU_PYTHON (or the file "
+        "~/.config/planing/fmu-python); a host without Python gets that Python started in its process. "
+        "PLANING_FMU_PROCESS=in or out chooses (default auto). CPython >= 3.11 (tested 3.11, 3.12, 3.13) with numpy, "
+        "scipy, numba, xarray, tqdm, pythonfmu and jsbsim (resources/requirements.txt).")
 
 
 FIRST_USE = ("First use on a machine: a hull or fuselage FMU compiles its kernel in its first initialisation (about "
@@ -212,6 +214,7 @@ BINARY_SOURCE = NATIVE / "fmi2_python.c"      # the FMI 2.0 binary of every FMU 
 ADAPTER = NATIVE / "planing_fmi2.py"           # its Python side, in resources/
 FMI2_HEADERS = NATIVE / "fmi2"                 # the FMI 2.0.1 standard's headers the binary is compiled against
 PYTHON_QUERY = NATIVE / "planing_python_query.py"   # describes a Python (resources/python.txt)
+WORKER = NATIVE / "planing_fmi2_worker.py"     # the adapter out of the host's process (the binary starts it)
 
 
 @functools.lru_cache(maxsize=None)
@@ -335,6 +338,7 @@ def postprocess(fmu: Path, meta: dict[str, dict]):
     entries[f"binaries/linux64/{model}.so"] = fmu_binary()
     entries["resources/planing_fmi2.py"] = ADAPTER.read_bytes()
     entries["resources/planing_python_query.py"] = PYTHON_QUERY.read_bytes()
+    entries["resources/planing_fmi2_worker.py"] = WORKER.read_bytes()
     entries["resources/python.txt"] = python_description().encode()
     entries["resources/planing_fmu.json"] = json.dumps({
         "guid": root.get("guid"), "model": model,

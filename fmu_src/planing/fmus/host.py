@@ -2,10 +2,13 @@
 modules are imported: on a host that lacks them the instantiation fails with a message that names
 the missing module or the old version (and this Python), not a bare "failed to instantiate".
 
-The FMU's binary passes the message to the host's FMI logger (status error, with or without
-logging on) and returns NULL from fmi2Instantiate; the message is also written to stderr.  Standard
+The FMU's binary then runs the FMU in a worker process of the Python the FMU records (see
+fmi2_python.c); with PLANING_FMU_PROCESS=in it passes the message to the host's FMI logger (status
+error, with or without logging on) and returns NULL from fmi2Instantiate, and the message is also
+written to stderr.  Standard
 library only, and no syntax newer than Python 3.6, so that an old Python reaches the message.
 """
+import os
 import platform
 import sys
 
@@ -77,6 +80,7 @@ def check(fmu, needs):
         text = ("%s.fmu cannot start in this host's Python (%s, Python %s): %s. Install the packages of the "
                 "FMU's resources/requirements.txt into it, or name another Python in PLANING_FMU_PYTHON."
                 % (fmu, sys.executable or "embedded", platform.python_version(), "; ".join(found)))
-        sys.stderr.write(text + "\n")
-        sys.stderr.flush()
+        if os.environ.get("PLANING_FMU_PROCESS") == "in":   # (else the binary tries a worker process first)
+            sys.stderr.write(text + "\n")
+            sys.stderr.flush()
         raise ImportError(text)

@@ -13,6 +13,11 @@
  *  - it links libpython at the builder's path, and reports errors only as fmi2Fatal with logging on.
  *
  * What this binary does instead:
+ *  - Where the model runs (PLANING_FMU_PROCESS: auto, in, out): in the host's process, or out of it
+ *    in a worker (resources/planing_fmi2_worker.py, one per instance) of the Python found as below,
+ *    each FMI call forwarded over a socket (the worker's docstring gives the frames).  auto, the
+ *    default, goes out of process only when the host's Python cannot run the FMU (the slave script's
+ *    check fails: a package missing or too old) or no Python can be started in the host's process.
  *  - The interpreter: inside a host that already runs Python (fmpy, libcosimpy, ecospy) it uses
  *    that interpreter.  Otherwise it loads libpython itself (dlopen, RTLD_GLOBAL, never unloaded)
  *    of the Python named by PLANING_FMU_PYTHON (an executable), else by the user's file
@@ -32,6 +37,11 @@
 #include <sys/stat.h>
 #include <limits.h>
 #include <pthread.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <time.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -95,6 +105,7 @@ typedef struct {
     size_t n_string_ptrs;
     char *blob;             /* the last serialised state */
     size_t blob_size;
+    struct Remote *remote;  /* out of process: the worker that runs the adapter (NULL: in this process) */
 } Instance;
 
 static void host_log(const fmi2CallbackFunctions *cb, void *env, const char *name, fmi2Status st,
@@ -411,9 +422,263 @@ static int live_remove(const Instance *c) {
     return found;
 }
 
+/* ---- out of process: the adapter in a worker (resources/planing_fmi2_worker.py, its docstring gives
+   the frames) that runs in the Python the FMU records, over a stream socket ------------------------- */
+#define MAX_FRAME (1u << 28)          /* 256 MiB: the worker's own bound */
+typedef struct Remote {
+    int fd;                 /* the socket to the worker; -1 once it is gone */
+    pid_t pid;
+    pthread_mutex_t lock;   /* one call at a time on an instance */
+    char *req; size_t req_cap;        /* the call being sent (kept: no allocation per call) */
+    char *ans; size_t ans_cap;        /* the last answer's body */
+    const char *out; size_t nout;     /* the output bytes of the last answer (inside ans) */
+    char exe[PATH_MAX];
+} Remote;
+
+static int put(Remote *r, size_t *len, const void *p, size_t n) {
+    if (*len + n > MAX_FRAME) return 0;
+    if (*len + n > r->req_cap) {
+        size_t cap = r->req_cap ? r->req_cap : 256;
+        while (cap < *len + n) cap *= 2;
+        char *b = realloc(r->req, cap);
+        if (!b) return 0;
+        r->req = b;
+        r->req_cap = cap;
+    }
+    memcpy(r->req + *len, p, n);
+    *len += n;
+    return 1;
+}
+
+static int send_all(int fd, const char *p, size_t n) {
+    while (n) {
+        ssize_t k = send(fd, p, n, MSG_NOSIGNAL);      /* (no SIGPIPE if the worker is gone) */
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) return 0;
+        p += k;
+        n -= (size_t)k;
+    }
+    return 1;
+}
+
+static int recv_all(int fd, char *p, size_t n) {
+    while (n) {
+        ssize_t k = recv(fd, p, n, 0);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) return 0;
+        p += k;
+        n -= (size_t)k;
+    }
+    return 1;
+}
+
+/* Wait for the worker to end, at most ms milliseconds, then end it (SIGKILL); its status, or -1. */
+static int reap(pid_t pid, int ms) {
+    int status = 0;
+    for (int waited = 0;; waited += 10) {
+        pid_t w = waitpid(pid, &status, WNOHANG);
+        if (w == pid) return status;
+        if (w < 0) return -1;                  /* (reaped by the host's own SIGCHLD handling) */
+        if (waited >= ms) break;
+        struct timespec ts = {0, 10 * 1000 * 1000};
+        nanosleep(&ts, NULL);
+    }
+    kill(pid, SIGKILL);
+    return waitpid(pid, &status, 0) == pid ? status : -1;
+}
+
+/* The worker is gone (its socket closed or broken): say why once, and refuse every later call. */
+static void remote_lost(Instance *c, const char *call) {
+    Remote *r = c->remote;
+    if (r->fd < 0) return;
+    close(r->fd);
+    r->fd = -1;
+    int st = reap(r->pid, 2000);
+    char how[96] = "its status unknown";
+    if (st >= 0 && WIFEXITED(st)) snprintf(how, sizeof how, "exit status %d", WEXITSTATUS(st));
+    else if (st >= 0 && WIFSIGNALED(st)) snprintf(how, sizeof how, "signal %d", WTERMSIG(st));
+    logf_(c, fmi2Error, "%s: the FMU's worker process (pid %d, %s) ended during %s (%s): the instance cannot go on",
+          c->name, (int)r->pid, r->exe, call, how);
+}
+
+/* One call of the worker's adapter.  fmt's tags: 'l' a long, 'd' a double, 'b' bytes (const void *,
+   size_t), 'w' a buffer the answer fills (void *, size_t).  The adapter's integer result (its
+   messages passed to the host's logger), or -1 (logged) when the worker is gone or answers wrongly. */
+static long rpc(Instance *c, const char *method, const char *fmt, ...) {
+    Remote *r = c->remote;
+    pthread_mutex_lock(&r->lock);
+    long result = -1;
+    size_t len = 4;
+    uint8_t nm = (uint8_t)strlen(method);
+    void *wbuf = NULL;
+    size_t wsize = 0;
+    int ok = r->fd >= 0 && put(r, &len, &nm, 1) && put(r, &len, method, nm);
+    va_list ap;
+    va_start(ap, fmt);
+    for (const char *t = fmt; ok && *t; t++) {
+        if (*t == 'l') { int64_t v = va_arg(ap, long); ok = put(r, &len, "l", 1) && put(r, &len, &v, 8); }
+        else if (*t == 'd') { double v = va_arg(ap, double); ok = put(r, &len, "d", 1) && put(r, &len, &v, 8); }
+        else {
+            void *p = va_arg(ap, void *);
+            size_t n = va_arg(ap, size_t);
+            uint32_t n32 = (uint32_t)n;
+            ok = n <= MAX_FRAME && put(r, &len, *t == 'b' ? "b" : "w", 1) && put(r, &len, &n32, 4);
+            if (ok && *t == 'b') ok = put(r, &len, p ? p : "", n);
+            if (*t == 'w') { wbuf = p; wsize = n; }
+        }
+    }
+    va_end(ap);
+    if (r->fd < 0) goto out;                      /* gone already: said when it went */
+    if (!ok) { logf_(c, fmi2Error, "%s: a call too large for the worker (over %u bytes)", method, MAX_FRAME); goto out; }
+    uint32_t body = (uint32_t)(len - 4), n = 0;
+    memcpy(r->req, &body, 4);
+    if (!send_all(r->fd, r->req, len) || !recv_all(r->fd, (char *)&n, 4)) { remote_lost(c, method); goto out; }
+    if (n < 16 || n > MAX_FRAME) { remote_lost(c, method); goto out; }
+    if (n > r->ans_cap) {
+        char *b = realloc(r->ans, n);
+        if (!b) { logf_(c, fmi2Error, "%s: out of memory for an answer of %u bytes", method, n); remote_lost(c, method); goto out; }
+        r->ans = b;
+        r->ans_cap = n;
+    }
+    if (!recv_all(r->fd, r->ans, n)) { remote_lost(c, method); goto out; }
+    /* i64 result, u32 length + output, u32 count + messages (each u32 length + bytes) */
+    int64_t v;
+    uint32_t nout, nlog, k;
+    memcpy(&v, r->ans, 8);
+    memcpy(&nout, r->ans + 8, 4);
+    size_t pos = 12;
+    if (nout > n - pos - 4) { remote_lost(c, method); goto out; }
+    r->out = r->ans + pos;
+    r->nout = nout;
+    pos += nout;
+    memcpy(&nlog, r->ans + pos, 4);
+    pos += 4;
+    for (uint32_t i = 0; i < nlog; i++) {
+        if (pos + 4 > n) break;
+        memcpy(&k, r->ans + pos, 4);
+        pos += 4;
+        if (k < 2 || k > n - pos) break;
+        const char *m = r->ans + pos;     /* status digit, category, NUL, text, NUL */
+        const char *nul = memchr(m + 1, 0, k - 1);
+        pos += k;
+        if (!nul || m[k - 1] != 0) continue;
+        fmi2Status st = (fmi2Status)(m[0] - '0');
+        if (st >= fmi2Warning || c->logging_on) host_log(&c->cb, c->cb.componentEnvironment, c->name, st, m + 1, nul + 1);
+    }
+    if (wbuf) {
+        if (nout != wsize) { logf_(c, fmi2Error, "%s: the worker answered %u bytes for %zu", method, nout, wsize); goto out; }
+        memcpy(wbuf, r->out, nout);
+    }
+    result = (long)v;
+out:
+    pthread_mutex_unlock(&r->lock);
+    return result;
+}
+
+/* The FMI status of a worker's result: its messages were passed on with the answer; an interrupt
+   (a Ctrl-C that stopped the call in the worker) is handed to the host's Python if it has one. */
+static long remote_finish(long v) {
+    if (v < 0) return fmi2Error;
+    v &= ~(long)PLANING_ABI_HAS_LOGS;
+    if ((v >> PLANING_ABI_INTERRUPTED_BIT) & 1) {
+        v &= ~(1L << PLANING_ABI_INTERRUPTED_BIT);
+        if (py_ready && py.IsInitialized()) py.Err_SetInterrupt();
+    }
+    return v;
+}
+
+/* Start the worker in the Python `exe` (posix_spawn: safe in a threaded host; the socket its fd 3,
+   stdin /dev/null, stdout and stderr the host's, no other descriptor of the host). */
+static Remote *remote_start(const char *exe, const char *resources, char *why, size_t nwhy) {
+    Remote *r = calloc(1, sizeof *r);
+    int sv[2];
+    if (!r) { snprintf(why, nwhy, "out of memory"); return NULL; }
+    if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) {
+        snprintf(why, nwhy, "no socket for the worker (%s)", strerror(errno));
+        free(r);
+        return NULL;
+    }
+    snprintf(r->exe, sizeof r->exe, "%s", exe);
+    char worker[PATH_MAX + 64];
+    snprintf(worker, sizeof worker, "%s/planing_fmi2_worker.py", resources);
+    posix_spawn_file_actions_t fa;
+    posix_spawnattr_t at;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, sv[1], 3);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 34))
+    posix_spawn_file_actions_addclosefrom_np(&fa, 4);
+#endif
+    posix_spawnattr_init(&at);
+    sigset_t none, dflt;
+    sigemptyset(&none);
+    sigemptyset(&dflt);
+    sigaddset(&dflt, SIGINT);
+    sigaddset(&dflt, SIGTERM);
+    sigaddset(&dflt, SIGPIPE);
+    posix_spawnattr_setsigmask(&at, &none);
+    posix_spawnattr_setsigdefault(&at, &dflt);
+    posix_spawnattr_setflags(&at, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    char *argv[] = {r->exe, "-I", worker, "3", NULL};
+    extern char **environ;
+    int rc = posix_spawn(&r->pid, r->exe, &fa, &at, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&at);
+    close(sv[1]);
+    if (rc != 0) {
+        snprintf(why, nwhy, "the worker in %.2048s did not start (%s)", exe, strerror(rc));
+        close(sv[0]);
+        free(r);
+        return NULL;
+    }
+    r->fd = sv[0];
+    pthread_mutex_init(&r->lock, NULL);
+    return r;
+}
+
+/* End the worker (it was told "free", or is gone) and release what the instance held of it. */
+static void remote_stop(Remote *r) {
+    if (!r) return;
+    if (r->fd >= 0) {
+        close(r->fd);               /* the worker reads the end of its stream and exits */
+        reap(r->pid, 5000);
+    }
+    pthread_mutex_destroy(&r->lock);
+    free(r->req);
+    free(r->ans);
+    free(r);
+}
+
+/* The adapter made in a worker: 1, or 0 with the reason in why (the worker ended). */
+static int remote_instantiate(Instance *c, const char *resources, const char *guid, int visible, int logging_on,
+                              char *why, size_t nwhy) {
+    PyInfo info;
+    char source[PATH_MAX + 64] = "";
+    memset(&info, 0, sizeof info);
+    if (!find_python(resources, &info, source, sizeof source, why, nwhy)) { free(info.bootstrap); return 0; }
+    free(info.bootstrap);
+    if (!info.executable[0]) { snprintf(why, nwhy, "%s names no Python executable", source); return 0; }
+    c->remote = remote_start(info.executable, resources, why, nwhy);
+    if (!c->remote) return 0;
+    long st = remote_finish(rpc(c, "new", "bbbbll", resources, strlen(resources), c->name, strlen(c->name), guid,
+                                strlen(guid), c->name, strlen(c->name), (long)(visible != 0), (long)(logging_on != 0)));
+    if (st >= fmi2Error) {
+        snprintf(why, nwhy, "the worker in %.2048s (%s) could not make the instance (its reason logged)",
+                 info.executable, source);
+        remote_stop(c->remote);
+        c->remote = NULL;
+        return 0;
+    }
+    return 1;
+}
+
 /* (the interpreter may have been finalised by a host whose Python ended first: nothing is called then) */
-#define ENTER(c, fallback) Instance *c = (Instance *)comp_; \
-    if (c == NULL || !py_ready || !py.IsInitialized() || !live_has(c)) return fallback; \
+/* CHECK: a live instance of this binary, else the fallback; REMOTE(expr): out of process, the call
+   forwarded to the worker (expr, its result); PYENTER: in process, the GIL taken (LEAVE releases it). */
+#define CHECK(c, fallback) Instance *c = (Instance *)comp_; \
+    if (c == NULL || !live_has(c)) return fallback
+#define REMOTE(expr) if (c->remote) return (fmi2Status)remote_finish(expr)
+#define PYENTER(fallback) if (!py_ready || !py.IsInitialized()) return fallback; \
     int gil_ = py.GILState_Ensure()
 #define LEAVE() py.GILState_Release(gil_)
 
@@ -432,12 +697,17 @@ static void release(PyObject *mv) {
 /* a call with the value references and a buffer of values */
 static fmi2Status values_call(fmi2Component comp_, const char *method, const fmi2ValueReference vr[], size_t nvr,
                               const void *values, size_t width, int writable) {
-    ENTER(c, fmi2Error);
+    CHECK(c, fmi2Error);
     if (nvr > 0 && (vr == NULL || values == NULL)) {
         logf_(c, fmi2Error, "%s: a NULL array for %zu values", method, nvr);
-        LEAVE();
         return fmi2Error;
     }
+    if (nvr > MAX_FRAME / 16) {
+        logf_(c, fmi2Error, "%s: %zu values in one call (at most %u)", method, nvr, MAX_FRAME / 16);
+        return fmi2Error;
+    }
+    REMOTE(rpc(c, method, writable ? "bw" : "bb", vr, nvr * sizeof *vr, values, nvr * width));
+    PYENTER(fmi2Error);
     PyObject *a = view(vr, nvr * sizeof *vr, 0), *b = view(values, nvr * width, writable);
     PyObject *r = (a && b) ? py.Object_CallMethod(c->adapter, method, "OO", a, b) : NULL;
     long st = finish(c, r, method);
@@ -448,7 +718,9 @@ static fmi2Status values_call(fmi2Component comp_, const char *method, const fmi
 }
 
 static fmi2Status simple_call(fmi2Component comp_, const char *method) {
-    ENTER(c, fmi2Error);
+    CHECK(c, fmi2Error);
+    REMOTE(rpc(c, method, ""));
+    PYENTER(fmi2Error);
     long st = finish(c, py.Object_CallMethod(c->adapter, method, NULL), method);
     LEAVE();
     return (fmi2Status)st;
@@ -515,11 +787,67 @@ static char *uri_to_path(const char *uri, char *why, size_t nwhy) {
     return out;
 }
 
+/* Where the model runs (PLANING_FMU_PROCESS): auto (the default) in this process when its Python can
+   run it, else in a worker; in: here only; out: in a worker always.  -1 for another value. */
+enum { PROCESS_AUTO, PROCESS_IN, PROCESS_OUT };
+static int process_mode(void) {
+    const char *v = getenv("PLANING_FMU_PROCESS");
+    if (v == NULL || !*v || !strcmp(v, "auto")) return PROCESS_AUTO;
+    if (!strcmp(v, "in")) return PROCESS_IN;
+    if (!strcmp(v, "out")) return PROCESS_OUT;
+    return -1;
+}
+
+/* The adapter made in this process: 1; 0 when it failed (its reason logged); 2 when this process's
+   Python cannot run the FMU (a package missing or too old) and mode is auto: the reason in why,
+   nothing logged, for the worker to try. */
+static int local_instantiate(Instance *c, const char *resources, const char *guid, int visible, int logging_on,
+                             int mode, char *why, size_t nwhy) {
+    int gil = py.GILState_Ensure(), made = 0;
+    PyObject *runpy = py.Import_ImportModule("runpy"), *ns = NULL, *factory = NULL;
+    char adapter[PATH_MAX + 32];
+    snprintf(adapter, sizeof adapter, "%s/planing_fmi2.py", resources);
+    if (runpy) ns = py.Object_CallMethod(runpy, "run_path", "(s)", adapter);
+    if (ns) factory = py.Object_CallMethod(ns, "get", "s", "Instance");
+    if (factory) c->adapter = py.Object_CallMethod(factory, "__call__", "ssssii", resources, c->name, guid,
+                                                   c->name, visible != 0, logging_on != 0);
+    if (runpy) py.DecRef(runpy);
+    if (ns) py.DecRef(ns);
+    if (factory) py.DecRef(factory);
+    if (c->adapter == NULL) {
+        py_error_text(why, nwhy);
+        logf_(c, fmi2Error, "%s could not be instantiated: %s", c->name, why);
+        goto out;
+    }
+    if (mode == PROCESS_AUTO) {
+        PyObject *lacks = py.Object_CallMethod(c->adapter, "host_lacks", NULL);
+        long v = lacks ? py.Long_AsLong(lacks) : 0;
+        if (lacks) py.DecRef(lacks);
+        py.Err_Clear();
+        if (v == 1) {
+            PyObject *f = py.Object_GetAttrString(c->adapter, "failed");
+            const char *u = f ? py.Unicode_AsUTF8AndSize(f, NULL) : NULL;
+            snprintf(why, nwhy, "%s", u ? u : "this Python lacks what the FMU needs");
+            if (f) py.DecRef(f);
+            py.Err_Clear();
+            made = 2;
+            goto out;
+        }
+    }
+    /* the adapter says whether the slave was made (its reason logged otherwise) */
+    made = finish(c, py.Object_CallMethod(c->adapter, "status", NULL), "fmi2Instantiate") < fmi2Error;
+out:
+    if (!made && c->adapter) { py.DecRef(c->adapter); c->adapter = NULL; }
+    if (made == 2) { py.DecRef(c->adapter); c->adapter = NULL; }
+    py.GILState_Release(gil);
+    return made;
+}
+
 EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String guid,
                                      fmi2String resourceLocation, const fmi2CallbackFunctions *functions,
                                      fmi2Boolean visible, fmi2Boolean loggingOn) {
     const char *name = instanceName ? instanceName : "";
-    char why[4096];
+    char why[4096], here[4096] = "";
     fmi2CallbackFunctions cb = {0};
     if (functions) cb = *functions;
     if (fmuType != fmi2CoSimulation) {
@@ -532,19 +860,20 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, 
                  "fmi2Instantiate needs the resource location and the GUID");
         return NULL;
     }
+    int mode = process_mode();
+    if (mode < 0) {
+        char msg[4600];
+        snprintf(msg, sizeof msg, "%s: fmi2Instantiate refused: PLANING_FMU_PROCESS=%.200s: allowed are auto (the "
+                 "default: in the host's process when its Python can run the FMU, else in a worker process), in, out",
+                 name, getenv("PLANING_FMU_PROCESS"));
+        host_log(&cb, cb.componentEnvironment, name, fmi2Error, "logStatusError", msg);
+        return NULL;
+    }
     char *resources = uri_to_path(resourceLocation, why, sizeof why);
     if (!resources) {
         char msg[4600];
         snprintf(msg, sizeof msg, "%s: fmi2Instantiate refused: %s", name, why);
         host_log(&cb, cb.componentEnvironment, name, fmi2Error, "logStatusError", msg);
-        return NULL;
-    }
-    if (!ensure_python(resources, why, sizeof why)) {
-        char msg[4600];
-        snprintf(msg, sizeof msg, "%s cannot start Python: %s. Set PLANING_FMU_PYTHON to a Python (>= 3.11) with the "
-                 "packages of the FMU's resources/requirements.txt", name, why);
-        host_log(&cb, cb.componentEnvironment, name, fmi2Error, "logStatusError", msg);
-        free(resources);
         return NULL;
     }
     Instance *c = calloc(1, sizeof *c);
@@ -557,44 +886,52 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, 
     }
     c->cb = cb;
     c->logging_on = loggingOn != 0;
-    int gil = py.GILState_Ensure();
-    PyObject *runpy = py.Import_ImportModule("runpy"), *ns = NULL, *factory = NULL;
-    char adapter[PATH_MAX + 32];
-    snprintf(adapter, sizeof adapter, "%s/planing_fmi2.py", resources);
-    if (runpy) ns = py.Object_CallMethod(runpy, "run_path", "(s)", adapter);
-    if (ns) factory = py.Object_CallMethod(ns, "get", "s", "Instance");
-    if (factory) c->adapter = py.Object_CallMethod(factory, "__call__", "ssssii", resources, name, guid,
-                                                   c->name, visible != 0, loggingOn != 0);
-    if (runpy) py.DecRef(runpy);
-    if (ns) py.DecRef(ns);
-    if (factory) py.DecRef(factory);
+    int made = 0;
+    if (mode != PROCESS_OUT) {
+        if (ensure_python(resources, here, sizeof here))
+            made = local_instantiate(c, resources, guid, visible, loggingOn, mode, here, sizeof here);
+        else if (mode == PROCESS_IN)
+            logf_(c, fmi2Error, "%s cannot start Python: %s. Set PLANING_FMU_PYTHON to a Python (>= 3.11) with the "
+                  "packages of the FMU's resources/requirements.txt", name, here);
+        else
+            made = 2;                      /* (no Python here: the worker's may start) */
+    }
+    if (mode == PROCESS_OUT || made == 2) {
+        if (made == 2)
+            logf_(c, fmi2OK, "%s runs out of process: in this process, %s", name, here);
+        made = remote_instantiate(c, resources, guid, visible, loggingOn, why, sizeof why);
+        if (!made)
+            logf_(c, fmi2Error, "%s could not be instantiated%s%s%s: %s. Set PLANING_FMU_PYTHON to a Python (>= 3.11) "
+                  "with the packages of the FMU's resources/requirements.txt", name,
+                  here[0] ? " (in this process: " : "", here, here[0] ? "; in a worker process" : " in a worker process",
+                  why);
+    }
     free(resources);
-    if (c->adapter == NULL) {
-        py_error_text(why, sizeof why);
-        logf_(c, fmi2Error, "%s could not be instantiated: %s", name, why);
-        goto fail;
-    }
-    /* the adapter says whether the slave was made (its reason logged otherwise) */
-    if (finish(c, py.Object_CallMethod(c->adapter, "status", NULL), "fmi2Instantiate") >= fmi2Error) goto fail;
-    if (!live_add(c)) {
+    if (made && !live_add(c)) {
         logf_(c, fmi2Error, "%s: more than %d live instances of this FMU in one process", name, MAX_LIVE);
-        goto fail;
+        made = 0;
     }
-    py.GILState_Release(gil);
-    return c;
-fail:     /* the one way out of a failed instantiation: the adapter released, the instance freed */
-    if (c->adapter) py.DecRef(c->adapter);
-    py.GILState_Release(gil);
+    if (made) return c;
+    /* the one way out of a failed instantiation: the adapter or the worker released, the instance freed */
+    if (c->remote) { rpc(c, "free", ""); remote_stop(c->remote); }
+    if (c->adapter && py_ready && py.IsInitialized()) {
+        int gil = py.GILState_Ensure();
+        py.DecRef(c->adapter);
+        py.GILState_Release(gil);
+    }
     free(c->name);
     free(c);
     return NULL;
 }
 
 EXPORT void fmi2FreeInstance(fmi2Component comp_) {
-    if (comp_ == NULL || !py_ready) return;
+    if (comp_ == NULL) return;
     Instance *c = (Instance *)comp_;
     if (!live_remove(c)) return;          /* freed already, or never ours: nothing to follow */
-    if (py.IsInitialized()) {             /* (a host whose Python ended first: its objects are gone with it) */
+    if (c->remote) {                      /* the worker frees its instance and exits */
+        rpc(c, "free", "");
+        remote_stop(c->remote);
+    } else if (py_ready && py.IsInitialized()) {             /* (a host whose Python ended first: its objects are gone with it) */
         int gil = py.GILState_Ensure();
         PyObject *r = py.Object_CallMethod(c->adapter, "free", NULL);
         if (r) py.DecRef(r); else py.Err_Clear();
@@ -609,9 +946,11 @@ EXPORT void fmi2FreeInstance(fmi2Component comp_) {
 }
 
 EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component comp_, fmi2Boolean loggingOn, size_t n, const fmi2String cats[]) {
-    ENTER(c, fmi2Error);
+    CHECK(c, fmi2Error);
     c->logging_on = loggingOn != 0;
     (void)n; (void)cats;
+    REMOTE(rpc(c, "set_logging", "l", (long)(loggingOn != 0)));
+    PYENTER(fmi2Error);
     PyObject *r = py.Object_CallMethod(c->adapter, "set_logging", "i", loggingOn != 0);
     long st = finish(c, r, "fmi2SetDebugLogging");
     LEAVE();
@@ -620,7 +959,10 @@ EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component comp_, fmi2Boolean loggingOn
 
 EXPORT fmi2Status fmi2SetupExperiment(fmi2Component comp_, fmi2Boolean toleranceDefined, fmi2Real tolerance,
                                       fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
-    ENTER(c, fmi2Error);
+    CHECK(c, fmi2Error);
+    REMOTE(rpc(c, "setup_experiment", "lddld", (long)(toleranceDefined != 0), tolerance, startTime,
+               (long)(stopTimeDefined != 0), stopTime));
+    PYENTER(fmi2Error);
     PyObject *r = py.Object_CallMethod(c->adapter, "setup_experiment", "iddid", toleranceDefined != 0, tolerance,
                                        startTime, stopTimeDefined != 0, stopTime);
     long st = finish(c, r, "fmi2SetupExperiment");
@@ -652,9 +994,36 @@ EXPORT fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[],
     return values_call(c, "set_boolean", vr, n, v, sizeof *v, 0);
 }
 
+/* Keep the adapter's strings (NUL-separated, n bytes) until the next call and point value[] at them. */
+static long keep_strings(Instance *c, const char *data, size_t n, size_t nvr, fmi2String value[]) {
+    char *copy = malloc(n + 1);
+    const char **ptrs = malloc((nvr ? nvr : 1) * sizeof *ptrs);
+    if (!copy || !ptrs) { free(copy); free(ptrs); return fmi2Error; }
+    memcpy(copy, data, n);
+    copy[n] = 0;
+    free(c->strings);
+    free(c->string_ptrs);
+    c->strings = copy;
+    c->string_ptrs = ptrs;
+    char *p = copy;
+    for (size_t i = 0; i < nvr; i++) {
+        ptrs[i] = p;
+        value[i] = p;
+        if (p < copy + n) p += strlen(p) + 1;
+    }
+    return fmi2OK;
+}
+
 EXPORT fmi2Status fmi2GetString(fmi2Component comp_, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
-    ENTER(c, fmi2Error);
-    if (nvr > 0 && (vr == NULL || value == NULL)) { LEAVE(); return fmi2Error; }
+    CHECK(c, fmi2Error);
+    if (nvr > 0 && (vr == NULL || value == NULL)) return fmi2Error;
+    if (nvr > MAX_FRAME / 16) return fmi2Error;
+    if (c->remote) {
+        long st = remote_finish(rpc(c, "get_string", "b", vr, nvr * sizeof *vr));
+        if (st <= fmi2Warning && keep_strings(c, c->remote->out, c->remote->nout, nvr, value) != fmi2OK) st = fmi2Error;
+        return (fmi2Status)st;
+    }
+    PYENTER(fmi2Error);
     PyObject *a = view(vr, nvr * sizeof *vr, 0);
     long st = finish(c, a ? py.Object_CallMethod(c->adapter, "get_string", "O", a) : NULL, "fmi2GetString");
     release(a);
@@ -664,22 +1033,7 @@ EXPORT fmi2Status fmi2GetString(fmi2Component comp_, const fmi2ValueReference vr
         char *data = NULL;
         Py_ssize_t_ n = 0;
         if (b && py.Bytes_AsStringAndSize(b, &data, &n) == 0) {
-            char *copy = malloc((size_t)n + 1);
-            const char **ptrs = malloc((nvr ? nvr : 1) * sizeof *ptrs);
-            if (copy && ptrs) {
-                memcpy(copy, data, (size_t)n);
-                copy[n] = 0;
-                free(c->strings);
-                free(c->string_ptrs);
-                c->strings = copy;
-                c->string_ptrs = ptrs;
-                char *p = copy;
-                for (size_t i = 0; i < nvr; i++) {
-                    ptrs[i] = p;
-                    value[i] = p;
-                    if (p < copy + n) p += strlen(p) + 1;
-                }
-            } else { free(copy); free(ptrs); st = fmi2Error; }
+            if (keep_strings(c, data, (size_t)n, nvr, value) != fmi2OK) st = fmi2Error;
         } else { py.Err_Clear(); st = fmi2Error; }
         if (b) py.DecRef(b);
     }
@@ -689,8 +1043,9 @@ EXPORT fmi2Status fmi2GetString(fmi2Component comp_, const fmi2ValueReference vr
 
 EXPORT fmi2Status fmi2SetString(fmi2Component comp_, const fmi2ValueReference vr[], size_t nvr,
                                 const fmi2String value[]) {
-    if (comp_ == NULL) return fmi2Error;
+    CHECK(c, fmi2Error);
     if (nvr > 0 && (vr == NULL || value == NULL)) return fmi2Error;
+    if (nvr > MAX_FRAME / 16) return fmi2Error;
     size_t total = 0;
     for (size_t i = 0; i < nvr; i++) total += strlen(value[i] ? value[i] : "") + 1;
     char *buf = malloc(total ? total : 1), *p = buf;
@@ -700,7 +1055,12 @@ EXPORT fmi2Status fmi2SetString(fmi2Component comp_, const fmi2ValueReference vr
         memcpy(p, value[i] ? value[i] : "", l + 1);
         p += l + 1;
     }
-    ENTER(c, (free(buf), fmi2Error));
+    if (c->remote) {
+        long st = remote_finish(rpc(c, "set_string", "bb", vr, nvr * sizeof *vr, buf, total));
+        free(buf);
+        return (fmi2Status)st;
+    }
+    PYENTER((free(buf), fmi2Error));
     PyObject *a = view(vr, nvr * sizeof *vr, 0), *b = view(buf, total, 0);
     PyObject *r = (a && b) ? py.Object_CallMethod(c->adapter, "set_string", "OO", a, b) : NULL;
     long st = finish(c, r, "fmi2SetString");
@@ -712,8 +1072,10 @@ EXPORT fmi2Status fmi2SetString(fmi2Component comp_, const fmi2ValueReference vr
 }
 
 EXPORT fmi2Status fmi2DoStep(fmi2Component comp_, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) {
-    ENTER(c, fmi2Error);
+    CHECK(c, fmi2Error);
     (void)noSetPrior;
+    REMOTE(rpc(c, "do_step", "dd", t, h));
+    PYENTER(fmi2Error);
     long st = finish(c, py.Object_CallMethod(c->adapter, "do_step", "dd", t, h), "fmi2DoStep");
     LEAVE();
     return (fmi2Status)st;
@@ -724,16 +1086,22 @@ EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { (void)c; return fmi2Error; }
 /* ---- state: the adapter keeps the states, the host holds a handle (1, 2, ...) -------------------- */
 EXPORT fmi2Status fmi2GetFMUstate(fmi2Component comp_, fmi2FMUstate *state) {
     if (state == NULL) return fmi2Error;
-    ENTER(c, fmi2Error);
-    long handle = (long)(intptr_t)*state;
-    long r = finish(c, py.Object_CallMethod(c->adapter, "get_state", "l", handle), "fmi2GetFMUstate");
-    LEAVE();
+    CHECK(c, fmi2Error);
+    long handle = (long)(intptr_t)*state, r;
+    if (c->remote) r = remote_finish(rpc(c, "get_state", "l", handle));
+    else {
+        PYENTER(fmi2Error);
+        r = finish(c, py.Object_CallMethod(c->adapter, "get_state", "l", handle), "fmi2GetFMUstate");
+        LEAVE();
+    }
     if (r >= (1L << PLANING_ABI_HANDLE_SHIFT)) { *state = (fmi2FMUstate)(intptr_t)(r >> PLANING_ABI_HANDLE_SHIFT); return fmi2OK; }
     return r <= fmi2OK ? fmi2Error : (fmi2Status)r;
 }
 
 EXPORT fmi2Status fmi2SetFMUstate(fmi2Component comp_, fmi2FMUstate state) {
-    ENTER(c, fmi2Error);
+    CHECK(c, fmi2Error);
+    REMOTE(rpc(c, "set_state", "l", (long)(intptr_t)state));
+    PYENTER(fmi2Error);
     long st = finish(c, py.Object_CallMethod(c->adapter, "set_state", "l", (long)(intptr_t)state), "fmi2SetFMUstate");
     LEAVE();
     return (fmi2Status)st;
@@ -741,7 +1109,13 @@ EXPORT fmi2Status fmi2SetFMUstate(fmi2Component comp_, fmi2FMUstate state) {
 
 EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component comp_, fmi2FMUstate *state) {
     if (state == NULL) return fmi2OK;
-    ENTER(c, fmi2Error);
+    CHECK(c, fmi2Error);
+    if (c->remote) {
+        long st = remote_finish(rpc(c, "free_state", "l", (long)(intptr_t)*state));
+        *state = NULL;
+        return (fmi2Status)st;
+    }
+    PYENTER(fmi2Error);
     long st = finish(c, py.Object_CallMethod(c->adapter, "free_state", "l", (long)(intptr_t)*state),
                      "fmi2FreeFMUstate");
     LEAVE();
@@ -749,42 +1123,53 @@ EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component comp_, fmi2FMUstate *state) {
     return (fmi2Status)st;
 }
 
-static long serialise(Instance *c, fmi2FMUstate state) {
-    long st = finish(c, py.Object_CallMethod(c->adapter, "serialize_state", "l", (long)(intptr_t)state),
-                     "fmi2SerializeFMUstate");
-    if (st > fmi2Warning) return st;
-    PyObject *b = py.Object_GetAttrString(c->adapter, "blob");
-    char *data = NULL;
-    Py_ssize_t_ n = 0;
-    if (!b || py.Bytes_AsStringAndSize(b, &data, &n) != 0) {
-        py.Err_Clear();
-        if (b) py.DecRef(b);
-        return fmi2Error;
-    }
-    char *copy = malloc((size_t)n ? (size_t)n : 1);
-    if (!copy) { py.DecRef(b); return fmi2Error; }
-    memcpy(copy, data, (size_t)n);
+/* Keep a serialised state (n bytes) until the next call. */
+static long keep_blob(Instance *c, const char *data, size_t n) {
+    char *copy = malloc(n ? n : 1);
+    if (!copy) return fmi2Error;
+    memcpy(copy, data, n);
     free(c->blob);
     c->blob = copy;
-    c->blob_size = (size_t)n;
-    py.DecRef(b);
+    c->blob_size = n;
+    return fmi2OK;
+}
+
+/* The state serialised into c->blob (in process or by the worker); its status. */
+static long serialise(Instance *c, fmi2FMUstate state) {
+    if (c->remote) {
+        long st = remote_finish(rpc(c, "serialize_state", "l", (long)(intptr_t)state));
+        if (st <= fmi2Warning && keep_blob(c, c->remote->out, c->remote->nout) != fmi2OK) st = fmi2Error;
+        return st;
+    }
+    if (!py_ready || !py.IsInitialized()) return fmi2Error;
+    int gil_ = py.GILState_Ensure();
+    long st = finish(c, py.Object_CallMethod(c->adapter, "serialize_state", "l", (long)(intptr_t)state),
+                     "fmi2SerializeFMUstate");
+    if (st <= fmi2Warning) {
+        PyObject *b = py.Object_GetAttrString(c->adapter, "blob");
+        char *data = NULL;
+        Py_ssize_t_ n = 0;
+        if (b && py.Bytes_AsStringAndSize(b, &data, &n) == 0) {
+            if (keep_blob(c, data, (size_t)n) != fmi2OK) st = fmi2Error;
+        } else { py.Err_Clear(); st = fmi2Error; }
+        if (b) py.DecRef(b);
+    }
+    LEAVE();
     return st;
 }
 
 EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp_, fmi2FMUstate state, size_t *size) {
     if (size == NULL) return fmi2Error;
-    ENTER(c, fmi2Error);
+    CHECK(c, fmi2Error);
     long st = serialise(c, state);
-    LEAVE();
     *size = st <= fmi2Warning ? c->blob_size : 0;
     return (fmi2Status)st;
 }
 
 EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component comp_, fmi2FMUstate state, fmi2Byte out[], size_t size) {
     if (out == NULL && size > 0) return fmi2Error;
-    ENTER(c, fmi2Error);
+    CHECK(c, fmi2Error);
     long st = serialise(c, state);
-    LEAVE();
     if (st > fmi2Warning) return (fmi2Status)st;
     if (size < c->blob_size) {
         logf_(c, fmi2Error, "fmi2SerializeFMUstate: a buffer of %zu bytes for a state of %zu", size, c->blob_size);
@@ -797,12 +1182,19 @@ EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component comp_, fmi2FMUstate state,
 EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp_, const fmi2Byte in[], size_t size,
                                           fmi2FMUstate *state) {
     if (state == NULL || (in == NULL && size > 0)) return fmi2Error;
-    ENTER(c, fmi2Error);
-    PyObject *b = view(in, size, 0);
-    long r = finish(c, b ? py.Object_CallMethod(c->adapter, "deserialize_state", "O", b) : NULL,
-                    "fmi2DeSerializeFMUstate");
-    release(b);
-    LEAVE();
+    CHECK(c, fmi2Error);
+    long r;
+    if (c->remote) {
+        if (size > MAX_FRAME / 2) return fmi2Error;
+        r = remote_finish(rpc(c, "deserialize_state", "b", in, size));
+    } else {
+        PYENTER(fmi2Error);
+        PyObject *b = view(in, size, 0);
+        r = finish(c, b ? py.Object_CallMethod(c->adapter, "deserialize_state", "O", b) : NULL,
+                   "fmi2DeSerializeFMUstate");
+        release(b);
+        LEAVE();
+    }
     if (r >= (1L << PLANING_ABI_HANDLE_SHIFT)) { *state = (fmi2FMUstate)(intptr_t)(r >> PLANING_ABI_HANDLE_SHIFT); return fmi2OK; }
     return r <= fmi2OK ? fmi2Error : (fmi2Status)r;
 }
@@ -833,7 +1225,14 @@ EXPORT fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Sta
 }
 EXPORT fmi2Status fmi2GetRealStatus(fmi2Component comp_, const fmi2StatusKind s, fmi2Real *value) {
     if (value == NULL || s != fmi2LastSuccessfulTime) return fmi2Discard;
-    ENTER(c, fmi2Error);
+    CHECK(c, fmi2Error);
+    if (c->remote) {
+        long st = remote_finish(rpc(c, "last_successful_time", ""));
+        if (st != fmi2OK || c->remote->nout != sizeof *value) return fmi2Error;
+        memcpy(value, c->remote->out, sizeof *value);
+        return fmi2OK;
+    }
+    PYENTER(fmi2Error);
     PyObject *r = py.Object_CallMethod(c->adapter, "last_successful_time", NULL);
     long st = fmi2Error;
     if (r) {
@@ -854,12 +1253,17 @@ EXPORT fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, 
 /* fmi2Terminated: true after a discarded step (the model left its validity: the slave cannot go on) */
 EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component comp_, const fmi2StatusKind s, fmi2Boolean *value) {
     if (value == NULL || s != fmi2Terminated) return fmi2Discard;
-    ENTER(c, fmi2Error);
-    PyObject *r = py.Object_CallMethod(c->adapter, "terminated", NULL);
-    long v = r ? py.Long_AsLong(r) : -1;
-    if (r) py.DecRef(r);
-    py.Err_Clear();
-    LEAVE();
+    CHECK(c, fmi2Error);
+    long v;
+    if (c->remote) v = rpc(c, "terminated", "");
+    else {
+        PYENTER(fmi2Error);
+        PyObject *r = py.Object_CallMethod(c->adapter, "terminated", NULL);
+        v = r ? py.Long_AsLong(r) : -1;
+        if (r) py.DecRef(r);
+        py.Err_Clear();
+        LEAVE();
+    }
     if (v < 0) return fmi2Error;     /* the adapter failed: no answer, not a false one */
     *value = v > 0;
     return fmi2OK;

@@ -74,6 +74,7 @@ class Instance:
         self.time = None          # where the next step must start (None: anywhere, after a state was set)
         self.last_good = 0.0
         self.failed = ""
+        self.lacks = False        # the instantiation failed for want of a package or a newer Python
         self.discarded = False
         self.interrupt = False
         self.resources = resources
@@ -91,6 +92,7 @@ class Instance:
             self._collect()
             self._apply_start_values()
         except Exception as e:   # the reason reaches the host; fmi2Instantiate returns NULL
+            self.lacks = isinstance(e, ImportError)
             self.failed = "%s could not be instantiated: %s" % (instance_name, _text(e))
             self._log(ERROR, "logStatusError", self.failed)
             if self.logging_on:
@@ -170,6 +172,11 @@ class Instance:
 
     def status(self):
         return self._done(ERROR if self.failed else OK)
+
+    def host_lacks(self):
+        """1 when this Python cannot run the FMU (a package missing or too old, an old Python: the
+        slave script's check, an ImportError): the binary may then run it out of process."""
+        return 1 if self.lacks else 0
 
     def set_logging(self, on):
         self.logging_on = bool(on)
