@@ -129,6 +129,34 @@ def _rao(sc, s, path, frames):
     return _body(ds, model, waves, model.options.ramp_time, path, s, frames)
 
 
+def _load_panel(axl, ds, model, idx, xp, fuselage):
+    """The lower panel: a fuselage's segment forces as bars, a hull's sectional force along the keel
+    (summed over the sides) as a line; (segment forces, bars, loads, line), the unused ones None."""
+    t = ds.time.values
+    L = model.hull.length
+    segs = bars = loads = line_l = None
+    if fuselage:
+        segs = np.array([[float(ds[f"F_seg{k}"].values[i]) for k in range(1, 10)] for i in idx]) / 1e3
+        nose = float(xp.max())                 # segments of equal length, 1 at the nose .. 9 at the tail
+        edges = nose - np.linspace(0.0, L, 10)
+        bars = axl.bar(0.5 * (edges[:-1] + edges[1:]), segs[0], width=L / 9 * 0.9)
+        axl.set_xlabel("x' from the CG along the body (m), forward +: segments 1 nose .. 9 tail")
+        axl.set_ylabel("segment force (kN)")
+        axl.set_ylim(min(0.0, segs.min()) * 1.1 - 1e-9, segs.max() * 1.1 + 1e-9)
+    else:
+        loads = []
+        for i in idx:
+            y = [float(ds[n].values[i]) for n in model.layout.state_names]
+            f = np.atleast_2d(model.sectional_loads_by_side(float(t[i]), y))
+            loads.append(f.sum(axis=0))
+        loads = np.array(loads)
+        line_l, = axl.plot(xp, loads[0], "r-")
+        axl.set_xlabel("x' from the CG along the keel (m), forward +")
+        axl.set_ylabel("sectional force f_h (N/m)")
+        axl.set_ylim(min(0.0, loads.min()) * 1.1 - 1e-9, loads.max() * 1.1 + 1e-9)
+    return segs, bars, loads, line_l
+
+
 def _body(ds, model, waves, T_ramp, path, s, frames, fuselage=False):
     from .plots import legend_beside     # (it selects the Agg backend)
     import matplotlib.pyplot as plt
@@ -143,7 +171,6 @@ def _body(ds, model, waves, T_ramp, path, s, frames, fuselage=False):
     top = 2.0 * model.m.st[S_RADIUS] if fuselage else zk - zk[0] + hull.depth
     speed = float(s.get("speed_mps") or 0.0)
     xG = ds.xG.values if "xG" in ds else speed * t     # a towed hull moves at its speed
-    states = model.layout.state_names
     fig, (ax, axl) = plt.subplots(2, 1, figsize=(9, 6.5), dpi=72, gridspec_kw={"height_ratios": [3, 2]})
     title = f"{hull.name}: {s.get('title') or s.get('kind')}" + (f", U = {speed:.3g} m/s" if speed else "")
     fig.suptitle(title)
@@ -162,25 +189,7 @@ def _body(ds, model, waves, T_ramp, path, s, frames, fuselage=False):
     ax.set_ylabel("height (m)")
     ax.grid(alpha=0.3)
     legend_beside(ax)
-    if fuselage:
-        segs = np.array([[float(ds[f"F_seg{k}"].values[i]) for k in range(1, 10)] for i in idx]) / 1e3
-        nose = float(xp.max())                 # segments of equal length, 1 at the nose .. 9 at the tail
-        edges = nose - np.linspace(0.0, L, 10)
-        bars = axl.bar(0.5 * (edges[:-1] + edges[1:]), segs[0], width=L / 9 * 0.9)
-        axl.set_xlabel("x' from the CG along the body (m), forward +: segments 1 nose .. 9 tail")
-        axl.set_ylabel("segment force (kN)")
-        axl.set_ylim(min(0.0, segs.min()) * 1.1 - 1e-9, segs.max() * 1.1 + 1e-9)
-    else:
-        loads = []
-        for i in idx:
-            y = [float(ds[n].values[i]) for n in states]
-            f = np.atleast_2d(model.sectional_loads_by_side(float(t[i]), y))
-            loads.append(f.sum(axis=0))
-        loads = np.array(loads)
-        line_l, = axl.plot(xp, loads[0], "r-")
-        axl.set_xlabel("x' from the CG along the keel (m), forward +")
-        axl.set_ylabel("sectional force f_h (N/m)")
-        axl.set_ylim(min(0.0, loads.min()) * 1.1 - 1e-9, loads.max() * 1.1 + 1e-9)
+    segs, bars, loads, line_l = _load_panel(axl, ds, model, idx, xp, fuselage)
     axl.set_xlim(*ax.get_xlim())            # the body frame under the profile
     axl.grid(alpha=0.3)
 

@@ -249,9 +249,8 @@ def _bench(args) -> int:
     return 0
 
 
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="planing", description="Strip-theory planing-hull simulations")
-    sub = ap.add_subparsers(dest="cmd", required=True)
+def _add_study_commands(sub):
+    """planing run, verify and animate."""
     r = sub.add_parser("run", help="run a scenario file (scenarios/ holds examples of every kind)",
                        description="Run a scenario file: its [scenario] kind is one of rao (RAO sweep), calm_sweep "
                        "(running attitude and porpoising by speed), regular or irregular (a run in head seas), run "
@@ -279,6 +278,10 @@ def main(argv=None) -> int:
     a.add_argument("output_dir", help="the folder a run wrote (summary.json and its NetCDF)")
     a.add_argument("--frames", type=int, default=100, help="at most this many frames (default 100, 12 per second)")
     a.set_defaults(func=_animate)
+
+
+def _add_tool_commands(sub):
+    """planing experiment, fmu and bench."""
     e = sub.add_parser("experiment", help="process a ditching-rig run's signals (seed ch. 7.3): envelope, "
                        "Butterworth low-pass with an FFT-chosen cut-off, impact instants, force balance")
     e.add_argument("signals", help="CSV: time_s, displacement_m (+ down), acceleration_mps2 (+ down), load_cell_N")
@@ -316,6 +319,13 @@ def main(argv=None) -> int:
     b.add_argument("--ditching", action="store_true", help="the seed's Table 6.4 fuselage case (prescribed and free; "
                    "with --fmu: through the Fuselage FMU in fmpy)")
     b.set_defaults(func=_bench)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="planing", description="Strip-theory planing-hull simulations")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    _add_study_commands(sub)
+    _add_tool_commands(sub)
     args = ap.parse_args(argv)
     from .outputs import OutputError, close_outputs
     code = 1

@@ -297,6 +297,35 @@ def peak_statistics(ds, encounter_period: float, accelerometer_cutoff_hz: float 
     return out
 
 
+COSIM_FIGURES = ("first_impact_load_factor_g", "first_impact_Fz_N", "peak_load_factor_g",
+                 "peak_longitudinal_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "touchdown_time_s",
+                 "touchdown_speed_mps", "touchdown_sink_rate_mps", "time_to_stop_s", "stop_distance_m")
+
+
+def _compare_masters(summary: dict, runs: dict):
+    """Each master's figures side by side in summary["masters"] (fmpy exchanges Gauss-Seidel, libcosim
+    and Ecos Jacobi: the motion a communication step late, so with a two-way coupling their peaks
+    differ), their relative spread, and a ditching's figures at the top (the fmpy master's when
+    several ran)."""
+    figure_keys = COSIM_FIGURES
+    summary["masters"] = {name: {"algorithm": "Gauss-Seidel" if name == "fmpy" else "Jacobi",
+                                 **{k: summary[name][k] for k in figure_keys if k in summary[name]}} for name in runs}
+    if len(runs) > 1:
+        spread = {}
+        for k in ("first_impact_load_factor_g", "first_impact_Fz_N", "peak_load_factor_g", "peak_Fz_N",
+                  "peak_pitch_deg"):
+            vals = [m[k] for m in summary["masters"].values() if m.get(k) is not None]
+            if len(vals) > 1 and min(vals) > 0:
+                spread[k] = (max(vals) - min(vals)) / min(vals)
+        if spread:
+            summary["masters_spread"] = spread    # (max - min) / min over the masters
+    first = summary.get("fmpy") or summary.get("libcosim") or summary.get("ecos") or {}
+    for k in (*figure_keys, "first_impact_end_s", "approach_load_factor_min_g", "approach_load_factor_max_g",
+              "trimmed_approach", "peak_segment_loads", "stop_speed_mps", "stopped", "floating"):
+        if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
+            summary[k] = first[k]
+
+
 def study_cosim(sc, out: Path) -> dict:
     """Run a system of FMUs with the fmpy master and/or libcosim; export OSP and SSP files.  A
     component that refuses a step (a motion outside its model's validity) ends that master's run:
@@ -363,27 +392,7 @@ def study_cosim(sc, out: Path) -> dict:
         attempt("libcosim", lambda: run_libcosim(system, out / "libcosim", progress=True))
     if "ecos" in masters:
         attempt("ecos", lambda: run_ecos(system, out / "ecos", progress=True))
-    # each master's figures side by side: fmpy exchanges Gauss-Seidel, libcosim and Ecos Jacobi (the
-    # motion a communication step late), so with a two-way coupling their peaks differ
-    figure_keys = ("first_impact_load_factor_g", "first_impact_Fz_N", "peak_load_factor_g",
-                   "peak_longitudinal_load_factor_g", "peak_pitch_deg", "peak_Fz_N", "touchdown_time_s",
-                   "touchdown_speed_mps", "touchdown_sink_rate_mps", "time_to_stop_s", "stop_distance_m")
-    summary["masters"] = {name: {"algorithm": "Gauss-Seidel" if name == "fmpy" else "Jacobi",
-                                 **{k: summary[name][k] for k in figure_keys if k in summary[name]}} for name in runs}
-    if len(runs) > 1:
-        spread = {}
-        for k in ("first_impact_load_factor_g", "first_impact_Fz_N", "peak_load_factor_g", "peak_Fz_N",
-                  "peak_pitch_deg"):
-            vals = [m[k] for m in summary["masters"].values() if m.get(k) is not None]
-            if len(vals) > 1 and min(vals) > 0:
-                spread[k] = (max(vals) - min(vals)) / min(vals)
-        if spread:
-            summary["masters_spread"] = spread    # (max - min) / min over the masters
-    first = summary.get("fmpy") or summary.get("libcosim") or summary.get("ecos") or {}
-    for k in (*figure_keys, "first_impact_end_s", "approach_load_factor_min_g", "approach_load_factor_max_g",
-              "trimmed_approach", "peak_segment_loads", "stop_speed_mps", "stopped", "floating"):
-        if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
-            summary[k] = first[k]
+    _compare_masters(summary, runs)
     if stops:
         stop = next(iter(stops.values()))
         stop.summary = summary        # written by run_scenario
@@ -392,6 +401,40 @@ def study_cosim(sc, out: Path) -> dict:
 
 
 FLOAT_WINDOW = 10.0     # s: the floating attitude is the mean over the run's last 10 s after the stop
+
+
+def _segment_loads(ds, t, end) -> dict:
+    """Each recorded segment's load (normal to the centreline) up to the record end: the largest in
+    size with its time, and both signed extremes."""
+    from .analysis.statistics import signed_extremes
+    out = {}
+    segs = sorted((k for k in ds.data_vars if ".segment.F[" in k), key=lambda k: int(k.split("[")[1].rstrip("]")))
+    for k in segs:
+        v = ds[k].values[:end]
+        j = int(np.nanargmax(np.abs(v)))
+        name = f"segment {k.split('[')[1].rstrip(']')}"
+        out[name] = {"F_N": float(v[j]), "time_s": float(t[j]), **signed_extremes({name: v}, t, "N")[name]}
+    return out
+
+
+def _floating(ds, keys, fz, hydrostatics) -> dict:
+    """Afloat: the attitude over the run's last FLOAT_WINDOW seconds (all after the stop), beside the
+    hydrostatic equilibrium of the body at the aircraft's mass (planing.analysis.hydrostatics)."""
+    t = ds.time.values
+    last = t >= t[-1] - FLOAT_WINDOW
+    h = -ds[keys["motion.zG"]].values[last]
+    th = np.degrees(ds[keys["motion.theta"]].values[last])
+    fl = {"window_s": FLOAT_WINDOW, "cg_height_m": float(np.mean(h)), "cg_height_range_m": float(np.ptp(h)),
+          "pitch_deg": float(np.mean(th)), "pitch_range_deg": float(np.ptp(th)),
+          "speed_mps": float(np.mean(ds[keys["motion.xG_dot"]].values[last]))}
+    if fz:
+        fl["water_load_N"] = float(np.mean(ds[fz[0]].values[last]))
+    if hydrostatics is not None:
+        mass = float(ds[keys["mass"]].values[-1]) if "mass" in keys else hydrostatics.hull.mass
+        eq = hydrostatics.floating(mass)
+        fl["hydrostatic"] = {"mass_kg": mass, "cg_height_m": -eq.zG, "pitch_deg": math.degrees(eq.theta),
+                             "lever": hydrostatics.lever, "body_from_m": float(hydrostatics.from_x)}
+    return fl
 
 
 def ditching_figures(ds, stop_speed: float = DEFAULT_STOP_SPEED, hydrostatics=None) -> dict:
@@ -443,16 +486,9 @@ def ditching_figures(ds, stop_speed: float = DEFAULT_STOP_SPEED, hydrostatics=No
         nx = -ds[keys["motion.xG_ddot"]].values[:end] / G_STANDARD
         j = int(np.nanargmax(nx))
         out["peak_longitudinal_load_factor_g"], out["peak_longitudinal_load_factor_time_s"] = float(nx[j]), float(t[j])
-    segs = sorted((k for k in ds.data_vars if ".segment.F[" in k), key=lambda k: int(k.split("[")[1].rstrip("]")))
-    if segs:     # each recorded segment's load (normal to the centreline): the largest in size, and both extremes
-        from .analysis.statistics import signed_extremes
-        out["peak_segment_loads"] = {}
-        for k in segs:
-            v = ds[k].values[:end]
-            j = int(np.nanargmax(np.abs(v)))
-            name = f"segment {k.split('[')[1].rstrip(']')}"
-            out["peak_segment_loads"][name] = {"F_N": float(v[j]), "time_s": float(t[j]),
-                                               **signed_extremes({name: v}, t, "N")[name]}
+    segment_loads = _segment_loads(ds, t, end)
+    if segment_loads:
+        out["peak_segment_loads"] = segment_loads
     from .flight.jsbsim_model import TRIM_OUTPUTS
     trim = {key: ds[keys[f"approach.{name}"]].values[0] for key, name, _, _ in TRIM_OUTPUTS
             if f"approach.{name}" in keys}
@@ -462,22 +498,7 @@ def ditching_figures(ds, stop_speed: float = DEFAULT_STOP_SPEED, hydrostatics=No
     out["time_to_stop_s"] = float(t[stopped[0]] - t[i0]) if stopped.size else None
     out["stop_distance_m"] = float(x[stopped[0]] - x[i0]) if stopped.size else None
     if stopped.size and "motion.zG" in keys and t[-1] - t[stopped[0]] >= FLOAT_WINDOW:
-        # afloat: the attitude over the run's last FLOAT_WINDOW seconds (all after the stop), beside
-        # the hydrostatic equilibrium of the body at the aircraft's mass (planing.analysis.hydrostatics)
-        last = t >= t[-1] - FLOAT_WINDOW
-        h = -ds[keys["motion.zG"]].values[last]
-        th = np.degrees(ds[keys["motion.theta"]].values[last])
-        fl = {"window_s": FLOAT_WINDOW, "cg_height_m": float(np.mean(h)), "cg_height_range_m": float(np.ptp(h)),
-              "pitch_deg": float(np.mean(th)), "pitch_range_deg": float(np.ptp(th)),
-              "speed_mps": float(np.mean(u[last]))}
-        if fz:
-            fl["water_load_N"] = float(np.mean(ds[fz[0]].values[last]))
-        if hydrostatics is not None:
-            mass = float(ds[keys["mass"]].values[-1]) if "mass" in keys else hydrostatics.hull.mass
-            eq = hydrostatics.floating(mass)
-            fl["hydrostatic"] = {"mass_kg": mass, "cg_height_m": -eq.zG, "pitch_deg": math.degrees(eq.theta),
-                                 "lever": hydrostatics.lever, "body_from_m": float(hydrostatics.from_x)}
-        out["floating"] = fl
+        out["floating"] = _floating(ds, keys, fz, hydrostatics)
     return out
 
 

@@ -72,6 +72,10 @@ class AircraftSlave(AircraftSideSlave):
         self.ac: JSBSimAircraft | None = None
         self.time = 0.0
         self.qdd = np.zeros(3)
+        self._declare_parameters()     # (in this order: the value references are the order of declaration)
+        self._declare_outputs()
+
+    def _declare_parameters(self):
         P = self.param
         P("string", "aircraft", "aircraft", description="a JSBSim aircraft (its installed definitions: global5000, "
           "Boeing314, Short_S23, ...)")
@@ -106,6 +110,8 @@ class AircraftSlave(AircraftSideSlave):
           description="added_mass (solve (M + A) q_ddot = Q_other + Q_rest) | explicit (apply the total loads)")
         P("boolean", "engines_off_at_contact", "engines_off_at_contact",
           description="cut the engines off at the first water contact (the ditching procedure)")
+
+    def _declare_outputs(self):
         self.declare_interface("the aircraft's CG:")
         self.declare("real", "load_factor", "output", unit="1", getter=lambda: self._prop("accelerations/Nz"),
                      description="vertical load factor n_z (1 in level flight)")

@@ -256,16 +256,12 @@ def python_description() -> str:
     return r.stdout
 
 
-def postprocess(fmu: Path, meta: dict[str, dict]):
-    """Add units, display units, ranges, enumeration types and InitialUnknowns to the FMU's
-    modelDescription.xml."""
-    with zipfile.ZipFile(fmu) as z:
-        entries = {n: z.read(n) for n in z.namelist()}
-    root = ET.fromstring(entries["modelDescription.xml"])
+def _annotate_variables(root, meta: dict[str, dict]):
+    """Units, display units, ranges and enumeration types on the model variables (an output loses
+    its start value); (the units used, the enumeration types, the outputs' and the inputs' indices)."""
     used = set()
     enums: dict[str, list] = {}
     outputs = []
-    names = {idx: sv.get("name") for idx, sv in enumerate(root.find("ModelVariables"), start=1)}
     inputs = [idx for idx, sv in enumerate(root.find("ModelVariables"), start=1) if sv.get("causality") == "input"]
     for idx, sv in enumerate(root.find("ModelVariables"), start=1):
         name = sv.get("name")
@@ -288,6 +284,11 @@ def postprocess(fmu: Path, meta: dict[str, dict]):
                 t.set("min", repr(float(m["min"])) if t.tag == "Real" else str(int(m["min"])))
             if m.get("max") is not None:
                 t.set("max", repr(float(m["max"])) if t.tag == "Real" else str(int(m["max"])))
+    return used, enums, outputs, inputs
+
+
+def _type_definitions(root, used: set, enums: dict):
+    """UnitDefinitions and TypeDefinitions, in FMI 2.0's order after CoSimulation."""
     if used:
         ud = ET.Element("UnitDefinitions")
         for u in sorted(used):
@@ -306,6 +307,11 @@ def postprocess(fmu: Path, meta: dict[str, dict]):
                 ET.SubElement(en, "Item", name=item, value=str(code), description=text)
         after = [i for i, c in enumerate(root) if c.tag in ("CoSimulation", "UnitDefinitions")]
         root.insert(max(after) + 1, td)
+
+
+def _model_structure(root, meta: dict[str, dict], outputs: list, inputs: list):
+    """Outputs with their direct dependencies on inputs, and the InitialUnknowns."""
+    names = {idx: sv.get("name") for idx, sv in enumerate(root.find("ModelVariables"), start=1)}
     ms = root.find("ModelStructure")
     for child in list(ms):
         ms.remove(child)
@@ -319,6 +325,17 @@ def postprocess(fmu: Path, meta: dict[str, dict]):
                 u.set("dependencies", " ".join(str(j) for j in inputs
                                                if any(fnmatch.fnmatchcase(names[j], pat) for pat in deps)))
             ET.SubElement(iu, "Unknown", index=str(i))
+
+
+def postprocess(fmu: Path, meta: dict[str, dict]):
+    """Add units, display units, ranges, enumeration types and InitialUnknowns to the FMU's
+    modelDescription.xml."""
+    with zipfile.ZipFile(fmu) as z:
+        entries = {n: z.read(n) for n in z.namelist()}
+    root = ET.fromstring(entries["modelDescription.xml"])
+    used, enums, outputs, inputs = _annotate_variables(root, meta)
+    _type_definitions(root, used, enums)
+    _model_structure(root, meta, outputs, inputs)
     # the host this FMU needs, where a user sees it (the FMU's description, resources/requirements.txt)
     root.set("description", ((root.get("description") or "").rstrip(". ") + ". " + HOST).strip())
     # a DefaultExperiment after the UnitDefinitions / TypeDefinitions / LogCategories (FMI 2.0 order)

@@ -303,6 +303,41 @@ def using(backend: Backend):
         _BACKEND.reset(token)
 
 
+def _run_on_dask(fn, todo: dict, store: Path, fps: dict, scheduler: str, scheduler_timeout, desc: str, done):
+    """The cases on the Dask cluster at scheduler: the files they name shipped, each result stored by
+    this client as it arrives (``done(key, i, workers)`` after each)."""
+    from distributed import as_completed as dask_completed
+    client = connect(check_scheduler_address(scheduler), scheduler_timeout)
+    with client:
+        shipped = ship_files(client, todo)       # (a worker elsewhere lacks the client's files)
+        futs = [client.submit(_run_case, fn, k, p, shipped.get(k), key=f"planing-{store.name}-{k}", pure=False)
+                for k, p in todo.items()]
+        info = client.scheduler_info()
+        n_dask = max(len(info.get("workers", {})), 1)
+        board = (f"its dashboard at {client.dashboard_link}" if "dashboard" in info.get("services", {})
+                 else "no dashboard")
+        print(f"planing: {desc}: {len(todo)} cases on the Dask cluster at {scheduler} ({n_dask} worker"
+              f"{'s' if n_dask > 1 else ''}, {board})", file=sys.stderr)
+        for i, f in enumerate(dask_completed(futs, loop=client.loop)):
+            k, result = f.result()
+            save_case(case_path(store, k), result, fps[k])     # only the client writes
+            done(k, i, n_dask)
+
+
+def _run_here(fn, todo: dict, store: Path, fps: dict, workers: int | None, done):
+    """The cases in this process (one worker) or a pool of spawned processes, each storing its own."""
+    n = workers or min(len(todo), os.cpu_count() or 1)
+    if n <= 1:
+        for i, (k, p) in enumerate(todo.items()):
+            _run_and_store(fn, k, p, store, fps[k])
+            done(k, i, 1)
+        return
+    with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"), initializer=_exit_with_parent) as ex:
+        futs = {ex.submit(_run_and_store, fn, k, p, store, fps[k]): k for k, p in todo.items()}
+        for i, f in enumerate(as_completed(futs)):
+            done(f.result(), i, n)
+
+
 def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str | None = None,
               workers: int | None = None, progress: bool = True, desc: str = "cases",
               scheduler_timeout: float | None = None) -> dict[str, dict]:
@@ -339,43 +374,16 @@ def run_sweep(fn, cases: dict[str, dict], store: str | Path, *, scheduler: str |
               f"{per * max(parallel, 1):.3g} s: about {_duration(left)} more on {parallel} worker"
               f"{'s' if parallel > 1 else ''} (Ctrl-C keeps what is stored)", file=sys.stderr)
     from concurrent.futures.process import BrokenProcessPool
+
+    def done(k: str, i: int, parallel: int):
+        results[k] = load_case(case_path(store, k))
+        bar.update(1)
+        tell(i + 1, parallel)
     try:
         if todo and scheduler:
-            from distributed import as_completed as dask_completed
-            client = connect(check_scheduler_address(scheduler), scheduler_timeout)
-            with client:
-                shipped = ship_files(client, todo)       # (a worker elsewhere lacks the client's files)
-                futs = [client.submit(_run_case, fn, k, p, shipped.get(k), key=f"planing-{store.name}-{k}", pure=False)
-                        for k, p in todo.items()]
-                info = client.scheduler_info()
-                n_dask = max(len(info.get("workers", {})), 1)
-                board = (f"its dashboard at {client.dashboard_link}" if "dashboard" in info.get("services", {})
-                         else "no dashboard")
-                print(f"planing: {desc}: {len(todo)} cases on the Dask cluster at {scheduler} ({n_dask} worker"
-                      f"{'s' if n_dask > 1 else ''}, {board})", file=sys.stderr)
-                for i, f in enumerate(dask_completed(futs, loop=client.loop)):
-                    k, result = f.result()
-                    save_case(case_path(store, k), result, fps[k])     # only the client writes
-                    results[k] = load_case(case_path(store, k))
-                    bar.update(1)
-                    tell(i + 1, n_dask)
+            _run_on_dask(fn, todo, store, fps, scheduler, scheduler_timeout, desc, done)
         elif todo:
-            n = workers or min(len(todo), os.cpu_count() or 1)
-            if n <= 1:
-                for i, (k, p) in enumerate(todo.items()):
-                    _run_and_store(fn, k, p, store, fps[k])
-                    results[k] = load_case(case_path(store, k))
-                    bar.update(1)
-                    tell(i + 1, 1)
-            else:
-                with ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"),
-                                         initializer=_exit_with_parent) as ex:
-                    futs = {ex.submit(_run_and_store, fn, k, p, store, fps[k]): k for k, p in todo.items()}
-                    for i, f in enumerate(as_completed(futs)):
-                        k = f.result()
-                        results[k] = load_case(case_path(store, k))
-                        bar.update(1)
-                        tell(i + 1, n)
+            _run_here(fn, todo, store, fps, workers, done)
     except KeyboardInterrupt:
         raise SweepInterrupted(f"interrupted: {_stored(store, fps)} of {len(cases)} cases are stored in {store} "
                                "(an interrupted case is never stored); run the same command again to resume: only the "
