@@ -160,3 +160,65 @@ def test_every_compiled_function_is_cached_under_the_kernels_hash():
             fast = re.search(r"from \.+(kernel\.)?fast import|from \.+kernel import fast", src)
             assert fast and fast.start() < first.start(), f"{f.relative_to(ROOT)} defines a cached function before " \
                                                           "importing kernel.fast"
+
+
+def _relative_imports(f: Path) -> set[Path]:
+    """The package's files a module imports (relative imports, top level or inside functions)."""
+    out = set()
+    for node in ast.walk(ast.parse(f.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.level > 0:
+            base = f.parent
+            for _ in range(node.level - 1):
+                base = base.parent
+            target = base.joinpath(*node.module.split(".")) if node.module else base
+            names = [target / a.name for a in node.names] if node.module is None else []
+            for cand in [target, *names]:
+                if cand.with_suffix(".py").exists():
+                    out.add(cand.with_suffix(".py"))
+                elif (cand / "__init__.py").exists():
+                    out.add(cand / "__init__.py")
+    return out
+
+
+def test_what_the_compiled_kernel_can_read_at_compile_time_is_in_its_hashed_files():
+    """numba freezes the globals a compiled function reads (row numbers, flags, the functions it
+    calls) into its cached code: every module of planing.KERNEL_FILES imports only modules of that
+    list (the import closure stays inside the hashed files), so no edit outside them can change a
+    compiled kernel, and every edit inside them changes the cache's key."""
+    import planing
+    listed = {f for p in planing.KERNEL_FILES for f in ROOT.glob(p)}
+    for f in sorted(listed):
+        outside = sorted(str(g.relative_to(ROOT)) for g in _relative_imports(f) - listed)
+        assert not outside, f"{f.relative_to(ROOT)} (hashed) imports {outside}, not among planing.KERNEL_FILES"
+
+
+def test_an_edit_of_a_layout_row_changes_the_compiled_caches_key(tmp_path):
+    """A copy of the package whose kernel/layout.py has one row number changed hashes to another
+    KERNEL_HASH (its compiled cache is another folder); an edit of a file outside the kernel's
+    (the command line) leaves the key as it is."""
+    import re
+    import shutil
+    import subprocess
+    import sys
+    copy = tmp_path / "planing"
+    shutil.copytree(ROOT, copy, ignore=shutil.ignore_patterns("__pycache__", "models"))
+    probe = ("import sys; sys.path.insert(0, sys.argv[1]); import planing; "
+             "print(planing.KERNEL_HASH, planing.SOURCE_HASH)")
+
+    def hashes():
+        r = subprocess.run([sys.executable, "-c", probe, str(tmp_path)], capture_output=True, text=True, timeout=60,
+                           cwd=tmp_path)
+        assert r.returncode == 0, r.stderr
+        return r.stdout.split()
+    k0, s0 = hashes()
+    cli = copy / "cli.py"
+    cli.write_text(cli.read_text() + "\n# an edit outside the kernel\n")
+    k1, s1 = hashes()
+    assert k1 == k0 and s1 != s0
+    layout = copy / "kernel" / "layout.py"
+    text = layout.read_text()
+    m = re.search(r"^(S_[A-Z_]+) = (\d+)", text, re.M)
+    assert m, "no state row in kernel/layout.py"
+    layout.write_text(text.replace(m.group(0), f"{m.group(1)} = {int(m.group(2)) + 100}", 1))
+    k2, _ = hashes()
+    assert k2 != k0
