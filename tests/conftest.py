@@ -1,9 +1,9 @@
 
 import pytest
 
-from planing.dynamics.model import Model, ModelOptions
-from planing.geometry import hull_from_dict, load_hull
-from planing.sea import WaveComponents
+from planing.core.dynamics.model import Model, ModelOptions
+from planing.core.geometry import hull_from_dict, load_hull
+from planing.core.sea import WaveComponents
 
 
 def wedge_hull_dict(beta_deg=20.0, length=1.0, beam=0.3, **mass):
@@ -31,8 +31,8 @@ def calm(hull, ns=80, speed=None, **opts):
 
 @pytest.fixture(scope="session")
 def fmus(tmp_path_factory):
-    """Every FMU of the project, built once per test session (planing.fmus.build)."""
-    from planing.fmus.build import build_all
+    """Every FMU of the project, built once per test session (planing.fmi.build)."""
+    from planing.fmi.build import build_all
     d = tmp_path_factory.mktemp("fmus")
     return {p.stem: p for p in build_all(d)}
 
@@ -43,14 +43,14 @@ class CliResult:
 
 
 def run_cli(args, cwd):
-    """``planing ARGS`` in this process (the console script's ``planing.cli:main``), from ``cwd``:
+    """``planing ARGS`` in this process (the console script's ``planing.app.cli:main``), from ``cwd``:
     its exit code and what it printed, as a subprocess would give them.  An exception the command
     does not turn into a message propagates (and fails the test), so "no traceback" holds at least
     as strictly as in a subprocess; tests/test_cli.py keeps the subprocess path."""
     import contextlib
     import io
     import os
-    from planing.cli import main
+    from planing.app.cli import main
     out, err = io.StringIO(), io.StringIO()
     here = os.getcwd()
     os.chdir(cwd)
@@ -71,16 +71,16 @@ def run_cli(args, cwd):
 # --- the compiled kernels every worker needs first, compiled once before the workers start --------
 _WARM = r"""
 import sys
-from planing.scenario import load_scenario
+from planing.app.scenario import load_scenario
 if sys.argv[1] == "hull":
-    from planing.geometry import load_hull
-    from planing.dynamics.model import Model
-    from planing.sea import WaveComponents
-    from planing.simulate import run
+    from planing.core.geometry import load_hull
+    from planing.core.dynamics.model import Model
+    from planing.core.sea import WaveComponents
+    from planing.core.simulate import run
     h = load_hull("FridsmaB")
     run(Model(h, 20, h.design_speed, WaveComponents.calm()), 0.004, dt=0.002)
 else:
-    from planing.ditching import fuselage as F
+    from planing.core import fuselage as F
     for name in ("table_6_4_accelerated_drop_forward_theta10_u50_w4_a2", "free_global5000"):
         sc = load_scenario(sys.argv[2] + "/scenarios/ditching/" + name + ".toml")
         F.run_ditching(F.ditching_model(sc.hull, 20, sc.options, sc.motion), sc.motion, sc.dt, sc.record_dt)

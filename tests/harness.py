@@ -3,7 +3,7 @@ and an in-process slave instance (the slave class itself, no FMU binary in betwe
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from planing.cosim.master import _logger_callbacks
+from planing.fmi.cosim.master import _logger_callbacks
 
 
 class Slave:
@@ -30,9 +30,9 @@ class Slave:
         given (a text of no item sends the code 0: the refusal is the FMU's)."""
         v = self.v[name]
         if v.type == "Enumeration" and not isinstance(value, int):
-            from planing.cosim.master import items_of
-            from planing.cosim.system import enumeration_code
-            from planing.checks import DefinitionError
+            from planing.fmi.cosim.master import items_of
+            from planing.fmi.cosim.system import enumeration_code
+            from planing.core.checks import DefinitionError
             try:
                 value = enumeration_code(name, items_of(v), value)
             except DefinitionError:

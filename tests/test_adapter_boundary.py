@@ -6,12 +6,12 @@ import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-NATIVE = ROOT / "fmu_src" / "planing" / "fmus" / "native"
+NATIVE = ROOT / "fmu_src" / "planing" / "fmi" / "native"
 
 
 def test_the_binary_is_compiled_from_the_adapters_abi():
     import runpy
-    from planing.fmus.build import abi_header
+    from planing.fmi.build import abi_header
     abi = runpy.run_path(str(NATIVE / "planing_fmi2.py"))["ABI"]
     header = dict(re.findall(r"#define PLANING_ABI_(\w+) (\d+)", abi_header()))
     assert {k: int(v) for k, v in header.items()} == abi
@@ -50,7 +50,7 @@ def test_no_private_member_of_pythonfmu_is_used():
 
 def test_the_slave_base_hands_its_log_over_once():
     from pythonfmu.enums import Fmi2Status
-    from planing.fmus.base import PlaningSlave
+    from planing.fmi.base import PlaningSlave
 
     class Probe(PlaningSlave):
         def do_step(self, current_time, step_size):

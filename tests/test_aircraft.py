@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from planing.cosim.master import run_fmpy
-from planing.cosim.system import system_from_dict
+from planing.fmi.cosim.master import run_fmpy
+from planing.fmi.cosim.system import system_from_dict
 
 from harness import Slave
 
@@ -95,7 +95,7 @@ def test_the_aircraft_sides_output_their_start_motion_in_the_initialisation(fmus
 
 def test_the_ditching_figures_of_a_cosim_summary(tmp_path):
     import xarray as xr
-    from planing.studies import ditching_figures
+    from planing.app.studies import ditching_figures
     t = np.linspace(0.0, 4.0, 401)
     u = np.maximum(50.0 - 15.0 * t, 0.0)
     x = np.cumsum(u) * 0.01
@@ -125,7 +125,7 @@ def test_the_ditching_figures_of_a_cosim_summary(tmp_path):
     assert h["peak_longitudinal_load_factor_g"] == pytest.approx(15.0 / 9.80665)
     assert h["peak_segment_loads"]["segment 3"]["F_N"] == pytest.approx(-2e4, rel=1e-4)
     assert h["peak_segment_loads"]["segment 3"]["time_s"] == pytest.approx(math.pi / 2, abs=0.01)
-    from planing import plots        # the plot marks them (touchdown, first skip, stop) and writes them beside n_z
+    from planing.app import plots        # the plot marks them (touchdown, first skip, stop) and writes them beside n_z
     plots.ditching_cosim(skip.assign({"aircraft.motion.zG": ("time", -2.0 + 0 * t)}), tmp_path / "d.png", "t", h)
     assert (tmp_path / "d.png").stat().st_size > 10000
 
@@ -133,7 +133,7 @@ def test_the_ditching_figures_of_a_cosim_summary(tmp_path):
 def test_the_ditching_runs_in_libcosim_too(fmus, tmp_path):
     """The same FMUs, unchanged, in DNV's libcosim: wetted, finite, and the first impact's peak load
     beside the fmpy master's (libcosim's fixed-step exchange hands the motion over a step later)."""
-    from planing.cosim.osp import run_libcosim
+    from planing.fmi.cosim.osp import run_libcosim
     lc = run_libcosim(_ditching(fmus, 0.01, 1.5), tmp_path)
     fm = run_fmpy(_ditching(fmus, 0.01, 1.5))
     # before the touchdown the two masters fly the same aircraft (libcosim records from t = h)
@@ -151,7 +151,7 @@ def test_libcosims_coupling_error_shrinks_with_the_step(fmus, tmp_path):
     """libcosim's fixed-step (Jacobi) exchange hands the motion to the fuselage a step late: a
     first-order coupling error, so the peak load factor's distance to the fmpy master's shrinks as
     the communication step halves (measured: 6.9 %, 2.3 %, 0.8 % at 10, 5, 2.5 ms)."""
-    from planing.cosim.osp import run_libcosim
+    from planing.fmi.cosim.osp import run_libcosim
     gap = []
     for step in (0.01, 0.005):
         fm = run_fmpy(_ditching(fmus, step, 1.5))["aircraft.load_factor"].values.max()
@@ -269,11 +269,11 @@ def test_the_aircraft_afloat_settles_at_the_fuselages_hydrostatic_equilibrium(fm
     """The JSBSim Global 5000 set down at 3 m/s, engines off, 10 cm and 2 deg off its floating
     attitude, with the FuselageGlobal5000 FMU (low_speed_tail attached: at this speed the whole
     tail): it oscillates about the fuselage's hydrostatic equilibrium at JSBSim's mass and CG
-    (planing.analysis.hydrostatics, an independent numpy path), the means over 9-15 s within 2 cm
+    (planing.app.analysis.hydrostatics, an independent numpy path), the means over 9-15 s within 2 cm
     and 0.3 deg of it, the oscillation decaying; ditching_figures reports both."""
-    from planing.analysis.hydrostatics import BodyHydrostatics
-    from planing.geometry import load_hull
-    from planing.studies import ditching_figures
+    from planing.app.analysis.hydrostatics import BodyHydrostatics
+    from planing.core.geometry import load_hull
+    from planing.app.studies import ditching_figures
     system = system_from_dict({
         "step": 0.01, "stop_time": 15.0, "fmu_dir": str(fmus["Aircraft"].parent),
         "record": ["aircraft.motion.zG", "aircraft.motion.theta", "aircraft.motion.xG", "aircraft.motion.xG_dot",

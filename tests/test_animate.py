@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from PIL import Image
 
-from planing.cli import main as cli
+from planing.app.cli import main as cli
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -35,9 +35,9 @@ def test_a_hull_run_is_animated_and_a_folder_without_a_run_refused(tmp_path):
     assert cli(["run", str(sc), "-o", str(out)]) == 0
     assert cli(["animate", str(out), "--frames", "6"]) == 0
     assert _frames(out / "animation.gif") == 6
-    p = subprocess.run([sys.executable, "-m", "planing.cli", "animate", str(tmp_path)], capture_output=True, text=True)
+    p = subprocess.run([sys.executable, "-m", "planing.app.cli", "animate", str(tmp_path)], capture_output=True, text=True)
     assert p.returncode == 2 and "OUT_DIR" in p.stderr and "Traceback" not in p.stderr
-    p = subprocess.run([sys.executable, "-m", "planing.cli", "animate", str(out), "--frames", "1"], capture_output=True,
+    p = subprocess.run([sys.executable, "-m", "planing.app.cli", "animate", str(out), "--frames", "1"], capture_output=True,
                        text=True)
     assert p.returncode == 2 and "--frames = 1: must be an integer in [2, 2000]" in p.stderr, p.stderr
 
@@ -45,8 +45,8 @@ def test_a_hull_run_is_animated_and_a_folder_without_a_run_refused(tmp_path):
 def test_an_rao_is_animated_at_its_peak_in_the_studys_own_wave():
     """The wave of the animation is the study's: height H (the amplitude H/2), at the wavelength of
     the largest heave RAO (it was half the study's height)."""
-    from planing.animate import rao_peak_wave
-    from planing.scenario import load_scenario
+    from planing.app.animate import rao_peak_wave
+    from planing.app.scenario import load_scenario
     sc = load_scenario(ROOT / "scenarios" / "fridsma_b_rao.toml")
     s = {"wave_height_m": 0.0254, "rao": [{"wavelength_over_length": 2.0, "heave_rao": 0.7},
                                           {"wavelength_over_length": 4.0, "heave_rao": 1.2}]}

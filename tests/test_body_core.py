@@ -10,20 +10,20 @@ import numpy as np
 import pytest
 from numba import njit
 
-from planing.checks import DefinitionError
-from planing.kernel import layout as L
-from planing.dynamics.model import Model, ModelOptions
-from planing.fmus.fuselage import FuselageSlave
-from planing.fmus.hull import HullSlave
-from planing.geometry import hull_from_dict, load_hull, models_dir
-from planing.hydro.laws import (CM_LAWS, added_mass_coefficient, buoyancy_factor, similarity_pile_up_factor,
+from planing.core.checks import DefinitionError
+from planing.core.kernel import layout as L
+from planing.core.dynamics.model import Model, ModelOptions
+from planing.fmi.fuselage import FuselageSlave
+from planing.fmi.hull import HullSlave
+from planing.core.geometry import hull_from_dict, load_hull, models_dir
+from planing.core.hydro.laws import (CM_LAWS, added_mass_coefficient, buoyancy_factor, similarity_pile_up_factor,
                                 volume_froude)
-from planing.hydro.sections import SectionLaw, register_section_law
-from planing.options import MODEL_OPTIONS, OPTIONS
-from planing.scenario import scenario_from_dict
-from planing.sea import WaveComponents
-from planing.simulate import run
-from planing.verification.verify import fmu_case_parameters, plan
+from planing.core.hydro.sections import SectionLaw, register_section_law
+from planing.core.options import MODEL_OPTIONS, OPTIONS
+from planing.app.scenario import scenario_from_dict
+from planing.core.sea import WaveComponents
+from planing.core.simulate import run
+from planing.app.verification.verify import fmu_case_parameters, plan
 
 from conftest import wedge_hull_dict
 from harness import Slave, python_slave
@@ -211,7 +211,7 @@ def test_a_registered_laws_type_in_numbas_cache_loads_in_any_process(tmp_path):
     t = numba.typeof(ToyPlate(0.7))
     data = dumps(t)
     assert pickle.loads(data) == t
-    assert ToyPlate.__module__ == "planing.hydro.sections" and ToyPlate.__qualname__.startswith("RegisteredLaw_toy_plate_")
+    assert ToyPlate.__module__ == "planing.core.hydro.sections" and ToyPlate.__qualname__.startswith("RegisteredLaw_toy_plate_")
     (tmp_path / "t.pkl").write_bytes(data)
     code = ("import pickle, sys; t = pickle.loads(open(sys.argv[1], 'rb').read()); "
             "print(t.instance_class.__qualname__, t.instance_class._fields)")
@@ -260,7 +260,7 @@ def test_a_toy_section_law_runs_natively_and_in_an_fmu(tmp_path):
     assert np.max(np.abs(ds.theta.values)) < 1e-12
     # the same body as an FMU (its file names the law): in this process, which runs the sources the
     # FMU is built from, the FMU shares this copy of the package and so its registry of laws
-    from planing.fmus.build import build_body
+    from planing.fmi.build import build_body
     toml = tmp_path / "ToyPlate.toml"
     toml.write_text(_toml(_toy_hull_dict()))
     fmu = build_body(toml, tmp_path / "fmus")
@@ -279,18 +279,18 @@ def test_a_toy_section_law_runs_natively_and_in_an_fmu(tmp_path):
 def _sled_table(g, where):
     """A flat sled: a rectangle of ``length`` x ``beam``, no deadrise (the toy plate ignores it), the
     keel straight; (L, x, beta, half_beam, keel, radius, strips_from) as every builder returns."""
-    from planing.checks import finite_number
+    from planing.core.checks import finite_number
     L = finite_number(g, "length", where, lo=0.0)
     B = finite_number(g, "beam", where, lo=0.0)
     return L, np.array([0.0, L]), np.full(2, math.radians(1.0)), np.full(2, 0.5 * B), np.zeros(2), None, 0.0
 
 
 def _sled_check(model):
-    from planing.checks import require
+    from planing.core.checks import require
     require(not model.layout.has_roll, "model.dofs", list(model.dofs), "without roll for a sled")
 
 
-from planing.geometry import BodyKind, register_body_kind          # noqa: E402  (the recipe's order)
+from planing.core.geometry import BodyKind, register_body_kind          # noqa: E402  (the recipe's order)
 register_body_kind(BodyKind("sled", {"sled": _sled_table}, frozenset({"length", "beam"}), (), "toy_plate",
                             depth=lambda g, where, vcg, keel, radius: 2.0 * vcg,
                             options={"transom_correction": False}, check=_sled_check,

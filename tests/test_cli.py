@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planing.checks import DefinitionError
-from planing.scenario import load_scenario, scenario_from_dict
-from planing.studies import run_scenario
+from planing.core.checks import DefinitionError
+from planing.app.scenario import load_scenario, scenario_from_dict
+from planing.app.studies import run_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -25,7 +25,7 @@ def test_default_scenario_end_to_end(tmp_path):
                                   "wavelengths_over_length = [1.0, 3.0, 6.0]").replace("periods = 20", "periods = 10"))
     assert light.read_text() != text
     out = tmp_path / "rao"
-    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(light), "-o", str(out)],
+    p = subprocess.run([sys.executable, "-m", "planing.app.cli", "run", str(light), "-o", str(out)],
                        capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     s = json.loads((out / "summary.json").read_text())
@@ -52,7 +52,7 @@ def test_default_scenario_end_to_end(tmp_path):
 def test_bad_scenario_exits_2_naming_the_field(tmp_path):
     f = tmp_path / "bad.toml"
     f.write_text('[scenario]\nkind = "rao"\nhull = "FridsmaB"\n[model]\nns = 5\n')
-    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(f), "-o", str(tmp_path / "o")],
+    p = subprocess.run([sys.executable, "-m", "planing.app.cli", "run", str(f), "-o", str(tmp_path / "o")],
                        capture_output=True, text=True)
     assert p.returncode == 2 and "model.ns" in p.stderr
 
@@ -117,8 +117,8 @@ def test_every_shipped_scenario_is_runnable(name):
     """Each shipped scenario parses and holds what its study needs before anything long runs: a planing
     equilibrium at its speed (its sea and study tables checked by the parser), the verification plan's
     cases, or a co-simulation system of project FMUs."""
-    from planing.fmus.build import project_fmus
-    from planing.simulate import running_attitude
+    from planing.fmi.build import project_fmus
+    from planing.core.simulate import running_attitude
     sc = load_scenario(ROOT / "scenarios" / name)
     if sc.kind == "cosim":
         assert sc.system.components and all(c.fmu in project_fmus() for c in sc.system.components)
@@ -127,12 +127,12 @@ def test_every_shipped_scenario_is_runnable(name):
         assert sc.drop.duration > 0 and sc.drop.velocity > 0
         return
     if sc.kind == "ditching":       # the fuselage at its start: partly or not yet wet, valid
-        from planing.ditching.fuselage import ditching_model
+        from planing.core.fuselage import ditching_model
         model = ditching_model(sc.hull, sc.ns, sc.options, sc.motion)
         assert model.validity(0.0, sc.motion.initial_state()) == ""
         return
     if sc.kind == "verify":
-        from planing.verification.verify import plan
+        from planing.app.verification.verify import plan
         pl = plan(sc, ROOT / "build" / "fmus")
         assert len(pl.cases) >= len(pl.grid.ns) * len(pl.grid.dt)
         return
@@ -150,7 +150,7 @@ def test_a_run_that_stops_still_plots_what_it_has(tmp_path):
     sc.write_text(f'[scenario]\nkind = "regular"\nhull = "{tmp_path / "LowDeck.toml"}"\n[model]\nns = 40\n'
                   'stop_on_deck_wetting = true\nramp_time = 1.0\n[sea]\nkind = "regular"\nheight_over_beam = 0.2\n'
                   'wavelength_over_length = 3.0\n[run]\nduration = 8.0\n')
-    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(sc), "-o", str(tmp_path / "out")],
+    p = subprocess.run([sys.executable, "-m", "planing.app.cli", "run", str(sc), "-o", str(tmp_path / "out")],
                        capture_output=True, text=True, timeout=600)
     assert p.returncode == 3, p.stderr
     s = json.loads((tmp_path / "out" / "summary.json").read_text())

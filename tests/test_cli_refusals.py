@@ -76,8 +76,8 @@ def _strict(text):
 
 def test_a_summary_with_a_quantity_that_does_not_exist_is_strict_json(tmp_path):
     """Fridsma B does not porpoise: its porpoising period does not exist and is written null."""
-    from planing.scenario import scenario_from_dict
-    from planing.studies import run_scenario
+    from planing.app.scenario import scenario_from_dict
+    from planing.app.studies import run_scenario
     sc = scenario_from_dict({"scenario": {"kind": "calm_sweep", "hull": "FridsmaB"}, "model": {"ns": 40},
                              "calm": {"speeds": [5.98], "porpoising_duration": 3.0}})
     run_scenario(sc, tmp_path)
@@ -101,7 +101,7 @@ BAD_SCENARIOS = [
     ({"sea": {"kind": "calm"}}, "sea.kind = 'calm'"),
     ({"sea": {"kind": "regular", "heading_deg": 180.0}}, "sea.heading_deg = 180.0"),
     ({"sea": {"kind": "regular", "seed": -1}}, "sea.seed = -1"),
-    # a key the sea's kind does not read (planing.sea.SEA_KEYS: kinds) would be ignored: refused
+    # a key the sea's kind does not read (planing.core.sea.SEA_KEYS: kinds) would be ignored: refused
     ({"sea": {"kind": "regular", "seed": 3}}, "sea.seed = 3: must be absent from a [sea] of kind = 'regular'"),
     ({"sea": {"kind": "regular", "gamma": 2.0}}, "sea.gamma = 2.0: must be absent from a [sea] of kind = 'regular'"),
     ({"rao": {"periods": 0}}, "rao.periods = 0"),
@@ -161,9 +161,9 @@ BAD_IRREGULAR_SEAS = [
 
 @pytest.mark.parametrize("extra, text", BAD_IRREGULAR_SEAS)
 def test_bad_irregular_seas_are_refused_naming_the_field(tmp_path, extra, text):
-    from planing.checks import DefinitionError
-    from planing.scenario import scenario_from_dict
-    from planing.studies import run_scenario
+    from planing.core.checks import DefinitionError
+    from planing.app.scenario import scenario_from_dict
+    from planing.app.studies import run_scenario
     d = {"scenario": {"kind": "irregular", "hull": "RosenGarme"}, "model": {"ns": 40},
          "sea": {"kind": "spectrum", "spectrum": "jonswap", "significant_height": 0.05, "peak_period": 1.2,
                  "components": 16, "seed": 7, **extra}, "run": {"duration": 60.0}}
@@ -195,8 +195,8 @@ BAD_VERIFY = [
 
 @pytest.mark.parametrize("extra, text", BAD_VERIFY)
 def test_bad_verification_tables_are_refused_before_anything_runs(extra, text):
-    from planing.checks import DefinitionError
-    from planing.scenario import load_scenario, scenario_from_dict
+    from planing.core.checks import DefinitionError
+    from planing.app.scenario import load_scenario, scenario_from_dict
     d = load_scenario(ROOT / "scenarios" / "verify_fridsma_b_regular.toml").raw
     d = dict(d, verify=dict(d["verify"], **extra))
     with pytest.raises(DefinitionError, match=_pattern(text)):
@@ -204,8 +204,8 @@ def test_bad_verification_tables_are_refused_before_anything_runs(extra, text):
 
 
 def test_a_verification_study_of_a_calm_sea_is_refused():
-    from planing.checks import DefinitionError
-    from planing.scenario import load_scenario, scenario_from_dict
+    from planing.core.checks import DefinitionError
+    from planing.app.scenario import load_scenario, scenario_from_dict
     d = load_scenario(ROOT / "scenarios" / "verify_fridsma_b_regular.toml").raw
     with pytest.raises(DefinitionError, match="sea.kind = 'calm': must be a regular or irregular sea"):
         scenario_from_dict(dict(d, sea={"kind": "calm"}))
@@ -246,8 +246,8 @@ BAD_COSIM = [
 
 @pytest.mark.parametrize("extra, text", BAD_COSIM)
 def test_bad_cosimulation_tables_are_refused_naming_the_field(extra, text):
-    from planing.checks import DefinitionError
-    from planing.scenario import load_scenario, scenario_from_dict
+    from planing.core.checks import DefinitionError
+    from planing.app.scenario import load_scenario, scenario_from_dict
     d = load_scenario(ROOT / "scenarios" / "cosim_fridsma_b_regular.toml").raw
     with pytest.raises(DefinitionError, match=_pattern(text)):
         scenario_from_dict(dict(d, cosim=dict(d["cosim"], **extra)))
@@ -260,9 +260,9 @@ def _pattern(text):
 
 @pytest.mark.parametrize("extra, text", BAD_SCENARIOS)
 def test_bad_scenarios_are_refused_naming_the_field(tmp_path, extra, text):
-    from planing.checks import DefinitionError
-    from planing.scenario import scenario_from_dict
-    from planing.studies import run_scenario
+    from planing.core.checks import DefinitionError
+    from planing.app.scenario import scenario_from_dict
+    from planing.app.studies import run_scenario
     d = {"scenario": {"kind": "regular", "hull": "FridsmaB"}, "model": {"ns": 40},
          "sea": {"kind": "regular", "height_over_beam": 0.1, "wavelength_over_length": 3.0}}
     for k, v in extra.items():
@@ -279,8 +279,8 @@ UNREAD_TABLES = [("regular", "verify"), ("regular", "rao"), ("regular", "calm"),
 
 @pytest.mark.parametrize("kind, table", UNREAD_TABLES)
 def test_a_table_its_kind_never_reads_is_refused_by_name(kind, table):
-    from planing.checks import DefinitionError
-    from planing.scenario import scenario_from_dict
+    from planing.core.checks import DefinitionError
+    from planing.app.scenario import scenario_from_dict
     d = {"scenario": {"kind": kind, "hull": "FridsmaB"}, "model": {"ns": 40}}
     if kind in ("regular", "run", "verify"):
         d["sea"] = {"kind": "regular", "height_over_beam": 0.1, "wavelength_over_length": 3.0}
@@ -293,8 +293,8 @@ def test_a_table_its_kind_never_reads_is_refused_by_name(kind, table):
 
 
 def test_an_rao_refuses_a_sea_key_other_than_the_heading():
-    from planing.checks import DefinitionError
-    from planing.scenario import scenario_from_dict
+    from planing.core.checks import DefinitionError
+    from planing.app.scenario import scenario_from_dict
     d = {"scenario": {"kind": "rao", "hull": "FridsmaB"}, "model": {"ns": 40}, "sea": {"heading_deg": 0.0}}
     scenario_from_dict(d)
     d["sea"]["height_over_beam"] = 0.2
@@ -304,9 +304,9 @@ def test_an_rao_refuses_a_sea_key_other_than_the_heading():
 
 
 def test_bad_files_are_refused_naming_them(tmp_path):
-    from planing.checks import DefinitionError
-    from planing.geometry import load_hull
-    from planing.scenario import load_scenario
+    from planing.core.checks import DefinitionError
+    from planing.core.geometry import load_hull
+    from planing.app.scenario import load_scenario
     (tmp_path / "bin.toml").write_bytes(b"\x00\xff\xfe\x00garbage")
     (tmp_path / "utf16.toml").write_bytes('[scenario]\nkind = "rao"\n'.encode("utf-16"))
     (tmp_path / "dir.toml").mkdir()
@@ -326,18 +326,18 @@ def test_bad_files_are_refused_naming_them(tmp_path):
 def test_an_output_folder_that_is_a_file_is_refused(tmp_path):
     f = tmp_path / "result.txt"
     f.write_text("a user's file")
-    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(ROOT / "scenarios" / "fridsma_b_calm.toml"),
+    p = subprocess.run([sys.executable, "-m", "planing.app.cli", "run", str(ROOT / "scenarios" / "fridsma_b_calm.toml"),
                         "-o", str(f)], capture_output=True, text=True)
     assert p.returncode == 2 and "must be a folder" in p.stderr and "Traceback" not in p.stderr, p.stderr
     assert f.read_text() == "a user's file"          # nothing a user wrote is overwritten
 
 
 def test_a_record_too_large_for_memory_is_refused_before_it_is_allocated():
-    from planing.checks import DefinitionError
-    from planing.geometry import load_hull
-    from planing.dynamics.model import Model
-    from planing.sea import WaveComponents
-    from planing.simulate import run
+    from planing.core.checks import DefinitionError
+    from planing.core.geometry import load_hull
+    from planing.core.dynamics.model import Model
+    from planing.core.sea import WaveComponents
+    from planing.core.simulate import run
     h = load_hull("FridsmaB")
     with pytest.raises(DefinitionError, match=r"run.duration = 1000000000.0: must be a run whose record fits in 2 GiB"):
         run(Model(h, 40, h.design_speed, WaveComponents.calm()), 1e9, dt=0.002)
@@ -379,8 +379,8 @@ BAD_HULLS = [
 def test_bad_body_files_are_refused_naming_the_field(change, text):
     import copy
     import tomllib
-    from planing.checks import DefinitionError
-    from planing.geometry import hull_from_dict
+    from planing.core.checks import DefinitionError
+    from planing.core.geometry import hull_from_dict
     name, key, value = change
     d = copy.deepcopy(tomllib.loads((ROOT / "models" / f"{name}.toml").read_text()))
     *path, last = key.split(".")
@@ -394,11 +394,11 @@ def test_bad_body_files_are_refused_naming_the_field(change, text):
 
 def test_a_speed_without_a_planing_equilibrium_is_named():
     """The failed equilibrium search names the speed (not 'running attitude', not a run time)."""
-    from planing.checks import DefinitionError
-    from planing.dynamics.model import Model
-    from planing.geometry import load_hull
-    from planing.sea import WaveComponents
-    from planing.simulate import running_attitude
+    from planing.core.checks import DefinitionError
+    from planing.core.dynamics.model import Model
+    from planing.core.geometry import load_hull
+    from planing.core.sea import WaveComponents
+    from planing.core.simulate import running_attitude
     h = load_hull("FridsmaB")
     with pytest.raises(DefinitionError, match=r"speed = 0.05 m/s \(V/sqrt\(L\) = 0.0\d+\): must be a speed at which "
                                               r"the hull planes"):
@@ -454,9 +454,9 @@ def test_output_folders_that_cannot_be_or_would_lose_a_file_are_refused_before_a
     (lambda p: p.mkdir(), "must be an FMU file (it is a folder)"),
 ])
 def test_a_component_that_is_not_an_fmu_is_refused_naming_it(tmp_path, make, text):
-    from planing.checks import DefinitionError
-    from planing.fmus.build import ensure_fmus
-    from planing.cosim.system import system_from_dict
+    from planing.core.checks import DefinitionError
+    from planing.fmi.build import ensure_fmus
+    from planing.fmi.cosim.system import system_from_dict
     make(tmp_path / "x.fmu")
     sysm = system_from_dict({"step": 0.01, "stop_time": 0.1, "fmu_dir": str(tmp_path),
                              "components": [{"name": "x", "fmu": str(tmp_path / "x.fmu")}]})
@@ -467,8 +467,8 @@ def test_a_component_that_is_not_an_fmu_is_refused_naming_it(tmp_path, make, tex
 @pytest.mark.parametrize("table", ["sea", "run", "rao", "calm"])
 def test_a_table_a_ditching_never_reads_is_refused_by_name(table):
     """A [sea], [run], [rao] or [calm] in a ditching would run silently without being applied."""
-    from planing.checks import DefinitionError
-    from planing.scenario import load_scenario, scenario_from_dict
+    from planing.core.checks import DefinitionError
+    from planing.app.scenario import load_scenario, scenario_from_dict
     import tomllib
     d = tomllib.loads((ROOT / "scenarios" / "ditching" / "rig_theta8_u3.toml").read_text())
     d[table] = {"duration": 1.0} if table == "run" else {"kind": "regular"} if table == "sea" else {}
@@ -528,9 +528,9 @@ BAD_CSVS = [
 
 @pytest.mark.parametrize("reader, content, text", BAD_CSVS)
 def test_empty_one_row_or_malformed_tables_are_refused_naming_the_file_and_line(tmp_path, reader, content, text):
-    from planing.checks import DefinitionError
-    from planing.ditching.experiment import read_signals
-    from planing.prescribed import read_motion_table
+    from planing.core.checks import DefinitionError
+    from planing.app.ditching.experiment import read_signals
+    from planing.core.prescribed import read_motion_table
     f = tmp_path / "table.csv"
     f.write_bytes(content if isinstance(content, bytes) else content.encode())
     read = {"signals": read_signals, "motion": lambda f: read_motion_table(f, "motion.file"),
@@ -544,7 +544,7 @@ def test_empty_one_row_or_malformed_tables_are_refused_naming_the_file_and_line(
 def test_the_seeds_of_an_irregular_study_are_estimated_before_they_run():
     """10,000 seeds of 1e4 s at 2.5 ms of wall time per simulated second on 2 workers: 34.7 h, said
     before the first seed runs."""
-    from planing.studies import seeds_estimate
+    from planing.app.studies import seeds_estimate
     assert seeds_estimate(10000, 1e4, 2.5e-3, 2).startswith("planing: 10000 seeds of 10000 s each: about 34 h 43 min "
                                                             "on 2 workers")
     assert "about 1.5 min on 1 worker " in seeds_estimate(10, 300.0, 0.03, 1)

@@ -5,16 +5,16 @@ import subprocess
 import sys
 
 PROBE = r"""
-from planing.dynamics import integrators as I
-from planing.dynamics.model import Model, integrate
-from planing.geometry import load_hull
-from planing.sea import WaveComponents
+from planing.core.dynamics import integrators as I
+from planing.core.dynamics.model import Model, integrate
+from planing.core.geometry import load_hull
+from planing.core.sea import WaveComponents
 h = load_hull("FridsmaB")
 m = Model(h, 40, h.design_speed, WaveComponents.calm())
 integrate(m, [-0.035, 0.076, 0.0, 0.0], 0.0, 0.002, 2)
 s = I.march.stats
 print("STATS", sum(s.cache_hits.values()), sum(s.cache_misses.values()))
-from planing.simulate import running_attitude       # (other compiled functions, called from Python)
+from planing.core.simulate import running_attitude       # (other compiled functions, called from Python)
 running_attitude(m)
 import sys
 total = sum(sum(f.stats.cache_misses.values()) for name, mod in list(sys.modules.items())

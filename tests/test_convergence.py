@@ -6,9 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from planing.dynamics.model import Model, ModelOptions
-from planing.sea import regular_wave
-from planing.simulate import run
+from planing.core.dynamics.model import Model, ModelOptions
+from planing.core.sea import regular_wave
+from planing.core.simulate import run
 
 T_END = 10.0
 T_STEADY = 3.0

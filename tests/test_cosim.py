@@ -8,13 +8,13 @@ import numpy as np
 from fmpy import read_model_description
 import pytest
 
-from planing.cosim.master import run_fmpy
-from planing.cosim.osp import export_osp, export_ssd, run_libcosim
-from planing.cosim.system import system_from_dict
-from planing.dynamics.model import Model, ModelOptions
-from planing.geometry import load_hull
-from planing.sea import regular_wave
-from planing.simulate import run
+from planing.fmi.cosim.master import run_fmpy
+from planing.fmi.cosim.osp import export_osp, export_ssd, run_libcosim
+from planing.fmi.cosim.system import system_from_dict
+from planing.core.dynamics.model import Model, ModelOptions
+from planing.core.geometry import load_hull
+from planing.core.sea import regular_wave
+from planing.core.simulate import run
 
 T_END = 8.0
 
@@ -119,7 +119,7 @@ def test_enumeration_parameters_in_the_exports(fmus, tmp_path):
     of its item's code, never as a String (OMSimulator's importer refuses ssv:String); the OSP file
     names no Enumeration (libcosim sees none): its hull runs a copy configured with them, whose
     modelDescription starts at those codes; a text of no item is refused naming every choice."""
-    from planing.checks import DefinitionError
+    from planing.core.checks import DefinitionError
     sysm = _system(fmus, roll=True)
     sysm.components[1].parameters.update(integrator="rkf45")
     md = {v.name: v for v in read_model_description(str(fmus["FridsmaB"])).modelVariables}
@@ -169,9 +169,9 @@ def test_a_seed_drop_through_the_fmus_is_the_native_ditching(fmus):
     (its parameters from the scenario's motion) -> Fuselage23 (prescribed) in the fmpy master give
     the same loads: in prescribed mode the loads are a function of the motion at each time."""
     from pathlib import Path
-    from planing.ditching import fuselage as F
-    from planing.options import fmu_parameters
-    from planing.scenario import load_scenario
+    from planing.core import fuselage as F
+    from planing.core.options import fmu_parameters
+    from planing.app.scenario import load_scenario
     sc = load_scenario(Path(__file__).resolve().parents[1] / "scenarios" / "ditching" /
                        "table_6_4_accelerated_drop_forward_theta10_u50_w4_a2.toml")
     ns, step, stop = 40, 0.01, 2.3
@@ -206,7 +206,7 @@ def test_cosim_scenario_end_to_end(tmp_path, fmus):
     text = text.replace("stop_time = 20.0", "stop_time = 2.0")
     f = tmp_path / "cosim.toml"
     f.write_text(text)
-    p = subprocess.run([sys.executable, "-m", "planing.cli", "run", str(f), "-o", str(tmp_path / "out")],
+    p = subprocess.run([sys.executable, "-m", "planing.app.cli", "run", str(f), "-o", str(tmp_path / "out")],
                        capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr[-2000:]
     s = json.loads((tmp_path / "out" / "summary.json").read_text())
@@ -216,7 +216,7 @@ def test_cosim_scenario_end_to_end(tmp_path, fmus):
                  "osp/SystemStructure.ssd", "time_history_fmpy.png"):
         assert (tmp_path / "out" / name).exists(), name
     # a hull's co-simulation has no aircraft to animate: the refusal says which runs animate does
-    a = subprocess.run([sys.executable, "-m", "planing.cli", "animate", str(tmp_path / "out")], capture_output=True,
+    a = subprocess.run([sys.executable, "-m", "planing.app.cli", "animate", str(tmp_path / "out")], capture_output=True,
                        text=True, timeout=600)
     assert a.returncode == 2 and "recorded no aircraft motion" in a.stderr and "ditching co-simulation" in a.stderr
     assert "Traceback" not in a.stderr and not (tmp_path / "out" / "animation.gif").exists()
@@ -224,9 +224,9 @@ def test_cosim_scenario_end_to_end(tmp_path, fmus):
 
 def test_a_master_runs_what_it_is_given_and_builds_nothing(tmp_path):
     """A system naming a project FMU its fmu_dir lacks: the fmpy master refuses it by name and
-    builds nothing (the study builds, planing.fmus.build.ensure_fmus, before the masters)."""
-    from planing.checks import DefinitionError
-    from planing.cosim.master import FmpyMaster
+    builds nothing (the study builds, planing.fmi.build.ensure_fmus, before the masters)."""
+    from planing.core.checks import DefinitionError
+    from planing.fmi.cosim.master import FmpyMaster
     sysm = system_from_dict({"step": 0.01, "stop_time": 0.1, "fmu_dir": str(tmp_path),
                              "components": [{"name": "waves", "fmu": "RegularWave"}]})
     with pytest.raises(DefinitionError, match=r"cosim.components\[waves\].fmu = .*RegularWave.fmu.*: must be an FMU "
@@ -241,8 +241,8 @@ def test_a_stale_project_fmu_is_rebuilt_and_a_foreign_one_left_alone(fmus, tmp_p
     """fmu_dir holding a FridsmaB.fmu built from other sources of this project (its bundled copy has
     another hash) gets it rebuilt; a RegularWave.fmu that is not a build of this project stays as it is."""
     import zipfile
-    from planing.fmus.build import ensure_fmus
-    from planing.fmus.build import bundled_name, built_from
+    from planing.fmi.build import ensure_fmus
+    from planing.fmi.build import bundled_name, built_from
     stale = tmp_path / "FridsmaB.fmu"
     with zipfile.ZipFile(fmus["FridsmaB"]) as src, zipfile.ZipFile(stale, "w") as dst:
         for n in src.namelist():
@@ -285,7 +285,7 @@ def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
     from fmpy.ssp.ssd import validate_tree
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimObserver import CosimObserver
-    from planing.cosim.osp import export_bundle
+    from planing.fmi.cosim.osp import export_bundle
     files = export_bundle(_system(fmus, stop=0.1), tmp_path / "osp")
     validate_tree(etree.parse(str(files["ssd"])).getroot(), "SystemStructureDescription.xsd")   # raises if invalid
     ssd = ET.parse(files["ssd"]).getroot()
@@ -336,7 +336,7 @@ def test_the_exported_folder_is_self_contained_and_movable(fmus, tmp_path):
 def ecos():
     """ecospy, its TBB runtime from the package index's tbb wheel (no system package), or a skip
     naming why it cannot load (a platform without those wheels)."""
-    from planing.cosim.osp import EngineMissing, load_ecos
+    from planing.fmi.cosim.osp import EngineMissing, load_ecos
     try:
         return load_ecos()
     except EngineMissing as e:
@@ -349,7 +349,7 @@ def test_fmpy_libcosim_and_ecos_agree_on_the_exported_ssp(fmus, tmp_path, ecos):
     output of the hull feeds the sea), so Jacobi and Gauss-Seidel exchange the same values: the
     heave agrees to 1e-12.  Where the coupling goes both ways (the ditching), they differ by the
     Jacobi lag (test_aircraft)."""
-    from planing.cosim.osp import run_ecos
+    from planing.fmi.cosim.osp import run_ecos
     sysm = _system(fmus, stop=0.3)
     ref = run_fmpy(sysm)["hull.zG"].values[1:]          # fmpy records t = 0 too
     for ds in (run_libcosim(sysm, tmp_path / "lc"), run_ecos(sysm, tmp_path / "ecos")):
@@ -376,11 +376,11 @@ def test_the_ecos_command_line_runs_the_exported_ssp_and_exits_cleanly(fmus, tmp
     import csv
     import os
     import subprocess
-    from planing.cosim.osp import export_bundle
+    from planing.fmi.cosim.osp import export_bundle
     sysm = _system(fmus, stop=0.3)
     files = export_bundle(sysm, tmp_path / "bundle")
     ref = run_fmpy(sysm)
-    from planing.cosim.osp import ecos_environment
+    from planing.fmi.cosim.osp import ecos_environment
     env = ecos_environment({k: v for k, v in os.environ.items() if not k.startswith("PYTHON")})
     for k in range(3):
         run = tmp_path / f"run{k}"
@@ -401,9 +401,9 @@ def test_a_master_that_cannot_load_is_skipped_by_name_and_a_later_failure_loses_
     and summarised, Ecos is skipped with its reason (stderr and summary); a master that fails
     outright after the others leaves their records and plots written (issue 38, item 1)."""
     from pathlib import Path
-    import planing.cosim.osp as osp
-    from planing.scenario import load_scenario
-    from planing.studies import run_scenario
+    import planing.fmi.cosim.osp as osp
+    from planing.app.scenario import load_scenario
+    from planing.app.studies import run_scenario
     root = Path(__file__).resolve().parents[1]
     sc = load_scenario(root / "scenarios" / "cosim_fridsma_b_regular.toml")
     sc.master, sc.system.stop_time = "all", 0.3
@@ -432,7 +432,7 @@ def test_the_exported_ssd_names_identifiers_and_carries_omsimulators_master(fmus
     communication step (its importer adds no system without one) beside libcosim's algorithm."""
     import re
     from xml.etree import ElementTree as ET
-    from planing.cosim.osp import OMS_NS, export_bundle
+    from planing.fmi.cosim.osp import OMS_NS, export_bundle
     sysm = _system(fmus, stop=0.3)
     files = export_bundle(sysm, tmp_path / "bundle")
     root = ET.parse(files["ssd"]).getroot()

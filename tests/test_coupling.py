@@ -1,4 +1,4 @@
-"""The water-aircraft coupling when the water's added mass exceeds the aircraft's (planing.fmus.coupling):
+"""The water-aircraft coupling when the water's added mass exceeds the aircraft's (planing.fmi.coupling):
 the plain explicit exchange diverges, the added-mass interface solve converges with the communication
 step to the monolithic run (the native free ditching of the same fuselage, mass, inertia and constant
 lift)."""
@@ -8,12 +8,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from planing.fmus.coupling import INTERFACE, interface_solve
-from planing.cosim.master import run_fmpy
-from planing.cosim.system import system_from_dict
-from planing.ditching import fuselage as F
-from planing.geometry import load_hull
-from planing.options import ModelOptions
+from planing.fmi.coupling import INTERFACE, interface_solve
+from planing.fmi.cosim.master import run_fmpy
+from planing.fmi.cosim.system import system_from_dict
+from planing.core import fuselage as F
+from planing.core.geometry import load_hull
+from planing.core.options import ModelOptions
 
 # a flat ditching of the seed's fuselage (Fuselage23, its tail wetted: level 0) carrying a 20 t aircraft:
 # 2 deg (pitch held by the attitude hold), 65 m/s, sinking at 6 m/s (the seed's Table 7.1 sink rate),

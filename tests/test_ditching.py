@@ -9,15 +9,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planing.checks import DefinitionError
-from planing.cli import main as cli
-from planing.ditching import fuselage as F
-from planing.kernel.layout import SURGE_HEAVE_PITCH
-from planing.dynamics.model import Model, SimulationInvalid
-from planing.geometry import load_hull
-from planing.options import ModelOptions
-from planing.scenario import scenario_from_dict
-from planing.sea import WaveComponents
+from planing.core.checks import DefinitionError
+from planing.app.cli import main as cli
+from planing.core import fuselage as F
+from planing.core.kernel.layout import SURGE_HEAVE_PITCH
+from planing.core.dynamics.model import Model, SimulationInvalid
+from planing.core.geometry import load_hull
+from planing.core.options import ModelOptions
+from planing.app.scenario import scenario_from_dict
+from planing.core.sea import WaveComponents
 
 ROOT = Path(__file__).resolve().parents[1]
 OPTS = ModelOptions(**F.FUSELAGE_DEFAULTS)
@@ -50,12 +50,12 @@ def test_froude_scaling_of_a_fuselage_drop():
 
 
 def test_a_motion_table_of_a_drop_gives_the_drops_loads_and_is_the_fmus_table(tmp_path):
-    """One prescribed motion (planing.prescribed): the seed's Table 6.4 drop written as a motion
+    """One prescribed motion (planing.core.prescribed): the seed's Table 6.4 drop written as a motion
     table (zG quadratic, theta and xG_dot constant: a cubic spline holds them exactly) gives the
     analytic drop's loads to rounding in the native run, and the same file is the PrescribedMotion
     FMU's table (its reader).  A table must start at 0 s; a smoothing is a table's only."""
-    from planing.prescribed import read_motion_table
-    from planing.scenario import load_scenario
+    from planing.core.prescribed import read_motion_table
+    from planing.app.scenario import load_scenario
     hull = load_hull("Fuselage23")
     drop = F.Motion("accelerated_drop_forward", math.radians(10.0), 50.0, 0.0, 2.0, 4.0, 2.2)
     t = [0.1 * k for k in range(26)]
@@ -127,7 +127,7 @@ def test_tail_separation_levels_cut_the_wetted_tail():
     """A higher tail-separation level starts the strips further forward: less suction, more lift."""
     import tomllib
     raw = tomllib.loads((ROOT / "models" / "Fuselage23.toml").read_text())
-    from planing.geometry import hull_from_dict
+    from planing.core.geometry import hull_from_dict
     lifts = []
     for level in (0, 2, 4):
         raw["geometry"]["tail_separation_level"] = level
@@ -247,7 +247,7 @@ def test_bad_section_drop_input_is_refused_naming_the_field(patch, field):
 def test_a_free_fall_is_output_at_every_dt_up_to_its_duration(duration, dt):
     """The output instants k dt end at the duration (0.7 / 0.007 puts arange's last one past the
     integration span: solve_ivp refused it with a ValueError)."""
-    from planing.ditching.section_drop import section_drop_from_dict, simulate
+    from planing.core.section_drop import section_drop_from_dict, simulate
     r = simulate(section_drop_from_dict({"section": {"shape": "circle", "radius": 1.0}, "drop": {
         "mode": "free_fall", "velocity": 3.0, "mass_per_length": 100.0, "gravity": False, "duration": duration,
         "dt": dt}}))
@@ -259,7 +259,7 @@ def test_a_free_fall_is_output_at_every_dt_up_to_its_duration(duration, dt):
 def test_a_free_fall_that_comes_to_rest_ends_there_and_says_so():
     """A light section at 0.5 m/s with weight and buoyancy stops sinking within a second: its water
     entry is over (V = 0; the slamming coefficient F / (rho V^2 R) has no meaning past it)."""
-    from planing.ditching.section_drop import section_drop_from_dict, simulate
+    from planing.core.section_drop import section_drop_from_dict, simulate
     r = simulate(section_drop_from_dict({"section": {"shape": "circle", "radius": 5.5}, "drop": {
         "mode": "free_fall", "velocity": 0.5, "mass_per_length": 100.0, "gravity": True, "duration": 5.0,
         "dt": 0.01}}))
@@ -280,7 +280,7 @@ BAD_FUSELAGES = [
 
 @pytest.mark.parametrize("patch,field", BAD_FUSELAGES)
 def test_bad_fuselage_files_are_refused_naming_the_field(patch, field):
-    from planing.geometry import hull_from_dict
+    from planing.core.geometry import hull_from_dict
     d = {"name": "f", "geometry": {"kind": "fuselage", "stations": {"x": [0.0, 1.0, 2.0], "radius": [0.0, 0.5, 0.5],
                                                                    "bottom_height": [0.5, 0.0, 0.0]}},
          "mass": {"mass": 100.0, "lcg": 1.0, "vcg": 0.5, "pitch_gyradius": 0.5}}
@@ -325,7 +325,7 @@ def test_planing_verify_runs_on_a_fuselage(tmp_path):
     completes, the finest is the reference, the errors shrink with dt at the finer Ns, and a pair is
     recommended."""
     import tomllib
-    from planing.verification.verify import verify
+    from planing.app.verification.verify import verify
     raw = tomllib.loads((ROOT / "scenarios" / "ditching" / "verify_rig.toml").read_text())
     raw["verify"].update({"ns": [40, 80], "dt": [0.001, 0.0002], "duration": 0.32})
     sc = scenario_from_dict(raw, ROOT / "scenarios" / "ditching" / "verify_rig.toml")

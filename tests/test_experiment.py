@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 
-from planing.cli import main as cli
-from planing.ditching import experiment as E
+from planing.app.cli import main as cli
+from planing.app.ditching import experiment as E
 
 FS = 10240.0          # the seed's sampling rate
 POST, FRICTION = 3.0, 8.0

@@ -8,11 +8,11 @@ import sys
 import numpy as np
 import pytest
 
-from planing.dynamics.model import Model
-from planing.fmus.build import FMI2_HEADERS
-from planing.geometry import load_hull
-from planing.sea import WaveComponents
-from planing.simulate import running_attitude
+from planing.core.dynamics.model import Model
+from planing.fmi.build import FMI2_HEADERS
+from planing.core.geometry import load_hull
+from planing.core.sea import WaveComponents
+from planing.core.simulate import running_attitude
 
 # runs in a fresh interpreter in which `import planing` fails
 HOST = r"""
@@ -75,13 +75,13 @@ def test_fmpy_then_libcosim_in_one_process(fmus):
 
 def test_the_fmus_bundle_their_own_copy_under_a_name_of_the_build(fmus):
     import zipfile
-    from planing.fmus.build import bundled_name
+    from planing.fmi.build import bundled_name
     name = bundled_name()
     assert name.startswith("planing_") and len(name) == len("planing_") + 16
     with zipfile.ZipFile(fmus["FridsmaB"]) as z:
         script = z.read("resources/FridsmaB.py").decode()
-        assert f"resources/vendor/{name}/fmus/hull.py" in z.namelist()
-    assert f'_PKG = "{name}"' in script and 'importlib.import_module(_PKG + ".fmus.hull").HullSlave' in script
+        assert f"resources/vendor/{name}/fmi/hull.py" in z.namelist()
+    assert f'_PKG = "{name}"' in script and 'importlib.import_module(_PKG + ".fmi.hull").HullSlave' in script
     import re
     assert not re.search(r"\b(from|import) planing\b(?!_)", script)      # never imports an installed planing
     from planing import SOURCE_HASH      # it shares a host's copy only when that is these very sources
@@ -228,7 +228,7 @@ def test_an_instantiation_in_a_host_without_a_package_says_which(fmus, name, mis
 
 
 def test_the_host_check_names_an_old_python_or_package(monkeypatch):
-    from planing.fmus import host
+    from planing.fmi import host
     assert host._release("2024.1.0rc1") == (2024, 1, 0) and host._release("1.26") < host._release("1.26.4")
     assert host.problems({"numpy": "1.0"}) == []
     monkeypatch.setattr(sys, "version_info", (3, 10, 12, "final", 0))
@@ -247,7 +247,7 @@ def test_the_host_check_remembers_what_this_python_has_not_what_it_lacks(monkeyp
     """Needs once met are not looked up again in this process (the metadata search costs each
     instantiation about 40 ms); what was lacking is (it may have been installed since)."""
     from importlib import metadata
-    from planing.fmus import host
+    from planing.fmi import host
     monkeypatch.setattr(host, "_MET", set())
     looked = []
     real = metadata.version
@@ -264,7 +264,7 @@ import json, sys
 import fmpy
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
-from planing.cosim.master import _logger_callbacks
+from planing.fmi.cosim.master import _logger_callbacks
 md = read_model_description(sys.argv[1])
 log = []
 s = FMU2Slave(guid=md.guid, unzipDirectory=extract(sys.argv[1]), modelIdentifier=md.coSimulation.modelIdentifier,
@@ -279,7 +279,7 @@ def test_a_first_use_on_a_machine_is_announced_at_instantiation(fmus, tmp_path):
     """With an empty compile cache (a new machine), the instantiation warns, with logging off, that the
     initialisation will compile the kernel; with the cache filled it says nothing."""
     import os
-    from planing.fmus.build import prepare
+    from planing.fmi.build import prepare
     for cache, expected in ((tmp_path / "empty", True), (None, False)):
         if cache is None:
             prepare([fmus["FridsmaB"]], echo=lambda *_: None)     # (this machine's cache, filled)
@@ -295,8 +295,9 @@ def test_a_first_use_on_a_machine_is_announced_at_instantiation(fmus, tmp_path):
 
 
 def test_fmu_prepare_runs_the_body_fmus_and_refuses_what_is_not_an_fmu(fmus, tmp_path):
-    from planing.checks import DefinitionError
-    from planing.fmus.build import prepare, prepare_main
+    from planing.core.checks import DefinitionError
+    from planing.fmi.build import prepare
+    from planing.app.fmu_commands import prepare_main
     ready = prepare([fmus["FridsmaB"], fmus["RegularWave"]], echo=lambda *_: None)
     assert list(ready) == ["FridsmaB"] and ready["FridsmaB"] < 120      # (the cache filled by the session)
     (tmp_path / "x.fmu").write_text("not a zip")

@@ -12,8 +12,8 @@ import pytest
 from fmpy.fmi1 import FMICallException
 
 from harness import Slave, set_wave, venv_with_only
-from planing.geometry import load_hull
-from planing.sea import regular_wave
+from planing.core.geometry import load_hull
+from planing.core.sea import regular_wave
 
 
 def _children():
@@ -156,7 +156,7 @@ def test_a_bad_process_setting_is_refused_at_instantiation_naming_it(fmus, monke
     for k, v in env.items():
         monkeypatch.setenv(k, v)
     log = []
-    from planing.cosim.master import _logger_callbacks
+    from planing.fmi.cosim.master import _logger_callbacks
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
     fmu = fmus["RegularWave"]

@@ -7,8 +7,8 @@ import pytest
 from fmpy.fmi1 import FMICallException
 
 from harness import Slave, set_wave
-from planing.geometry import load_hull
-from planing.sea import regular_wave
+from planing.core.geometry import load_hull
+from planing.core.sea import regular_wave
 
 
 @pytest.fixture(scope="module")
@@ -287,7 +287,7 @@ BAD_PARAMETERS = [("RigidAircraft", "mass", 1e-300), ("RigidAircraft", "mass", 1
                   ("RegularWave", "probe_x", 1e300), ("IrregularSea", "peak_period", 1e-300),
                   ("PrescribedMotion", "zG_ddot0", 1e300), ("PrescribedMotion", "zG_dot0", 1e300),
                   ("PrescribedMotion", "zG0", -1e300), ("PrescribedMotion", "xG_dot", 1e300),
-                  # the wave FMUs' ranges are their [sea] keys' (planing.sea.SEA_KEYS), in SI
+                  # the wave FMUs' ranges are their [sea] keys' (planing.core.sea.SEA_KEYS), in SI
                   ("RegularWave", "heading", 3.2), ("RegularWave", "phase", -7.0), ("RegularWave", "height", 101.0),
                   ("IrregularSea", "heading", -3.2), ("IrregularSea", "significant_height", 0.0),
                   ("IrregularSea", "spreading_s", 1e4), ("IrregularSea", "gamma", 0.5)]
@@ -359,7 +359,7 @@ def _raw_instantiate(fmu, uri: bytes):
     from ctypes import byref
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
-    from planing.cosim.master import _logger_callbacks
+    from planing.fmi.cosim.master import _logger_callbacks
     md = read_model_description(str(fmu))
     d = Slave._dirs.setdefault(fmu, extract(str(fmu)))
     s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="u")
@@ -433,8 +433,8 @@ def test_a_prepare_that_fails_names_the_fmu_and_the_childs_last_message_not_its_
     """fmu prepare of a body FMU whose run fails in the child process: one line naming the FMU and
     the child's own message (read from its last lines, not its whole output), no traceback."""
     import zipfile
-    from planing.checks import DefinitionError
-    from planing.fmus.build import prepare
+    from planing.core.checks import DefinitionError
+    from planing.fmi.build import prepare
     bad = tmp_path / "Broken.fmu"
     with zipfile.ZipFile(bad, "w") as z:
         z.writestr("modelDescription.xml", "<not-a-model-description/>")

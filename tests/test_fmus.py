@@ -10,10 +10,10 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from planing.dynamics.model import Model, ModelOptions
-from planing.geometry import load_hull, models_dir
-from planing.sea import regular_wave, zarnick_ten_component
-from planing.simulate import run
+from planing.core.dynamics.model import Model, ModelOptions
+from planing.core.geometry import load_hull, models_dir
+from planing.core.sea import regular_wave, zarnick_ten_component
+from planing.core.simulate import run
 
 from harness import Slave, set_wave
 
@@ -40,7 +40,7 @@ def test_a_body_fmu_exposes_the_options_of_its_owners_only(fmus, name, law_optio
     """FridsmaB (a wedge hull) has the wedge law's, the half sections' and a hull's options and not
     the circle law's; Fuselage23 (circle sections, whole) has the circle law's and none of the
     wedge's, the half sections' (heel, roll) or a hull's (transom, deck)."""
-    from planing.options import MODEL_OPTIONS
+    from planing.core.options import MODEL_OPTIONS
     params = {x.name for x in read_model_description(str(fmus[name])).modelVariables if x.causality == "parameter"}
     every_body = {"cdc", "abf", "dmdx", "ramp_time"}
     exposed = {o.fmu_name for o in MODEL_OPTIONS} & params
@@ -50,10 +50,10 @@ def test_a_body_fmu_exposes_the_options_of_its_owners_only(fmus, name, law_optio
 @pytest.mark.parametrize("name, dofs", [("FridsmaB", ("heave", "roll", "pitch")),
                                          ("Fuselage23", ("surge", "heave", "pitch"))])
 def test_a_body_fmus_external_loads_are_its_dofs_declarations(fmus, name, dofs):
-    """Each DoF declares its external load (planing.kernel.layout.DOFS): a hull FMU (heave, pitch,
+    """Each DoF declares its external load (planing.core.kernel.layout.DOFS): a hull FMU (heave, pitch,
     roll when asked) takes F_ext, M_ext, M_roll_ext and no Fx_ext; a fuselage (surge, heave, pitch)
     F_ext, M_ext, Fx_ext and no roll moment; each with its DoF's unit and description."""
-    from planing.kernel.layout import DOFS, EXTERNAL_LOADS
+    from planing.core.kernel.layout import DOFS, EXTERNAL_LOADS
     inputs = {x.name: x for x in read_model_description(str(fmus[name])).modelVariables if x.causality == "input"}
     loads = [n for n in inputs if n in EXTERNAL_LOADS]
     assert loads == [n for n in EXTERNAL_LOADS if any(DOFS[d].load == n for d in dofs)]
@@ -131,11 +131,11 @@ def test_two_copies_of_the_kernel_types_keep_the_fast_dispatch(monkeypatch):
     """The kernel's namedtuples of two copies of the package in one process (a host's and an FMU's
     bundled one) have distinct numba fingerprints, so calls with the second copy's types stay on
     numba's fast dispatch: with equal fingerprints each call fell back to re-typing every argument
-    in Python (_compile_for_args), ~300 us per FMU doStep (planing.kernel.layout.kernel_tuple)."""
+    in Python (_compile_for_args), ~300 us per FMU doStep (planing.core.kernel.layout.kernel_tuple)."""
     from numba import njit
     from numba._dispatcher import compute_fingerprint
     from numba.core import dispatcher
-    from planing.kernel.layout import kernel_tuple
+    from planing.core.kernel.layout import kernel_tuple
     one = kernel_tuple("Probe", ["x"], "copy_one.dynamics.eom")
     two = kernel_tuple("Probe", ["x"], "copy_two.dynamics.eom")
     assert compute_fingerprint(one(1.0)) != compute_fingerprint(two(1.0))
@@ -154,7 +154,7 @@ def test_an_fmu_shares_the_copy_of_a_host_that_runs_the_same_sources(fmus, monke
     """In this process (planing imported, the FMUs built from it) an FMU runs on the host's copy and
     its compiled kernel; with PLANING_FMU_BUNDLED it imports its bundled copy."""
     import sys
-    from planing.fmus.build import bundled_name
+    from planing.fmi.build import bundled_name
     sl = Slave(fmus["RegularWave"], "shared")
     assert sys.modules["RegularWave"]._PKG == "planing"
     sl.s.fmi2FreeInstance(sl.s.component)
@@ -291,9 +291,9 @@ def test_a_corrected_input_lifts_the_refusal(fmus, wave_b):
 
 
 def test_master_reports_a_refused_parameter_as_bad_input(fmus):
-    from planing.checks import DefinitionError
-    from planing.cosim.master import run_fmpy
-    from planing.cosim.system import system_from_dict
+    from planing.core.checks import DefinitionError
+    from planing.fmi.cosim.master import run_fmpy
+    from planing.fmi.cosim.system import system_from_dict
     sysm = system_from_dict({"step": 0.01, "stop_time": 0.05, "fmu_dir": str(fmus["FridsmaB"].parent),
                              "components": [{"name": "hull", "fmu": "FridsmaB", "parameters": {"Ns": 3}}],
                              "record": ["hull.zG"]})

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
-from planing.cosim.master import run_fmpy
-from planing.cosim.osp import run_libcosim
-from planing.cosim.system import system_from_dict
-from planing.ditching import fuselage as F
-from planing.geometry import load_hull
-from planing.options import ModelOptions
+from planing.fmi.cosim.master import run_fmpy
+from planing.fmi.cosim.osp import run_libcosim
+from planing.fmi.cosim.system import system_from_dict
+from planing.core import fuselage as F
+from planing.core.geometry import load_hull
+from planing.core.options import ModelOptions
 
 from harness import Slave
 
@@ -115,9 +115,9 @@ def test_a_cosim_leaving_the_models_validity_keeps_its_record_and_says_why(fmus,
     reason, and the refusal is raised (planing run's exit 3)."""
     import json
     import xarray as xr
-    from planing.cosim.master import CosimError
-    from planing.scenario import scenario_from_dict
-    from planing.studies import run_scenario
+    from planing.fmi.cosim.master import CosimError
+    from planing.app.scenario import scenario_from_dict
+    from planing.app.studies import run_scenario
     sysd = _table_6_4_system(fmus, 3.0)
     d = {"scenario": {"kind": "cosim"},
          "cosim": {"step": 0.01, "stop_time": 3.0, "master": "both", "fmu_dir": str(sysd.fmu_dir),

@@ -6,15 +6,15 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from planing.checks import DefinitionError
-from planing.ditching.section_drop import section_drop_from_dict, simulate
-from planing.kernel.layout import N_ST, S_BC, S_CM, S_CPU, S_RADIUS
-from planing.hydro.circle import (K_PAYNE, CircleSection, circle_section, contour_point, korobkin_added_mass,
+from planing.core.checks import DefinitionError
+from planing.core.section_drop import section_drop_from_dict, simulate
+from planing.core.kernel.layout import N_ST, S_BC, S_CM, S_CPU, S_RADIUS
+from planing.core.hydro.circle import (K_PAYNE, CircleSection, circle_section, contour_point, korobkin_added_mass,
                                   korobkin_section, KorobkinSection, lewis_cm, lewis_cm_reference, segment_area)
-from planing.hydro.laws import CM_LAWS, added_mass_coefficient, pile_up_factor
-from planing.hydro.sections import WedgeSection, wedge_section
-from planing.options import ModelOptions
-from planing.hydro.sections import section_law
+from planing.core.hydro.laws import CM_LAWS, added_mass_coefficient, pile_up_factor
+from planing.core.hydro.sections import WedgeSection, wedge_section
+from planing.core.options import ModelOptions
+from planing.core.hydro.sections import section_law
 
 RHO, G = 1025.0, 9.80665
 

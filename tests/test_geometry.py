@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planing.checks import DefinitionError
-from planing.geometry import hull_from_dict, load_hull, models_dir
+from planing.core.checks import DefinitionError
+from planing.core.geometry import hull_from_dict, load_hull, models_dir
 
 from conftest import wedge_hull_dict
 
@@ -126,7 +126,7 @@ def test_the_fridsma_model_files_match_seed_table_3_10():
     59 % L aft of the stem (Table 2.1, the development data's model): 0.469 m from the transom, where
     Table 3.10 lists 0.44 m, the value of model B (a difference of 2.5 % L, stated in models/README.md)."""
     import pandas as pd
-    from planing.constants import v_over_sqrtL
+    from planing.core.constants import v_over_sqrtL
     t = pd.read_csv(Path(__file__).resolve().parents[1] / "data" / "regular_wave_configs_table_3_10.csv", comment="#")
     for r in t.itertuples():
         h = load_hull(f"Fridsma{r.model}")

@@ -1,5 +1,5 @@
 """What a command prints: every figure with its unit, a height above or below the water, a sweep's
-speeds as a range, a load that changes sign by both extremes (planing.headline)."""
+speeds as a range, a load that changes sign by both extremes (planing.app.headline)."""
 import math
 import re
 
@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from headline_units import figures_without_units
-from planing.analysis.statistics import signed_extremes
-from planing.headline import headline, height, number, quantity, span
+from planing.app.analysis.statistics import signed_extremes
+from planing.app.headline import headline, height, number, quantity, span
 
 
 @pytest.mark.parametrize("v,unit,text", [

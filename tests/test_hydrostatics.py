@@ -1,4 +1,4 @@
-"""The floating attitude (planing.analysis.hydrostatics) against the circle's analytic segments and
+"""The floating attitude (planing.app.analysis.hydrostatics) against the circle's analytic segments and
 a cylinder's equilibrium, and the strip kernel's buoyancy against it: at the hydrostatic attitude
 the kernel's fuselage has no acceleration; the low-speed tail switch (low_speed_tail) in the
 native run and the Fuselage FMU."""
@@ -7,15 +7,15 @@ import math
 import numpy as np
 import pytest
 
-from planing.analysis.hydrostatics import BodyHydrostatics, segment
-from planing.checks import DefinitionError
-from planing.ditching import fuselage as F
-from planing.kernel.layout import SURGE_HEAVE_PITCH
-from planing.dynamics.model import Model
-from planing.geometry import load_hull
-from planing.hydro.laws import tail_attachment, volume_froude
-from planing.options import ModelOptions
-from planing.sea import WaveComponents
+from planing.app.analysis.hydrostatics import BodyHydrostatics, segment
+from planing.core.checks import DefinitionError
+from planing.core import fuselage as F
+from planing.core.kernel.layout import SURGE_HEAVE_PITCH
+from planing.core.dynamics.model import Model
+from planing.core.geometry import load_hull
+from planing.core.hydro.laws import tail_attachment, volume_froude
+from planing.core.options import ModelOptions
+from planing.core.sea import WaveComponents
 
 from harness import Slave
 

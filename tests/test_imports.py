@@ -68,15 +68,41 @@ def test_the_cycle_finder_finds_a_cycle():
 
 def test_no_import_cycle_between_the_packages_modules():
     mods = _modules()
-    assert "planing.hydro.sections" in mods and "planing.dynamics.eom" in mods
+    assert "planing.core.hydro.sections" in mods and "planing.core.dynamics.eom" in mods
     graph = {m: _imports(m, f, mods) for m, f in mods.items()}
-    assert "planing.hydro.sections" in graph["planing.hydro.circle"]      # (the finder reads relative imports)
+    assert "planing.core.hydro.sections" in graph["planing.core.hydro.circle"]      # (the finder reads relative imports)
     assert _cycle(graph) is None, " -> ".join(_cycle(graph))
 
 
 def _room(module):
-    """planing.hydro.forces -> planing.hydro; planing.scenario -> planing.scenario."""
-    return ".".join(module.split(".")[:2])
+    """planing.core.hydro.forces -> planing.core.hydro; planing.app.scenario -> planing.app.scenario
+    (a sub-package or a module of one of the three rooms)."""
+    parts = module.split(".")
+    return ".".join(parts[:3] if len(parts) > 2 and parts[1] in FLOORS else parts[:2])
+
+
+# the package's three rooms, from the ground up: an import points down or sideways, never up
+FLOORS = {"core": 1, "fmi": 2, "app": 3}
+
+
+def _floor(module):
+    parts = module.split(".")
+    return FLOORS.get(parts[1], 0) if len(parts) > 1 else 0
+
+
+def test_the_package_is_three_rooms_whose_imports_point_down():
+    """planing/ holds the core (the compiled model and what it reads), the FMI shell (the FMU slaves,
+    the binary, the build, the masters) and the application (scenarios, studies, plots, the command
+    line), and beside them only the package's __init__ (its hashes and compiled cache) and its body
+    files.  Counting deferred imports, the core imports neither the shell nor the application, the
+    shell not the application, and the root nothing."""
+    assert sorted(p.name for p in ROOT.iterdir() if p.name != "__pycache__") == [
+        "__init__.py", "app", "core", "fmi", "models"]
+    mods = _modules()
+    up = [(m, t) for m, f in mods.items() for t in _imports(m, f, mods, deferred=True)
+          if _floor(t) > _floor(m) or (m == "planing" and t != m)]
+    assert up == [], "imports pointing up: " + ", ".join(f"{m} -> {t}" for m, t in up)
+    assert any(t.startswith("planing.core") for t in _imports("planing.fmi.hull", mods["planing.fmi.hull"], mods))
 
 
 def test_no_cycle_between_the_packages_rooms_counting_deferred_imports():
@@ -85,7 +111,7 @@ def test_no_cycle_between_the_packages_rooms_counting_deferred_imports():
     for m, f in mods.items():
         rooms.setdefault(_room(m), set()).update(_room(t) for t in _imports(m, f, mods, deferred=True))
     graph = {r: deps - {r} for r, deps in rooms.items()}
-    assert "planing.studies" in graph["planing.cli"]
+    assert "planing.app.studies" in graph["planing.app.cli"] and "planing.core.hydro" in graph["planing.core.dynamics"]
     assert _cycle(graph) is None, " -> ".join(_cycle(graph))
 
 
@@ -94,11 +120,11 @@ def test_the_kernel_package_is_the_ground_floor_and_hydro_sits_under_dynamics():
     deps = {m: {_room(t) for t in _imports(m, f, mods, deferred=True)} - {_room(m)} for m, f in mods.items()}
     assert deps["planing"] == set()     # (the package's root: the compiled cache's place, importing nothing)
     for m, d in deps.items():
-        if m.startswith("planing.kernel"):
-            assert d <= {"planing.checks", "planing"}, (m, d)
-        if m.startswith("planing.hydro"):
-            assert d <= {"planing.kernel", "planing.checks", "planing.constants", "planing"}, (m, d)
-    assert "planing.hydro" in deps["planing.dynamics.eom"] and "planing.kernel" in deps["planing.hydro.forces"]
+        if m.startswith("planing.core.kernel"):
+            assert d <= {"planing.core.checks", "planing"}, (m, d)
+        if m.startswith("planing.core.hydro"):
+            assert d <= {"planing.core.kernel", "planing.core.checks", "planing.core.constants", "planing"}, (m, d)
+    assert "planing.core.hydro" in deps["planing.core.dynamics.eom"] and "planing.core.kernel" in deps["planing.core.hydro.forces"]
 
 
 # --- what a command loads before it refuses its input (issue 38: a refusal within a second) -------
@@ -107,7 +133,7 @@ HEAVY = ("numba", "scipy", "xarray", "matplotlib", "dask", "distributed", "jsbsi
 
 PROBE = r"""
 import sys, contextlib, io
-from planing.cli import main
+from planing.app.cli import main
 with contextlib.redirect_stderr(io.StringIO()), contextlib.redirect_stdout(io.StringIO()):
     try:
         code = main(sys.argv[1:])
@@ -149,7 +175,7 @@ def test_every_compiled_function_is_cached_under_the_kernels_hash():
     import re
     import planing
     listed = {f for p in planing.KERNEL_FILES for f in ROOT.glob(p)}
-    assert ROOT / "kernel" / "layout.py" in listed and ROOT / "kernel" / "fast.py" in listed
+    assert ROOT / "core" / "kernel" / "layout.py" in listed and ROOT / "core" / "kernel" / "fast.py" in listed
     for f in ROOT.rglob("*.py"):
         src = f.read_text()
         first = re.search(r"@njit\([^)]*cache=True", src)
@@ -211,11 +237,11 @@ def test_an_edit_of_a_layout_row_changes_the_compiled_caches_key(tmp_path):
         assert r.returncode == 0, r.stderr
         return r.stdout.split()
     k0, s0 = hashes()
-    cli = copy / "cli.py"
+    cli = copy / "app" / "cli.py"
     cli.write_text(cli.read_text() + "\n# an edit outside the kernel\n")
     k1, s1 = hashes()
     assert k1 == k0 and s1 != s0
-    layout = copy / "kernel" / "layout.py"
+    layout = copy / "core" / "kernel" / "layout.py"
     text = layout.read_text()
     m = re.search(r"^(S_[A-Z_]+) = (\d+)", text, re.M)
     assert m, "no state row in kernel/layout.py"

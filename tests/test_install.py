@@ -26,13 +26,13 @@ def installed(tmp_path_factory):
 
 def _planing(args, cwd, site):
     env = dict(os.environ, PYTHONPATH=str(site))
-    return subprocess.run([sys.executable, "-m", "planing.cli", *args], cwd=cwd, env=env, capture_output=True,
+    return subprocess.run([sys.executable, "-m", "planing.app.cli", *args], cwd=cwd, env=env, capture_output=True,
                           text=True, timeout=900)
 
 
 def test_the_installed_package_has_its_data_and_is_the_one_imported(installed, tmp_path):
     env = dict(os.environ, PYTHONPATH=str(installed))
-    code = ("import planing, planing.geometry as g, planing.fmus.build as b; print(planing.__file__); "
+    code = ("import planing, planing.core.geometry as g, planing.fmi.build as b; print(planing.__file__); "
             "print(g.models_dir()); print(g.load_hull('FridsmaB').name); print(b.BINARY_SOURCE.is_file(), "
             "(b.FMI2_HEADERS / 'fmi2Functions.h').is_file())")
     p = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)

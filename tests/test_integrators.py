@@ -8,11 +8,11 @@ import math
 import numpy as np
 import pytest
 
-from planing.dynamics import integrators as I
-from planing.dynamics.model import Model, ModelOptions, integrate
-from planing.geometry import hull_from_dict
-from planing.kernel import layout as L
-from planing.sea import regular_wave
+from planing.core.dynamics import integrators as I
+from planing.core.dynamics.model import Model, ModelOptions, integrate
+from planing.core.geometry import hull_from_dict
+from planing.core.kernel import layout as L
+from planing.core.sea import regular_wave
 
 from conftest import wedge_hull_dict
 
@@ -97,7 +97,7 @@ def test_recording_does_not_change_the_march(smooth_model, method, tol):
 
 @pytest.mark.parametrize("code", sorted(I.TABLEAUX))
 def test_each_tableau_meets_its_order_conditions(code):
-    """The Butcher tableau a method marches with (planing.dynamics.integrators.TABLEAUX): the
+    """The Butcher tableau a method marches with (planing.core.dynamics.integrators.TABLEAUX): the
     row sums are the nodes, the weights meet the order conditions up to the method's order
     (order 4 for pca's RK4 starter; order 5 for rkf45's weights, Fehlberg's local extrapolation),
     and an error estimate is the difference of two solutions: its weights sum to 0."""
@@ -140,9 +140,9 @@ import numpy as np
 from numba.core.runtime import rtsys
 sys.path.insert(0, sys.argv[1])
 import test_integrators as T
-from planing.dynamics.model import Marcher, Model, ModelOptions
-from planing.geometry import hull_from_dict
-from planing.sea import regular_wave
+from planing.core.dynamics.model import Marcher, Model, ModelOptions
+from planing.core.geometry import hull_from_dict
+from planing.core.sea import regular_wave
 d = T.wedge_hull_dict(20.0, mass=25.0)
 d["geometry"]["depth"] = 0.6
 model = Model(hull_from_dict(d), 41, 3.0, regular_wave(0.02, wavelength=2.0),

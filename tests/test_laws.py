@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from planing.hydro.laws import (CM_LAWS, added_mass_coefficient, ittc57_friction, pile_up_factor,
+from planing.core.hydro.laws import (CM_LAWS, added_mass_coefficient, ittc57_friction, pile_up_factor,
                                 transom_factor)
 
 
@@ -61,7 +61,7 @@ def _similarity_table():
 
 
 def test_the_similarity_law_holds_the_published_spray_root_heights():
-    from planing.hydro.laws import SIMILARITY_SPRAY_ROOT, similarity_pile_up_factor
+    from planing.core.hydro.laws import SIMILARITY_SPRAY_ROOT, similarity_pile_up_factor
     table = _similarity_table()
     assert SIMILARITY_SPRAY_ROOT == tuple((r["deadrise_deg"], r["z_max_over_Vt"]) for r in table)
     for r in table:     # c = (1 + z_max/Vt) V t / tan(beta): Cpu = 1 + z_max/Vt at each tabulated deadrise
@@ -70,7 +70,7 @@ def test_the_similarity_law_holds_the_published_spray_root_heights():
 
 
 def test_the_similarity_law_tends_to_wagner_at_small_deadrise_and_to_a_wall_at_90_deg():
-    from planing.hydro.laws import pile_up, similarity_pile_up_factor
+    from planing.core.hydro.laws import pile_up, similarity_pile_up_factor
     assert similarity_pile_up_factor(0.0) == pytest.approx(math.pi / 2, rel=1e-15)
     assert similarity_pile_up_factor(math.radians(1.0)) == pytest.approx(math.pi / 2, abs=1e-3)
     assert similarity_pile_up_factor(math.radians(90.0)) == pytest.approx(1.0)
@@ -87,7 +87,7 @@ def test_the_peak_pressure_the_similarity_width_implies_is_the_exact_solutions()
     similarity solution (Dobrovol'skaya; Jain et al. 2022 Table 1) at every tabulated deadrise
     (0.7-2.8 %), where Payne's pile-up is 2.4-6 % off (beyond 3 % at three of the five) and
     Wagner's 2-22 %."""
-    from planing.hydro.laws import pile_up
+    from planing.core.hydro.laws import pile_up
     errors = {"similarity": [], "payne": [], "wagner": []}
     for r in _similarity_table():
         if r["cp_max_exact"] is None:
@@ -102,7 +102,7 @@ def test_the_peak_pressure_the_similarity_width_implies_is_the_exact_solutions()
 
 
 def test_the_buoyancy_factor_goes_from_full_hydrostatics_to_its_planing_value():
-    from planing.hydro.laws import buoyancy_factor
+    from planing.core.hydro.laws import buoyancy_factor
     assert buoyancy_factor(0.5, 1.0, 4.0, 0.5) == 1.0            # displacement speeds: full hydrostatics
     assert buoyancy_factor(1.0, 1.0, 4.0, 0.5) == 1.0
     assert buoyancy_factor(4.0, 1.0, 4.0, 0.5) == 0.5            # planing: Zarnick's 0.5
@@ -114,10 +114,10 @@ def test_the_buoyancy_factor_goes_from_full_hydrostatics_to_its_planing_value():
 
 
 def test_a_model_packs_the_buoyancy_factor_of_its_speed_and_a_fuselage_keeps_its_own():
-    from planing.dynamics.model import Model, ModelOptions
-    from planing.geometry import load_hull
-    from planing.hydro.laws import buoyancy_factor, volume_froude
-    from planing.sea import WaveComponents
+    from planing.core.dynamics.model import Model, ModelOptions
+    from planing.core.geometry import load_hull
+    from planing.core.hydro.laws import buoyancy_factor, volume_froude
+    from planing.core.sea import WaveComponents
     h = load_hull("FridsmaA")
     for U in (2.0, 4.0, 6.0):
         m = Model(h, 20, U, WaveComponents.calm(), ModelOptions(abf_law="froude"))
@@ -132,5 +132,5 @@ def test_a_model_packs_the_buoyancy_factor_of_its_speed_and_a_fuselage_keeps_its
 def test_campbell_weynberg_is_dnvs_formula_in_h_over_r(s_over_D, cs):
     """DNV-RP-C205's C_s = 5.15/(1 + 19 s/D) + 0.55 s/D, evaluated by hand at s/D 0.025-0.15 (h/R
     0.05-0.3), is the plotted curve at h/R = 2 s/D (the plot had 9.5 h/(2R): twice too slow a fall)."""
-    from planing.hydro.laws import campbell_weynberg_slamming
+    from planing.core.hydro.laws import campbell_weynberg_slamming
     assert campbell_weynberg_slamming(2 * s_over_D) == pytest.approx(cs, abs=1e-4)

@@ -5,11 +5,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from planing.kernel import layout as L
-from planing.dynamics.model import Model, ModelOptions, SimulationInvalid, integrate
-from planing.geometry import Water
-from planing.sea import WaveComponents, regular_wave
-from planing.simulate import run, running_attitude
+from planing.core.kernel import layout as L
+from planing.core.dynamics.model import Model, ModelOptions, SimulationInvalid, integrate
+from planing.core.geometry import Water
+from planing.core.sea import WaveComponents, regular_wave
+from planing.core.simulate import run, running_attitude
 
 from conftest import calm
 
@@ -28,11 +28,11 @@ def _wave_state(hull):
     ({"dmdx": "by_parts"}, ("heave", "roll", "pitch"), "HalvesByParts"),
 ])
 def test_the_body_form_follows_the_options_and_is_a_type_of_its_own(fridsma_b, opts, dofs, form):
-    """The compiled body's form (planing.dynamics.eom.form): half sections for a heel or a roll DoF,
+    """The compiled body's form (planing.core.dynamics.eom.form): half sections for a heel or a roll DoF,
     by-parts for dmdx = by_parts, fixed when the body is packed and repacked by an update.  Each
     form is a numba type of its own, so each compiles (and caches) only its stages."""
     from numba import typeof
-    from planing.dynamics import eom
+    from planing.core.dynamics import eom
     opts = {"transom_terms": "all", **opts}     # (packing only: no running attitude, nothing compiled here)
     m = Model(fridsma_b, 20, fridsma_b.design_speed, WaveComponents.calm(), ModelOptions(**opts), dofs)
     assert type(m.m.form).__qualname__ == form
@@ -98,7 +98,7 @@ def test_load_distribution_integrates_to_the_total(fridsma_b):
     seed = m.with_options(transom_terms="all")
     assert seed.sectional_loads(0.0, y)[0] == 0.0   # the seed's correction takes the load to zero at the transom
     # the default corrects the running attitude's steady load: zero at the transom there, in calm water
-    from planing.simulate import running_attitude
+    from planing.core.simulate import running_attitude
     ya = running_attitude(m).state(m)
     f0 = m.sectional_loads(0.0, ya)
     assert abs(f0[0]) < 1e-9 * np.max(np.abs(f0))
@@ -127,7 +127,7 @@ def test_froude_scaled_hull_and_waves_give_identical_nondimensional_response(fri
 
 
 def _steady(hull, height, phase=0.0, lam=3.0, settle=6, **options):
-    from planing.analysis.response import regular_run
+    from planing.app.analysis.response import regular_run
     return regular_run(lambda w: Model(hull, 80, hull.design_speed, w, ModelOptions(**options)),
                        wavelength=lam * hull.length, height=height, periods=8, settle_periods=settle, phase=phase)
 
@@ -174,7 +174,7 @@ def test_leaving_the_model_validity_stops_with_a_message(fridsma_b):
 
 
 def test_bad_run_inputs_are_refused(fridsma_b):
-    from planing.checks import DefinitionError
+    from planing.core.checks import DefinitionError
     with pytest.raises(DefinitionError, match="speed"):
         Model(fridsma_b, 80, -1.0, WaveComponents.calm())
     with pytest.raises(DefinitionError, match="cm_law"):
@@ -230,7 +230,7 @@ def test_the_transom_variants_share_the_calm_water_attitude_and_differ_in_waves(
 def test_a_prescribed_motion_of_the_wrong_size_is_refused_by_name(fridsma_b, call, args, field):
     """The state and the given accelerations reach the compiled kernel only at the body's sizes
     (2 DoFs: 4 state values, 2 accelerations); otherwise the refusal names the field and its size."""
-    from planing.checks import DefinitionError
+    from planing.core.checks import DefinitionError
     m = calm(fridsma_b, ns=20)
     with pytest.raises(DefinitionError, match=rf"^{field} = .*: must be .*(heave|zG)"):
         getattr(m, call)(0.0, *args)

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from planing import plots
-from planing.verification.verify import on_log_axis
+from planing.app import plots
+from planing.app.verification.verify import on_log_axis
 
 
 @pytest.fixture

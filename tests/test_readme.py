@@ -4,7 +4,7 @@ blocks exits 0 (once, where two pages show it), and a ``run`` leaves a plot; eve
 has its unit (conftest.run_cli).  The README stays a front door of about 200 lines; the scenario
 reference of docs/reference.md is the code's declarations.  The long ones are shortened by their documented options (README): the
 Fridsma B verification by ``--duration 4``, the benchmarks by ``--duration 4 --no-cold``.  Each runs
-in this process through the console script's entry point (``planing.cli:main``, the
+in this process through the console script's entry point (``planing.app.cli:main``, the
 ``[project.scripts]`` of pyproject.toml, checked here), with the command's words and from the
 checkout's folder: a fresh interpreter per line cost about 3 s of imports each, 60 s in all; the
 subprocess path is tests/test_cli.py's (the default scenario, a bad scenario, a run that stops)."""
@@ -169,10 +169,10 @@ def test_the_readme_is_a_short_front_door_whose_links_resolve():
 
 
 def test_the_readme_commands_are_the_console_script_run_here():
-    """`.venv/bin/planing` is the console script of pyproject.toml, and it calls `planing.cli:main`,
+    """`.venv/bin/planing` is the console script of pyproject.toml, and it calls `planing.app.cli:main`,
     the function the examples below are run through."""
     scripts = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]
-    assert scripts == {"planing": "planing.cli:main"}
+    assert scripts == {"planing": "planing.app.cli:main"}
 
 
 def test_the_readme_has_its_examples():
@@ -187,14 +187,14 @@ def test_the_readme_has_its_examples():
 @pytest.mark.parametrize("table", ["sea", "rao", "calm", "run", "motion", "verify", "section", "drop", "water", "cosim",
                                    "scenario"])
 def test_the_readme_scenario_reference_is_the_declared_table(table):
-    """docs/reference.md's row of a scenario table is its declaration (planing.sea.SEA_KEYS,
-    planing.scenario.STUDY_KEYS and VERIFY_KEYS, planing.ditching.fuselage.MOTION_KEYS, planing.ditching.section_drop's: the tables the reader, the studies, the wave FMUs and the checks
+    """docs/reference.md's row of a scenario table is its declaration (planing.core.sea.SEA_KEYS,
+    planing.app.scenario.STUDY_KEYS and VERIFY_KEYS, planing.core.fuselage.MOTION_KEYS, planing.core.section_drop's: the tables the reader, the studies, the wave FMUs and the checks
     share): every key named, every default it prints is the declared one, and every name in it is a
     key or a value the table allows."""
-    from planing.ditching.fuselage import MOTION_KEYS
-    from planing.ditching.section_drop import DROP_KEYS, SECTION_KEYS, WATER_KEYS
-    from planing.scenario import COSIM_KEYS, SCENARIO_KEYS, STUDY_KEYS, VERIFY_KEYS
-    from planing.sea import SEA_KEYS
+    from planing.core.fuselage import MOTION_KEYS
+    from planing.core.section_drop import DROP_KEYS, SECTION_KEYS, WATER_KEYS
+    from planing.app.scenario import COSIM_KEYS, SCENARIO_KEYS, STUDY_KEYS, VERIFY_KEYS
+    from planing.core.sea import SEA_KEYS
     keys = {"sea": SEA_KEYS, "motion": MOTION_KEYS, "verify": VERIFY_KEYS, "section": SECTION_KEYS, "drop": DROP_KEYS,
             "water": WATER_KEYS, "cosim": COSIM_KEYS, "scenario": SCENARIO_KEYS}.get(table) or STUDY_KEYS[table]
     text = (ROOT / "docs" / "reference.md").read_text()
@@ -209,7 +209,7 @@ def test_the_readme_scenario_reference_is_the_declared_table(table):
                 assert float(shown) == k.default, (key, shown, k.default)
     values = {c for k in keys.values() for c in k.choices}
     if table == "cosim":            # the fields of its component and connection tables
-        from planing.cosim.system import COMPONENT_FIELDS, CONNECTION_FIELDS
+        from planing.fmi.cosim.system import COMPONENT_FIELDS, CONNECTION_FIELDS
         values |= set(COMPONENT_FIELDS) | set(CONNECTION_FIELDS)
     assert names <= set(keys) | values, names - set(keys) - values
 
@@ -238,3 +238,17 @@ def test_a_readme_example_runs_as_written(cmd, checkout):
     if args[0] == "run":
         out = Path(args[args.index("-o") + 1]) if "-o" in args else Path("out") / Path(args[1]).stem
         assert list((checkout / out).glob("*.png")), f"{cmd}: no plot in {out}"
+
+
+def test_the_readmes_python_example_runs_as_written(tmp_path):
+    """The README's Python block(s), run as written in a fresh interpreter (the plot to a file-less
+    backend): the names a user imports first come from the package root."""
+    import os
+    import subprocess
+    import sys
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), re.S)
+    assert blocks and "from planing import" in blocks[0]
+    for code in blocks:
+        p = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=600,
+                           env={**os.environ, "MPLBACKEND": "Agg"})
+        assert p.returncode == 0, p.stderr[-3000:]

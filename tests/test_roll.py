@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 from scipy import integrate as quad
 
-from planing.checks import DefinitionError
-from planing.dynamics.integrators import METHODS
-from planing.dynamics.model import Model, ModelOptions, SimulationInvalid
-from planing.geometry import hull_from_dict
-from planing.hydro.sections import centre_of_pressure, wagner_centre_of_pressure
-from planing.sea import WaveComponents, regular_wave
-from planing.simulate import run, running_attitude
+from planing.core.checks import DefinitionError
+from planing.core.dynamics.integrators import METHODS
+from planing.core.dynamics.model import Model, ModelOptions, SimulationInvalid
+from planing.core.geometry import hull_from_dict
+from planing.core.hydro.sections import centre_of_pressure, wagner_centre_of_pressure
+from planing.core.sea import WaveComponents, regular_wave
+from planing.core.simulate import run, running_attitude
 
 from conftest import wedge_hull_dict
 
@@ -22,7 +22,7 @@ HRP = ("heave", "roll", "pitch")
 
 
 def _fridsma_b():
-    from planing.geometry import load_hull
+    from planing.core.geometry import load_hull
     return load_hull("FridsmaB")
 
 
@@ -194,7 +194,7 @@ def test_a_heel_that_puts_the_deck_edge_under_is_refused():
     running_attitude(Model(h, 40, h.design_speed, WaveComponents.calm()))
     with pytest.raises(DefinitionError, match=r"model.heel_deg = 9.0.*deck"):
         running_attitude(Model(h, 40, h.design_speed, WaveComponents.calm(), ModelOptions(heel=math.radians(9.0))))
-    from planing.geometry import load_hull
+    from planing.core.geometry import load_hull
     with pytest.raises(DefinitionError, match=r"model.heel_deg = 12.0: must be within \+-9 deg"):   # beta 10 deg
         Model(load_hull("FridsmaJ"), 40, 5.0, WaveComponents.calm(), ModelOptions(heel=math.radians(12.0)))
 
@@ -217,7 +217,7 @@ def test_roll_needs_a_roll_gyradius():
 def test_short_crested_directions_follow_the_cos_2s_spreading():
     """Directions drawn for a short-crested sea: mean at the given heading, spread as the cos-2s
     law's own second moment (computed by quadrature), seeded."""
-    from planing.sea import spectrum_components, spreading_headings
+    from planing.core.sea import spectrum_components, spreading_headings
     rng = np.random.default_rng(7)
     s = 10.0
     mu = spreading_headings(200_000, s, 0.3, rng)
@@ -236,7 +236,7 @@ def test_short_crested_directions_follow_the_cos_2s_spreading():
 
 
 def test_a_heading_without_an_encounter_period_is_refused():
-    from planing.analysis.response import regular_run
+    from planing.app.analysis.response import regular_run
     h = _fridsma_b()
     with pytest.raises(DefinitionError, match="sea.heading_deg = 180.0"):
         regular_run(lambda w: Model(h, 40, h.design_speed, w), wavelength=3 * h.length, height=0.02,
@@ -248,8 +248,8 @@ def test_the_roll_decay_scenario_runs_end_to_end(tmp_path):
     strips' own roll damping at speed and Brown & Klosinski's); files and summary written."""
     import json
     from pathlib import Path
-    from planing.scenario import load_scenario
-    from planing.studies import run_scenario
+    from planing.app.scenario import load_scenario
+    from planing.app.studies import run_scenario
     root = Path(__file__).resolve().parents[1]
     s = run_scenario(load_scenario(root / "scenarios" / "rosen_garme_roll_decay.toml"), tmp_path)
     assert s["roll"]["max_deg"] == pytest.approx(5.0, abs=1e-9)

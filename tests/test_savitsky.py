@@ -7,10 +7,10 @@ import math
 
 import pytest
 
-from planing.analysis.savitsky import cl0_from_clbeta, forces, lambda_from_cl0, savitsky
-from planing.dynamics.model import Model
-from planing.sea import WaveComponents
-from planing.simulate import running_attitude
+from planing.app.analysis.savitsky import cl0_from_clbeta, forces, lambda_from_cl0, savitsky
+from planing.core.dynamics.model import Model
+from planing.core.sea import WaveComponents
+from planing.core.simulate import running_attitude
 
 LB, FT, KN = 0.45359237, 0.3048, 1852 / 3600
 EXAMPLE = dict(mass=100000 * LB, beam=20 * FT, beta_deg=10.0, lcg=29 * FT, vcg=1.9 * FT, speed=60 * KN,
@@ -61,7 +61,7 @@ def test_trim_rises_as_the_cg_moves_aft():
 @pytest.mark.parametrize("name", ["FridsmaB", "FridsmaM"])
 def test_strip_theory_and_savitsky_agree_on_running_trim(name):
     """Two independent calm-water methods on the same towed hull at V/sqrt(L) = 6."""
-    from planing.geometry import load_hull
+    from planing.core.geometry import load_hull
     h = load_hull(name)
     att = running_attitude(Model(h, 80, h.design_speed, WaveComponents.calm()))
     sv = savitsky(mass=h.mass, beam=h.beam, beta_deg=math.degrees(h.beta_table[0]), lcg=h.lcg, vcg=h.vcg,

@@ -6,9 +6,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planing.kernel.layout import N_WV, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE
-from planing.hydro.kinematics import ramp, wave_at
-from planing.sea import (SPECTRA, WaveComponents, pm_peak_frequency, regular_wave, spectrum_components,
+from planing.core.kernel.layout import N_WV, W_A, W_COSMU, W_K, W_OMEGA, W_PHASE
+from planing.core.hydro.kinematics import ramp, wave_at
+from planing.core.sea import (SPECTRA, WaveComponents, pm_peak_frequency, regular_wave, spectrum_components,
                          zarnick_pm_amplitudes, zarnick_ten_component)
 
 DATA = Path(__file__).resolve().parents[1] / "data"
@@ -47,7 +47,7 @@ def test_spectrum_realisation_has_the_input_significant_height(spectrum, n):
 
 
 def test_continuous_spectra_integrate_to_m0():
-    from planing.sea import bretschneider, jonswap, pierson_moskowitz
+    from planing.core.sea import bretschneider, jonswap, pierson_moskowitz
     om = np.linspace(1e-3, 40, 400001)
     hs = 0.2
     for S in (lambda w: pierson_moskowitz(w, hs), lambda w: bretschneider(w, hs, 1.5), lambda w: jonswap(w, hs, 1.5)):
@@ -100,7 +100,7 @@ def test_orbital_velocity_is_the_time_derivative_of_the_surface():
 
 
 def test_invalid_sea_inputs_are_refused():
-    from planing.checks import DefinitionError
+    from planing.core.checks import DefinitionError
     with pytest.raises(DefinitionError, match="wave.height"):
         regular_wave(-1.0, wavelength=2.0)
     with pytest.raises(DefinitionError, match="wave.wavelength"):

@@ -20,11 +20,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planing.kernel.layout import P_ABF, P_G, P_RHO, S_BC, S_DEPTH, S_SIDE
-from planing.dynamics.model import Model, ModelOptions
-from planing.geometry import hull_from_dict, load_hull
-from planing.hydro.sections import SECTION_LAWS
-from planing.sea import WaveComponents
+from planing.core.kernel.layout import P_ABF, P_G, P_RHO, S_BC, S_DEPTH, S_SIDE
+from planing.core.dynamics.model import Model, ModelOptions
+from planing.core.geometry import hull_from_dict, load_hull
+from planing.core.hydro.sections import SECTION_LAWS
+from planing.core.sea import WaveComponents
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
 # the package's own laws (a test's toy law is registered from its test module, and not here)

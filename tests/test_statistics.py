@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from planing.constants import speed_from_v_over_sqrtL
-from planing.analysis.statistics import (clh_cdf, clh_pdf, clh_quantile, epsilon_from_r, fit_exponential,
+from planing.core.constants import speed_from_v_over_sqrtL
+from planing.app.analysis.statistics import (clh_cdf, clh_pdf, clh_quantile, epsilon_from_r, fit_exponential,
                                          motion_statistics, savitsky_brown)
 
 
@@ -97,7 +97,7 @@ def _impact_record(seed=3, n=60, Te=0.5, dt=0.002, swell_mean=-0.4):
 
 
 def test_one_impact_per_encounter():
-    from planing.analysis.statistics import all_positive_maxima, impact_statistics, impacts_per_encounter
+    from planing.app.analysis.statistics import all_positive_maxima, impact_statistics, impacts_per_encounter
     t, a, heights = _impact_record()
     pk = impacts_per_encounter(t, a, 0.5)
     # every impact found once, none twice, at its height (the swell adds -0.4 + 0.3 sin(-1) there)
@@ -120,7 +120,7 @@ def test_one_impact_per_encounter():
 def test_the_accelerometer_passes_its_band_and_halves_the_power_at_its_cut_off(order):
     """A Butterworth low-pass: DC through unchanged, a sinusoid at the cut-off at gain 1/sqrt(2)
     (whatever the order), one a decade below at ~1, one a decade above at ~10^-order."""
-    from planing.analysis.statistics import accelerometer
+    from planing.app.analysis.statistics import accelerometer
     fs, fc = 20000.0, 50.0                  # (far above the band: the bilinear transform's warping negligible)
     t = np.arange(0, 4.0, 1 / fs)
     late = t > 2.0                          # (its start-up transient gone)
@@ -133,7 +133,7 @@ def test_the_accelerometer_passes_its_band_and_halves_the_power_at_its_cut_off(o
 def test_the_accelerometer_lowers_a_short_impact_and_keeps_a_long_one():
     """A half-sine pulse of 10 ms (a slam at model scale): a 20 Hz gauge records a fraction of its
     peak, a 500 Hz one nearly all of it; a 1 s swell passes any of them."""
-    from planing.analysis.statistics import accelerometer
+    from planing.app.analysis.statistics import accelerometer
     fs = 5000.0
     t = np.arange(0, 1.0, 1 / fs)
     pulse = np.where((t > 0.2) & (t < 0.21), np.sin(np.pi * (t - 0.2) / 0.01), 0.0)
@@ -144,8 +144,8 @@ def test_the_accelerometer_lowers_a_short_impact_and_keeps_a_long_one():
 
 
 def test_a_cut_off_at_or_above_nyquist_or_an_uneven_record_is_refused():
-    from planing.analysis.statistics import accelerometer
-    from planing.checks import DefinitionError
+    from planing.app.analysis.statistics import accelerometer
+    from planing.core.checks import DefinitionError
     t = np.arange(0, 1.0, 0.01)
     with pytest.raises(DefinitionError, match=r"accelerometer_cutoff_hz = 50.0: must be in \(0, 50\) Hz"):
         accelerometer(t, np.zeros(t.size), 50.0)
@@ -154,7 +154,7 @@ def test_a_cut_off_at_or_above_nyquist_or_an_uneven_record_is_refused():
 
 
 def test_froude_scaling_of_a_bandwidth():
-    from planing.analysis.statistics import froude_scaled_frequency
+    from planing.app.analysis.statistics import froude_scaled_frequency
     # times scale as sqrt(L): a 100 Hz gauge on a 1.14 m model is 100 sqrt(1.14 / 18.24) = 25 Hz at 16x
     assert froude_scaled_frequency(100.0, 1.14, 18.24) == pytest.approx(25.0)
     assert froude_scaled_frequency(froude_scaled_frequency(40.0, 1.0, 9.0), 9.0, 1.0) == pytest.approx(40.0)

@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planing.verification.cases import native_case
-from planing.verification.sweep import case_path, load_case, run_sweep, save_case
+from planing.app.verification.cases import native_case
+from planing.app.verification.sweep import case_path, load_case, run_sweep, save_case
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -98,7 +98,7 @@ def test_a_dask_worker_runs_the_scenario_and_body_file_the_client_ships(tmp_path
     run their own copies by content and return the local pool's records."""
     import shutil
     distributed = pytest.importorskip("distributed")
-    import planing.verification.sweep as sw
+    import planing.app.verification.sweep as sw
     sc = _own_scenario(tmp_path / "client")
     body = sc.parent / "bodies" / "Mine.toml"
     cases = {f"seed{s}": {"scenario": str(sc), "hull_file": str(body), "seed": s, "duration": 1.0, "record_dt": 0.01}
@@ -149,7 +149,7 @@ def test_pool_workers_exit_when_their_master_is_killed(tmp_path):
     master = subprocess.Popen([sys.executable, "-c", (
         f"import sys; sys.path.insert(0, {str(tests)!r})\n"
         "from sweep_cases import hang_case\n"
-        "from planing.verification.sweep import run_sweep\n"
+        "from planing.app.verification.sweep import run_sweep\n"
         f"run_sweep(hang_case, {{f'c{{i}}': {{'fifo': {str(fifo)!r}, 'i': i}} for i in range(6)}},\n"
         f"          {str(tmp_path / 'store')!r}, workers=2, progress=False)\n")])
     text = ""
@@ -173,8 +173,8 @@ def test_pool_workers_exit_when_their_master_is_killed(tmp_path):
 def test_an_unreachable_scheduler_is_reported_quickly(tmp_path, monkeypatch):
     """Refused after the sweep's scheduler time-out (here shortened from its SCHEDULER_TIMEOUT_S to
     0.5 s: the wait proves nothing more at 5 s), with the address and the reason."""
-    from planing.checks import DefinitionError
-    from planing.verification import sweep
+    from planing.core.checks import DefinitionError
+    from planing.app.verification import sweep
     pytest.importorskip("distributed")
     import time
     timeout = 0.5
@@ -190,7 +190,7 @@ def test_a_ctrl_c_stores_no_interrupted_case_and_says_how_to_resume(tmp_path, wo
     """A case interrupted (KeyboardInterrupt in the case, as a Ctrl-C to the process group raises it)
     is never stored; the sweep stops with what is stored and how to resume; the resume runs only the
     missing cases, to the right values."""
-    from planing.verification.sweep import SweepInterrupted, case_path, run_sweep
+    from planing.app.verification.sweep import SweepInterrupted, case_path, run_sweep
     from sweep_cases import square_case
     cases = {f"n{n}": {"n": n, "interrupt_at": 2} for n in range(4)}
     with pytest.raises(SweepInterrupted, match=r"cases are stored in .*run the same command again to resume"):
@@ -202,7 +202,7 @@ def test_a_ctrl_c_stores_no_interrupted_case_and_says_how_to_resume(tmp_path, wo
 
 
 def test_a_worker_killed_mid_sweep_keeps_the_rest_and_says_so(tmp_path):
-    from planing.verification.sweep import SweepWorkerDied, run_sweep
+    from planing.app.verification.sweep import SweepWorkerDied, run_sweep
     from sweep_cases import square_case
     cases = {f"n{n}": {"n": n, "die_at": 3} for n in range(4)}
     with pytest.raises(SweepWorkerDied, match="a worker process died while running a case"):
@@ -218,7 +218,7 @@ def _never(p):
 
 def test_a_case_store_that_is_a_file_or_a_case_file_that_is_a_folder_is_refused(tmp_path):
     """Refused naming the path, before any case runs, and nothing is removed."""
-    from planing.checks import DefinitionError
+    from planing.core.checks import DefinitionError
     store = tmp_path / "cases"
     store.write_text("a user's file")
     with pytest.raises(DefinitionError, match=r"case store .*cases': must be a folder \(it is a file"):
@@ -236,7 +236,7 @@ def test_on_a_dask_cluster_only_the_client_writes_the_store(tmp_path, monkeypatc
     every case (its save_case, counted in this process, is called once per case) and the workers'
     folder stays empty; the stored results load as the local pool's."""
     distributed = pytest.importorskip("distributed")
-    import planing.verification.sweep as sw
+    import planing.app.verification.sweep as sw
     cases = _cases(2, 1.0)
     local = run_sweep(native_case, cases, tmp_path / "local", workers=1, progress=False)
     saved = []
@@ -277,10 +277,10 @@ def test_a_dask_worker_runs_the_fmu_the_client_ships(tmp_path, monkeypatch):
     would have rebuilt it there); the results equal the local pool's."""
     import shutil
     distributed = pytest.importorskip("distributed")
-    import planing.verification.sweep as sw
-    from planing.fmus.build import body_fmu
-    from planing.scenario import load_scenario
-    from planing.verification.verify import fmu_case, plan
+    import planing.app.verification.sweep as sw
+    from planing.fmi.build import body_fmu
+    from planing.app.scenario import load_scenario
+    from planing.app.verification.verify import fmu_case, plan
     root = Path(__file__).resolve().parents[1]
     sc = load_scenario(root / "scenarios" / "verify_fridsma_b_regular.toml")
     pl = plan(sc, tmp_path / "fmus")
@@ -314,7 +314,7 @@ def test_a_dask_worker_runs_the_fmu_the_client_ships(tmp_path, monkeypatch):
 ])
 def test_a_shipped_file_is_refused_unless_its_name_is_bare_and_its_bytes_match(sha, name, data, field):
     import hashlib
-    from planing.checks import DefinitionError
-    from planing.verification.sweep import shipped_file
+    from planing.core.checks import DefinitionError
+    from planing.app.verification.sweep import shipped_file
     with pytest.raises(DefinitionError, match=field):
         shipped_file(sha or hashlib.sha256(data).hexdigest(), name, data)

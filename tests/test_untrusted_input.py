@@ -81,8 +81,8 @@ BAD_ARCHIVES = [
 @pytest.mark.parametrize("extra, text, limits", BAD_ARCHIVES)
 def test_an_fmu_archive_that_could_write_outside_or_blow_up_is_refused_naming_the_entry(tmp_path, monkeypatch,
                                                                                          extra, text, limits):
-    from planing.checks import DefinitionError
-    from planing.fmus import archive
+    from planing.core.checks import DefinitionError
+    from planing.fmi import archive
     for k, v in limits.items():
         monkeypatch.setattr(archive, k, v)
     fmu = _fmu(tmp_path / "evil.fmu", extra)
@@ -114,7 +114,7 @@ def test_a_cosimulation_of_an_archive_with_climbing_entries_writes_nothing_outsi
 
 
 def test_a_safe_archive_is_unpacked_inside_its_folder_and_removed_at_exit_or_by_the_next_process(tmp_path):
-    from planing.fmus import archive
+    from planing.fmi import archive
     fmu = _fmu(tmp_path / "ok.fmu", lambda z: (z.writestr("resources/a/b.txt", "b"), z.writestr("documentation/", "")))
     d = archive.extract_fmu(fmu)
     assert (d / "resources" / "a" / "b.txt").read_text() == "b" and (d / "binaries" / "linux64" / "x.so").is_file()
@@ -212,7 +212,7 @@ def test_an_input_that_is_not_a_regular_file_is_refused_by_type_without_reading_
 
 
 def test_a_file_over_the_size_cap_is_refused_by_its_size_reading_no_further(tmp_path, monkeypatch):
-    from planing import checks
+    from planing.core import checks
     monkeypatch.setattr(checks, "MAX_INPUT_BYTES", 1000)
     monkeypatch.setattr(checks.read_input_bytes, "__defaults__", ("a file", 1000))
     big = tmp_path / "big.toml"
@@ -246,8 +246,8 @@ def test_a_second_run_into_a_folder_another_run_is_writing_is_refused_naming_it(
 
 def test_a_rerun_that_fails_half_way_leaves_the_folder_marked_incomplete_without_the_old_summary(tmp_path,
                                                                                                  monkeypatch):
-    from planing import plots
-    from planing.outputs import INCOMPLETE, is_incomplete
+    from planing.app import plots
+    from planing.app.outputs import INCOMPLETE, is_incomplete
     out = tmp_path / "o"
     assert run_cli([*EXPERIMENT, "-o", out], tmp_path).returncode == 0
     assert (out / "summary.json").is_file() and not is_incomplete(out)
@@ -266,7 +266,7 @@ def test_a_rerun_that_fails_half_way_leaves_the_folder_marked_incomplete_without
 
 
 def _experiment_subprocess(out: Path, **kw):
-    return subprocess.run([sys.executable, "-m", "planing.cli", *EXPERIMENT, "-o", str(out)], text=True,
+    return subprocess.run([sys.executable, "-m", "planing.app.cli", *EXPERIMENT, "-o", str(out)], text=True,
                           stderr=subprocess.PIPE, timeout=300, **kw)
 
 
@@ -302,7 +302,7 @@ def test_a_full_or_broken_standard_output_ends_quietly_when_the_results_are_writ
 
 
 def test_a_lost_standard_output_is_dropped_and_marked_not_raised():
-    from planing.cli import _GuardedStdout
+    from planing.app.cli import _GuardedStdout
 
     class Lost:
         def write(self, text):
@@ -372,9 +372,9 @@ def _chatty_server():
 @pytest.mark.parametrize("make", [_silent_server, _chatty_server], ids=["never-answers", "not-dask"])
 def test_a_scheduler_address_that_does_not_answer_as_dask_is_refused_within_its_bound(tmp_path, make):
     import time
-    from planing.checks import DefinitionError
-    from planing.verification.cases import native_case
-    from planing.verification.sweep import run_sweep
+    from planing.core.checks import DefinitionError
+    from planing.app.verification.cases import native_case
+    from planing.app.verification.sweep import run_sweep
     pytest.importorskip("distributed")
     srv, address = make()
     try:
@@ -391,8 +391,8 @@ def test_a_scheduler_address_that_does_not_answer_as_dask_is_refused_within_its_
 def test_a_scheduler_with_no_worker_is_refused_within_its_bound(tmp_path):
     import time
     distributed = pytest.importorskip("distributed")
-    from planing.checks import DefinitionError
-    from planing.verification.sweep import run_sweep
+    from planing.core.checks import DefinitionError
+    from planing.app.verification.sweep import run_sweep
     from sweep_cases import square_case
     with distributed.LocalCluster(n_workers=0, processes=True, dashboard_address=None) as cl:
         t0 = time.monotonic()
@@ -406,7 +406,7 @@ def test_a_dask_worker_in_another_folder_stores_its_cases_in_the_clients_store(t
     """A relative store is the client's: resolved before a case is sent, so a worker standing in
     another working directory writes nothing there."""
     distributed = pytest.importorskip("distributed")
-    from planing.verification.sweep import case_path, run_sweep
+    from planing.app.verification.sweep import case_path, run_sweep
     from sweep_cases import wandering_case
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
@@ -435,8 +435,8 @@ def test_a_body_the_model_cannot_float_or_hold_is_refused_naming_the_field(tmp_p
     assert change[0] in src
     body = tmp_path / f"{model}.toml"
     body.write_text(src.replace(change[0], change[1], 1))
-    from planing.checks import DefinitionError
-    from planing.geometry import load_hull
+    from planing.core.checks import DefinitionError
+    from planing.core.geometry import load_hull
     with pytest.raises(DefinitionError, match=re.escape(text)):
         load_hull(body)
 
@@ -445,10 +445,10 @@ def test_no_planing_equilibrium_names_the_speed_first_and_then_the_option_that_n
     """Fridsma's model P (LCG 52.5 % L aft of the stem) under the fitted buoyancy law has no planing equilibrium at
     its V/sqrt(L) 4 (docs/validation.md): the refusal names the speed, the cause, before the
     transom option that needs the equilibrium (which the body file does not set)."""
-    from planing.checks import DefinitionError
-    from planing.dynamics.model import Model, ModelOptions
-    from planing.geometry import load_hull
-    from planing.sea import WaveComponents
+    from planing.core.checks import DefinitionError
+    from planing.core.dynamics.model import Model, ModelOptions
+    from planing.core.geometry import load_hull
+    from planing.core.sea import WaveComponents
     h = load_hull("FridsmaP")
     with pytest.raises(DefinitionError, match=r"^speed = 3.98487 m/s \(V/sqrt\(L\) = 4\): must be a speed at which "
                                               r"the hull planes.*transom_terms = 'running_lift' \(the default\)"):
@@ -456,7 +456,7 @@ def test_no_planing_equilibrium_names_the_speed_first_and_then_the_option_that_n
 
 
 def test_a_large_sweep_prints_its_size_and_time_estimate_after_its_first_case(tmp_path, monkeypatch, capsys):
-    from planing.verification import sweep
+    from planing.app.verification import sweep
     from sweep_cases import square_case
     monkeypatch.setattr(sweep, "LARGE_SWEEP", 3)
     sweep.run_sweep(square_case, {f"n{n}": {"n": n} for n in range(5)}, tmp_path, workers=1, progress=False)
@@ -470,10 +470,10 @@ def test_a_large_sweep_prints_its_size_and_time_estimate_after_its_first_case(tm
 def test_a_vertical_speed_no_load_of_the_model_makes_leaves_its_validity(model):
     """A body moving vertically faster than MAX_VERTICAL_SPEED (a tenth of water's sound speed) is
     outside the model whatever threw it: the run stops with the reason, hull or fuselage."""
-    from planing.dynamics.eom import MAX_VERTICAL_SPEED
-    from planing.dynamics.model import Model, ModelOptions
-    from planing.geometry import load_hull
-    from planing.sea import WaveComponents
+    from planing.core.dynamics.eom import MAX_VERTICAL_SPEED
+    from planing.core.dynamics.model import Model, ModelOptions
+    from planing.core.geometry import load_hull
+    from planing.core.sea import WaveComponents
     h = load_hull(model)
     m = Model(h, 40, 3.0, WaveComponents.calm(), ModelOptions.for_body(h))
     for v, text in ((0.9 * MAX_VERTICAL_SPEED, ""), (-1.1 * MAX_VERTICAL_SPEED, "vertical speed beyond 150 m/s")):

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from conftest import run_cli
-from planing.verification.verify import Grid, analyse, case_key, pareto_front
+from planing.app.verification.verify import Grid, analyse, case_key, pareto_front
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -78,7 +78,7 @@ def test_verify_cli_end_to_end_and_resume(tmp_path):
                  'steady_after = 3.0\nintegrators = ["pce", "rk4"]\nintegrator_ns = 40\nmerson_tolerance = 0.01\n')
     out = tmp_path / "out"
     # a garbage file where the body FMU is kept (a partial write of an earlier run): built again
-    from planing.fmus.build import body_fmu_path
+    from planing.fmi.build import body_fmu_path
     fmu = body_fmu_path(ROOT / "models" / "FridsmaB.toml", out / "fmus")
     fmu.parent.mkdir(parents=True)
     fmu.write_text("not an FMU")
@@ -118,8 +118,8 @@ def test_a_body_fmu_is_keyed_by_its_file_content_not_its_name(tmp_path):
     """An edited body file that keeps a shipped body's name (deadrise 30 in a copy of FridsmaB.toml)
     gets an FMU of its own; the same bytes elsewhere, the same key; a stem that cannot be a model
     identifier is refused naming the file."""
-    from planing.checks import DefinitionError
-    from planing.fmus.build import body_fmu_path
+    from planing.core.checks import DefinitionError
+    from planing.fmi.build import body_fmu_path
     shipped = ROOT / "models" / "FridsmaB.toml"
     copy = tmp_path / "FridsmaB.toml"
     copy.write_bytes(shipped.read_bytes())

@@ -1,4 +1,4 @@
-"""The wave sum along the keel (planing.hydro.kinematics, issue 40): the vectorised form (stations
+"""The wave sum along the keel (planing.core.hydro.kinematics, issue 40): the vectorised form (stations
 outside, components inside, per-component weights, sin and cos in arithmetic) against the serial
 form and against the direct sum at every station, head and oblique seas; the arithmetic sin and
 cos against libm's."""
@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from numba import njit
 
-from planing.hydro.kinematics import (VECTOR_MIN_COMPONENTS, _waves_by_component, sincos, wave_at,
+from planing.core.hydro.kinematics import (VECTOR_MIN_COMPONENTS, _waves_by_component, sincos, wave_at,
                                       waves_along_keel)
-from planing.kernel.layout import (K_DWDX, K_R, K_RD, K_WW, K_WWD, N_WV, W_A, W_COSMU, W_K, W_OMEGA,
+from planing.core.kernel.layout import (K_DWDX, K_R, K_RD, K_WW, K_WWD, N_WV, W_A, W_COSMU, W_K, W_OMEGA,
                                    W_PHASE)
 
 ROWS = (K_R, K_RD, K_WW, K_WWD, K_DWDX)

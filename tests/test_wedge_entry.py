@@ -5,11 +5,11 @@ import math
 
 import pytest
 
-from planing.kernel import layout as L
-from planing.dynamics.model import Model, ModelOptions
-from planing.geometry import hull_from_dict
-from planing.hydro.laws import pile_up_factor
-from planing.sea import WaveComponents
+from planing.core.kernel import layout as L
+from planing.core.dynamics.model import Model, ModelOptions
+from planing.core.geometry import hull_from_dict
+from planing.core.hydro.laws import pile_up_factor
+from planing.core.sea import WaveComponents
 
 from conftest import wedge_hull_dict
 

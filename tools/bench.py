@@ -3,7 +3,7 @@
 """
 import sys
 
-from planing.cli import main
+from planing.app.cli import main
 
 if __name__ == "__main__":
     sys.exit(main(["bench", *sys.argv[1:]]))

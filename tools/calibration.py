@@ -6,7 +6,7 @@ set is scored by.  tools/validation_report.py writes both into docs/validation.m
 
 prints the figures.
 
-**The buoyancy law** (planing.hydro.laws.buoyancy_factor): a_bf = 1 at and below the volume Froude
+**The buoyancy law** (planing.core.hydro.laws.buoyancy_factor): a_bf = 1 at and below the volume Froude
 number Fn_d, Zarnick's 0.5 at and above Fn_p, linear between.  Its two ends are fitted, by least
 squares on the running trim, to model A's measured calm trim at V/sqrt(L) 4 (Fridsma 1969, the one
 calm point of the development data, weighted as much as all Savitsky points together) and to
@@ -41,7 +41,7 @@ FN_P = np.round(np.arange(1.0, 30.0001, 0.1), 2)
 A_PLANING = 0.5                     # Zarnick's a_bf, the law's planing end (not fitted)
 
 # the option sets scored: name -> (model options, what it is).  The buoyancy law's fitted ends are
-# the options' defaults (planing.options: abf_fn_displacement, abf_fn_planing).
+# the options' defaults (planing.core.options: abf_fn_displacement, abf_fn_planing).
 OPTION_SETS = {
     "seed": ({"abf_law": "constant", "pile_up": "payne"},
              "the seed's model: Payne's pile-up, a_bf 0.5 (the defaults before this calibration)"),
@@ -76,15 +76,15 @@ def _csv(name):
 # --- the buoyancy law ------------------------------------------------------------------------------
 
 def _hulls():
-    from planing.geometry import load_hull, models_dir
+    from planing.core.geometry import load_hull, models_dir
     return [load_hull(p.stem) for p in sorted(models_dir().glob("Fridsma*.toml"))]
 
 
 def _trims(hull, U):
     """The model's running trim (deg) at each a_bf of ABF_GRID, at speed U."""
-    from planing.dynamics.model import Model, ModelOptions
-    from planing.sea import WaveComponents
-    from planing.simulate import running_attitude
+    from planing.core.dynamics.model import Model, ModelOptions
+    from planing.core.sea import WaveComponents
+    from planing.core.simulate import running_attitude
     out = []
     for a in ABF_GRID:
         try:
@@ -98,9 +98,9 @@ def _trims(hull, U):
 
 def buoyancy_points():
     """[(hull, V/sqrt(L), Fn_Vol, reference trim, its source, weight, model trims at ABF_GRID)]."""
-    from planing.analysis.savitsky import savitsky
-    from planing.constants import speed_from_v_over_sqrtL
-    from planing.hydro.laws import volume_froude
+    from planing.app.analysis.savitsky import savitsky
+    from planing.core.constants import speed_from_v_over_sqrtL
+    from planing.core.hydro.laws import volume_froude
     pts = []
     for h in _hulls():
         for v in V_OVER_SQRTL:
@@ -117,7 +117,7 @@ def buoyancy_points():
             pts.append([h.name, v, fn, sv.trim_deg, "Savitsky (1964)", 1.0, _trims(h, U)])
     n_sav = len(pts)
     data = _csv("fridsma_1969_model_A_calm_water.csv")
-    from planing.geometry import load_hull
+    from planing.core.geometry import load_hull
     a = load_hull("FridsmaA")
     for r in data.itertuples():
         U = speed_from_v_over_sqrtL(float(r.v_over_sqrtL), a.length)
@@ -128,7 +128,7 @@ def buoyancy_points():
 
 
 def _law(fn, fd, fp):
-    from planing.hydro.laws import buoyancy_factor
+    from planing.core.hydro.laws import buoyancy_factor
     return buoyancy_factor(fn, fd, fp, A_PLANING)
 
 
@@ -179,10 +179,10 @@ def buoyancy_report():
 # --- the development figures of an option set -----------------------------------------------------
 
 def _regular(opts):
-    from planing.analysis.response import rao_sweep
-    from planing.dynamics.model import Model, ModelOptions
-    from planing.geometry import load_hull
-    from planing.sea import WaveComponents
+    from planing.app.analysis.response import rao_sweep
+    from planing.core.dynamics.model import Model, ModelOptions
+    from planing.core.geometry import load_hull
+    from planing.core.sea import WaveComponents
     hull = load_hull("FridsmaA")
     data = _csv("fridsma_1969_model_A_regular_waves.csv")
     ds = rao_sweep(lambda w: Model(hull, 80, hull.design_speed, w if w is not None else WaveComponents.calm(),
@@ -193,11 +193,11 @@ def _regular(opts):
 
 
 def _calm(opts):
-    from planing.constants import speed_from_v_over_sqrtL
-    from planing.dynamics.model import Model, ModelOptions
-    from planing.geometry import load_hull
-    from planing.sea import WaveComponents
-    from planing.simulate import running_attitude
+    from planing.core.constants import speed_from_v_over_sqrtL
+    from planing.core.dynamics.model import Model, ModelOptions
+    from planing.core.geometry import load_hull
+    from planing.core.sea import WaveComponents
+    from planing.core.simulate import running_attitude
     hull = load_hull("FridsmaA")
     U = speed_from_v_over_sqrtL(4.0, hull.length)
     att = running_attitude(Model(hull, 80, U, WaveComponents.calm(), ModelOptions(**opts)))
@@ -206,10 +206,10 @@ def _calm(opts):
 
 def _irregular_one(args):
     opts, h13 = args
-    from planing.analysis.statistics import (accelerometer, impact_statistics, impacts_per_encounter,
+    from planing.app.analysis.statistics import (accelerometer, impact_statistics, impacts_per_encounter,
                                              peak_encounter_period)
-    from planing.scenario import scenario_from_dict
-    from planing.simulate import run, running_attitude
+    from planing.app.scenario import scenario_from_dict
+    from planing.core.simulate import run, running_attitude
     d = {"scenario": {"kind": "irregular", "hull": "FridsmaA"}, "model": dict(opts),
          "sea": {"kind": "zarnick10", "h13_over_beam": float(h13), "seed": 1}, "run": {"duration": 600.0}}
     sc = scenario_from_dict(d)

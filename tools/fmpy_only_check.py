@@ -43,7 +43,7 @@ def main(argv=None):
     ap.add_argument("--only", nargs="*")
     args = ap.parse_args(argv)
     from harness import venv_with_only
-    from planing.fmus.build import build_all
+    from planing.fmi.build import build_all
     failed = []
     with tempfile.TemporaryDirectory(prefix="planing_fmpy_only_") as d:
         fmus = build_all(Path(d) / "fmus", only=args.only or None)
@@ -59,9 +59,15 @@ def main(argv=None):
                     "exits": [rc for rc, _ in rows]}
             if ref["ok"]:
                 line["points"] = len(next(iter(ref["columns"].values())))
-            print(json.dumps(line), flush=True)
             if not all(agree):
                 failed.append(fmu.stem)
+                for rc, got in rows:        # what differs, for the first run that disagrees
+                    if ref["ok"] and got.get("columns") and got["columns"] != ref["columns"]:
+                        line["differing_columns"] = {
+                            k: max(abs(a - b) for a, b in zip(v, got["columns"].get(k, v)))
+                            for k, v in ref["columns"].items() if got["columns"].get(k) != v}
+                        break
+            print(json.dumps(line), flush=True)
     print(json.dumps({"summary": {"fmus": len(fmus), "disagreeing": failed}}))
     return 1 if failed else 0
 

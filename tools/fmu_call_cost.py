@@ -65,7 +65,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--steps", type=int, default=2000, help="steps per repeat (default 2000)")
     args = ap.parse_args(argv)
-    from planing.fmus.build import build_all
+    from planing.fmi.build import build_all
     with tempfile.TemporaryDirectory() as d:
         fmus = build_all(d, only=list(OUTPUTS))
         print(f"{'FMU':12s} {'path':5s} {'doStep+getReal(4) us':>21s} {'getReal(4) us':>14s}")

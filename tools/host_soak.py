@@ -60,7 +60,7 @@ def main(argv=None):
     work = Path(tempfile.mkdtemp(prefix="planing_soak_"))
     fmu_dir = Path(a.fmus) if a.fmus else work / "fmus"
     if not (fmu_dir / "FridsmaB.fmu").exists():
-        from planing.fmus.build import build_all
+        from planing.fmi.build import build_all
         build_all(fmu_dir)
     hosts = a.hosts.split(",")
     env = dict(os.environ)
@@ -68,7 +68,7 @@ def main(argv=None):
     if "c" in hosts or "c-bare" in hosts:
         cc = shutil.which("cc") or shutil.which("gcc")
         host = work / "fmi2_host"
-        from planing.fmus.build import FMI2_HEADERS
+        from planing.fmi.build import FMI2_HEADERS
         subprocess.run([cc, "-O1", f"-I{FMI2_HEADERS}", "-o", str(host), str(ROOT / "tests" / "hosts" / "fmi2_host.c"),
                         "-ldl"], check=True)
         for name, (out, starts) in C_CASES.items():
@@ -101,10 +101,10 @@ def main(argv=None):
             print(json.dumps({"host": "libcosim", "fmu": name, "runs": a.runs,
                               "nonzero_exits": sum(c != 0 for c in codes), "codes": sorted(set(codes))}), flush=True)
     if "ecos" in hosts:
-        from planing.cosim.osp import ecos_environment, export_bundle, load_ecos
+        from planing.fmi.cosim.osp import ecos_environment, export_bundle, load_ecos
         ecospy = load_ecos()        # (its TBB runtime from the tbb wheel where the system has none)
-        from planing.cosim.system import system_from_dict
-        from planing.geometry import load_hull
+        from planing.fmi.cosim.system import system_from_dict
+        from planing.core.geometry import load_hull
         h = load_hull("FridsmaB")
         sysm = system_from_dict({
             "step": 0.01, "stop_time": 0.3, "fmu_dir": str(fmu_dir), "record": ["hull.zG"],

@@ -32,9 +32,9 @@ SEAS = [("zarnick10", 10), ("pierson_moskowitz", 10), ("pierson_moskowitz", 50),
 def one(args):
     """(H1/3/B, sea kind, N, seed, duration) -> (mean impact at the CG, at the bow, impacts counted)."""
     h13, kind, n, seed, duration = args
-    from planing.scenario import scenario_from_dict
-    from planing.simulate import run, running_attitude
-    from planing.studies import peak_encounter_period, peak_statistics
+    from planing.app.scenario import scenario_from_dict
+    from planing.core.simulate import run, running_attitude
+    from planing.app.studies import peak_encounter_period, peak_statistics
     sea = ({"kind": "zarnick10", "h13_over_beam": h13, "seed": seed} if kind == "zarnick10" else
            {"kind": "spectrum", "spectrum": kind, "h13_over_beam": h13, "components": n, "seed": seed,
             "perturbation": 0.5})

@@ -108,10 +108,10 @@ def oms_venv(dest: Path, oms: dict) -> Path:
 def cli_check(oms: dict, work: Path, runs: int) -> dict:
     """The exported system.ssp through OMSimulator's command line, beside the fmpy master."""
     import csv
-    from planing.cosim.master import run_fmpy
-    from planing.cosim.osp import export_bundle
-    from planing.fmus.build import ensure_fmus
-    from planing.scenario import load_scenario
+    from planing.fmi.cosim.master import run_fmpy
+    from planing.fmi.cosim.osp import export_bundle
+    from planing.fmi.build import ensure_fmus
+    from planing.app.scenario import load_scenario
     sc = load_scenario(ROOT / "scenarios" / "cosim_fridsma_b_regular.toml")
     system = sc.system
     system.stop_time = 2.0
@@ -148,7 +148,7 @@ def cli_check(oms: dict, work: Path, runs: int) -> dict:
 def api_check(oms: dict, work: Path, runs: int) -> dict:
     """One FMU of each kind through OMSimulator's Python API in a venv of its own."""
     import fmpy
-    from planing.fmus.build import build_all
+    from planing.fmi.build import build_all
     fmus = {p.stem: p for p in build_all(work / "fmus", only=[k[0] for k in KINDS])}
     py = oms_venv(work / "omsvenv", oms)
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}

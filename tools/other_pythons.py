@@ -65,7 +65,7 @@ def c_host_run(python: str, fmu: Path, work: Path) -> tuple[int, list]:
     cc = shutil.which("cc") or shutil.which("gcc")
     host = work / "fmi2_host"
     if not host.exists():
-        from planing.fmus.build import FMI2_HEADERS
+        from planing.fmi.build import FMI2_HEADERS
         subprocess.run([cc, "-O1", f"-I{FMI2_HEADERS}", "-o", str(host), str(ROOT / "tests" / "hosts" / "fmi2_host.c"),
                         "-ldl"], check=True)
     unz = work / "unz"
@@ -85,7 +85,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="other_pythons")
     ap.add_argument("--versions", nargs="+", default=["3.12", "3.13"])
     a = ap.parse_args(argv)
-    from planing.fmus.build import build_all
+    from planing.fmi.build import build_all
     work = Path(tempfile.mkdtemp(prefix="planing_pythons_"))
     fmu = build_all(work / "fmus", only=["FridsmaB"])[0]
     ref = fmpy_run(sys.executable, fmu)

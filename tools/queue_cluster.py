@@ -76,7 +76,7 @@ def main(argv=None) -> int:
             return 0
         cluster.scale(jobs=a.jobs)
         if a.address_file is not None:        # (before the lines below: who reads them finds the file)
-            from planing.outputs import write_text_whole
+            from planing.app.outputs import write_text_whole
             write_text_whole(a.address_file, cluster.scheduler_address + "\n")
         print(f"scheduler {cluster.scheduler_address}", flush=True)
         print(f"dashboard {cluster.dashboard_link}", flush=True)

@@ -9,7 +9,7 @@ Compared:
   mean peak CG and bow accelerations against lambda/L (data/fridsma_1969_model_A_regular_waves.csv);
   calm water: running trim and R/Delta (data/fridsma_1969_model_A_calm_water.csv).
 - Fridsma (1971) at V/sqrt(L) 4: mean impact accelerations at the CG and the bow in three sea states
-  (data/fridsma_1971_irregular_V4.csv; one impact per encounter, planing.analysis.statistics),
+  (data/fridsma_1971_irregular_V4.csv; one impact per encounter, planing.app.analysis.statistics),
   Zarnick's ten-component Pierson-Moskowitz sea, 600 s, seed 1.
 - Savitsky (1964) beside the strip model: running trim of model A against V/sqrt(L).
 - The seed's Table 3.3 (RMSE of heave/H against the finest run, beta 20 deg, H/B 0.1, lambda/L 4)
@@ -55,9 +55,9 @@ def _csv(name):
 
 
 def regular_waves(hull):
-    from planing.analysis.response import rao_sweep
-    from planing.dynamics.model import Model, ModelOptions
-    from planing.sea import WaveComponents
+    from planing.app.analysis.response import rao_sweep
+    from planing.core.dynamics.model import Model, ModelOptions
+    from planing.core.sea import WaveComponents
     data = _csv("fridsma_1969_model_A_regular_waves.csv")
     lam = data.lambda_over_L.values
     out = {}
@@ -90,10 +90,10 @@ def regular_waves(hull):
 
 
 def calm_water(hull):
-    from planing.analysis.calm import calm_water_sweep
-    from planing.constants import speed_from_v_over_sqrtL
-    from planing.dynamics.model import Model, ModelOptions
-    from planing.sea import WaveComponents
+    from planing.app.analysis.calm import calm_water_sweep
+    from planing.core.constants import speed_from_v_over_sqrtL
+    from planing.core.dynamics.model import Model, ModelOptions
+    from planing.core.sea import WaveComponents
     data = _csv("fridsma_1969_model_A_calm_water.csv")
     vs = np.array([3.0, 4.0, 5.0, 6.0, 7.0])
     speeds = [speed_from_v_over_sqrtL(v, hull.length) for v in vs]
@@ -129,8 +129,8 @@ def calm_water(hull):
 
 
 def irregular():
-    from planing.scenario import scenario_from_dict
-    from planing.studies import run_scenario
+    from planing.app.scenario import scenario_from_dict
+    from planing.app.studies import run_scenario
     data = _csv("fridsma_1971_irregular_V4.csv")
     rows = []
     vals = {}
@@ -161,9 +161,9 @@ def irregular():
 
 
 def convergence(hull):
-    from planing.dynamics.model import Model, ModelOptions
-    from planing.sea import regular_wave
-    from planing.simulate import run
+    from planing.core.dynamics.model import Model, ModelOptions
+    from planing.core.sea import regular_wave
+    from planing.core.simulate import run
     seed = _csv("convergence_regular_tables_3_3_to_3_8.csv")
     seed = seed[(seed.beta_deg == 20) & (seed.H_over_B == 0.1)]
     H = 0.1 * hull.beam
@@ -198,7 +198,7 @@ def calibration_section():
     and the goals' status for the defaults (tools/calibration.py)."""
     sys.path.insert(0, str(ROOT / "tools"))
     import calibration as C
-    from planing.options import OPTIONS
+    from planing.core.options import OPTIONS
     b = C.buoyancy_report()
     f = b["fit"]
     sets = {**C.OPTION_SETS, **C.MORE_SETS}
@@ -237,7 +237,7 @@ def calibration_section():
         "### The buoyancy law a_bf(Fn_Vol)",
         "",
         "The seed's a_bf 0.5 halves the hydrostatic lift at every speed; model A's calm trim comes out 6.26 deg "
-        "against 4.00 measured. The law `abf_law = \"froude\"` (planing.hydro.laws.buoyancy_factor) is 1 (full "
+        "against 4.00 measured. The law `abf_law = \"froude\"` (planing.core.hydro.laws.buoyancy_factor) is 1 (full "
         "hydrostatics) at and below the volume Froude number Fn_d, Zarnick's 0.5 at and above Fn_p, linear "
         "between. Its two ends are fitted by least squares on the running trim to model A's measured calm trim "
         "at V/sqrt(L) 4 (weighted as all Savitsky points together) and to Savitsky's (1964) trim at V/sqrt(L) "
@@ -289,7 +289,7 @@ def calibration_section():
         "### The accelerometer's measurement model",
         "",
         "`[run] accelerometer_cutoff_hz` reports the impact statistics of a causal Butterworth low-pass record "
-        "(order 2) beside the raw ones (planing.analysis.statistics.accelerometer). No source at hand gives "
+        "(order 2) beside the raw ones (planing.app.analysis.statistics.accelerometer). No source at hand gives "
         "Fridsma's (1971) instrument bandwidth (searched: Fridsma 1971 accelerometer frequency response, the "
         "NSWCCD trials guide of Riley et al. 2016 treats full-scale craft), so the default is raw. The "
         "sensitivity of the mean impacts (CG / bow, g, model scale) and of J with the buoyancy law:",
@@ -322,7 +322,7 @@ def _table(head, rows):
 
 
 def main() -> int:
-    from planing.geometry import load_hull
+    from planing.core.geometry import load_hull
     FIGS.mkdir(parents=True, exist_ok=True)
     hull = load_hull("FridsmaA")
     t0 = time.perf_counter()

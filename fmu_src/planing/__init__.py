@@ -22,11 +22,10 @@ from pathlib import Path
 
 
 # The files the compiled functions are defined in or read at compile time (their globals, such as
-# the kernel's row numbers and fast-math flags, which numba freezes into the compiled code): the
-# kernel's sub-packages and the modules they import.  A change elsewhere (the FMU slaves, the CLI,
-# the studies, the plots, the benchmark) leaves the compiled cache valid.
-KERNEL_FILES = ("kernel/*.py", "hydro/*.py", "dynamics/*.py", "__init__.py", "checks.py", "constants.py", "options.py",
-                "sea.py", "geometry.py")
+# the kernel's row numbers and fast-math flags, which numba freezes into the compiled code): every
+# file of the core (planing.core imports nothing outside it but this root module, which places the
+# cache).  A change elsewhere (the FMU shell, the application) leaves the compiled cache valid.
+KERNEL_FILES = ("core/**/*.py", "__init__.py")
 
 
 def _source_hash(patterns=("**/*.py",)) -> str:
@@ -39,8 +38,8 @@ def _source_hash(patterns=("**/*.py",)) -> str:
     return h.hexdigest()[:16]
 
 
-# (SOURCE_HASH: the FMUs' binary too, compiled from fmus/native/*.c: an edit of it makes a built FMU stale)
-_HASHES = {"SOURCE_HASH": ("**/*.py", "fmus/native/*.c", "fmus/native/fmi2/*.h"),     # of this copy's sources: names a bundled copy
+# (SOURCE_HASH: the FMUs' binary too, compiled from fmi/native/*.c: an edit of it makes a built FMU stale)
+_HASHES = {"SOURCE_HASH": ("**/*.py", "fmi/native/*.c", "fmi/native/fmi2/*.h"),     # of this copy's sources: names a bundled copy
            "KERNEL_HASH": KERNEL_FILES}     # of the compiled kernel's sources: keys the compiled cache
 
 
@@ -51,11 +50,24 @@ def _hash(name: str) -> str:
     return value
 
 
+# what a user imports first, from the room it lives in (imported when first named: ``import planing``
+# loads neither numba nor xarray)
+EXPORTS = {"load_hull": "core.geometry", "regular_wave": "core.sea", "WaveComponents": "core.sea",
+           "Model": "core.dynamics.model", "ModelOptions": "core.dynamics.model", "run": "core.simulate",
+           "running_attitude": "core.simulate", "load_scenario": "app.scenario"}
+__all__ = sorted(EXPORTS)
+
+
 def __getattr__(name):
     """SOURCE_HASH and KERNEL_HASH, hashed on first use (not at import: a command that only
-    refuses its input reads no source)."""
+    refuses its input reads no source); the names of EXPORTS, imported from their room."""
     if name in _HASHES:
         return _hash(name)
+    if name in EXPORTS:
+        import importlib
+        value = getattr(importlib.import_module(f"{__name__}.{EXPORTS[name]}"), name)
+        globals()[name] = value
+        return value
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

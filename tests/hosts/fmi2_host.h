@@ -8,7 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-/* the FMI 2.0.1 standard's types and function types (fmu_src/planing/fmus/native/fmi2/, -I) */
+/* the FMI 2.0.1 standard's types and function types (fmu_src/planing/fmi/native/fmi2/, -I) */
 #include "fmi2FunctionTypes.h"
 
 static void logger(void *env, const char *name, fmi2Status st, const char *cat, const char *msg, ...) {

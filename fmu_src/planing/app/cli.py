@@ -1,0 +1,401 @@
+"""Command line: ``planing run SCENARIO.toml [-o DIR]`` and ``planing bench``."""
+from __future__ import annotations
+
+import argparse
+import io
+import math
+import json
+import sys
+from pathlib import Path
+
+from ..core.checks import DefinitionError
+from .headline import headline
+
+
+def _input_files(scenario_path, sc=None) -> list[Path]:
+    """The files a run reads: its scenario, the body file, and every file a table names (a motion
+    table, a component's table file), found beside the scenario or as given."""
+    base = Path(scenario_path).parent
+    found = [Path(scenario_path)]
+    hull = getattr(sc, "hull", None)
+    if getattr(hull, "source_file", None):
+        found.append(Path(hull.source_file))
+
+    def walk(v):
+        if isinstance(v, dict):
+            for x in v.values():
+                walk(x)
+        elif isinstance(v, list):
+            for x in v:
+                walk(x)
+        elif isinstance(v, str) and 0 < len(v) < 4096 and "\0" not in v:
+            for cand in (Path(v), base / v):
+                try:
+                    if cand.is_file():
+                        found.append(cand)
+                except OSError:
+                    pass
+    walk(getattr(sc, "raw", {}))
+    return found
+
+
+def _output_dir(args, sc=None) -> Path:
+    """The output folder (-o, default out/<scenario name>), prepared before any work starts
+    (planing.app.outputs: never one holding the run's inputs or files this program did not write)."""
+    from .outputs import prepare_output
+    out = Path(args.output) if args.output else Path("out") / Path(args.scenario).stem
+    return prepare_output(out, _input_files(args.scenario, sc))
+
+
+# what `planing run --duration S` sets, by scenario kind: (table, key)
+DURATION_KEYS = {"regular": ("run", "duration"), "irregular": ("run", "duration"), "run": ("run", "duration"),
+                 "ditching": ("motion", "duration"), "section_drop": ("drop", "duration"),
+                 "calm_sweep": ("calm", "porpoising_duration"), "cosim": ("cosim", "stop_time")}
+
+
+def _scenario_for_run(args):
+    """The scenario, with --duration S in place of the duration its kind reads (checked as the
+    scenario's own key is: a refusal names both)."""
+    from ..core.checks import read_toml
+    from .scenario import load_scenario, scenario_from_dict
+    if args.duration is None:
+        return load_scenario(args.scenario)    # (a refusal comes before the compiled core, plots and data load)
+    path = Path(args.scenario)
+    d = read_toml(path, "scenario file")
+    kind = d.get("scenario", {}).get("kind") if isinstance(d.get("scenario"), dict) else None
+    if kind not in DURATION_KEYS:
+        what = ("a RAO sweep runs each wavelength for [rao] periods encounter periods: set those"
+                if kind == "rao" else "the verification study: planing verify --duration" if kind == "verify" else
+                "a scenario of a known kind")
+        raise DefinitionError(f"--duration: not for kind = {kind!r} ({what}); it sets "
+                              + ", ".join(f"{t}.{k} of {n}" for n, (t, k) in DURATION_KEYS.items()))
+    table, key = DURATION_KEYS[kind]
+    if not isinstance(d.get(table, {}), dict):
+        return scenario_from_dict(d, path)      # (refused there, naming the table)
+    d[table] = {**d.get(table, {}), key: args.duration}
+    try:
+        return scenario_from_dict(d, path)
+    except DefinitionError as e:
+        raise DefinitionError(f"--duration {args.duration!r} (the scenario's {table}.{key}): {e}") from None
+
+
+def _run(args) -> int:
+    backend = _sweep_backend(args)
+    sc = _scenario_for_run(args)
+    if backend is not None:
+        from .scenario import RUN_KEYS
+        sweeps = sc.kind == "rao" or (sc.kind == "irregular" and list(RUN_KEYS["seeds"].get(sc.table("run"))))
+        if not sweeps:
+            raise DefinitionError(f"--scheduler/--workers: for the cases of a sweep, which a kind = {sc.kind!r} "
+                                  "scenario runs none of (a rao scenario's wavelengths, an irregular one's [run] seeds)")
+    if args.stop_time is not None:     # a shorter look at a co-simulation: the same run, ended earlier
+        if sc.kind != "cosim":
+            raise DefinitionError(f"--stop-time: for a co-simulation scenario (kind = 'cosim'), not {sc.kind!r}")
+        full = sc.system.stop_time
+        if not (math.isfinite(args.stop_time) and sc.system.step <= args.stop_time <= full):
+            raise DefinitionError(f"--stop-time {args.stop_time!r}: must be in [{sc.system.step:g}, {full:g}] s (the "
+                                  "scenario's communication step to its [cosim] stop_time)")
+        sc.system.stop_time = float(args.stop_time)
+    out = _output_dir(args, sc)
+    from ..fmi.cosim.master import CosimError
+    from ..core.dynamics.model import SimulationInvalid
+    from .studies import run_scenario
+    try:
+        summary, code = _with_sweeps(backend, lambda: run_scenario(sc, out))
+    except (SimulationInvalid, CosimError) as e:
+        print(f"planing: {e}", file=sys.stderr)
+        return 3
+    if code:
+        return code
+    print(headline(summary))
+    print(f"results in {out}/ (summary.json, data .nc/.csv, plots .png)")
+    return 0
+
+
+def _sweep_backend(args):
+    """Where the command's sweeps run (--scheduler, --scheduler-timeout, --workers), each value
+    checked and refused by its flag before anything runs."""
+    if args.scheduler is None and args.workers is None and args.scheduler_timeout is None:
+        return None
+    from .verification.sweep import Backend, check_scheduler_address
+    if args.workers is not None and not 1 <= args.workers <= 256:
+        raise DefinitionError(f"--workers {args.workers}: must be an integer in [1, 256]")
+    if args.scheduler is not None:
+        check_scheduler_address(args.scheduler)
+    if args.scheduler_timeout is not None and not (math.isfinite(args.scheduler_timeout)
+                                                   and 0.1 <= args.scheduler_timeout <= 3600):
+        raise DefinitionError(f"--scheduler-timeout {args.scheduler_timeout!r}: must be in [0.1, 3600] s")
+    return Backend(args.scheduler, args.workers, args.scheduler_timeout)
+
+
+def _with_sweeps(backend, run):
+    """(run(), 0) with the command's sweeps on ``backend`` (None: a local pool); a sweep stopped by
+    Ctrl-C is (None, 130), one whose worker died (None, 3), each said with what is stored."""
+    from .verification.sweep import Backend, SweepInterrupted, SweepWorkerDied, using
+    try:
+        with using(backend or Backend()):
+            return run(), 0
+    except (SweepInterrupted, SweepWorkerDied) as e:
+        print(f"planing: {e}", file=sys.stderr)
+        return None, 130 if isinstance(e, SweepInterrupted) else 3
+
+
+def _sweep_arguments(p, what: str):
+    p.add_argument("--scheduler", help=f"Dask scheduler address, tcp://host:port, for {what} (default: a local "
+                   "process pool)")
+    p.add_argument("--scheduler-timeout", type=float, help="seconds to wait for the scheduler to answer and to have "
+                   "a worker (default 10)")
+    p.add_argument("--workers", type=int, help="local worker processes (default: the number of cores)")
+
+
+def _verify(args) -> int:
+    from .scenario import load_scenario
+
+    sc = load_scenario(args.scenario)
+    if sc.kind != "verify":
+        raise DefinitionError(f"scenario.kind = {sc.kind!r}: planing verify needs kind = \"verify\"")
+    backend = _sweep_backend(args)
+    if args.duration is not None:     # a quick look at the whole grid: every case shorter
+        v = dict(sc.table("verify"))
+        from .scenario import VERIFY_KEYS
+        full = float(VERIFY_KEYS["duration"].get(v))
+        if not (math.isfinite(args.duration) and 0.0 < args.duration <= full):
+            raise DefinitionError(f"--duration {args.duration!r}: must be in (0, {full:g}] s (the scenario's "
+                                  "[verify] duration)")
+        v["duration"] = float(args.duration)
+        if float(v.get("steady_after", math.inf)) >= args.duration:
+            v["steady_after"] = 0.2 * args.duration
+        sc.raw["verify"] = v
+    out = _output_dir(args, sc)
+    from .verification.verify import verify
+    s, code = _with_sweeps(backend, lambda: verify(sc, out))
+    if code:
+        return code
+    print(headline(s))
+    print(f"results in {out}/ (summary.json, verification.nc, table_*.csv, error_pareto_*.png)")
+    return 0
+
+
+def _experiment(args) -> int:
+    import math
+    from .ditching import experiment as E
+    # (flag, value, lower bound, lower bound open, upper bound)
+    for name, v, lo, lo_open, hi in (("--model-mass", args.model_mass, 0.0, True, 1e6),
+                                     ("--post-mass", args.post_mass, 0.0, False, 1e6),
+                                     ("--h0", args.h0, 0.0, False, 100.0),
+                                     ("--keel-below-cg", args.keel_below_cg, 0.0, False, 100.0),
+                                     ("--tail-lever", args.tail_lever, 0.0, False, 100.0),
+                                     ("--trim-deg", args.trim_deg, -45.0, False, 45.0),
+                                     ("--window", args.window, 0.0, True, 10.0),
+                                     ("--envelope-window", args.envelope_window, 0.0, True, 1.0),
+                                     ("--smooth", args.smooth, 0.0, True, 1.0)):
+        if not (math.isfinite(v) and (v > lo if lo_open else v >= lo) and v <= hi):
+            raise DefinitionError(f"experiment {name} = {v!r}: must be a number in {'(' if lo_open else '['}{lo:g}, "
+                                  f"{hi:g}]")
+    rig = E.Rig(args.model_mass, args.post_mass, args.h0, args.keel_below_cg, args.tail_lever,
+                math.radians(args.trim_deg), args.window)
+    from .outputs import prepare_output
+    out = prepare_output(Path(args.output) if args.output else Path("out") / Path(args.signals).stem, [args.signals])
+    r = E.process(E.read_signals(Path(args.signals)), rig, args.envelope_window, args.smooth)
+    s = E.write_outputs(r, out, f"{Path(args.signals).name}: trim {args.trim_deg:g} deg")
+    print(headline(s))
+    print(f"results in {out}/ (summary.json, experiment.csv, fft.csv, experiment.png)")
+    return 0
+
+
+def _animate(args) -> int:
+    from .animate import animate
+    p = animate(Path(args.output_dir), frames=args.frames)
+    print(f"animation in {p}")
+    return 0
+
+
+def _fmu(args) -> int:
+    from .fmu_commands import build_main, prepare_main
+
+    (prepare_main if args.action == "prepare" else build_main)(args.rest)
+    return 0
+
+
+def _bench(args) -> int:
+    if not (math.isfinite(args.duration) and 0 < args.duration <= 1e4):
+        raise DefinitionError(f"bench --duration = {args.duration!r}: must be a number in (0, 1e4] s")
+    from .bench import fmu_bench
+    from .bench import main as bench_main
+
+    from .bench import verify_grid_bench
+
+    if args.startup:
+        from .bench import startup_bench
+        r = startup_bench()
+    elif args.sea:
+        if not all(1 <= n <= 4096 for n in args.sea):
+            raise DefinitionError(f"bench --sea {args.sea}: each a number of components in [1, 4096]")
+        from .bench import sea_bench
+        r = sea_bench(tuple(args.sea), duration=min(args.duration, 20.0))     # (20 s unless --duration is shorter)
+    elif args.verify_grid:
+        r = verify_grid_bench(duration=args.duration)
+    elif args.ditching_cosim:
+        from .bench import ditching_cosim_bench
+        r = ditching_cosim_bench()
+    elif args.ditching:
+        from .bench import ditching_bench, ditching_fmu_bench
+        r = ditching_fmu_bench() if args.fmu else ditching_bench()
+    else:
+        r = (fmu_bench(duration=args.duration, cold=not args.no_cold) if args.fmu else
+             bench_main(duration=args.duration, dofs=args.dofs, cold=not args.no_cold))
+    print(json.dumps(r, indent=2))
+    return 0
+
+
+def _add_study_commands(sub):
+    """planing run, verify and animate."""
+    r = sub.add_parser("run", help="run a scenario file (scenarios/ holds examples of every kind)",
+                       description="Run a scenario file: its [scenario] kind is one of rao (RAO sweep), calm_sweep "
+                       "(running attitude and porpoising by speed), regular or irregular (a run in head seas), run "
+                       "(calm water), ditching (a fuselage), section_drop (2D water entry), cosim (a system of "
+                       "FMUs) or verify (use planing verify).  scenarios/ holds an example of each; "
+                       "docs/reference.md lists their tables.")
+    r.add_argument("scenario", help="the scenario's TOML file, e.g. scenarios/fridsma_b_regular.toml")
+    r.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
+    r.add_argument("--duration", type=float, help="simulated seconds instead of the scenario's: [run] duration "
+                   "(regular, irregular, run), [motion] duration (ditching), [drop] duration (section_drop), "
+                   "[calm] porpoising_duration (calm_sweep), [cosim] stop_time (cosim)")
+    r.add_argument("--stop-time", type=float, help="a co-simulation ended earlier than its [cosim] stop_time (s)")
+    _sweep_arguments(r, "the cases of a sweep (an irregular run's [run] seeds, a RAO's wavelengths)")
+    r.set_defaults(func=_run)
+    v = sub.add_parser("verify", help="the Ns/dt verification study of a scenario (kind = verify)")
+    v.add_argument("scenario")
+    v.add_argument("-o", "--output", help="output directory (default out/<scenario name>)")
+    _sweep_arguments(v, "the grid's cases")
+    v.add_argument("--duration", type=float, help="simulate this many seconds per case instead of [verify] duration "
+                   "(a quick look at the whole grid; the steady part then starts at a fifth of it, unless [verify] "
+                   "steady_after is earlier)")
+    v.set_defaults(func=_verify)
+    a = sub.add_parser("animate", help="a GIF of a run from its output folder: the body on the water, its wetted "
+                       "keel and sectional loads, the accelerations (a co-simulation: the aircraft's path)")
+    a.add_argument("output_dir", help="the folder a run wrote (summary.json and its NetCDF)")
+    a.add_argument("--frames", type=int, default=100, help="at most this many frames (default 100, 12 per second)")
+    a.set_defaults(func=_animate)
+
+
+def _add_tool_commands(sub):
+    """planing experiment, fmu and bench."""
+    e = sub.add_parser("experiment", help="process a ditching-rig run's signals (seed ch. 7.3): envelope, "
+                       "Butterworth low-pass with an FFT-chosen cut-off, impact instants, force balance")
+    e.add_argument("signals", help="CSV: time_s, displacement_m (+ down), acceleration_mps2 (+ down), load_cell_N")
+    e.add_argument("--model-mass", type=float, required=True, help="M, the model's mass (kg)")
+    e.add_argument("--post-mass", type=float, default=0.0, help="m, the sliding post's mass (kg; 7.2)")
+    e.add_argument("--h0", type=float, default=0.42, help="the CG's height above the water at release (m)")
+    e.add_argument("--keel-below-cg", type=float, default=0.0, help="the bottom below the CG (m)")
+    e.add_argument("--tail-lever", type=float, default=0.0, help="l: CG to where the tail begins (m; 7.1)")
+    e.add_argument("--trim-deg", type=float, default=0.0, help="the model's trim (deg)")
+    e.add_argument("--window", type=float, default=0.3, help="s after first impact for the maximum impact")
+    e.add_argument("--envelope-window", type=float, default=0.005, help="string-pot envelope window (s)")
+    e.add_argument("--smooth", type=float, default=0.01, help="moving average of the derived velocity (s)")
+    e.add_argument("-o", "--output", help="output directory (default out/<signals name>)")
+    e.set_defaults(func=_experiment)
+    f = sub.add_parser("fmu", help="FMU tools: planing fmu build [-o DIR] [--sections K] [--only NAME ...] "
+                       "[--no-prepare]; planing fmu prepare DIR|FMU ...")
+    f.add_argument("action", choices=["build", "prepare"])
+    f.add_argument("rest", nargs=argparse.REMAINDER)
+    f.set_defaults(func=_fmu)
+    b = sub.add_parser("bench", help="benchmark the standard case; prints JSON")
+    b.add_argument("--duration", type=float, default=100.0, help="simulated seconds (default 100; with --verify-grid, "
+                   "per case)")
+    b.add_argument("--no-cold", action="store_true", help="skip the cold-start measures (fresh processes with an "
+                   "empty and a filled compile cache)")
+    b.add_argument("--fmu", action="store_true", help="the standard case through the hull FMU in fmpy")
+    b.add_argument("--verify-grid", action="store_true", help="the full 5 x 5 verification grid of the standard case")
+    b.add_argument("--sea", type=int, nargs="+", metavar="N", help="the standard case in its regular wave and in "
+                   "Pierson-Moskowitz seas of N components: RTF, cost over the regular wave, ns per component and "
+                   "station (20 s simulated, or --duration if shorter)")
+    b.add_argument("--startup", action="store_true", help="a command's start: --help, a missing scenario, an unknown "
+                   "key, each beside `python -c 'import numpy'` (median of 5 fresh processes)")
+    b.add_argument("--dofs", type=int, choices=(2, 3), default=2, help="2: heave-pitch; 3: heave-roll-pitch")
+    b.add_argument("--ditching-cosim", action="store_true", help="a 10 s ditching co-simulation: JSBSim Global 5000 "
+                   "and the fuselage FMU in fmpy")
+    b.add_argument("--ditching", action="store_true", help="the seed's Table 6.4 fuselage case (prescribed and free; "
+                   "with --fmu: through the Fuselage FMU in fmpy)")
+    b.set_defaults(func=_bench)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="planing", description="Strip-theory planing-hull simulations")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    _add_study_commands(sub)
+    _add_tool_commands(sub)
+    args = ap.parse_args(argv)
+    from .outputs import OutputError, close_outputs
+    code = 1
+    out = _GuardedStdout(sys.stdout)
+    sys.stdout = out
+    try:
+        code = args.func(args)
+        out.flush()
+    except DefinitionError as e:
+        code = 2
+        _say_error(f"planing: invalid input: {e}")
+    except OutputError as e:        # a full disk, a size limit: the path, one line, no truncated file left
+        code = 4
+        _say_error(f"planing: {e.strerror}")
+    except OSError as e:
+        code = 4
+        _say_error(f"planing: {e.filename + ': ' if e.filename else ''}{e.strerror or e}")
+    finally:
+        sys.stdout = out.real
+        close_outputs(complete=code in (0, 3))      # (a run that stopped wrote its record up to the stop)
+    if out.lost:
+        out.silence()
+        if code == 0 and args.cmd == "bench":    # (its results were only to be printed)
+            return 1
+    return code
+
+
+class _GuardedStdout:
+    """The standard output of a command: a write or flush that fails (a closed pipe, ``| head -c 1``,
+    ``> /dev/full``) marks it lost and is dropped, so that the command ends quietly; its exit status
+    stays the command's when its results went to files, and is 1 when they were only to be printed
+    (bench's JSON)."""
+
+    def __init__(self, real):
+        self.real, self.lost = real, False
+
+    def write(self, text):
+        if not self.lost:
+            try:
+                self.real.write(text)
+            except (OSError, ValueError):
+                self.lost = True
+        return len(text)
+
+    def flush(self):
+        if not self.lost:
+            try:
+                self.real.flush()
+            except (OSError, ValueError):
+                self.lost = True
+
+    def silence(self):
+        """Nothing more reaches the lost output, not even the interpreter's flush at exit."""
+        import os
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self.real.fileno())
+            os.close(devnull)
+        except (OSError, ValueError, AttributeError, io.UnsupportedOperation):
+            pass
+
+    def __getattr__(self, name):
+        return getattr(self.real, name)
+
+
+def _say_error(text: str):
+    try:
+        print(text, file=sys.stderr)
+    except (OSError, ValueError):
+        pass
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,45 @@
+"""The command line's FMU tools: ``planing fmu build`` (every FMU of the project, into a folder of
+FMUs only) and ``planing fmu prepare`` (their compiled kernel, ahead of the first use)."""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..core.checks import DefinitionError
+from ..fmi.archive import check_fmu
+from ..fmi.build import build_all, built_from, prepare
+from .outputs import prepare_output
+
+
+def build_main(argv=None):
+    ap = argparse.ArgumentParser(prog="planing fmu build")
+    ap.add_argument("-o", "--output", default="build/fmus")
+    ap.add_argument("--sections", type=int, default=9, help="sectional-load output stations K (default 9)")
+    ap.add_argument("--only", nargs="*", help="build only these FMUs")
+    ap.add_argument("--no-prepare", action="store_true",
+                    help="do not compile the kernel now (the FMUs' first initialisation on a machine then does)")
+    a = ap.parse_args(argv)
+    # (a folder of an earlier build holds only FMUs of this project: those are replaced, nothing else is)
+    out = prepare_output(Path(a.output), flag="fmu build -o",
+                         ours=lambda p: p.suffix == ".fmu" and built_from(p) != "elsewhere")
+    built = build_all(out, sections=a.sections, only=a.only)
+    for p in built:
+        print(p)
+    if not a.no_prepare:
+        prepare(built)
+
+
+def prepare_main(argv=None):
+    ap = argparse.ArgumentParser(prog="planing fmu prepare",
+                                 description="compile the FMUs' kernel on this machine ahead of their first use")
+    ap.add_argument("paths", nargs="+", help="FMU files or folders of them")
+    a = ap.parse_args(argv)
+    fmus = []
+    for p in map(Path, a.paths):
+        found = sorted(p.glob("*.fmu")) if p.is_dir() and not p.is_symlink() else [p]
+        if not found:
+            raise DefinitionError(f"fmu prepare: {str(p)!r} is not an FMU or a folder holding FMUs")
+        for f in found:    # each a regular file and a safe archive before a host unpacks it
+            check_fmu(f, "fmu prepare")
+        fmus += found
+    prepare(fmus)
