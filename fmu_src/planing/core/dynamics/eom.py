@@ -210,19 +210,7 @@ def _body_forces(t, y, m):
             jh = dofs.heave
             jp = dofs.pitch
             a00, a01, a02, a11, a12, a22, b0, b1, b2 = assemble_halves(jh, jp, jr, st, wk, ns, by_parts)
-            Am[jh, jh] = a00
-            Am[jh, jp] = a01
-            Am[jp, jh] = a01
-            Am[jp, jp] = a11
-            Bv[jh] = b0
-            Bv[jp] = b1
-            if dofs.roll >= 0:
-                Am[jh, jr] = a02
-                Am[jr, jh] = a02
-                Am[jp, jr] = a12
-                Am[jr, jp] = a12
-                Am[jr, jr] = a22
-                Bv[jr] = b2
+            _store_halves(dofs, jr, Am, Bv, a00, a01, a02, a11, a12, a22, b0, b1, b2)
             roll_rest = b2
             a_rr = a22
         if by_parts:
@@ -245,36 +233,71 @@ def _body_forces(t, y, m):
         for a_ in range(n):
             for b_ in range(n):
                 o[O_AH + a_ * n + b_] = Am[a_, b_]
-        # rigid-body mass, weight (down, at the CG), friction, external loads
-        jh = dofs.heave
-        jp = dofs.pitch
-        Am[jh, jh] += p[P_MASS]
-        Am[jp, jp] += p[P_IYY]
-        Bv[jh] += p[P_MASS] * g + D * s + p[P_FZ_EXT]
-        Bv[jp] += -D * p[P_XD] + p[P_MY_EXT]
-        if dofs.roll >= 0:
-            Am[jr, jr] += p[P_IXX]
-            Bv[jr] += p[P_MX_EXT]
-        if dofs.surge >= 0:     # friction along -x' seen along earth x, the external horizontal force
-            js = dofs.surge
-            Am[js, js] += p[P_MASS]
-            Bv[js] += -D * c + p[P_FX_EXT]
-        for a_ in range(n):
-            o[O_AH + n * n + a_] = Bv[a_]
-        o[O_A11] = o[O_AH + jh * n + jh]
-        o[O_A12] = o[O_AH + jh * n + jp]
-        o[O_A22] = o[O_AH + jp * n + jp]
-        o[O_FH_REST] = Fh
-        o[O_MH_REST] = Mh
-        o[O_FCFD] = Fcfd
-        o[O_MCFD] = Mcfd
-        o[O_FB] = Fb
-        o[O_MB] = Mb
-        o[O_D] = D
-        o[O_LK] = Lk
-        o[O_SW] = Sw
+        _add_rigid_body(dofs, jr, p, Am, Bv, D, c, s, g)
+        _store_totals(o, dofs, Bv, Fh, Mh, Fcfd, Mcfd, Fb, Mb, D, Lk, Sw)
 
     return body_forces_of_form
+
+
+@njit(cache=True, fastmath=FAST)     # (a call: inlined into the closure above, numba 0.6x miscompiled two forms)
+def _store_halves(dofs, jr, Am, Bv, a00, a01, a02, a11, a12, a22, b0, b1, b2):
+    """The port and starboard halves' assembly (heave, pitch and the roll row) into A and B."""
+    jh = dofs.heave
+    jp = dofs.pitch
+    Am[jh, jh] = a00
+    Am[jh, jp] = a01
+    Am[jp, jh] = a01
+    Am[jp, jp] = a11
+    Bv[jh] = b0
+    Bv[jp] = b1
+    if dofs.roll >= 0:
+        Am[jh, jr] = a02
+        Am[jr, jh] = a02
+        Am[jp, jr] = a12
+        Am[jr, jp] = a12
+        Am[jr, jr] = a22
+        Bv[jr] = b2
+
+
+@njit(cache=True, fastmath=FAST)     # (a call: inlined into the closure above, numba 0.6x miscompiled two forms)
+def _add_rigid_body(dofs, jr, p, Am, Bv, D, c, s, g):
+    """The rigid-body mass and inertia, the weight (down, at the CG), the friction D along -x' and
+    the external loads, added to the hydrodynamic A and B."""
+    jh = dofs.heave
+    jp = dofs.pitch
+    Am[jh, jh] += p[P_MASS]
+    Am[jp, jp] += p[P_IYY]
+    Bv[jh] += p[P_MASS] * g + D * s + p[P_FZ_EXT]
+    Bv[jp] += -D * p[P_XD] + p[P_MY_EXT]
+    if dofs.roll >= 0:
+        Am[jr, jr] += p[P_IXX]
+        Bv[jr] += p[P_MX_EXT]
+    if dofs.surge >= 0:     # friction along -x' seen along earth x, the external horizontal force
+        js = dofs.surge
+        Am[js, js] += p[P_MASS]
+        Bv[js] += -D * c + p[P_FX_EXT]
+
+
+@njit(cache=True, fastmath=FAST)     # (a call: inlined into the closure above, numba 0.6x miscompiled two forms)
+def _store_totals(o, dofs, Bv, Fh, Mh, Fcfd, Mcfd, Fb, Mb, D, Lk, Sw):
+    """The generalised forces and the body's totals into the output row o."""
+    n = dofs.n
+    jh = dofs.heave
+    jp = dofs.pitch
+    for a_ in range(n):
+        o[O_AH + n * n + a_] = Bv[a_]
+    o[O_A11] = o[O_AH + jh * n + jh]
+    o[O_A12] = o[O_AH + jh * n + jp]
+    o[O_A22] = o[O_AH + jp * n + jp]
+    o[O_FH_REST] = Fh
+    o[O_MH_REST] = Mh
+    o[O_FCFD] = Fcfd
+    o[O_MCFD] = Mcfd
+    o[O_FB] = Fb
+    o[O_MB] = Mb
+    o[O_D] = D
+    o[O_LK] = Lk
+    o[O_SW] = Sw
 
 
 @njit(cache=True, fastmath=FAST, inline="always")
