@@ -408,3 +408,41 @@ def test_a_python_host_that_ends_holding_live_instances_exits_cleanly(fmus, tmp_
         assert p.returncode == (0 if how == "end" else 1), (p.returncode, err[-2000:])
         assert "Segmentation" not in err and "Fatal Python error" not in err, err[-2000:]
         assert _ended_within(_group_members(p.pid), 30.0), "a worker outlived its host"
+
+
+KILLED = r"""
+import sys
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+fmu = sys.argv[1]
+md = read_model_description(fmu)
+s = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu), modelIdentifier=md.coSimulation.modelIdentifier,
+              instanceName="killed")
+s.instantiate()
+s.setupExperiment(startTime=0.0)
+s.enterInitializationMode()
+s.exitInitializationMode()
+s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+print("ready", flush=True)
+sys.stdin.read()            # (blocks until the test kills this host)
+"""
+
+
+def test_a_host_killed_holding_an_out_of_process_instance_leaves_no_worker(fmus):
+    """A Python host killed (SIGKILL: no clean-up of its own runs) while it holds an initialised
+    instance out of process: the worker reads the end of its socket and exits, within 30 s."""
+    import os
+    import signal
+    p = subprocess.Popen([sys.executable, "-c", KILLED, str(fmus["RegularWave"])], stdin=subprocess.PIPE,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                         env={**os.environ, "PLANING_FMU_PROCESS": "out"})
+    try:
+        assert p.stdout.readline().strip() == "ready", p.stderr.read()[-2000:]
+        workers = [pid for pid in _group_members(p.pid) if pid != p.pid]
+        assert workers, "no worker process"
+        os.kill(p.pid, signal.SIGKILL)
+        p.wait(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert _ended_within(workers, 30.0), "a worker outlived its killed host"
