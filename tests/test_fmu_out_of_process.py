@@ -31,6 +31,26 @@ def _children():
     return out
 
 
+def _close(a, b, rel=1e-12):
+    """a and b alike: equal statuses and texts, numbers within rel of their size.  (The kernel freshly
+    compiled in a process rounds a few outputs differently, ~1e-15 relative, from the same kernel
+    loaded from the compiled cache: a worker that compiles first is not bit-identical to a host that
+    loaded it.)"""
+    if isinstance(a, float) or isinstance(b, float):
+        return abs(a - b) <= rel * max(abs(a), abs(b), 1e-300)
+    if isinstance(a, (list, tuple)):
+        return type(a) is type(b) and len(a) == len(b) and all(_close(x, y, rel) for x, y in zip(a, b))
+    return a == b
+
+
+def _columns_close(got, ref, rel=1e-12):
+    """Every column of a result within rel of the column's scale."""
+    for col in ref.dtype.names:
+        g = np.asarray(got[col], dtype=float)
+        scale = max(float(np.max(np.abs(ref[col]))), 1e-300)
+        assert g.shape == ref[col].shape and float(np.max(np.abs(g - ref[col]))) <= rel * scale, col
+
+
 def _status(call):
     try:
         r = call()
@@ -80,14 +100,14 @@ def _sequence(fmu):
 
 def test_every_call_out_of_process_answers_as_in_process(fmus, monkeypatch):
     """The hull FMU driven through the same sequence of calls in this process (fmpy, the project's
-    Python) and in a worker (PLANING_FMU_PROCESS=out): the same statuses, the same values to the
-    last bit, the same messages; the worker has ended when the instance is freed."""
+    Python) and in a worker (PLANING_FMU_PROCESS=out): the same statuses, the same values (to 1e-12
+    of their size: see _close), the same messages; the worker has ended when the instance is freed."""
     before = set(_children())
     monkeypatch.setenv("PLANING_FMU_PROCESS", "in")
     here, log_here = _sequence(fmus["FridsmaB"])
     monkeypatch.setenv("PLANING_FMU_PROCESS", "out")
     there, log_there = _sequence(fmus["FridsmaB"])
-    assert here == there
+    assert _close(here, there)
     assert here[0] == ("integrator", 0) and here[1] == ("speed refused after initialisation", 3)
     assert here[3][1] and here[4][1] and here[5] == ("bad step", 3)       # states restore exactly
     assert here[-1] == ("unknown reference", 3)
@@ -127,8 +147,8 @@ print("RESULT " + json.dumps([{n: r[n].tolist() for n in r.dtype.names}, log, ki
                                                    ("Fuselage23", "scipy", {"h0": 0.5, "zG_dot0": 3.0})])
 def test_a_python_host_that_lacks_a_package_runs_the_fmu_out_of_process(fmus, name, missing, starts):
     """A Python host (plain fmpy) without numba, JSBSim or scipy: the FMU says, with logging on, that
-    it runs out of process and why, and gives the values it gives in the project's Python, to the
-    last bit; the worker has ended when simulate_fmu returns."""
+    it runs out of process and why, and gives the values it gives in the project's Python (to 1e-12
+    of each column's scale); the worker has ended when simulate_fmu returns."""
     import fmpy
     p = subprocess.run([sys.executable, "-c", LACKING, str(fmus[name]), missing, json.dumps(starts)],
                        capture_output=True, text=True, timeout=600)
@@ -137,8 +157,7 @@ def test_a_python_host_that_lacks_a_package_runs_the_fmu_out_of_process(fmus, na
     assert any(f"{name} runs out of process" in m and missing in m for _, m in log), log[:5]
     assert kids == []
     ref = fmpy.simulate_fmu(str(fmus[name]), stop_time=0.1, output_interval=0.01, start_values=starts)
-    for col in ref.dtype.names:
-        assert np.array_equal(np.asarray(got[col]), ref[col]), col
+    _columns_close(got, ref)
 
 
 # (setting, value, what the host's logger is told): a bad setting is refused by name, with its range
@@ -148,7 +167,9 @@ BAD_SETTINGS = [
     ({"PLANING_FMU_PROCESS": "out", "PLANING_FMU_PYTHON": "/nonexistent/python3"},
      "/nonexistent/python3 is not a Python that answers"),
     ({"PLANING_FMU_PROCESS": "out", "PLANING_FMU_PYTHON": "/bin/false"}, "/bin/false is not a Python that answers"),
-]
+] + [({"PLANING_FMU_PROCESS": "out", "PLANING_FMU_CALL_TIMEOUT": v},
+      f"PLANING_FMU_CALL_TIMEOUT={v}: must be a number of seconds in [0.1, 86400]")
+     for v in ("0", "-1", "nan", "inf", "1e9", "ten", "5s")]
 
 
 @pytest.mark.parametrize("env, text", BAD_SETTINGS, ids=[json.dumps(e) for e, _ in BAD_SETTINGS])
@@ -190,7 +211,8 @@ def test_plain_fmpy_in_a_venv_of_its_own_runs_each_kind_of_fmu(fmus, tmp_path):
     """A virtual environment with fmpy and what it needs, nothing else (no numpy-based science stack
     beyond fmpy's numpy, no scipy, numba, xarray, tqdm, pythonfmu or JSBSim): one FMU of each kind
     runs its defaults (a fuselage and the prescribed motion given their start) for 0.2 s to the
-    values it gives in the project's environment, to the last bit, and the process exits 0."""
+    values it gives in the project's environment (to 1e-12 of each column's scale), and the process
+    exits 0."""
     import fmpy
     py = venv_with_only(tmp_path / "venv", "fmpy")
     cases = {"FridsmaB": {}, "Fuselage23": {"h0": 0.5, "zG_dot0": 3.0}, "RegularWave": {}, "IrregularSea": {},
@@ -207,5 +229,26 @@ def test_plain_fmpy_in_a_venv_of_its_own_runs_each_kind_of_fmu(fmus, tmp_path):
     assert probe.returncode != 0                            # (the venv really lacks the FMUs' packages)
     for name, starts in cases.items():
         ref = fmpy.simulate_fmu(str(fmus[name]), stop_time=0.2, output_interval=0.02, start_values=starts)
-        for col in ref.dtype.names:
-            assert np.array_equal(np.asarray(got[name][col]), ref[col]), (name, col)
+        _columns_close(got[name], ref)
+
+
+def test_a_worker_that_stops_answering_is_ended_after_its_timeout(fmus, monkeypatch):
+    """The worker stopped (SIGSTOP: it hangs) between two steps, PLANING_FMU_CALL_TIMEOUT=5: the next
+    call waits no longer than that, is fmi2Error with a message naming the timeout, the worker is
+    ended, and freeing the instance is clean (every wait for the worker is bounded)."""
+    import signal
+    import time
+    monkeypatch.setenv("PLANING_FMU_PROCESS", "out")
+    monkeypatch.setenv("PLANING_FMU_CALL_TIMEOUT", "5")
+    before = set(_children())
+    sl = Slave(fmus["RegularWave"], "hung")
+    sl.init()
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    (worker,) = set(_children()) - before
+    os.kill(worker, signal.SIGSTOP)
+    t0 = time.monotonic()
+    assert _status(lambda: sl.s.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01))[0] == 3
+    assert 4.5 <= time.monotonic() - t0 <= 60.0
+    assert any("did not answer do_step within 5 s" in m for _, _, m in sl.log), sl.log[-3:]
+    sl.s.fmi2FreeInstance(sl.s.component)
+    assert set(_children()) == before

@@ -40,6 +40,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <stdarg.h>
@@ -432,8 +433,27 @@ typedef struct Remote {
     char *req; size_t req_cap;        /* the call being sent (kept: no allocation per call) */
     char *ans; size_t ans_cap;        /* the last answer's body */
     const char *out; size_t nout;     /* the output bytes of the last answer (inside ans) */
+    double timeout;         /* s: a call unanswered this long ends the worker (PLANING_FMU_CALL_TIMEOUT) */
     char exe[PATH_MAX];
 } Remote;
+
+/* PLANING_FMU_CALL_TIMEOUT: the longest a call may go unanswered by the worker (s; default an hour:
+   a first use compiles the kernel inside a call, and a long communication step is long), or -1 with
+   the reason in why for a value that is not a number of seconds in [0.1, 86400]. */
+#define CALL_TIMEOUT_DEFAULT 3600.0
+static double call_timeout(char *why, size_t nwhy) {
+    const char *v = getenv("PLANING_FMU_CALL_TIMEOUT");
+    if (v == NULL || !*v) return CALL_TIMEOUT_DEFAULT;
+    char *end;
+    errno = 0;
+    double t = strtod(v, &end);
+    if (errno || *end || !(t >= 0.1 && t <= 86400.0)) {
+        snprintf(why, nwhy, "PLANING_FMU_CALL_TIMEOUT=%.100s: must be a number of seconds in [0.1, 86400] (default "
+                 "%g)", v, CALL_TIMEOUT_DEFAULT);
+        return -1.0;
+    }
+    return t;
+}
 
 static int put(Remote *r, size_t *len, const void *p, size_t n) {
     if (*len + n > MAX_FRAME) return 0;
@@ -454,6 +474,7 @@ static int send_all(int fd, const char *p, size_t n) {
     while (n) {
         ssize_t k = send(fd, p, n, MSG_NOSIGNAL);      /* (no SIGPIPE if the worker is gone) */
         if (k < 0 && errno == EINTR) continue;
+        if (k == 0) errno = 0;
         if (k <= 0) return 0;
         p += k;
         n -= (size_t)k;
@@ -465,6 +486,7 @@ static int recv_all(int fd, char *p, size_t n) {
     while (n) {
         ssize_t k = recv(fd, p, n, 0);
         if (k < 0 && errno == EINTR) continue;
+        if (k == 0) errno = 0;                 /* (the end of the stream: the worker ended) */
         if (k <= 0) return 0;
         p += k;
         n -= (size_t)k;
@@ -487,12 +509,22 @@ static int reap(pid_t pid, int ms) {
     return waitpid(pid, &status, 0) == pid ? status : -1;
 }
 
-/* The worker is gone (its socket closed or broken): say why once, and refuse every later call. */
-static void remote_lost(Instance *c, const char *call) {
+/* The worker is gone (its socket closed or broken) or did not answer within its timeout (it is then
+   ended): say why once, and refuse every later call. */
+#define TIMED_OUT (errno == EAGAIN || errno == EWOULDBLOCK)
+static void remote_lost(Instance *c, const char *call, int timed_out) {
     Remote *r = c->remote;
     if (r->fd < 0) return;
     close(r->fd);
     r->fd = -1;
+    if (timed_out) {
+        kill(r->pid, SIGKILL);
+        reap(r->pid, 2000);
+        logf_(c, fmi2Error, "%s: the FMU's worker process (pid %d, %s) did not answer %s within %g s "
+              "(PLANING_FMU_CALL_TIMEOUT): it was ended, and the instance cannot go on", c->name, (int)r->pid, r->exe,
+              call, r->timeout);
+        return;
+    }
     int st = reap(r->pid, 2000);
     char how[96] = "its status unknown";
     if (st >= 0 && WIFEXITED(st)) snprintf(how, sizeof how, "exit status %d", WEXITSTATUS(st));
@@ -532,22 +564,22 @@ static long rpc(Instance *c, const char *method, const char *fmt, ...) {
     if (!ok) { logf_(c, fmi2Error, "%s: a call too large for the worker (over %u bytes)", method, MAX_FRAME); goto out; }
     uint32_t body = (uint32_t)(len - 4), n = 0;
     memcpy(r->req, &body, 4);
-    if (!send_all(r->fd, r->req, len) || !recv_all(r->fd, (char *)&n, 4)) { remote_lost(c, method); goto out; }
-    if (n < 16 || n > MAX_FRAME) { remote_lost(c, method); goto out; }
+    if (!send_all(r->fd, r->req, len) || !recv_all(r->fd, (char *)&n, 4)) { remote_lost(c, method, TIMED_OUT); goto out; }
+    if (n < 16 || n > MAX_FRAME) { remote_lost(c, method, 0); goto out; }
     if (n > r->ans_cap) {
         char *b = realloc(r->ans, n);
-        if (!b) { logf_(c, fmi2Error, "%s: out of memory for an answer of %u bytes", method, n); remote_lost(c, method); goto out; }
+        if (!b) { logf_(c, fmi2Error, "%s: out of memory for an answer of %u bytes", method, n); remote_lost(c, method, 0); goto out; }
         r->ans = b;
         r->ans_cap = n;
     }
-    if (!recv_all(r->fd, r->ans, n)) { remote_lost(c, method); goto out; }
+    if (!recv_all(r->fd, r->ans, n)) { remote_lost(c, method, TIMED_OUT); goto out; }
     /* i64 result, u32 length + output, u32 count + messages (each u32 length + bytes) */
     int64_t v;
     uint32_t nout, nlog, k;
     memcpy(&v, r->ans, 8);
     memcpy(&nout, r->ans + 8, 4);
     size_t pos = 12;
-    if (nout > n - pos - 4) { remote_lost(c, method); goto out; }
+    if (nout > n - pos - 4) { remote_lost(c, method, 0); goto out; }
     r->out = r->ans + pos;
     r->nout = nout;
     pos += nout;
@@ -590,9 +622,12 @@ static long remote_finish(long v) {
 /* Start the worker in the Python `exe` (posix_spawn: safe in a threaded host; the socket its fd 3,
    stdin /dev/null, stdout and stderr the host's, no other descriptor of the host). */
 static Remote *remote_start(const char *exe, const char *resources, char *why, size_t nwhy) {
+    double timeout = call_timeout(why, nwhy);
+    if (timeout < 0) return NULL;
     Remote *r = calloc(1, sizeof *r);
     int sv[2];
     if (!r) { snprintf(why, nwhy, "out of memory"); return NULL; }
+    r->timeout = timeout;
     if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) {
         snprintf(why, nwhy, "no socket for the worker (%s)", strerror(errno));
         free(r);
@@ -632,6 +667,9 @@ static Remote *remote_start(const char *exe, const char *resources, char *why, s
         return NULL;
     }
     r->fd = sv[0];
+    struct timeval tv = {(time_t)timeout, (suseconds_t)((timeout - (double)(time_t)timeout) * 1e6)};
+    setsockopt(r->fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);     /* (every wait for the worker bounded) */
+    setsockopt(r->fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
     pthread_mutex_init(&r->lock, NULL);
     return r;
 }
