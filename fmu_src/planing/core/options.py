@@ -9,7 +9,7 @@ the allowed range is refused with the field's name and the range, in every path 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, field, make_dataclass, replace
 
 from .checks import DefinitionError
 from .kernel.layout import CM_LAWS, DMDX_METHODS, DOF_ORDER, DOF_SETS, METHODS, PILE_UP_LAWS, StateLayout
@@ -197,35 +197,8 @@ NUMERICS = (
 OPTIONS = {o.name: o for o in MODEL_OPTIONS + NUMERICS}
 
 
-@dataclass
-class ModelOptions:
-    """Run options of the strip model.  Defaults are the seed's present model (ch. 3), from the
-    options table; ``drag_lever``, ``force_ext`` and ``moment_ext`` are run inputs, not options."""
-    cm_law: str = "payne"
-    pile_up: str = "payne"
-    k_ar: float = 0.0
-    cdc: float = 1.33
-    abf: float = 0.5
-    abf_law: str = "constant"
-    abf_fn_displacement: float = 0.0
-    abf_fn_planing: float = 23.3
-    transom_correction: bool = True
-    transom_terms: str = "running_lift"
-    dmdx: str = "continuous"
-    ramp_time: float = 0.0
-    heel: float = 0.0
-    roll_damping: str = "brown_klosinski"
-    roll_damping_linear: float = 0.0
-    roll_damping_quadratic: float = 0.0
-    roll_added_inertia: str = "strip"
-    stop_on_deck_wetting: bool = False
-    roll_pile_up: str = "larger_deadrise"
-    water_entry: str = "seed"
-    circle_buoyancy: str = "exact"
-    low_speed_tail: str = "separated"
-    drag_lever: float | None = None  # m below the CG; default the VCG (line of action on the keel)
-    force_ext: float = 0.0           # N, + down
-    moment_ext: float = 0.0          # N m, bow-up +
+class _ModelOptionsMethods:
+    """The methods of :class:`ModelOptions` (its fields are generated from the options table)."""
 
     @classmethod
     def for_body(cls, hull, **given) -> "ModelOptions":
@@ -248,8 +221,22 @@ class ModelOptions:
         return {o.name: getattr(self, o.name) for o in MODEL_OPTIONS}
 
 
-assert [f.name for f in fields(ModelOptions)][:len(MODEL_OPTIONS)] == [o.name for o in MODEL_OPTIONS]
-assert all(getattr(ModelOptions(), o.name) == o.default for o in MODEL_OPTIONS)
+# the Python type of each kind of option
+_TYPES = {"real": float, "integer": int, "boolean": bool, "choice": str}
+# the run inputs a model carries beside the options (not options: no scenario key, no FMU parameter)
+RUN_INPUTS = (("drag_lever", "float | None", None),      # m below the CG; default the VCG (on the keel)
+              ("force_ext", float, 0.0),                 # N, + down
+              ("moment_ext", float, 0.0))                # N m, bow-up +
+
+# Run options of the strip model: one field per row of the options table (MODEL_OPTIONS: its name,
+# type and default, the seed's present model, ch. 3), then the run inputs; generated, so that the
+# table is the one declaration.
+ModelOptions = make_dataclass(
+    "ModelOptions", [(o.name, _TYPES[o.kind], field(default=o.default)) for o in MODEL_OPTIONS]
+    + [(name, typ, field(default=default)) for name, typ, default in RUN_INPUTS], bases=(_ModelOptionsMethods,))
+ModelOptions.__module__ = __name__
+ModelOptions.__doc__ = ("Run options of the strip model, one field per row of the options table (MODEL_OPTIONS: "
+                        "name, type, default) and the run inputs drag_lever, force_ext, moment_ext (RUN_INPUTS).")
 
 
 def options_from_table(t: dict, where: str = "model", hull=None) -> ModelOptions:
