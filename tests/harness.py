@@ -167,3 +167,20 @@ def venv_with_only(dest, dist: str):
                              capture_output=True, text=True, check=True).stdout.strip()
     Path(purelib, "only.pth").write_text(str(only) + "\n")
     return py
+
+
+def live_processes(*, parent: int | None = None, group: int | None = None) -> list[int]:
+    """The live (not zombie) processes whose parent is ``parent`` or whose process group is ``group``,
+    from /proc (the FMUs' workers among them)."""
+    import os
+    out = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open(f"/proc/{d}/stat") as f:
+                    state, ppid, pgrp = f.read().rsplit(")", 1)[1].split()[:3]
+            except (OSError, ValueError):
+                continue
+            if state != "Z" and (int(ppid) == parent or int(pgrp) == group):
+                out.append(int(d))
+    return out

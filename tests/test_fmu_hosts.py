@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from planing.core.dynamics.model import Model
+from harness import live_processes
 from planing.fmi.build import FMI2_HEADERS
 from planing.core.geometry import load_hull
 from planing.core.sea import WaveComponents
@@ -100,22 +101,6 @@ def _c_host(tmp_path):
     return host
 
 
-def _group_members(pgid):
-    """The live processes of the process group pgid (a host started in a session of its own)."""
-    import os
-    out = []
-    for d in os.listdir("/proc"):
-        if d.isdigit():
-            try:
-                with open(f"/proc/{d}/stat") as f:
-                    fields = f.read().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[2]) == pgid and fields[0] != "Z":
-                out.append(int(d))
-    return out
-
-
 def _hull_push():
     h = load_hull("FridsmaB")
     return {"F_ext": 0.3 * h.mass * h.water.gravity}
@@ -166,7 +151,7 @@ def test_a_plain_c_host_runs_the_fmu_as_fmpy_does(fmus, tmp_path, name, starts, 
         p.stdout_text, p.stderr = p.communicate(timeout=600)
         # every call returned OK through dlclose ("closed"), and the process exited 0
         assert "closed" in p.stderr and p.returncode == 0, (p.returncode, p.stderr[-3000:])
-        assert _group_members(p.pid) == [], "a process of the host outlived it"
+        assert live_processes(group=p.pid) == [], "a process of the host outlived it"
     c = [tuple(map(float, line.split())) for line in p.stdout_text.split("\n") if re.fullmatch(r"\S+ \S+", line)]
     assert len(c) == len(r) == 21
     x_c = np.array([x for _, x in c])
@@ -407,7 +392,7 @@ def test_a_python_host_that_ends_holding_live_instances_exits_cleanly(fmus, tmp_
         assert out.strip() == "ending", err[-2000:]
         assert p.returncode == (0 if how == "end" else 1), (p.returncode, err[-2000:])
         assert "Segmentation" not in err and "Fatal Python error" not in err, err[-2000:]
-        assert _ended_within(_group_members(p.pid), 30.0), "a worker outlived its host"
+        assert _ended_within(live_processes(group=p.pid), 30.0), "a worker outlived its host"
 
 
 KILLED = r"""
@@ -438,7 +423,7 @@ def test_a_host_killed_holding_an_out_of_process_instance_leaves_no_worker(fmus)
                          env={**os.environ, "PLANING_FMU_PROCESS": "out"})
     try:
         assert p.stdout.readline().strip() == "ready", p.stderr.read()[-2000:]
-        workers = [pid for pid in _group_members(p.pid) if pid != p.pid]
+        workers = [pid for pid in live_processes(group=p.pid) if pid != p.pid]
         assert workers, "no worker process"
         os.kill(p.pid, signal.SIGKILL)
         p.wait(timeout=60)

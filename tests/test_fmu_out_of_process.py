@@ -11,24 +11,14 @@ import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from harness import Slave, set_wave, venv_with_only
+from harness import Slave, live_processes, set_wave, venv_with_only
 from planing.core.geometry import load_hull
 from planing.core.sea import regular_wave
 
 
 def _children():
     """This process's live child processes (the FMUs' workers among them)."""
-    me, out = os.getpid(), []
-    for d in os.listdir("/proc"):
-        if d.isdigit():
-            try:
-                with open(f"/proc/{d}/stat") as f:
-                    fields = f.read().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[1]) == me and fields[0] != "Z":
-                out.append(int(d))
-    return out
+    return live_processes(parent=os.getpid())
 
 
 def _close(a, b, rel=1e-12):
@@ -189,16 +179,23 @@ def test_a_bad_process_setting_is_refused_at_instantiation_naming_it(fmus, monke
     assert any(st == 3 and text in m for st, _, m in log), log
 
 
+def _stepped_out_of_process(fmus, name):
+    """A RegularWave instance out of process, initialised and stepped once; (it, its worker's pid,
+    the children this process had before it)."""
+    before = set(_children())
+    sl = Slave(fmus["RegularWave"], name)
+    sl.init()
+    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    (worker,) = set(_children()) - before
+    return sl, worker, before
+
+
 def test_a_worker_that_dies_mid_run_is_an_error_the_host_survives(fmus, monkeypatch):
     """The worker killed between two steps: the next call is fmi2Error with a message naming the
     worker's end (its signal), every later call too, and freeing the instance is clean."""
     import signal
     monkeypatch.setenv("PLANING_FMU_PROCESS", "out")
-    before = set(_children())
-    sl = Slave(fmus["RegularWave"], "doomed")
-    sl.init()
-    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
-    (worker,) = set(_children()) - before
+    sl, worker, before = _stepped_out_of_process(fmus, "doomed")
     os.kill(worker, signal.SIGKILL)
     assert _status(lambda: sl.s.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01))[0] == 3
     assert any("worker process" in m and "signal 9" in m for _, _, m in sl.log), sl.log[-3:]
@@ -240,11 +237,7 @@ def test_a_worker_that_stops_answering_is_ended_after_its_timeout(fmus, monkeypa
     import time
     monkeypatch.setenv("PLANING_FMU_PROCESS", "out")
     monkeypatch.setenv("PLANING_FMU_CALL_TIMEOUT", "5")
-    before = set(_children())
-    sl = Slave(fmus["RegularWave"], "hung")
-    sl.init()
-    sl.s.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
-    (worker,) = set(_children()) - before
+    sl, worker, before = _stepped_out_of_process(fmus, "hung")
     os.kill(worker, signal.SIGSTOP)
     t0 = time.monotonic()
     assert _status(lambda: sl.s.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01))[0] == 3

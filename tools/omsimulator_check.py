@@ -127,7 +127,7 @@ def cli_check(oms: dict, work: Path, runs: int) -> dict:
         p = subprocess.run([str(oms["bin"]), str(bundle["ssp"]), f"--resultFile={res}", f"--tempDir={tmp}",
                             f"--stopTime={system.stop_time}"], capture_output=True, text=True, timeout=1800,
                            cwd=work)
-        err = None
+        err, common = None, 0
         if p.returncode == 0 and res.exists():
             with open(res) as f:
                 table = list(csv.reader(f))
@@ -137,7 +137,7 @@ def cli_check(oms: dict, work: Path, runs: int) -> dict:
             diffs = [abs(pts[round(t, 9)] - z) for t, z in zip(t_ref, z_ref) if round(t, 9) in pts]
             err = max(diffs) if diffs else None
             common = len(diffs)
-        rows.append({"run": k, "exit": p.returncode, "common_points": common if err is not None else 0,
+        rows.append({"run": k, "exit": p.returncode, "common_points": common,
                      "max_abs_heave_difference_m": err,
                      "stderr_tail": (p.stdout + p.stderr)[-400:] if p.returncode else ""})
         print(json.dumps({"check": "cli system.ssp", **rows[-1]}), flush=True)

@@ -308,9 +308,8 @@ def _compare_masters(summary: dict, runs: dict):
     and Ecos Jacobi: the motion a communication step late, so with a two-way coupling their peaks
     differ), their relative spread, and a ditching's figures at the top (the fmpy master's when
     several ran)."""
-    figure_keys = COSIM_FIGURES
     summary["masters"] = {name: {"algorithm": "Gauss-Seidel" if name == "fmpy" else "Jacobi",
-                                 **{k: summary[name][k] for k in figure_keys if k in summary[name]}} for name in runs}
+                                 **{k: summary[name][k] for k in COSIM_FIGURES if k in summary[name]}} for name in runs}
     if len(runs) > 1:
         spread = {}
         for k in ("first_impact_load_factor_g", "first_impact_Fz_N", "peak_load_factor_g", "peak_Fz_N",
@@ -321,7 +320,7 @@ def _compare_masters(summary: dict, runs: dict):
         if spread:
             summary["masters_spread"] = spread    # (max - min) / min over the masters
     first = summary.get("fmpy") or summary.get("libcosim") or summary.get("ecos") or {}
-    for k in (*figure_keys, "first_impact_end_s", "approach_load_factor_min_g", "approach_load_factor_max_g",
+    for k in (*COSIM_FIGURES, "first_impact_end_s", "approach_load_factor_min_g", "approach_load_factor_max_g",
               "trimmed_approach", "peak_segment_loads", "stop_speed_mps", "stopped", "floating"):
         if k in first:       # a ditching: its figures at the top too (the fmpy master's when both ran)
             summary[k] = first[k]

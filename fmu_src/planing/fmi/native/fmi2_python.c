@@ -370,6 +370,18 @@ static void drain_logs(Instance *c) {
     }
 }
 
+/* An adapter's result (>= 0) as the FMI status or the state's handle it holds: the HAS_LOGS bit
+   cleared (its messages passed on already), a KeyboardInterrupt inside the call (the INTERRUPTED
+   bit) handed to the host's Python, which raises it on return, when it has one. */
+static long without_flags(long v) {
+    v &= ~(long)PLANING_ABI_HAS_LOGS;
+    if ((v >> PLANING_ABI_INTERRUPTED_BIT) & 1) {
+        v &= ~(1L << PLANING_ABI_INTERRUPTED_BIT);
+        if (py_ready && py.IsInitialized()) py.Err_SetInterrupt();
+    }
+    return v;
+}
+
 /* The status of an adapter call's result (a new reference, or NULL for an exception): the adapter
    returns status + 8 when it has messages to pass on.  Consumes r. */
 static long finish(Instance *c, PyObject *r, const char *call) {
@@ -383,12 +395,8 @@ static long finish(Instance *c, PyObject *r, const char *call) {
     v = py.Long_AsLong(r);
     py.DecRef(r);
     if (v == -1 && py.Err_Occurred()) { py.Err_Clear(); return fmi2Error; }
-    if (v >= 0 && (v & PLANING_ABI_HAS_LOGS)) { drain_logs(c); v &= ~(long)PLANING_ABI_HAS_LOGS; }
-    if (v >= 0 && ((v >> PLANING_ABI_INTERRUPTED_BIT) & 1)) {   /* a KeyboardInterrupt inside the call: the host raises it on return */
-        v &= ~(1L << PLANING_ABI_INTERRUPTED_BIT);
-        py.Err_SetInterrupt();
-    }
-    return v;
+    if (v >= 0 && (v & PLANING_ABI_HAS_LOGS)) drain_logs(c);
+    return v >= 0 ? without_flags(v) : v;
 }
 
 /* The instances this binary made and has not freed: a call on anything else (a freed instance, a
@@ -607,16 +615,10 @@ out:
     return result;
 }
 
-/* The FMI status of a worker's result: its messages were passed on with the answer; an interrupt
-   (a Ctrl-C that stopped the call in the worker) is handed to the host's Python if it has one. */
+/* The FMI status of a worker's result (its messages came with the answer): fmi2Error when the worker
+   is gone or answered wrongly (rpc's -1). */
 static long remote_finish(long v) {
-    if (v < 0) return fmi2Error;
-    v &= ~(long)PLANING_ABI_HAS_LOGS;
-    if ((v >> PLANING_ABI_INTERRUPTED_BIT) & 1) {
-        v &= ~(1L << PLANING_ABI_INTERRUPTED_BIT);
-        if (py_ready && py.IsInitialized()) py.Err_SetInterrupt();
-    }
-    return v;
+    return v < 0 ? fmi2Error : without_flags(v);
 }
 
 /* Start the worker in the Python `exe` (posix_spawn: safe in a threaded host; the socket its fd 3,
@@ -875,8 +877,7 @@ static int local_instantiate(Instance *c, const char *resources, const char *gui
     /* the adapter says whether the slave was made (its reason logged otherwise) */
     made = finish(c, py.Object_CallMethod(c->adapter, "status", NULL), "fmi2Instantiate") < fmi2Error;
 out:
-    if (!made && c->adapter) { py.DecRef(c->adapter); c->adapter = NULL; }
-    if (made == 2) { py.DecRef(c->adapter); c->adapter = NULL; }
+    if (made != 1 && c->adapter) { py.DecRef(c->adapter); c->adapter = NULL; }
     py.GILState_Release(gil);
     return made;
 }
